@@ -1,0 +1,147 @@
+"""Periodic square box with optional Lees-Edwards shear, and candidate-pair lists.
+
+Conventions: the box is ``[0, L) x [0, L)``. A Lees-Edwards offset ``delta`` (= shear
+strain * L) shifts the periodic images above the box by ``+delta`` in x. The minimum image
+of ``r_j - r_i`` is taken first in y (which fixes the image row and so the x shift), then
+in x.
+
+Candidate pairs are all ``i < j`` whose centres are closer than ``s_i + s_j + skin``. For
+small systems they come from a plain double loop; above ``CELL_LIST_MIN_N`` particles from a
+cell list. Both give the same set (tested), so the choice only changes speed.
+"""
+
+import math
+
+import numpy as np
+
+from ._numeric import jit
+
+CELL_LIST_MIN_N = 128
+
+
+@jit
+def minimum_image(dx, dy, box, offset):
+    """Return the minimum image ``(dx, dy)`` of a separation vector (scalars)."""
+    row = math.floor(dy / box + 0.5)
+    dy -= row * box
+    dx -= row * offset
+    dx -= math.floor(dx / box + 0.5) * box
+    return dx, dy
+
+
+@jit
+def wrap_positions(x, y, box, offset):
+    """Wrap positions into ``[0, L)`` in place, shifting x by the offset per y image."""
+    for i in range(x.shape[0]):
+        row = math.floor(y[i] / box)
+        y[i] -= row * box
+        x[i] -= row * offset
+        x[i] -= math.floor(x[i] / box) * box
+        if y[i] >= box:
+            y[i] -= box
+        if x[i] >= box:
+            x[i] -= box
+
+
+@jit
+def _append_pair(pi, pj, m, i, j):
+    """Store pair ``m``, doubling the buffers when full."""
+    if m == pi.shape[0]:
+        pi2 = np.empty(2 * m, np.int64)
+        pj2 = np.empty(2 * m, np.int64)
+        pi2[:m] = pi
+        pj2[:m] = pj
+        pi, pj = pi2, pj2
+    pi[m] = i
+    pj[m] = j
+    return pi, pj
+
+
+@jit
+def _pairs_all(x, y, s, box, offset, skin):
+    n = x.shape[0]
+    pi = np.empty(8 * n + 8, np.int64)
+    pj = np.empty(8 * n + 8, np.int64)
+    m = 0
+    for i in range(n - 1):
+        for j in range(i + 1, n):
+            dx, dy = minimum_image(x[j] - x[i], y[j] - y[i], box, offset)
+            cut = s[i] + s[j] + skin
+            if dx * dx + dy * dy < cut * cut:
+                pi, pj = _append_pair(pi, pj, m, i, j)
+                m += 1
+    return pi[:m].copy(), pj[:m].copy()
+
+
+@jit
+def _pairs_cells(x, y, s, box, offset, skin):
+    n = x.shape[0]
+    smax = 0.0
+    for i in range(n):
+        smax = max(smax, s[i])
+    cutoff = 2.0 * smax + skin
+    ncell = max(int(box / cutoff), 1)
+    if ncell < 4:
+        return _pairs_all(x, y, s, box, offset, skin)
+    width = box / ncell
+    head = -np.ones(ncell * ncell, np.int64)
+    nxt = -np.ones(n, np.int64)
+    for i in range(n):
+        cx = min(int(x[i] / width), ncell - 1)
+        cy = min(int(y[i] / width), ncell - 1)
+        c = cy * ncell + cx
+        nxt[i] = head[c]
+        head[c] = i
+    pi = np.empty(8 * n + 8, np.int64)
+    pj = np.empty(8 * n + 8, np.int64)
+    m = 0
+    for i in range(n):
+        cy = min(int(y[i] / width), ncell - 1)
+        for ddy in range(-1, 2):
+            ry = cy + ddy
+            shift = 0.0
+            if ry < 0:
+                ry += ncell
+                shift = -offset
+            elif ry >= ncell:
+                ry -= ncell
+                shift = offset
+            # Images in a row across a sheared boundary sit at x_j + shift.
+            lo = int(math.floor((x[i] - shift - cutoff) / width))
+            hi = int(math.floor((x[i] - shift + cutoff) / width))
+            if hi - lo + 1 >= ncell:
+                lo, hi = 0, ncell - 1
+            for col in range(lo, hi + 1):
+                rx = col % ncell
+                j = head[ry * ncell + rx]
+                while j >= 0:
+                    if j > i:
+                        dx, dy = minimum_image(x[j] - x[i], y[j] - y[i], box, offset)
+                        cut = s[i] + s[j] + skin
+                        if dx * dx + dy * dy < cut * cut:
+                            pi, pj = _append_pair(pi, pj, m, i, j)
+                            m += 1
+                    j = nxt[j]
+    return pi[:m].copy(), pj[:m].copy()
+
+
+@jit
+def candidate_pairs(x, y, s, box, offset, skin):
+    """Pairs ``(i, j)``, ``i < j``, with centre distance below ``s_i + s_j + skin``.
+
+    Plain double loop below ``CELL_LIST_MIN_N`` particles, cell list
+    above. Positions must lie in the box (see ``wrap_positions``).
+    """
+    if x.shape[0] < CELL_LIST_MIN_N:
+        return _pairs_all(x, y, s, box, offset, skin)
+    return _pairs_cells(x, y, s, box, offset, skin)
+
+
+def check_minimum_image(outer_radius: np.ndarray, box: float) -> None:
+    """Fail clearly when a pair could interact with two images at once (sigma_ij >= L/2)."""
+    sigma_max = 2.0 * float(np.max(outer_radius))
+    if sigma_max >= 0.5 * box:
+        raise ValueError(
+            f"largest contact distance {sigma_max:.4g} reaches half the box ({0.5 * box:.4g}): "
+            "minimum image is not exact; use more particles"
+        )

@@ -1,0 +1,181 @@
+"""Relaxation to the nearest energy minimum: FIRE and damped dynamics.
+
+Both integrate ``m_q dv_q/dt = F_q (- gamma_q v_q)`` on the generalized coordinates
+``q = (x, y, u = s theta)`` with per-particle translational masses ``mass_t`` and rotational
+masses ``mass_r``. Minima do not depend on the masses, so for GA they precondition: see
+``rotational_masses``. For CS the path matters (history), and the masses are physical.
+
+- ``FIRE`` (Bitzek et al., PRL 97, 170201 (2006)): semi-implicit Euler, velocity mixed
+  towards the acceleration, adaptive time step, velocities zeroed when ``F . v < 0``.
+- ``DAMPED``: the paper's dissipative dynamics, damping proportional to translational and
+  angular velocities, ``gamma_q = damping * m_q / sigma_min``; integrated with the exact
+  decay factor ``exp(-damping dt / sigma_min)`` each step.
+
+Stopping rules (checked after every force evaluation):
+
+- ``ZERO_ENERGY``: ``V/N < vtol`` (the protocol only needs to know the minimum is empty);
+- ``CONVERGED``: ``max |F_q| < ftol * f0`` with the force scale
+  ``f0 = sqrt(2 V / N) / sigma_mean`` of a spring carrying the mean energy per particle;
+- ``MAX_STEPS`` or ``NON_FINITE`` otherwise.
+
+CS history advances with the displacement of every step.
+"""
+
+import math
+
+import numpy as np
+
+from ._numeric import jit
+from .geometry import candidate_pairs, wrap_positions
+from .models import cs, disks, ga
+
+FIRE, DAMPED = 0, 1
+METHODS = {"fire": FIRE, "damped": DAMPED}
+
+ZERO_ENERGY, CONVERGED, MAX_STEPS, NON_FINITE = 0, 1, 2, 3
+
+# Indices of the float parameter vector passed to ``relax``.
+(P_VTOL, P_FTOL, P_MAX_STEPS, P_DT_MAX, P_DT_START, P_DAMPING, P_DT_DAMPED,
+ P_SKIN, P_KT_RATIO, P_MU) = range(10)
+N_PARAMS = 10
+
+
+@jit
+def evaluate(model, x, y, th, s, rim, asp, nasp, box, offset, pi, pj, ut, kt_ratio, mu,
+             fx, fy, fu, ddx, ddy, ddu, update, buf):
+    """Energy and generalized forces for model 0 (frictionless), 1 (GA) or 2 (CS)."""
+    if model == 1:
+        return ga.energy_forces(x, y, th, s, rim, asp, nasp, box, offset, pi, pj, fx, fy, fu,
+                                buf)
+    if model == 0:
+        return disks.energy_forces(x, y, s, box, offset, pi, pj, fx, fy, fu)
+    return cs.energy_forces(x, y, s, box, offset, pi, pj, ut, kt_ratio, mu, fx, fy, fu,
+                            ddx, ddy, ddu, update)
+
+
+@jit
+def relax(method, model, x, y, th, s, rim, asp, nasp, box, offset, ut, mass_t, mass_r,
+          params, buf):
+    """Relax in place. Returns ``(energy, outcome, force_evaluations)``."""
+    n = x.shape[0]
+    vtol = params[P_VTOL]
+    ftol = params[P_FTOL]
+    max_steps = int(params[P_MAX_STEPS])
+    skin = params[P_SKIN] * np.min(s)  # in units of the smallest outer radius
+    kt_ratio = params[P_KT_RATIO]
+    mu = params[P_MU]
+    sigma_min = 2.0 * np.min(s)
+    sigma_mean = 2.0 * np.mean(s)
+    rotates = model != 0
+
+    fx = np.zeros(n)
+    fy = np.zeros(n)
+    fu = np.zeros(n)
+    vx = np.zeros(n)
+    vy = np.zeros(n)
+    vu = np.zeros(n)
+    ddx = np.zeros(n)
+    ddy = np.zeros(n)
+    ddu = np.zeros(n)
+    xref = x.copy()
+    yref = y.copy()
+    pi, pj = candidate_pairs(x, y, s, box, offset, skin)
+
+    dt_max = params[P_DT_MAX] * sigma_min
+    dt = params[P_DT_START] * sigma_min if method == FIRE else params[P_DT_DAMPED] * sigma_min
+    decay = math.exp(-params[P_DAMPING] * dt / sigma_min)
+    alpha = 0.1
+    n_positive = 0
+
+    energy = evaluate(model, x, y, th, s, rim, asp, nasp, box, offset, pi, pj, ut,
+                      kt_ratio, mu, fx, fy, fu, ddx, ddy, ddu, False, buf)
+    evaluations = 1
+    while True:
+        if not math.isfinite(energy):
+            return energy, NON_FINITE, evaluations
+        if energy / n < vtol:
+            return energy, ZERO_ENERGY, evaluations
+        fmax = 0.0
+        for i in range(n):
+            fmax = max(fmax, abs(fx[i]), abs(fy[i]), abs(fu[i]))
+        if fmax < ftol * math.sqrt(2.0 * energy / n) / sigma_mean:
+            return energy, CONVERGED, evaluations
+        if evaluations > max_steps:
+            return energy, MAX_STEPS, evaluations
+
+        if method == FIRE:
+            power = 0.0
+            for i in range(n):
+                power += fx[i] * vx[i] + fy[i] * vy[i] + fu[i] * vu[i]
+            if power > 0.0:
+                n_positive += 1
+                if n_positive > 5:
+                    dt = min(1.1 * dt, dt_max)
+                    alpha *= 0.99
+            else:
+                n_positive = 0
+                dt *= 0.5
+                alpha = 0.1
+                vx[:] = 0.0
+                vy[:] = 0.0
+                vu[:] = 0.0
+            vnorm = 0.0
+            anorm = 0.0
+            for i in range(n):
+                vx[i] += dt * fx[i] / mass_t[i]
+                vy[i] += dt * fy[i] / mass_t[i]
+                vnorm += vx[i] * vx[i] + vy[i] * vy[i]
+                anorm += (fx[i] * fx[i] + fy[i] * fy[i]) / (mass_t[i] * mass_t[i])
+                if rotates:
+                    vu[i] += dt * fu[i] / mass_r[i]
+                    vnorm += vu[i] * vu[i]
+                    anorm += fu[i] * fu[i] / (mass_r[i] * mass_r[i])
+            if anorm > 0.0:
+                mix = alpha * math.sqrt(vnorm / anorm)
+                for i in range(n):
+                    vx[i] = (1.0 - alpha) * vx[i] + mix * fx[i] / mass_t[i]
+                    vy[i] = (1.0 - alpha) * vy[i] + mix * fy[i] / mass_t[i]
+                    if rotates:
+                        vu[i] = (1.0 - alpha) * vu[i] + mix * fu[i] / mass_r[i]
+        else:
+            for i in range(n):
+                vx[i] = decay * vx[i] + dt * fx[i] / mass_t[i]
+                vy[i] = decay * vy[i] + dt * fy[i] / mass_t[i]
+                if rotates:
+                    vu[i] = decay * vu[i] + dt * fu[i] / mass_r[i]
+
+        moved2 = 0.0
+        for i in range(n):
+            ddx[i] = dt * vx[i]
+            ddy[i] = dt * vy[i]
+            ddu[i] = dt * vu[i]
+            x[i] += ddx[i]
+            y[i] += ddy[i]
+            th[i] += ddu[i] / s[i]
+            ex = x[i] - xref[i]
+            ey = y[i] - yref[i]
+            moved2 = max(moved2, ex * ex + ey * ey)
+        if 4.0 * moved2 > skin * skin:
+            wrap_positions(x, y, box, offset)
+            xref[:] = x
+            yref[:] = y
+            pi, pj = candidate_pairs(x, y, s, box, offset, skin)
+        energy = evaluate(model, x, y, th, s, rim, asp, nasp, box, offset, pi, pj, ut,
+                          kt_ratio, mu, fx, fy, fu, ddx, ddy, ddu, True, buf)
+        evaluations += 1
+
+
+def rotational_masses(particles, model: str, mu: float) -> np.ndarray:
+    """Rotational masses (in ``u = s theta`` units) used by the relaxation.
+
+    - GA: ``(R/s)**2 * min(1, mu_eff**2)``. Rotating a disk by ``du`` moves its asperities
+      by ``(R/s) du``, and a contact normal tilted by at most about ``mu_eff`` turns that into
+      normal motion: the rotational stiffness scales as ``(R/s)**2 mu_eff**2``. Dividing it
+      out gives rotations the frequencies of translations (minima are unchanged).
+    - CS: a uniform disk, ``I / s**2 = 1/2`` (the history depends on the path).
+    - frictionless: unused.
+    """
+    if model == "ga":
+        ratio = particles.rim_radius / particles.outer_radius
+        return ratio**2 * min(1.0, mu**2)
+    return np.full(particles.n, 0.5)

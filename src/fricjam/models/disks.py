@@ -1,0 +1,104 @@
+"""Frictionless smooth disks: ``V = 1/(2 sigma_ij**2) (sigma_ij - r_ij)**2`` for overlaps.
+
+The ``mu = 0`` reference. Only translations carry forces; ``fu`` is zero.
+"""
+
+import math
+
+import numpy as np
+
+from .._numeric import jit
+from ..geometry import minimum_image
+
+
+@jit
+def energy_forces(x, y, s, box, offset, pi, pj, fx, fy, fu):
+    """Total energy; fills forces ``fx, fy`` (``fu`` set to zero), shapes ``(N,)``."""
+    fx[:] = 0.0
+    fy[:] = 0.0
+    fu[:] = 0.0
+    energy = 0.0
+    for p in range(pi.shape[0]):
+        i, j = pi[p], pj[p]
+        dx, dy = minimum_image(x[j] - x[i], y[j] - y[i], box, offset)
+        sig = s[i] + s[j]
+        r2 = dx * dx + dy * dy
+        if r2 >= sig * sig:
+            continue
+        r = math.sqrt(r2)
+        gap = sig - r
+        k = 1.0 / (sig * sig)
+        energy += 0.5 * k * gap * gap
+        mag = k * gap / r
+        fx[i] -= mag * dx
+        fy[i] -= mag * dy
+        fx[j] += mag * dx
+        fy[j] += mag * dy
+    return energy
+
+
+@jit
+def hessian(x, y, s, box, offset, pi, pj, index):
+    """Dense Hessian over the translations of particles with ``index[i] >= 0``.
+
+    Rows ``2*index[i] + (0, 1)`` are ``(x_i, y_i)``; shape ``(2M, 2M)``.
+    """
+    m_kept = 0
+    for v in index:
+        if v >= 0:
+            m_kept += 1
+    hess = np.zeros((2 * m_kept, 2 * m_kept))
+    for p in range(pi.shape[0]):
+        i, j = pi[p], pj[p]
+        if index[i] < 0 or index[j] < 0:
+            continue
+        dx, dy = minimum_image(x[j] - x[i], y[j] - y[i], box, offset)
+        sig = s[i] + s[j]
+        r2 = dx * dx + dy * dy
+        if r2 >= sig * sig:
+            continue
+        r = math.sqrt(r2)
+        k = 1.0 / (sig * sig)
+        nx, ny = dx / r, dy / r
+        t = (sig - r) / r
+        block = np.empty((2, 2))
+        block[0, 0] = k * (nx * nx - t * (1.0 - nx * nx))
+        block[1, 1] = k * (ny * ny - t * (1.0 - ny * ny))
+        block[0, 1] = k * (nx * ny + t * nx * ny)
+        block[1, 0] = block[0, 1]
+        a, b = 2 * index[i], 2 * index[j]
+        for u in range(2):
+            for v in range(2):
+                hess[a + u, a + v] += block[u, v]
+                hess[b + u, b + v] += block[u, v]
+                hess[a + u, b + v] -= block[u, v]
+                hess[b + u, a + v] -= block[u, v]
+    return hess
+
+
+@jit
+def contact_table(x, y, s, box, offset, pi, pj):
+    """Per overlapping pair: ``i, j``, force on ``j`` from ``i`` and relative overlap."""
+    npairs = pi.shape[0]
+    ci = np.empty(npairs, np.int64)
+    cj = np.empty(npairs, np.int64)
+    fxj = np.empty(npairs)
+    fyj = np.empty(npairs)
+    overlap = np.empty(npairs)
+    c = 0
+    for p in range(npairs):
+        i, j = pi[p], pj[p]
+        dx, dy = minimum_image(x[j] - x[i], y[j] - y[i], box, offset)
+        sig = s[i] + s[j]
+        r2 = dx * dx + dy * dy
+        if r2 >= sig * sig:
+            continue
+        r = math.sqrt(r2)
+        mag = (sig - r) / (sig * sig * r)
+        ci[c] = i
+        cj[c] = j
+        fxj[c] = mag * dx
+        fyj[c] = mag * dy
+        overlap[c] = (sig - r) / sig
+        c += 1
+    return ci[:c].copy(), cj[:c].copy(), fxj[:c].copy(), fyj[:c].copy(), overlap[:c].copy()

@@ -1,0 +1,178 @@
+"""Particle shapes: bidisperse outer sizes, GA asperity geometry, exact particle areas.
+
+All lengths here are at unit scale (small outer radius 1); the protocol rescales them to the
+packing fraction it needs. Shapes never change under rescaling.
+"""
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+SIZE_RATIO = 1.4
+LARGE_ASPERITY_CONVENTIONS = ("similar", "same_count")
+
+
+def validate_size(n_particles: int) -> None:
+    """Fail with a one-line reason unless ``N`` is an even integer >= 2."""
+    if int(n_particles) != n_particles or n_particles < 2:
+        raise ValueError(f"N must be an integer >= 2, got {n_particles}")
+    if n_particles % 2:
+        raise ValueError(f"N must be even (50-50 bidisperse mixture), got {n_particles}")
+
+
+def rho_from_mu_eff(mu_eff: float, n_asperities: int) -> float:
+    """Asperity-to-rim radius ratio ``a/R`` giving effective friction ``mu_eff``.
+
+    ``rho = sin(pi/Na) * sqrt(1 + 1/mu_eff**2) / 2`` (MODEL.md, GA model).
+    """
+    return 0.5 * np.sin(np.pi / n_asperities) * np.sqrt(1.0 + 1.0 / mu_eff**2)
+
+
+def mu_eff_from_rho(rho: float, n_asperities: int) -> float:
+    """Groove friction ``1/sqrt(((2 rho)/sin(pi/Na))**2 - 1)`` of two equal disks."""
+    return 1.0 / np.sqrt((2.0 * rho / np.sin(np.pi / n_asperities)) ** 2 - 1.0)
+
+
+def large_asperity_count(n_small: int, convention: str) -> int:
+    """Asperities on a large disk: ``round(1.4 Na)`` ('similar') or ``Na`` ('same_count')."""
+    if convention == "similar":
+        return int(np.floor(SIZE_RATIO * n_small + 0.5))
+    if convention == "same_count":
+        return int(n_small)
+    raise ValueError(
+        f"large_asperities must be one of {LARGE_ASPERITY_CONVENTIONS}, got {convention!r}"
+    )
+
+
+def union_of_disks_area(cx, cy, radius) -> float:
+    """Exact area of a union of disks, by Green's theorem over the exposed boundary arcs.
+
+    For each circle the arcs not covered by any other disk contribute
+    ``1/2 * integral (x dy - y dx)``; covered angular intervals come from pairwise circle
+    intersections. Exact up to rounding.
+    """
+    cx, cy, radius = (np.asarray(v, dtype=float) for v in (cx, cy, radius))
+    total = 0.0
+    count = len(radius)
+    for c in range(count):
+        r = radius[c]
+        covered = []
+        hidden = False
+        for o in range(count):
+            if o == c:
+                continue
+            dx, dy = cx[o] - cx[c], cy[o] - cy[c]
+            d = np.hypot(dx, dy)
+            if d + r <= radius[o] and (d > 0 or r < radius[o] or o < c):
+                hidden = True  # inside another disk (identical disks: keep the first)
+                break
+            if d >= r + radius[o] or d + radius[o] <= r:
+                continue
+            centre = np.arctan2(dy, dx)
+            half = np.arccos(np.clip((d * d + r * r - radius[o] ** 2) / (2 * d * r), -1, 1))
+            covered.append((centre - half, centre + half))
+        if hidden:
+            continue
+        for lo, hi in _exposed_arcs(covered):
+            total += 0.5 * (
+                r * r * (hi - lo)
+                + r * cx[c] * (np.sin(hi) - np.sin(lo))
+                - r * cy[c] * (np.cos(hi) - np.cos(lo))
+            )
+    return total
+
+
+def _exposed_arcs(covered):
+    """Complement in ``[a, a + 2 pi)`` of a union of angular intervals."""
+    if not covered:
+        return [(0.0, 2 * np.pi)]
+    start = covered[0][0]
+    intervals = sorted(
+        ((lo - start) % (2 * np.pi), (lo - start) % (2 * np.pi) + (hi - lo)) for lo, hi in covered
+    )
+    arcs, reach = [], 0.0
+    for lo, hi in intervals:
+        if lo > reach:
+            arcs.append((start + reach, start + lo))
+        reach = max(reach, hi)
+    if reach < 2 * np.pi:
+        arcs.append((start + reach, start + 2 * np.pi))
+    return arcs
+
+
+def ga_particle_area(rim_radius: float, asperity_radius: float, n_asperities: int) -> float:
+    """Area of a GA disk: union of its core (radius R) and its asperity disks."""
+    angles = 2 * np.pi * np.arange(n_asperities) / n_asperities
+    cx = np.concatenate([[0.0], rim_radius * np.cos(angles)])
+    cy = np.concatenate([[0.0], rim_radius * np.sin(angles)])
+    radius = np.concatenate([[rim_radius], np.full(n_asperities, asperity_radius)])
+    return union_of_disks_area(cx, cy, radius)
+
+
+@dataclass(frozen=True)
+class Particles:
+    """Sizes and shapes of ``N`` disks (first half small, second half large).
+
+    Arrays have shape ``(N,)``. For smooth disks ``rim_radius = outer_radius``,
+    ``asperity_radius = 0`` and ``n_asperities = 0``.
+    """
+
+    outer_radius: np.ndarray
+    rim_radius: np.ndarray
+    asperity_radius: np.ndarray
+    n_asperities: np.ndarray
+    area: np.ndarray
+
+    @property
+    def n(self) -> int:
+        return len(self.outer_radius)
+
+    def scaled(self, factor: float) -> "Particles":
+        """The same shapes with every length multiplied by ``factor``."""
+        return replace(
+            self,
+            outer_radius=self.outer_radius * factor,
+            rim_radius=self.rim_radius * factor,
+            asperity_radius=self.asperity_radius * factor,
+            area=self.area * factor**2,
+        )
+
+
+def _species_outer_radius(n_particles: int) -> np.ndarray:
+    validate_size(n_particles)
+    half = n_particles // 2
+    return np.concatenate([np.ones(half), np.full(half, SIZE_RATIO)])
+
+
+def smooth_disks(n_particles: int) -> Particles:
+    """Bidisperse smooth disks at unit scale (CS and frictionless models)."""
+    s = _species_outer_radius(n_particles)
+    return Particles(s, s.copy(), np.zeros_like(s), np.zeros(len(s), np.int64), np.pi * s**2)
+
+
+def ga_disks(
+    n_particles: int, mu_eff: float, n_asperities: int, large_asperities: str = "similar"
+) -> Particles:
+    """Bidisperse GA disks at unit scale with one common ``rho = a/R`` for both species.
+
+    ``rho`` follows from ``mu_eff`` and the small disks' ``Na``; large disks carry
+    ``round(1.4 Na)`` asperities ('similar') or ``Na`` ('same_count'). Either way the outer
+    diameter ratio stays exactly 1.4.
+    """
+    if not mu_eff > 0 or not np.isfinite(mu_eff):
+        raise ValueError(f"mu must be a positive finite number, got {mu_eff}")
+    if int(n_asperities) != n_asperities or n_asperities < 3:
+        raise ValueError(f"Na must be an integer >= 3, got {n_asperities}")
+    s = _species_outer_radius(n_particles)
+    rho = rho_from_mu_eff(mu_eff, n_asperities)
+    rim = s / (1.0 + rho)
+    asp = rho * rim
+    half = n_particles // 2
+    n_large = large_asperity_count(int(n_asperities), large_asperities)
+    counts = np.concatenate(
+        [np.full(half, int(n_asperities), np.int64), np.full(half, n_large, np.int64)]
+    )
+    area_small = ga_particle_area(rim[0], asp[0], int(n_asperities))
+    area_large = ga_particle_area(rim[-1], asp[-1], n_large)
+    area = np.concatenate([np.full(half, area_small), np.full(half, area_large)])
+    return Particles(s, rim, asp, counts, area)

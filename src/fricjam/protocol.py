@@ -1,0 +1,286 @@
+"""Compressive quench from zero density to jamming onset (MODEL.md, packing generation).
+
+Point particles are placed uniformly at random with random orientations; all sizes grow by
+one common factor in steps of ``dphi``; after each step the packing relaxes. If then
+``V/N < vtol`` it is compressed again, otherwise decompressed, and ``dphi`` is halved at
+each change of direction. It stops when ``vtol < V/N < window * vtol`` and the mean overlap
+(over asperity-level interactions for GA, contacts otherwise, each relative to
+``sigma_ij``) is below ``max_overlap``.
+
+Start: ``"zero"`` steps from ``phi = dphi``; ``"contact"`` jumps to the last grid point
+``k * dphi`` below the density where the first pair touches. Below it every step has
+``V = 0`` and changes nothing, so both starts give bit-identical packings (tested); the
+jump only skips empty steps.
+"""
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ._numeric import jit
+from .geometry import candidate_pairs, minimum_image, wrap_positions
+from .minimize import (
+    CONVERGED, MAX_STEPS, METHODS, N_PARAMS, NON_FINITE, P_DAMPING, P_DT_DAMPED, P_DT_MAX,
+    P_DT_START, P_FTOL, P_KT_RATIO, P_MAX_STEPS, P_MU, P_SKIN, P_VTOL, ZERO_ENERGY, relax,
+    rotational_masses,
+)
+from .models import MODEL_ID, MODELS, cs, disks, ga
+from .particles import Particles, ga_disks, smooth_disks, validate_size
+
+STATUSES = (
+    "ok",
+    "not_converged",
+    "max_minimizations",
+    "max_force_evaluations",
+    "dphi_underflow",
+    "non_finite",
+    "minimum_image",
+)
+(OK, NOT_CONVERGED, MAX_MINIMIZATIONS, MAX_FORCE_EVALUATIONS, DPHI_UNDERFLOW, NON_FINITE_STATE,
+ MINIMUM_IMAGE) = range(len(STATUSES))
+STARTS = ("contact", "zero")
+
+
+@dataclass(frozen=True)
+class QuenchParameters:
+    """Every knob of the protocol and of the relaxation, with the defaults of MODEL.md."""
+
+    dphi: float = 1e-4
+    vtol: float = 1e-14
+    window: float = 1.01
+    max_overlap: float = 1e-7
+    start: str = "contact"
+    minimizer: str = ""  # "" = model default: FIRE for GA/frictionless, damped for CS
+    ftol: float = 1e-6
+    max_steps: int = 1_000_000
+    max_minimizations: int = 100_000
+    max_force_evaluations: int = 50_000_000
+    dt_max: float = 0.7
+    dt_start: float = 0.7
+    damping: float = 1.0
+    dt_damped: float = 0.05
+    skin: float = 0.1
+    kt_ratio: float = 1.0 / 3.0
+    large_asperities: str = "similar"
+
+    def resolved_minimizer(self, model: str) -> str:
+        return self.minimizer or ("damped" if model == "cs" else "fire")
+
+    def validate(self) -> None:
+        """One-line errors naming the bad parameter."""
+        positive = ("dphi", "vtol", "max_overlap", "ftol", "dt_max", "dt_start", "dt_damped",
+                    "skin", "kt_ratio", "damping")
+        for name in positive:
+            value = getattr(self, name)
+            if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+                raise ValueError(f"{name} must be a positive number, got {value!r}")
+        if not self.window > 1:
+            raise ValueError(f"window must be > 1, got {self.window!r}")
+        for name in ("max_steps", "max_minimizations", "max_force_evaluations"):
+            if int(getattr(self, name)) < 1:
+                raise ValueError(f"{name} must be >= 1, got {getattr(self, name)!r}")
+        if self.start not in STARTS:
+            raise ValueError(f"start must be one of {STARTS}, got {self.start!r}")
+        if self.minimizer not in ("",) + tuple(METHODS):
+            raise ValueError(f"minimizer must be one of {tuple(METHODS)}, got {self.minimizer!r}")
+
+
+@dataclass
+class Packing:
+    """One packing: particle state, scalars of the final state and protocol counters."""
+
+    particles: Particles
+    x: np.ndarray
+    y: np.ndarray
+    theta: np.ndarray
+    phi: float
+    energy: float
+    status: str
+    n_minimizations: int
+    n_force_evaluations: int
+    wall_time_s: float
+    mean_overlap: float
+    box_length: float = 1.0
+    ut: np.ndarray | None = None  # CS history, shape (N, N), read at [i, j] with i < j
+    extra: dict = field(default_factory=dict)
+
+    @property
+    def phi_outer(self) -> float:
+        return float(np.sum(np.pi * self.particles.outer_radius**2) / self.box_length**2)
+
+
+def make_particles(model: str, n_particles: int, mu: float, n_asperities: int,
+                   large_asperities: str = "similar") -> Particles:
+    """Unit-scale particles for a model; validates ``N``, ``Na`` and ``mu``."""
+    if model not in MODELS:
+        raise ValueError(f"model must be one of {MODELS}, got {model!r}")
+    validate_size(n_particles)
+    if model == "ga":
+        return ga_disks(n_particles, mu, n_asperities, large_asperities)
+    if model == "cs" and not (mu > 0 and math.isfinite(mu)):
+        raise ValueError(f"mu must be a positive finite number, got {mu}")
+    return smooth_disks(n_particles)
+
+
+def initial_state(n_particles: int, rng: np.random.Generator, box: float = 1.0):
+    """Uniform random positions in the box and orientations in ``[0, 2 pi)``."""
+    x = rng.uniform(0.0, box, n_particles)
+    y = rng.uniform(0.0, box, n_particles)
+    theta = rng.uniform(0.0, 2.0 * np.pi, n_particles)
+    return x, y, theta
+
+
+@jit
+def _touch_scale(x, y, s_unit, box):
+    """Scale factor at which the first pair of unit-scale disks touches."""
+    best = np.inf
+    n = x.shape[0]
+    for i in range(n - 1):
+        for j in range(i + 1, n):
+            dx, dy = minimum_image(x[j] - x[i], y[j] - y[i], box, 0.0)
+            best = min(best, math.sqrt(dx * dx + dy * dy) / (s_unit[i] + s_unit[j]))
+    return best
+
+
+@jit
+def mean_overlap(model, x, y, th, s, rim, asp, nasp, box, offset, pi, pj, ut, kt_ratio, mu,
+                 buf):
+    """Mean relative overlap ``(d0 - r)/sigma_ij`` over overlapping interactions."""
+    if model == 1:
+        tab = ga.contact_table(x, y, th, s, rim, asp, nasp, box, offset, pi, pj, buf)
+        count = np.sum(tab[2]) + np.sum(tab[3]) + np.sum(tab[4])
+        return np.sum(tab[7]) / max(count, 1)
+    if model == 0:
+        overlap = disks.contact_table(x, y, s, box, offset, pi, pj)[4]
+    else:
+        overlap = cs.contact_table(x, y, s, box, offset, pi, pj, ut, kt_ratio, mu)[6]
+    return np.sum(overlap) / max(overlap.shape[0], 1)
+
+
+@jit
+def _search(n_eval, eval_at_overshoot):
+    return n_eval - eval_at_overshoot if eval_at_overshoot >= 0 else 0
+
+
+@jit
+def _quench(method, model, x, y, th, s_unit, rim_unit, asp_unit, nasp, area_unit, box, ut,
+            mass_t, mass_r, params, dphi0, window, max_overlap, start_zero, max_min, max_eval):
+    """The quench loop.
+
+    Returns ``(phi, energy, status, n_min, n_eval, mean_overlap, n_eval_search)``, the last
+    being the force evaluations spent after the first decompression (the bisection).
+    """
+    n = x.shape[0]
+    vtol = params[P_VTOL]
+    buf = ga.scratch_buffer(nasp)
+    if start_zero:
+        k = 1
+    else:
+        k = max(int(math.floor(_touch_scale(x, y, s_unit, box) ** 2 * area_unit
+                               / (box * box) / dphi0)), 1)
+    phi = k * dphi0
+    dphi = dphi0
+    halved = False
+    direction = 1
+    n_min = 0
+    n_eval = 0
+    energy = 0.0
+    overlap = 0.0
+    eval_at_overshoot = -1
+    smax = np.max(s_unit)
+    while True:
+        scale = math.sqrt(phi * box * box / area_unit)
+        if 2.0 * smax * scale >= 0.5 * box:
+            return phi, energy, MINIMUM_IMAGE, n_min, n_eval, overlap, eval_at_overshoot
+        s = s_unit * scale
+        rim = rim_unit * scale
+        asp = asp_unit * scale
+        energy, outcome, evals = relax(method, model, x, y, th, s, rim, asp, nasp, box, 0.0,
+                                       ut, mass_t, mass_r, params, buf)
+        n_min += 1
+        n_eval += evals
+        if outcome == NON_FINITE:
+            return phi, energy, NON_FINITE_STATE, n_min, n_eval, overlap, _search(n_eval, eval_at_overshoot)
+        if outcome == MAX_STEPS:
+            return phi, energy, NOT_CONVERGED, n_min, n_eval, overlap, _search(n_eval, eval_at_overshoot)
+        per_particle = energy / n
+        if vtol < per_particle < window * vtol:
+            pi, pj = candidate_pairs(x, y, s, box, 0.0, 0.0)
+            overlap = mean_overlap(model, x, y, th, s, rim, asp, nasp, box, 0.0, pi, pj, ut,
+                                   params[P_KT_RATIO], params[P_MU], buf)
+            if overlap < max_overlap:
+                return phi, energy, OK, n_min, n_eval, overlap, _search(n_eval, eval_at_overshoot)
+        if per_particle < vtol:
+            if direction < 0:
+                dphi *= 0.5
+                direction = 1
+            if halved:
+                phi += dphi
+            else:
+                k += 1
+                phi = k * dphi0
+        else:
+            if direction > 0:
+                dphi *= 0.5
+                direction = -1
+                if not halved:
+                    eval_at_overshoot = n_eval
+                halved = True
+            phi -= dphi
+        if n_min >= max_min:
+            return phi, energy, MAX_MINIMIZATIONS, n_min, n_eval, overlap, _search(n_eval, eval_at_overshoot)
+        if n_eval >= max_eval:
+            return phi, energy, MAX_FORCE_EVALUATIONS, n_min, n_eval, overlap, _search(n_eval, eval_at_overshoot)
+        if dphi < 1e-15 * phi:
+            return phi, energy, DPHI_UNDERFLOW, n_min, n_eval, overlap, _search(n_eval, eval_at_overshoot)
+
+
+def parameter_vector(params: QuenchParameters, mu: float) -> np.ndarray:
+    """The float parameter vector that ``minimize.relax`` reads."""
+    vec = np.zeros(N_PARAMS)
+    vec[P_VTOL] = params.vtol
+    vec[P_FTOL] = params.ftol
+    vec[P_MAX_STEPS] = params.max_steps
+    vec[P_DT_MAX] = params.dt_max
+    vec[P_DT_START] = params.dt_start
+    vec[P_DAMPING] = params.damping
+    vec[P_DT_DAMPED] = params.dt_damped
+    vec[P_SKIN] = params.skin
+    vec[P_KT_RATIO] = params.kt_ratio
+    vec[P_MU] = mu
+    return vec
+
+
+def quench(model: str, n_particles: int, mu: float, n_asperities: int,
+           rng: np.random.Generator, params: QuenchParameters = QuenchParameters(),
+           box: float = 1.0) -> Packing:
+    """Make one packing at jamming onset by the compressive quench.
+
+    ``mu`` is ``mu_eff`` for GA, the Coulomb coefficient for CS, ignored for frictionless.
+    """
+    params.validate()
+    unit = make_particles(model, n_particles, mu, n_asperities, params.large_asperities)
+    x, y, theta = initial_state(n_particles, rng, box)
+    ut = np.zeros((n_particles, n_particles)) if model == "cs" else np.zeros((1, 1))
+    method = METHODS[params.resolved_minimizer(model)]
+    mass_t = np.ones(n_particles)
+    mass_r = rotational_masses(unit, model, mu)
+    vec = parameter_vector(params, mu if model != "frictionless" else 0.0)
+    start = time.perf_counter()
+    phi, energy, status, n_min, n_eval, overlap, n_search = _quench(
+        method, MODEL_ID[model], x, y, theta, unit.outer_radius, unit.rim_radius,
+        unit.asperity_radius, unit.n_asperities, float(np.sum(unit.area)), box, ut,
+        mass_t, mass_r, vec, params.dphi, params.window, params.max_overlap,
+        params.start == "zero", params.max_minimizations, params.max_force_evaluations)
+    wall = time.perf_counter() - start
+    scale = math.sqrt(phi * box * box / float(np.sum(unit.area)))
+    wrap_positions(x, y, box, 0.0)
+    return Packing(
+        particles=unit.scaled(scale), x=x, y=y, theta=theta, phi=phi, energy=energy,
+        status=STATUSES[status], n_minimizations=n_min, n_force_evaluations=n_eval,
+        wall_time_s=wall, mean_overlap=overlap, box_length=box,
+        ut=ut if model == "cs" else None,
+        extra={"n_force_evaluations_search": n_search},
+    )
