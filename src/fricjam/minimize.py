@@ -57,6 +57,22 @@ def evaluate(model, x, y, th, s, rim, asp, nasp, box, offset, pi, pj, ut, kt_rat
 def relax(method, model, x, y, th, s, rim, asp, nasp, box, offset, ut, mass_t, mass_r,
           params, buf):
     """Relax in place. Returns ``(energy, outcome, force_evaluations)``."""
+    skin = params[P_SKIN] * np.min(s)
+    pi, pj = candidate_pairs(x, y, s, box, offset, skin)
+    energy, outcome, evaluations, pi, pj = relax_with_pairs(
+        method, model, x, y, th, s, rim, asp, nasp, box, offset, ut, mass_t, mass_r, params,
+        buf, pi, pj, x.copy(), y.copy(), s.copy())
+    return energy, outcome, evaluations
+
+
+@jit
+def relax_with_pairs(method, model, x, y, th, s, rim, asp, nasp, box, offset, ut, mass_t,
+                     mass_r, params, buf, pi, pj, xref, yref, sref):
+    """``relax`` reusing a candidate-pair list built at positions ``xref, yref`` and outer
+    radii ``sref`` (updated in place on rebuild). The list stays valid while twice the
+    largest displacement plus twice the largest radius growth stays below the skin.
+    Returns ``(energy, outcome, force_evaluations, pi, pj)``.
+    """
     n = x.shape[0]
     vtol = params[P_VTOL]
     ftol = params[P_FTOL]
@@ -77,9 +93,16 @@ def relax(method, model, x, y, th, s, rim, asp, nasp, box, offset, ut, mass_t, m
     ddx = np.zeros(n)
     ddy = np.zeros(n)
     ddu = np.zeros(n)
-    xref = x.copy()
-    yref = y.copy()
-    pi, pj = candidate_pairs(x, y, s, box, offset, skin)
+    growth = 0.0
+    for i in range(n):
+        growth = max(growth, s[i] - sref[i])
+    if 2.0 * growth > skin:
+        wrap_positions(x, y, box, offset)
+        xref[:] = x
+        yref[:] = y
+        sref[:] = s
+        growth = 0.0
+        pi, pj = candidate_pairs(x, y, s, box, offset, skin)
 
     dt_max = params[P_DT_MAX] * sigma_min
     dt = params[P_DT_START] * sigma_min if method == FIRE else params[P_DT_DAMPED] * sigma_min
@@ -92,16 +115,16 @@ def relax(method, model, x, y, th, s, rim, asp, nasp, box, offset, ut, mass_t, m
     evaluations = 1
     while True:
         if not math.isfinite(energy):
-            return energy, NON_FINITE, evaluations
+            return energy, NON_FINITE, evaluations, pi, pj
         if energy / n < vtol:
-            return energy, ZERO_ENERGY, evaluations
+            return energy, ZERO_ENERGY, evaluations, pi, pj
         fmax = 0.0
         for i in range(n):
             fmax = max(fmax, abs(fx[i]), abs(fy[i]), abs(fu[i]))
         if fmax < ftol * math.sqrt(2.0 * energy / n) / sigma_mean:
-            return energy, CONVERGED, evaluations
+            return energy, CONVERGED, evaluations, pi, pj
         if evaluations > max_steps:
-            return energy, MAX_STEPS, evaluations
+            return energy, MAX_STEPS, evaluations, pi, pj
 
         if method == FIRE:
             power = 0.0
@@ -155,10 +178,12 @@ def relax(method, model, x, y, th, s, rim, asp, nasp, box, offset, ut, mass_t, m
             ex = x[i] - xref[i]
             ey = y[i] - yref[i]
             moved2 = max(moved2, ex * ex + ey * ey)
-        if 4.0 * moved2 > skin * skin:
+        if 2.0 * (math.sqrt(moved2) + growth) > skin:
             wrap_positions(x, y, box, offset)
             xref[:] = x
             yref[:] = y
+            sref[:] = s
+            growth = 0.0
             pi, pj = candidate_pairs(x, y, s, box, offset, skin)
         energy = evaluate(model, x, y, th, s, rim, asp, nasp, box, offset, pi, pj, ut,
                           kt_ratio, mu, fx, fy, fu, ddx, ddy, ddu, True, buf)
@@ -168,14 +193,17 @@ def relax(method, model, x, y, th, s, rim, asp, nasp, box, offset, ut, mass_t, m
 def rotational_masses(particles, model: str, mu: float) -> np.ndarray:
     """Rotational masses (in ``u = s theta`` units) used by the relaxation.
 
-    - GA: ``(R/s)**2 * min(1, mu_eff**2)``. Rotating a disk by ``du`` moves its asperities
-      by ``(R/s) du``, and a contact normal tilted by at most about ``mu_eff`` turns that into
-      normal motion: the rotational stiffness scales as ``(R/s)**2 mu_eff**2``. Dividing it
-      out gives rotations the frequencies of translations (minima are unchanged).
+    - GA: ``(R/s)**2 * min(1, 100 mu_eff)``. Rotating a disk by ``du`` moves its asperities
+      by ``(R/s) du``, so the rotational stiffness carries ``(R/s)**2``; dividing it out
+      makes the coordinate the asperity arc length. Contact normals tilted by about
+      ``mu_eff`` lower it further, but prestress terms (``f_n R / s**2``) do not shrink with
+      ``mu_eff``, so the extra factor is milder than ``mu_eff**2``; ``min(1, 100 mu_eff)`` was
+      the fastest stable choice in measurements at ``mu_eff = 1e-3`` (benchmarks/). Minima
+      do not depend on masses.
     - CS: a uniform disk, ``I / s**2 = 1/2`` (the history depends on the path).
     - frictionless: unused.
     """
     if model == "ga":
         ratio = particles.rim_radius / particles.outer_radius
-        return ratio**2 * min(1.0, mu**2)
+        return ratio**2 * min(1.0, 100.0 * mu)
     return np.full(particles.n, 0.5)

@@ -4,8 +4,9 @@ Point particles are placed uniformly at random with random orientations; all siz
 one common factor in steps of ``dphi``; after each step the packing relaxes. If then
 ``V/N < vtol`` it is compressed again, otherwise decompressed, and ``dphi`` is halved at
 each change of direction. It stops when ``vtol < V/N < window * vtol`` and the mean overlap
-(over asperity-level interactions for GA, contacts otherwise, each relative to
-``sigma_ij``) is below ``max_overlap``.
+``d0 - r`` over overlapping interactions (asperity level for GA), in units of the box
+length, is below ``max_overlap``. (Relative to ``sigma_ij`` the two criteria would nearly
+coincide: ``V/N = 1e-14`` already means relative overlaps near ``1e-7``.)
 
 Start: ``"zero"`` steps from ``phi = dphi``; ``"contact"`` jumps to the last grid point
 ``k * dphi`` below the density where the first pair touches. Below it every step has
@@ -23,7 +24,7 @@ from ._numeric import jit
 from .geometry import candidate_pairs, minimum_image, wrap_positions
 from .minimize import (
     CONVERGED, MAX_STEPS, METHODS, N_PARAMS, NON_FINITE, P_DAMPING, P_DT_DAMPED, P_DT_MAX,
-    P_DT_START, P_FTOL, P_KT_RATIO, P_MAX_STEPS, P_MU, P_SKIN, P_VTOL, ZERO_ENERGY, relax,
+    P_DT_START, P_FTOL, P_KT_RATIO, P_MAX_STEPS, P_MU, P_SKIN, P_VTOL, ZERO_ENERGY, relax_with_pairs,
     rotational_masses,
 )
 from .models import MODEL_ID, MODELS, cs, disks, ga
@@ -147,16 +148,23 @@ def _touch_scale(x, y, s_unit, box):
 @jit
 def mean_overlap(model, x, y, th, s, rim, asp, nasp, box, offset, pi, pj, ut, kt_ratio, mu,
                  buf):
-    """Mean relative overlap ``(d0 - r)/sigma_ij`` over overlapping interactions."""
+    """Mean overlap ``d0 - r`` (box units) over overlapping interactions (GA: asperity level)."""
     if model == 1:
         tab = ga.contact_table(x, y, th, s, rim, asp, nasp, box, offset, pi, pj, buf)
+        ci, cj, relative = tab[0], tab[1], tab[7]
         count = np.sum(tab[2]) + np.sum(tab[3]) + np.sum(tab[4])
-        return np.sum(tab[7]) / max(count, 1)
-    if model == 0:
-        overlap = disks.contact_table(x, y, s, box, offset, pi, pj)[4]
+    elif model == 0:
+        tab = disks.contact_table(x, y, s, box, offset, pi, pj)
+        ci, cj, relative = tab[0], tab[1], tab[4]
+        count = ci.shape[0]
     else:
-        overlap = cs.contact_table(x, y, s, box, offset, pi, pj, ut, kt_ratio, mu)[6]
-    return np.sum(overlap) / max(overlap.shape[0], 1)
+        tab = cs.contact_table(x, y, s, box, offset, pi, pj, ut, kt_ratio, mu)
+        ci, cj, relative = tab[0], tab[1], tab[6]
+        count = ci.shape[0]
+    total = 0.0
+    for c in range(ci.shape[0]):
+        total += relative[c] * (s[ci[c]] + s[cj[c]])
+    return total / max(count, 1)
 
 
 @jit
@@ -190,6 +198,12 @@ def _quench(method, model, x, y, th, s_unit, rim_unit, asp_unit, nasp, area_unit
     overlap = 0.0
     eval_at_overshoot = -1
     smax = np.max(s_unit)
+    # an empty list built at zero size: the first relaxation rebuilds it
+    pi = np.empty(0, np.int64)
+    pj = np.empty(0, np.int64)
+    xref = x.copy()
+    yref = y.copy()
+    sref = np.full(n, -np.inf)
     while True:
         scale = math.sqrt(phi * box * box / area_unit)
         if 2.0 * smax * scale >= 0.5 * box:
@@ -197,8 +211,9 @@ def _quench(method, model, x, y, th, s_unit, rim_unit, asp_unit, nasp, area_unit
         s = s_unit * scale
         rim = rim_unit * scale
         asp = asp_unit * scale
-        energy, outcome, evals = relax(method, model, x, y, th, s, rim, asp, nasp, box, 0.0,
-                                       ut, mass_t, mass_r, params, buf)
+        energy, outcome, evals, pi, pj = relax_with_pairs(
+            method, model, x, y, th, s, rim, asp, nasp, box, 0.0, ut, mass_t, mass_r, params,
+            buf, pi, pj, xref, yref, sref)
         n_min += 1
         n_eval += evals
         if outcome == NON_FINITE:
@@ -207,7 +222,6 @@ def _quench(method, model, x, y, th, s_unit, rim_unit, asp_unit, nasp, area_unit
             return phi, energy, NOT_CONVERGED, n_min, n_eval, overlap, _search(n_eval, eval_at_overshoot)
         per_particle = energy / n
         if vtol < per_particle < window * vtol:
-            pi, pj = candidate_pairs(x, y, s, box, 0.0, 0.0)
             overlap = mean_overlap(model, x, y, th, s, rim, asp, nasp, box, 0.0, pi, pj, ut,
                                    params[P_KT_RATIO], params[P_MU], buf)
             if overlap < max_overlap:

@@ -25,7 +25,9 @@ from ..geometry import minimum_image
 
 # Columns of the per-pair interaction buffer filled by ``_pair_interactions``.
 LIX, LIY, LJX, LJY, DX, DY, DIST, D0, KIND, KI, KJ = range(11)
-N_COLUMNS = 11
+# two more columns hold the lever arms of the window asperities of j while a pair is filled
+WJX, WJY = 11, 12
+N_COLUMNS = 13
 KIND_ASPERITY_ASPERITY, KIND_ASPERITY_CORE, KIND_CORE_ASPERITY = 0, 1, 2
 
 TWO_PI = 2.0 * math.pi
@@ -75,13 +77,35 @@ def _pair_interactions(i, j, x, y, th, s, rim, asp, nasp, box, offset, buf):
     ni, nj = nasp[i], nasp[j]
     ki0, kin = _window(th[i], ni, rim[i], asp[i] + s[j], d, alpha)
     kj0, kjn = _window(th[j], nj, rim[j], asp[j] + s[i], d, alpha + math.pi)
+    # Lever arms of the window asperities of j (rotated by recurrence: no trig per asperity).
+    step_c = math.cos(TWO_PI / nj)
+    step_s = math.sin(TWO_PI / nj)
+    psi = th[j] + TWO_PI * kj0 / nj
+    cj = rim[j] * math.cos(psi)
+    sj = rim[j] * math.sin(psi)
+    for b in range(kjn):
+        buf[b, WJX] = cj
+        buf[b, WJY] = sj
+        cj, sj = cj * step_c - sj * step_s, sj * step_c + cj * step_s
     count = 0
+    d0 = rim[i] + asp[j]
+    for b in range(kjn):
+        ljx = buf[b, WJX]
+        ljy = buf[b, WJY]
+        dx = -cdx - ljx
+        dy = -cdy - ljy
+        r2 = dx * dx + dy * dy
+        if r2 < d0 * d0:
+            _store(buf, count, 0.0, 0.0, ljx, ljy, dx, dy, math.sqrt(r2), d0,
+                   KIND_CORE_ASPERITY, -1, (kj0 + b) % nj)
+            count += 1
+    step_c = math.cos(TWO_PI / ni)
+    step_s = math.sin(TWO_PI / ni)
+    phi = th[i] + TWO_PI * ki0 / ni
+    lix = rim[i] * math.cos(phi)
+    liy = rim[i] * math.sin(phi)
     for a in range(kin):
-        k = ki0 + a
-        phi = th[i] + TWO_PI * k / ni
-        lix = rim[i] * math.cos(phi)
-        liy = rim[i] * math.sin(phi)
-        kk = k % ni
+        kk = (ki0 + a) % ni
         # asperity of i on the core of j
         dx = lix - cdx
         dy = liy - cdy
@@ -93,30 +117,16 @@ def _pair_interactions(i, j, x, y, th, s, rim, asp, nasp, box, offset, buf):
             count += 1
         d0 = asp[i] + asp[j]
         for b in range(kjn):
-            l = kj0 + b
-            psi = th[j] + TWO_PI * l / nj
-            ljx = rim[j] * math.cos(psi)
-            ljy = rim[j] * math.sin(psi)
+            ljx = buf[b, WJX]
+            ljy = buf[b, WJY]
             dx = lix - cdx - ljx
             dy = liy - cdy - ljy
             r2 = dx * dx + dy * dy
             if r2 < d0 * d0:
                 _store(buf, count, lix, liy, ljx, ljy, dx, dy, math.sqrt(r2), d0,
-                       KIND_ASPERITY_ASPERITY, kk, l % nj)
+                       KIND_ASPERITY_ASPERITY, kk, (kj0 + b) % nj)
                 count += 1
-    d0 = rim[i] + asp[j]
-    for b in range(kjn):
-        l = kj0 + b
-        psi = th[j] + TWO_PI * l / nj
-        ljx = rim[j] * math.cos(psi)
-        ljy = rim[j] * math.sin(psi)
-        dx = -cdx - ljx
-        dy = -cdy - ljy
-        r2 = dx * dx + dy * dy
-        if r2 < d0 * d0:
-            _store(buf, count, 0.0, 0.0, ljx, ljy, dx, dy, math.sqrt(r2), d0,
-                   KIND_CORE_ASPERITY, -1, l % nj)
-            count += 1
+        lix, liy = lix * step_c - liy * step_s, liy * step_c + lix * step_s
     return count
 
 

@@ -1,0 +1,545 @@
+"""Packing datasets: netCDF schema v1 (DESIGN.md, dataset schema).
+
+One file holds a batch of packings of one ``(model, N, Na, mu, seed)`` point and is enough,
+alone, to rebuild every particle and re-evaluate its energy (``packing_state``).
+
+Layout (``fricjam_schema = 1``)
+--------------------------------
+
+Dimensions ``packing`` (coordinate ``packing = 0..count-1``: packing ``k`` of a file written
+by ``fricjam pack`` used the random stream ``numpy.random.SeedSequence(seed).spawn(k + 1)[k]``),
+``particle`` (the first half small disks, the second half large) and, for CS only,
+``contact``.
+
+- ``(packing, particle)``: ``x``, ``y`` (wrapped into ``[0, box_length)``), ``theta``,
+  ``outer_radius`` and, for GA, ``rim_radius``, ``asperity_radius``. Sizes depend on the
+  packing because the quench rescales every disk by one common, per-packing factor.
+- ``(particle,)``: ``species`` (0 small, 1 large) and, for GA, ``n_asperities``.
+- ``(packing,)``: ``phi``, ``phi_outer``, ``energy_per_particle``, ``pressure``, ``status``
+  (a byte flag with CF ``flag_values``/``flag_meanings`` from ``protocol.STATUSES``),
+  ``n_minimizations``, ``n_force_evaluations``, ``wall_time_s``, ``mean_overlap``,
+  ``shear_strain`` (0 for quench packings), plus numeric scalars from ``Packing.extra``
+  (e.g. ``n_force_evaluations_search``).
+- ``(contact,)``, CS only: the tangential-spring history as a flat list of the non-zero
+  entries of the upper triangle of each packing's ``ut`` matrix: ``contact_packing``,
+  ``contact_i < contact_j`` and ``ut``. Entries not listed are 0. Order: by packing, then
+  ``i``, then ``j``.
+
+``pressure``: taken from ``Packing.extra['pressure']`` when the protocol provides it, NaN
+otherwise (the protocol does not compute it yet).
+
+Units: quantities in the model's reduced units carry ``units = "1"`` and a
+``reduced_units`` attribute naming the scale: ``L`` (the simulation length unit: the box
+side is ``box_length`` of them, 1 by default), ``eps`` (the spring energy scale) or
+``eps L-2`` (2D pressure). Angles are in ``rad``, wall time in ``s``.
+
+Global attributes: ``model``, ``N``, ``Na`` (0 for smooth disks), ``mu`` (``mu_eff`` too,
+for GA), ``seed``, ``box_length``, every ``QuenchParameters`` field as ``protocol_<field>``,
+``fricjam_version``, ``fricjam_schema``, ``Conventions``, ``history``, ``config_hash`` and
+any extra attributes given (nested dicts are flattened: ``{"measured_mu_eff":
+{"small-small": 0.9}}`` becomes ``measured_mu_eff_small_small = 0.9``).
+
+Files are written atomically: into a temporary file in the target directory, then
+``os.replace``. A crash or an error leaves no partial file under the final name and never
+destroys an existing file there.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import datetime
+import hashlib
+import json
+import math
+import os
+import sys
+import tempfile
+import warnings
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, Mapping, Sequence
+
+import numpy as np
+
+if TYPE_CHECKING:  # pragma: no cover
+    import xarray
+
+    from .particles import Particles
+    from .protocol import Packing, QuenchParameters
+
+SCHEMA_VERSION = 1
+CONVENTIONS = "CF-1.10"
+ENGINE = "netcdf4"
+MODELS = ("frictionless", "ga", "cs")
+
+LENGTH = {"units": "1", "reduced_units": "L"}
+ENERGY = {"units": "1", "reduced_units": "eps"}
+COUNT = {"units": "1"}
+
+# Metadata of numeric scalars that the protocol may put in ``Packing.extra``.
+EXTRA_VARIABLES: dict[str, dict[str, str]] = {
+    "n_force_evaluations_search": {
+        "long_name": "force evaluations after the first decompression (bisection)", **COUNT},
+}
+
+_ATTR_RESERVED = ("model", "N", "Na", "mu", "seed", "box_length")
+
+
+class SchemaError(ValueError):
+    """A file that is not a fricjam packing dataset of a supported schema version."""
+
+
+def config_hash(config: Mapping[str, Any]) -> str:
+    """SHA-256 of the canonical JSON of ``config`` (sorted keys, no spaces)."""
+    text = json.dumps(config, sort_keys=True, separators=(",", ":"), default=_json_default,
+                      allow_nan=True)
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+
+def _json_default(value):
+    if dataclasses.is_dataclass(value) and not isinstance(value, type):
+        return dataclasses.asdict(value)
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    raise TypeError(f"cannot hash a {type(value).__name__} in a config")
+
+
+def _attr_value(value):
+    """A netCDF-storable attribute value (no bools, no None, no nested containers)."""
+    if isinstance(value, (bool, np.bool_)):
+        return int(value)
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, (list, tuple)):
+        return np.asarray(value)
+    if value is None:
+        return ""
+    return value
+
+
+def _flatten(prefix: str, value, out: dict) -> None:
+    if isinstance(value, Mapping):
+        for key, sub in value.items():
+            name = str(key).replace("-", "_").replace(" ", "_")
+            _flatten(f"{prefix}_{name}" if prefix else name, sub, out)
+    else:
+        out[prefix] = _attr_value(value)
+
+
+def _history_line(command: str | None) -> str:
+    stamp = datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
+    if command is None:
+        command = "fricjam.io.write_packings (" + " ".join(sys.argv) + ")"
+    return f"{stamp}: {command}"
+
+
+def _protocol_attrs(params) -> dict:
+    return {f"protocol_{f.name}": _attr_value(getattr(params, f.name))
+            for f in dataclasses.fields(params)}
+
+
+def build_dataset(packings: Sequence["Packing"], attrs: Mapping[str, Any], *,
+                  params: "QuenchParameters | None" = None,
+                  command: str | None = None) -> "xarray.Dataset":
+    """The schema-v1 dataset of ``packings`` (see the module docstring).
+
+    ``attrs`` must give ``model``, ``Na``, ``mu`` and ``seed``; ``N`` and ``box_length`` are
+    taken from the packings (and checked against ``attrs`` when given there too). The
+    protocol parameters come from ``params`` or, when it is None, must already be in
+    ``attrs`` as ``protocol_*`` keys (a later stage copying attributes forward).
+    ``config_hash`` is taken from ``attrs`` or else computed from the write's own
+    parameters. ``command`` goes into the ``history`` line (prepended to any ``history``
+    already in ``attrs``).
+    """
+    import xarray as xr
+
+    from . import __version__
+    from .protocol import STATUSES
+
+    if len(packings) == 0:
+        raise ValueError("write_packings needs at least one packing")
+    attrs = dict(attrs)
+    missing = [key for key in ("model", "Na", "mu", "seed") if key not in attrs]
+    if missing:
+        raise ValueError(f"attrs lack {', '.join(missing)}")
+    model = str(attrs["model"])
+    if model not in MODELS:
+        raise ValueError(f"model must be one of {MODELS}, got {model!r}")
+    n = len(packings[0].x)
+    box = float(packings[0].box_length)
+    for k, p in enumerate(packings):
+        if len(p.x) != n or len(p.y) != n or len(p.theta) != n:
+            raise ValueError(f"packing {k} has {len(p.x)} particles, packing 0 has {n}")
+        if float(p.box_length) != box:
+            raise ValueError(f"packing {k} has box_length {p.box_length}, packing 0 has {box}")
+        if p.status not in STATUSES:
+            raise ValueError(f"packing {k} has unknown status {p.status!r}")
+    if "N" in attrs and int(attrs["N"]) != n:
+        raise ValueError(f"attrs N = {attrs['N']} but the packings have {n} particles")
+    if "box_length" in attrs and float(attrs["box_length"]) != box:
+        raise ValueError(f"attrs box_length = {attrs['box_length']} but the packings have {box}")
+
+    ga = model == "ga"
+    count = len(packings)
+
+    def stack(get):
+        return np.stack([np.asarray(get(p), dtype=np.float64) for p in packings])
+
+    def per_packing(get, dtype=np.float64):
+        return np.array([get(p) for p in packings], dtype=dtype)
+
+    pp = ("packing", "particle")
+    data_vars = {
+        "x": (pp, stack(lambda p: p.x), {"long_name": "x coordinate of the disk centre",
+                                         **LENGTH}),
+        "y": (pp, stack(lambda p: p.y), {"long_name": "y coordinate of the disk centre",
+                                         **LENGTH}),
+        "theta": (pp, stack(lambda p: p.theta),
+                  {"long_name": "orientation of the disk", "units": "rad"}),
+        "outer_radius": (pp, stack(lambda p: p.particles.outer_radius),
+                         {"long_name": "outer radius s of the disk", **LENGTH}),
+    }
+    outer0 = np.asarray(packings[0].particles.outer_radius)
+    species = (outer0 > np.min(outer0) * (1 + 1e-9)).astype(np.int8)
+    data_vars["species"] = (("particle",), species, {
+        "long_name": "species of the disk", "units": "1",
+        "flag_values": np.array([0, 1], np.int8), "flag_meanings": "small large"})
+    if ga:
+        data_vars["rim_radius"] = (pp, stack(lambda p: p.particles.rim_radius), {
+            "long_name": "rim radius R of the disk (core radius; asperity centres sit on it)",
+            **LENGTH})
+        data_vars["asperity_radius"] = (pp, stack(lambda p: p.particles.asperity_radius), {
+            "long_name": "radius a of the asperities of the disk", **LENGTH})
+        nasp = np.asarray(packings[0].particles.n_asperities, dtype=np.int32)
+        for k, p in enumerate(packings):
+            if not np.array_equal(np.asarray(p.particles.n_asperities), nasp):
+                raise ValueError(f"packing {k} has other asperity counts than packing 0")
+        data_vars["n_asperities"] = (("particle",), nasp, {
+            "long_name": "number of asperities of the disk", **COUNT})
+
+    status_index = {name: i for i, name in enumerate(STATUSES)}
+    data_vars.update({
+        "phi": (("packing",), per_packing(lambda p: p.phi), {
+            "long_name": "packing fraction (exact particle areas)", "units": "1"}),
+        "phi_outer": (("packing",), per_packing(lambda p: p.phi_outer), {
+            "long_name": "packing fraction of the outer disks, sum pi s**2 / L**2",
+            "units": "1"}),
+        "energy_per_particle": (("packing",), per_packing(lambda p: p.energy / n), {
+            "long_name": "potential energy per particle V/N", **ENERGY}),
+        "pressure": (("packing",),
+                     per_packing(lambda p: p.extra.get("pressure", math.nan)), {
+            "long_name": "pressure", "units": "1", "reduced_units": "eps L-2",
+            "comment": "from the protocol when it provides it, NaN otherwise"}),
+        "status": (("packing",), per_packing(lambda p: status_index[p.status], np.int8), {
+            "long_name": "outcome of the quench",
+            "flag_values": np.arange(len(STATUSES), dtype=np.int8),
+            "flag_meanings": " ".join(STATUSES), "units": "1"}),
+        "n_minimizations": (("packing",), per_packing(lambda p: p.n_minimizations, np.int64), {
+            "long_name": "number of relaxations to a local energy minimum", **COUNT}),
+        "n_force_evaluations": (("packing",),
+                                per_packing(lambda p: p.n_force_evaluations, np.int64), {
+            "long_name": "number of force evaluations", **COUNT}),
+        "wall_time_s": (("packing",), per_packing(lambda p: p.wall_time_s), {
+            "long_name": "wall-clock time of the quench", "units": "s"}),
+        "mean_overlap": (("packing",), per_packing(lambda p: p.mean_overlap), {
+            "long_name": "mean relative overlap (d0 - r)/sigma_ij of the overlapping "
+                         "interactions", "units": "1"}),
+        "shear_strain": (("packing",), per_packing(lambda p: p.extra.get("shear_strain", 0.0)), {
+            "long_name": "Lees-Edwards shear strain (offset / L)", "units": "1"}),
+    })
+
+    extra_keys = []
+    for p in packings:
+        for key, value in p.extra.items():
+            if key in ("pressure", "shear_strain") or key in extra_keys:
+                continue
+            if isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(
+                    value, (bool, np.bool_)):
+                extra_keys.append(key)
+            else:
+                warnings.warn(f"Packing.extra[{key!r}] is not a numeric scalar: not written",
+                              stacklevel=3)
+    for key in extra_keys:
+        if key in data_vars:
+            raise ValueError(f"Packing.extra[{key!r}] collides with a schema variable")
+        values = [p.extra.get(key) for p in packings]
+        if all(isinstance(v, (int, np.integer)) for v in values):
+            array = np.array(values, dtype=np.int64)
+        else:
+            array = np.array([math.nan if v is None else float(v) for v in values])
+        meta = dict(EXTRA_VARIABLES.get(key) or {
+            "long_name": key.replace("_", " "), "units": "1",
+            "comment": "units not declared in fricjam.io.EXTRA_VARIABLES"})
+        data_vars[key] = (("packing",), array, meta)
+
+    if model == "cs":
+        cp, ci, cj, cu = [], [], [], []
+        for k, p in enumerate(packings):
+            if p.ut is None:
+                raise ValueError(f"CS packing {k} has no ut history")
+            ut = np.asarray(p.ut, dtype=np.float64)
+            if ut.shape != (n, n):
+                raise ValueError(f"CS packing {k} has ut of shape {ut.shape}, expected {(n, n)}")
+            if np.any(np.tril(ut) != 0):
+                raise ValueError(f"CS packing {k} has non-zero ut on or below the diagonal")
+            i, j = np.nonzero(ut)
+            cp.append(np.full(len(i), k, np.int32))
+            ci.append(i.astype(np.int32))
+            cj.append(j.astype(np.int32))
+            cu.append(ut[i, j])
+        data_vars.update({
+            "contact_packing": (("contact",), np.concatenate(cp), {
+                "long_name": "packing index of the contact", **COUNT}),
+            "contact_i": (("contact",), np.concatenate(ci), {
+                "long_name": "first particle index of the contact (i < j)", **COUNT}),
+            "contact_j": (("contact",), np.concatenate(cj), {
+                "long_name": "second particle index of the contact (j > i)", **COUNT}),
+            "ut": (("contact",), np.concatenate(cu), {
+                "long_name": "accumulated tangential displacement u_t of the Cundall-Strack "
+                             "spring, along t = (-n_y, n_x) with n the unit vector from i to j",
+                **LENGTH}),
+        })
+
+    ds = xr.Dataset(data_vars, coords={"packing": ("packing", np.arange(count, dtype=np.int64), {
+        "long_name": "packing index k within the file (random stream: child k of "
+                     "numpy.random.SeedSequence(seed).spawn)", "units": "1"})})
+
+    mu = float(attrs["mu"])
+    out = {
+        "title": f"fricjam {model} packings at jamming onset",
+        "Conventions": CONVENTIONS,
+        "fricjam_schema": SCHEMA_VERSION,
+        "fricjam_version": __version__,
+        "numpy_version": np.__version__,
+        "model": model,
+        "N": n,
+        "Na": int(attrs["Na"]),
+        "mu": mu,
+        "seed": int(attrs["seed"]),
+        "box_length": box,
+        "packings": count,
+    }
+    if ga:
+        out["mu_eff"] = mu
+    if params is not None:
+        out.update(_protocol_attrs(params))
+        out["protocol_minimizer_resolved"] = params.resolved_minimizer(model)
+    elif not any(key.startswith("protocol_") for key in attrs):
+        raise ValueError("write_packings needs params (QuenchParameters) or protocol_* attrs")
+    if model == "cs":
+        out["contact_layout"] = (
+            "flat: entry c is packing contact_packing[c], pair contact_i[c] < contact_j[c], "
+            "history ut[c]; pairs not listed have ut = 0")
+    out["units_convention"] = (
+        "reduced units: units = '1' with reduced_units L (simulation length unit, box side = "
+        "box_length), eps (energy scale) or eps L-2")
+    previous_history = str(attrs.pop("history", "") or "")
+    for key, value in attrs.items():
+        if key in _ATTR_RESERVED or key in ("config_hash",):
+            continue
+        _flatten(str(key), value, out)
+    line = _history_line(command)
+    out["history"] = line + ("\n" + previous_history if previous_history else "")
+    if "config_hash" in attrs:
+        out["config_hash"] = str(attrs["config_hash"])
+    else:
+        config = {"model": model, "N": n, "Na": out["Na"], "mu": mu, "seed": out["seed"],
+                  "count": count,
+                  "protocol": {k[len("protocol_"):]: v for k, v in sorted(out.items())
+                               if k.startswith("protocol_") and k != "protocol_minimizer_resolved"}}
+        out["config_hash"] = config_hash(config)
+    ds.attrs.update(out)
+    return ds
+
+
+def _encoding(ds) -> dict:
+    encoding = {}
+    for name, var in ds.variables.items():
+        enc = {"_FillValue": None}
+        if var.size > 0 and var.ndim > 0 and name != "packing":
+            enc.update(zlib=True, complevel=4, shuffle=True)
+        encoding[name] = enc
+    return encoding
+
+
+def write_dataset(path, ds) -> None:
+    """Write ``ds`` to ``path`` atomically (temporary file in the same directory, then
+    ``os.replace``). On any failure the temporary file is removed and an existing file at
+    ``path`` is left as it was."""
+    path = os.fspath(path)
+    directory = os.path.dirname(os.path.abspath(path))
+    if os.path.isdir(path):
+        raise IsADirectoryError(f"{path} is a directory")
+    fd, tmp = tempfile.mkstemp(dir=directory, prefix="." + os.path.basename(path) + ".",
+                               suffix=".tmp")
+    os.close(fd)
+    try:
+        ds.to_netcdf(tmp, engine=ENGINE, format="NETCDF4", encoding=_encoding(ds))
+        with open(tmp, "rb+") as handle:
+            os.fsync(handle.fileno())
+        os.chmod(tmp, _file_mode(path))
+        os.replace(tmp, path)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except FileNotFoundError:
+            pass
+        raise
+    try:  # make the rename durable; not essential
+        dir_fd = os.open(directory, os.O_RDONLY)
+        try:
+            os.fsync(dir_fd)
+        finally:
+            os.close(dir_fd)
+    except OSError:
+        pass
+
+
+def _file_mode(path: str) -> int:
+    try:
+        return os.stat(path).st_mode & 0o7777
+    except FileNotFoundError:
+        umask = os.umask(0)
+        os.umask(umask)
+        return 0o666 & ~umask
+
+
+def write_packings(path, packings: Sequence["Packing"], attrs: Mapping[str, Any], *,
+                   params: "QuenchParameters | None" = None,
+                   command: str | None = None) -> "xarray.Dataset":
+    """Write ``packings`` to ``path`` as a schema-v1 netCDF file, atomically.
+
+    See ``build_dataset`` for ``attrs``, ``params`` and ``command``. Returns the dataset
+    written.
+    """
+    ds = build_dataset(packings, attrs, params=params, command=command)
+    write_dataset(path, ds)
+    return ds
+
+
+def read_packings(path) -> "xarray.Dataset":
+    """Load a packing file into memory (the file is closed on return).
+
+    Raises ``FileNotFoundError`` when it does not exist and ``SchemaError`` when it is not
+    a fricjam dataset of schema version 1.
+    """
+    import xarray as xr
+
+    path = os.fspath(path)
+    if not os.path.exists(path):
+        raise FileNotFoundError(f"no such file: {path}")
+    try:
+        with xr.open_dataset(path, engine=ENGINE, decode_times=False,
+                             decode_timedelta=False) as ds:
+            ds = ds.load()
+    except (OSError, ValueError) as err:
+        raise SchemaError(f"{path} is not a readable netCDF file ({err})") from err
+    version = ds.attrs.get("fricjam_schema")
+    if version is None:
+        raise SchemaError(f"{path} has no fricjam_schema attribute: not a fricjam dataset")
+    if int(version) != SCHEMA_VERSION:
+        raise SchemaError(f"{path} has fricjam_schema = {version}, this fricjam reads "
+                          f"{SCHEMA_VERSION}")
+    return ds
+
+
+def status_names(ds) -> np.ndarray:
+    """The ``status`` of each packing as strings (decoded with ``flag_meanings``)."""
+    var = ds["status"]
+    meanings = str(var.attrs["flag_meanings"]).split()
+    values = [int(v) for v in np.asarray(var.attrs["flag_values"]).ravel()]
+    lookup = dict(zip(values, meanings))
+    return np.array([lookup.get(int(v), f"unknown_{int(v)}") for v in var.values], dtype=object)
+
+
+@dataclass
+class PackingState:
+    """Everything needed to rebuild packing ``k`` of a dataset and evaluate its energy."""
+
+    model: str
+    mu: float
+    box_length: float
+    x: np.ndarray
+    y: np.ndarray
+    theta: np.ndarray
+    outer_radius: np.ndarray
+    rim_radius: np.ndarray
+    asperity_radius: np.ndarray
+    n_asperities: np.ndarray
+    ut: np.ndarray | None  # (N, N), upper triangle; CS only
+    kt_ratio: float = 1.0 / 3.0
+
+    @property
+    def n(self) -> int:
+        return len(self.x)
+
+    def particles(self) -> "Particles":
+        """The ``Particles`` (with exact areas) of this packing."""
+        from .particles import Particles, ga_particle_area
+
+        if self.model == "ga":
+            cache = {}
+            area = np.empty(self.n)
+            for i in range(self.n):
+                key = (self.rim_radius[i], self.asperity_radius[i], int(self.n_asperities[i]))
+                if key not in cache:
+                    cache[key] = ga_particle_area(*key)
+                area[i] = cache[key]
+        else:
+            area = np.pi * self.outer_radius**2
+        return Particles(self.outer_radius.copy(), self.rim_radius.copy(),
+                         self.asperity_radius.copy(), self.n_asperities.copy(), area)
+
+    def energy(self) -> float:
+        """Total potential energy of the stored state (no relaxation, history not advanced)."""
+        from .geometry import candidate_pairs
+        from .minimize import evaluate
+        from .models import MODEL_ID, ga
+
+        n = self.n
+        x, y, th = self.x.copy(), self.y.copy(), self.theta.copy()
+        s = self.outer_radius
+        pi, pj = candidate_pairs(x, y, s, self.box_length, 0.0, 0.0)
+        ut = self.ut.copy() if self.ut is not None else np.zeros((1, 1))
+        buf = ga.scratch_buffer(self.n_asperities)
+        zeros = [np.zeros(n) for _ in range(6)]
+        return float(evaluate(MODEL_ID[self.model], x, y, th, s, self.rim_radius,
+                              self.asperity_radius, self.n_asperities, self.box_length, 0.0,
+                              pi, pj, ut, self.kt_ratio, self.mu if self.model == "cs" else 0.0,
+                              *zeros, False, buf))
+
+
+def packing_state(ds, k: int) -> PackingState:
+    """Arrays of packing ``k`` (positional index along ``packing``) of a schema-v1 dataset.
+
+    Smooth disks get ``rim_radius = outer_radius``, ``asperity_radius = 0`` and
+    ``n_asperities = 0``; ``ut`` is the dense ``(N, N)`` CS history (upper triangle) or None.
+    """
+    model = str(ds.attrs["model"])
+    count = ds.sizes["packing"]
+    if not -count <= k < count:
+        raise IndexError(f"packing {k} out of range: the dataset has {count}")
+    k = k % count
+
+    def row(name):
+        return np.array(ds[name].values[k], dtype=np.float64)
+
+    x, y, theta, outer = row("x"), row("y"), row("theta"), row("outer_radius")
+    n = len(x)
+    if model == "ga":
+        rim, asp = row("rim_radius"), row("asperity_radius")
+        nasp = np.array(ds["n_asperities"].values, dtype=np.int64)
+    else:
+        rim, asp, nasp = outer.copy(), np.zeros(n), np.zeros(n, np.int64)
+    ut = None
+    if model == "cs":
+        ut = np.zeros((n, n))
+        sel = np.asarray(ds["contact_packing"].values) == k
+        ut[np.asarray(ds["contact_i"].values)[sel], np.asarray(ds["contact_j"].values)[sel]] = \
+            np.asarray(ds["ut"].values)[sel]
+    kt_ratio = float(ds.attrs.get("protocol_kt_ratio", 1.0 / 3.0))
+    return PackingState(model=model, mu=float(ds.attrs["mu"]),
+                        box_length=float(ds.attrs["box_length"]), x=x, y=y, theta=theta,
+                        outer_radius=outer, rim_radius=rim, asperity_radius=asp,
+                        n_asperities=nasp, ut=ut, kt_ratio=kt_ratio)
