@@ -36,7 +36,7 @@ PROTOCOL_HELP = {
     "dphi": "initial step in packing fraction",
     "vtol": "energy-per-particle threshold V/N separating empty from jammed states",
     "window": "stop when vtol < V/N < window * vtol",
-    "max_overlap": "and the mean relative overlap is below this",
+    "max_overlap": "and the mean overlap (box units) is below this",
     "start": "'contact': jump to just below the first touching density; 'zero': step from "
              "phi = dphi (identical packings)",
     "minimizer": "relaxation method; '' = model default (FIRE for ga/frictionless, damped "

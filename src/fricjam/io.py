@@ -243,8 +243,8 @@ def build_dataset(packings: Sequence["Packing"], attrs: Mapping[str, Any], *,
         "wall_time_s": (("packing",), per_packing(lambda p: p.wall_time_s), {
             "long_name": "wall-clock time of the quench", "units": "s"}),
         "mean_overlap": (("packing",), per_packing(lambda p: p.mean_overlap), {
-            "long_name": "mean relative overlap (d0 - r)/sigma_ij of the overlapping "
-                         "interactions", "units": "1"}),
+            "long_name": "mean overlap d0 - r of the overlapping interactions "
+                         "(asperity level for GA)", "units": "1", "reduced_units": "L"}),
         "shear_strain": (("packing",), per_packing(lambda p: p.extra.get("shear_strain", 0.0)), {
             "long_name": "Lees-Edwards shear strain (offset / L)", "units": "1"}),
     })

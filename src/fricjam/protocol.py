@@ -251,6 +251,45 @@ def _quench(method, model, x, y, th, s_unit, rim_unit, asp_unit, nasp, area_unit
             return phi, energy, DPHI_UNDERFLOW, n_min, n_eval, overlap, _search(n_eval, eval_at_overshoot)
 
 
+def contact_forces(model: str, particles: Particles, x, y, theta, box: float, ut=None,
+                   mu: float = 0.0, kt_ratio: float = 1.0 / 3.0, offset: float = 0.0):
+    """Contacting pairs ``i, j`` and the total force ``(fx, fy)`` on ``j`` from ``i``."""
+    p = particles
+    pi, pj = candidate_pairs(x, y, p.outer_radius, box, offset, 0.0)
+    if model == "ga":
+        tab = ga.contact_table(x, y, theta, p.outer_radius, p.rim_radius, p.asperity_radius,
+                               p.n_asperities, box, offset, pi, pj,
+                               ga.scratch_buffer(p.n_asperities))
+        return tab[0], tab[1], tab[5], tab[6]
+    if model == "frictionless":
+        tab = disks.contact_table(x, y, p.outer_radius, box, offset, pi, pj)
+        return tab[0], tab[1], tab[2], tab[3]
+    ci, cj, f_n, f_t = cs.contact_table(x, y, p.outer_radius, box, offset, pi, pj, ut,
+                                        kt_ratio, mu)[:4]
+    dx, dy = _separations(x, y, ci, cj, box, offset)
+    r = np.hypot(dx, dy)
+    nx, ny = dx / r, dy / r
+    return ci, cj, f_n * nx - f_t * ny, f_n * ny + f_t * nx
+
+
+def _separations(x, y, ci, cj, box, offset):
+    """Minimum-image ``r_j - r_i`` for each pair."""
+    dy = y[cj] - y[ci]
+    row = np.floor(dy / box + 0.5)
+    dy = dy - row * box
+    dx = x[cj] - x[ci] - row * offset
+    dx = dx - np.floor(dx / box + 0.5) * box
+    return dx, dy
+
+
+def virial_pressure(model: str, particles: Particles, x, y, theta, box: float, ut=None,
+                    mu: float = 0.0, kt_ratio: float = 1.0 / 3.0) -> float:
+    """``P = sum_pairs (r_j - r_i) . F_ij / (2 L**2)`` with ``F_ij`` the force on ``j``."""
+    ci, cj, fx, fy = contact_forces(model, particles, x, y, theta, box, ut, mu, kt_ratio)
+    dx, dy = _separations(x, y, ci, cj, box, 0.0)
+    return float(np.sum(dx * fx + dy * fy) / (2.0 * box * box))
+
+
 def parameter_vector(params: QuenchParameters, mu: float) -> np.ndarray:
     """The float parameter vector that ``minimize.relax`` reads."""
     vec = np.zeros(N_PARAMS)
@@ -291,10 +330,12 @@ def quench(model: str, n_particles: int, mu: float, n_asperities: int,
     wall = time.perf_counter() - start
     scale = math.sqrt(phi * box * box / float(np.sum(unit.area)))
     wrap_positions(x, y, box, 0.0)
+    particles = unit.scaled(scale)
+    pressure = virial_pressure(model, particles, x, y, theta, box, ut, mu, params.kt_ratio)
     return Packing(
-        particles=unit.scaled(scale), x=x, y=y, theta=theta, phi=phi, energy=energy,
+        particles=particles, x=x, y=y, theta=theta, phi=phi, energy=energy,
         status=STATUSES[status], n_minimizations=n_min, n_force_evaluations=n_eval,
         wall_time_s=wall, mean_overlap=overlap, box_length=box,
         ut=ut if model == "cs" else None,
-        extra={"n_force_evaluations_search": n_search},
+        extra={"n_force_evaluations_search": n_search, "pressure": pressure},
     )
