@@ -37,8 +37,10 @@ def wrap_positions(x, y, box, offset):
         y[i] -= row * box
         x[i] -= row * offset
         x[i] -= math.floor(x[i] / box) * box
-        if y[i] >= box:
+        if y[i] >= box:  # rounding of a tiny negative y
             y[i] -= box
+            x[i] -= offset
+            x[i] -= math.floor(x[i] / box) * box
         if x[i] >= box:
             x[i] -= box
 

@@ -83,20 +83,23 @@ def union_of_disks_area(cx, cy, radius) -> float:
 
 
 def _exposed_arcs(covered):
-    """Complement in ``[a, a + 2 pi)`` of a union of angular intervals."""
-    if not covered:
-        return [(0.0, 2 * np.pi)]
-    start = covered[0][0]
-    intervals = sorted(
-        ((lo - start) % (2 * np.pi), (lo - start) % (2 * np.pi) + (hi - lo)) for lo, hi in covered
-    )
+    """Complement in ``[0, 2 pi)`` of a union of angular intervals (each at most 2 pi long)."""
+    two_pi = 2 * np.pi
+    pieces = []
+    for lo, hi in covered:
+        start = lo % two_pi
+        end = start + (hi - lo)
+        if end > two_pi:  # an interval through angle 0 covers both ends of [0, 2 pi)
+            pieces += [(start, two_pi), (0.0, end - two_pi)]
+        else:
+            pieces.append((start, end))
     arcs, reach = [], 0.0
-    for lo, hi in intervals:
+    for lo, hi in sorted(pieces):
         if lo > reach:
-            arcs.append((start + reach, start + lo))
+            arcs.append((reach, lo))
         reach = max(reach, hi)
-    if reach < 2 * np.pi:
-        arcs.append((start + reach, start + 2 * np.pi))
+    if reach < two_pi:
+        arcs.append((reach, two_pi))
     return arcs
 
 

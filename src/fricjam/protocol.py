@@ -104,6 +104,9 @@ class Packing:
     wall_time_s: float
     mean_overlap: float
     box_length: float = 1.0
+    model: str = ""
+    mu: float | None = None  # mu_eff for GA, Coulomb coefficient for CS, 0 frictionless
+    kt_ratio: float = 1.0 / 3.0
     ut: np.ndarray | None = None  # CS history, shape (N, N), read at [i, j] with i < j
     extra: dict = field(default_factory=dict)
 
@@ -335,7 +338,8 @@ def quench(model: str, n_particles: int, mu: float, n_asperities: int,
     return Packing(
         particles=particles, x=x, y=y, theta=theta, phi=phi, energy=energy,
         status=STATUSES[status], n_minimizations=n_min, n_force_evaluations=n_eval,
-        wall_time_s=wall, mean_overlap=overlap, box_length=box,
+        wall_time_s=wall, mean_overlap=overlap, box_length=box, model=model,
+        mu=mu if model != "frictionless" else 0.0, kt_ratio=params.kt_ratio,
         ut=ut if model == "cs" else None,
         extra={"n_force_evaluations_search": n_search, "pressure": pressure},
     )

@@ -237,7 +237,7 @@ def hessian(x, y, th, s, rim, asp, nasp, box, offset, pi, pj, index, buf):
 def contact_table(x, y, th, s, rim, asp, nasp, box, offset, pi, pj, buf):
     """Per contacting pair: ``i, j``, interaction counts by kind and the total force on ``j``.
 
-    Returns ``(ci, cj, n_aa, n_ac, n_ca, fx, fy, overlap_sum, n_interactions)`` where
+    Returns ``(ci, cj, n_aa, n_ac, n_ca, fx, fy, overlap_sum)`` where
     ``fx, fy`` is the total force exerted by ``i`` on ``j`` and ``overlap_sum`` sums
     ``(d0 - r) / sigma_ij`` over the pair's interactions.
     """

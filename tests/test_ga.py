@@ -1,0 +1,270 @@
+"""GA kernel (models/ga.py) against a literal, windowless reference of MODEL.md.
+
+Configurations are dense on purpose: N = 10 random disks in a unit box at an outer packing
+fraction of 1.1 (many deep overlaps, every interaction kind present), random orientations in
+[-20, 20] rad (the window must handle any angle), with and without a Lees-Edwards offset.
+"""
+
+import functools
+
+import numpy as np
+import pytest
+
+import reference as ref
+from fricjam import geometry, particles
+from fricjam.models import ga
+
+MU_EFFS = [1e-3, 1e-2, 0.1, 1.0, 10.0]
+NAS = [8, 16, 32]
+BOX = 1.0
+N = 10
+LE_OFFSET = 0.29
+
+
+class Config:
+    """A GA configuration with its candidate pairs and scratch buffer."""
+
+    def __init__(self, x, y, th, p, offset):
+        self.x, self.y, self.th = x, y, th
+        self.s, self.rim, self.asp = p.outer_radius, p.rim_radius, p.asperity_radius
+        self.nasp = p.n_asperities
+        self.offset = offset
+        self.n = len(x)
+        geometry.check_minimum_image(self.s, BOX)
+        self.pi, self.pj = geometry.candidate_pairs(x, y, self.s, BOX, offset, 0.1 * self.s.min())
+        self.buf = ga.scratch_buffer(self.nasp)
+
+    def forces(self, x=None, y=None, th=None, pi=None, pj=None):
+        """Kernel energy and generalized forces (optionally at other coordinates/pairs)."""
+        x = self.x if x is None else x
+        y = self.y if y is None else y
+        th = self.th if th is None else th
+        pi = self.pi if pi is None else pi
+        pj = self.pj if pj is None else pj
+        fx, fy, fu = np.zeros(self.n), np.zeros(self.n), np.zeros(self.n)
+        e = ga.energy_forces(x, y, th, self.s, self.rim, self.asp, self.nasp, BOX, self.offset,
+                             pi, pj, fx, fy, fu, self.buf)
+        return e, fx, fy, fu
+
+    def reference_args(self):
+        return (self.x, self.y, self.th, self.s, self.rim, self.asp, self.nasp, BOX,
+                self.offset)
+
+    def table(self):
+        return ga.contact_table(self.x, self.y, self.th, self.s, self.rim, self.asp, self.nasp,
+                                BOX, self.offset, self.pi, self.pj, self.buf)
+
+    def hessian(self, index=None):
+        index = np.arange(self.n) if index is None else index
+        return ga.hessian(self.x, self.y, self.th, self.s, self.rim, self.asp, self.nasp, BOX,
+                          self.offset, self.pi, self.pj, index, self.buf)
+
+
+@functools.lru_cache(maxsize=None)
+def dense_config(mu_eff, na, offset, seed, phi_outer=1.1, n=N):
+    g = np.random.default_rng([seed, int(na), int(round(1e6 * mu_eff))])
+    p = particles.ga_disks(n, mu_eff, na)
+    p = p.scaled(np.sqrt(phi_outer * BOX**2 / np.sum(np.pi * p.outer_radius**2)))
+    x = g.uniform(0.0, BOX, n)
+    y = g.uniform(0.0, BOX, n)
+    th = g.uniform(-20.0, 20.0, n)
+    return Config(x, y, th, p, offset)
+
+
+def grazing_config(mu_eff, na, seed, offset=LE_OFFSET):
+    """Pairs of disks with tiny overlaps of their outer circles, at many orientations:
+    the interactions sit at the edge of the angular window."""
+    g = np.random.default_rng([seed, int(na), 7])
+    p = particles.ga_disks(16, mu_eff, na).scaled(0.03)
+    s = p.outer_radius
+    x, y = np.zeros(16), np.zeros(16)
+    order = g.permutation(16)
+    for k in range(8):
+        i, j = order[2 * k], order[2 * k + 1]
+        cx, cy = 0.125 + 0.25 * (k % 4), 0.05 + 0.25 * (k // 4) * 3 + 0.01
+        ang = g.uniform(0, 2 * np.pi)
+        d = (s[i] + s[j]) * (1.0 - 10 ** g.uniform(-4, -1.5))
+        x[i], y[i] = cx, cy
+        x[j], y[j] = cx + d * np.cos(ang), cy + d * np.sin(ang)
+    geometry.wrap_positions(x, y, BOX, offset)
+    th = g.uniform(-20.0, 20.0, 16)
+    return Config(x, y, th, p, offset)
+
+
+PARAMS = [(mu, na) for mu in MU_EFFS for na in NAS]
+
+
+def _max_abs(*arrays):
+    return max(float(np.max(np.abs(a))) for a in arrays)
+
+
+@pytest.mark.parametrize("mu_eff,na", PARAMS)
+def test_energy_and_interactions_match_windowless_reference(mu_eff, na):
+    """Kernel energy = literal all-asperity reference (1e-12), and same interactions per pair.
+
+    Equal per-pair counts of asperity-asperity, asperity-core and core-asperity overlaps prove
+    the angular window misses nothing; every kind must occur.
+    """
+    kinds = np.zeros(3, int)
+    for offset, seed in ((0.0, 1), (LE_OFFSET, 2)):
+        c = dense_config(mu_eff, na, offset, seed)
+        e = c.forces()[0]
+        e_ref, counts = ref.ga_energy_loops(*c.reference_args())
+        assert e > 0
+        assert e == pytest.approx(e_ref, rel=1e-12)
+        ci, cj, n_aa, n_ac, n_ca = c.table()[:5]
+        got = {(int(i), int(j)): [int(a), int(b), int(d)]
+               for i, j, a, b, d in zip(ci, cj, n_aa, n_ac, n_ca)}
+        assert got == counts
+        kinds += np.sum(list(counts.values()), axis=0)
+    assert np.all(kinds > 0), f"interaction kinds (aa, ac, ca) = {kinds}"
+
+
+@pytest.mark.parametrize("mu_eff,na", [(1e-2, 8), (0.1, 16), (1.0, 32), (10.0, 8)])
+def test_grazing_contacts_match_reference(mu_eff, na):
+    """Barely overlapping outer circles (window edges) give the reference energy and counts."""
+    for seed in range(3):
+        c = grazing_config(mu_eff, na, seed)
+        e_ref, counts = ref.ga_energy_loops(*c.reference_args())
+        e = c.forces()[0]
+        assert e == pytest.approx(e_ref, rel=1e-12, abs=1e-300)
+        ci, cj, n_aa, n_ac, n_ca = c.table()[:5]
+        got = {(int(i), int(j)): [int(a), int(b), int(d)]
+               for i, j, a, b, d in zip(ci, cj, n_aa, n_ac, n_ca)}
+        assert got == counts
+
+
+@pytest.mark.parametrize("mu_eff,na", [(1e-3, 8), (0.1, 32), (10.0, 16)])
+def test_vectorized_reference_equals_loop_reference(mu_eff, na):
+    """The numpy reference used for finite differences equals the literal loop reference."""
+    c = dense_config(mu_eff, na, LE_OFFSET, 2)
+    assert ref.ga_energy(*c.reference_args()) == pytest.approx(
+        ref.ga_energy_loops(*c.reference_args())[0], rel=1e-12)
+
+
+@pytest.mark.parametrize("mu_eff,na", PARAMS)
+def test_forces_are_minus_gradient_of_reference_energy(mu_eff, na):
+    """Generalized forces (fx, fy, fu = torque/s) = -central FD of the reference energy."""
+    c = dense_config(mu_eff, na, LE_OFFSET, 2)
+    _, fx, fy, fu = c.forces()
+    gx, gy, gu = ref.ga_forces_fd(*c.reference_args(), rel_step=1e-7)
+    scale = _max_abs(fx, fy, fu)
+    for got, want in ((fx, gx), (fy, gy), (fu, gu)):
+        np.testing.assert_allclose(got, want, rtol=0, atol=1e-6 * scale)
+    # rotations are weak at low mu_eff: check them on their own scale where FD resolves them
+    if np.max(np.abs(fu)) > 1e-3 * scale:
+        np.testing.assert_allclose(fu, gu, rtol=0, atol=1e-5 * np.max(np.abs(fu)))
+
+
+@pytest.mark.parametrize("mu_eff,na", PARAMS)
+def test_newton_third_law(mu_eff, na):
+    """Internal forces sum to zero: sum fx = sum fy = 0 to rounding."""
+    for offset, seed in ((0.0, 1), (LE_OFFSET, 2)):
+        _, fx, fy, _ = dense_config(mu_eff, na, offset, seed).forces()
+        assert abs(np.sum(fx)) < 1e-13 * np.sum(np.abs(fx))
+        assert abs(np.sum(fy)) < 1e-13 * np.sum(np.abs(fy))
+
+
+@pytest.mark.parametrize("mu_eff,na", [(1e-2, 16), (0.1, 8), (1.0, 32), (10.0, 16)])
+def test_pair_forces_conserve_angular_momentum(mu_eff, na):
+    """Per pair: s_i fu_i + s_j fu_j + (r_j - r_i) x F_j = 0 (torques are true torques)."""
+    c = dense_config(mu_eff, na, LE_OFFSET, 2)
+    ci, cj = c.table()[:2]
+    assert len(ci) > 5
+    for i, j in zip(ci, cj):
+        _, fx, fy, fu = c.forces(pi=np.array([i]), pj=np.array([j]))
+        dx, dy = geometry.minimum_image(c.x[j] - c.x[i], c.y[j] - c.y[i], BOX, c.offset)
+        total = c.s[i] * fu[i] + c.s[j] * fu[j] + dx * fy[j] - dy * fx[j]
+        lever = max(c.s[i], c.s[j]) * _max_abs(fx, fy)
+        assert abs(total) < 1e-12 * lever
+
+
+@pytest.mark.parametrize("mu_eff,na", [(1e-3, 32), (0.1, 16), (10.0, 8)])
+def test_contact_table_force_is_pair_force(mu_eff, na):
+    """contact_table's force on j equals the kernel force on j from the pair alone."""
+    c = dense_config(mu_eff, na, 0.0, 1)
+    ci, cj, _, _, _, fxj, fyj, overlap = c.table()
+    for k, (i, j) in enumerate(zip(ci, cj)):
+        _, fx, fy, _ = c.forces(pi=np.array([i]), pj=np.array([j]))
+        assert fxj[k] == pytest.approx(fx[j], rel=1e-12, abs=1e-15 * _max_abs(fx, fy))
+        assert fyj[k] == pytest.approx(fy[j], rel=1e-12, abs=1e-15 * _max_abs(fx, fy))
+        assert overlap[k] > 0
+
+
+def _hessian_fd(c, rel_step=1e-7):
+    """Central differences of the kernel forces: H_ab = -dF_a/dq_b."""
+    n = c.n
+    h_fd = np.zeros((3 * n, 3 * n))
+    for p in range(n):
+        h = rel_step * c.s[p]
+        for comp in range(3):
+            cols = []
+            for sign in (1.0, -1.0):
+                x, y, th = c.x.copy(), c.y.copy(), c.th.copy()
+                if comp == 0:
+                    x[p] += sign * h
+                elif comp == 1:
+                    y[p] += sign * h
+                else:
+                    th[p] += sign * h / c.s[p]
+                _, fx, fy, fu = c.forces(x, y, th)
+                cols.append(np.column_stack([fx, fy, fu]).ravel())
+            h_fd[:, 3 * p + comp] = -(cols[0] - cols[1]) / (2 * h)
+    return h_fd
+
+
+@pytest.mark.parametrize("mu_eff,na", PARAMS)
+def test_hessian_matches_fd_of_forces(mu_eff, na):
+    """Analytic Hessian = central FD of the kernel forces; symmetric; 2 translation zero modes."""
+    c = dense_config(mu_eff, na, LE_OFFSET, 2)
+    hess = c.hessian()
+    assert hess.shape == (3 * N, 3 * N)
+    scale = np.max(np.abs(hess))
+    np.testing.assert_allclose(hess, hess.T, rtol=0, atol=1e-12 * scale)
+    h_fd = _hessian_fd(c)
+    np.testing.assert_allclose(hess, h_fd, rtol=0, atol=1e-6 * scale)
+    rot = np.ix_(np.arange(2, 3 * N, 3), np.arange(2, 3 * N, 3))
+    if np.max(np.abs(hess[rot])) > 1e-3 * scale:
+        np.testing.assert_allclose(hess[rot], h_fd[rot], rtol=0,
+                                   atol=1e-5 * np.max(np.abs(hess[rot])))
+    for comp in (0, 1):  # uniform translations cost no energy
+        t = np.zeros(3 * N)
+        t[comp::3] = 1.0
+        assert np.max(np.abs(hess @ t)) < 1e-11 * scale * N
+
+
+def test_hessian_index_permutation():
+    """Reordering particles through ``index`` permutes the Hessian blocks accordingly."""
+    c = dense_config(0.1, 16, LE_OFFSET, 2)
+    full = c.hessian()
+    perm = np.random.default_rng(3).permutation(N)
+    hp = c.hessian(perm)
+    rows = (3 * perm[:, None] + np.arange(3)).ravel()
+    np.testing.assert_array_equal(hp[np.ix_(rows, rows)], full)
+
+
+@pytest.mark.parametrize("mu_eff,na", [(0.1, 8), (1.0, 16), (10.0, 32)])
+def test_energy_has_particle_symmetry(mu_eff, na):
+    """Rotating a disk by 2 pi / n_i (its symmetry) or by 2 pi leaves the energy unchanged."""
+    c = dense_config(mu_eff, na, 0.0, 1)
+    e0 = c.forces()[0]
+    th = c.th + 2 * np.pi / c.nasp
+    assert c.forces(th=th)[0] == pytest.approx(e0, rel=1e-11)
+    assert c.forces(th=c.th - 6 * np.pi)[0] == pytest.approx(e0, rel=1e-11)
+
+
+def test_scratch_buffer_holds_every_interaction():
+    """The scratch buffer has room for all n_i n_j + n_i + n_j interactions of a pair."""
+    nasp = np.array([16, 16, 22, 22])
+    buf = ga.scratch_buffer(nasp)
+    assert buf.shape[0] >= 22 * 22 + 2 * 22
+    # two concentric-ish large disks: every asperity pair overlaps
+    p = particles.ga_disks(4, 1e-3, 16).scaled(0.05)
+    x = np.array([0.2, 0.7, 0.5, 0.5 + 1e-3])
+    y = np.array([0.2, 0.7, 0.5, 0.5])
+    c = Config(x, y, np.array([0.0, 0.0, 0.1, 0.3]), p, 0.0)
+    tab = c.table()
+    k = list(zip(tab[0], tab[1])).index((2, 3))
+    assert tab[2][k] == 22 * 22
+    e_ref, _ = ref.ga_energy_loops(*c.reference_args())
+    assert c.forces()[0] == pytest.approx(e_ref, rel=1e-12)
