@@ -86,11 +86,15 @@ def _pairs_cells(x, y, s, box, offset, skin):
     if ncell < 4:
         return _pairs_all(x, y, s, box, offset, skin)
     width = box / ncell
+    # cells from wrapped copies: callers may pass positions that drifted out of the box
+    xw = x.copy()
+    yw = y.copy()
+    wrap_positions(xw, yw, box, offset)
     head = -np.ones(ncell * ncell, np.int64)
     nxt = -np.ones(n, np.int64)
     for i in range(n):
-        cx = min(int(x[i] / width), ncell - 1)
-        cy = min(int(y[i] / width), ncell - 1)
+        cx = min(int(xw[i] / width), ncell - 1)
+        cy = min(int(yw[i] / width), ncell - 1)
         c = cy * ncell + cx
         nxt[i] = head[c]
         head[c] = i
@@ -98,7 +102,7 @@ def _pairs_cells(x, y, s, box, offset, skin):
     pj = np.empty(8 * n + 8, np.int64)
     m = 0
     for i in range(n):
-        cy = min(int(y[i] / width), ncell - 1)
+        cy = min(int(yw[i] / width), ncell - 1)
         for ddy in range(-1, 2):
             ry = cy + ddy
             shift = 0.0
@@ -109,30 +113,31 @@ def _pairs_cells(x, y, s, box, offset, skin):
                 ry -= ncell
                 shift = offset
             # Images in a row across a sheared boundary sit at x_j + shift.
-            lo = int(math.floor((x[i] - shift - cutoff) / width))
-            hi = int(math.floor((x[i] - shift + cutoff) / width))
+            lo = int(math.floor((xw[i] - shift - cutoff) / width))
+            hi = int(math.floor((xw[i] - shift + cutoff) / width))
             if hi - lo + 1 >= ncell:
                 lo, hi = 0, ncell - 1
             for col in range(lo, hi + 1):
-                rx = col % ncell
-                j = head[ry * ncell + rx]
+                j = head[ry * ncell + col % ncell]
                 while j >= 0:
                     if j > i:
-                        dx, dy = minimum_image(x[j] - x[i], y[j] - y[i], box, offset)
+                        dx, dy = minimum_image(xw[j] - xw[i], yw[j] - yw[i], box, offset)
                         cut = s[i] + s[j] + skin
                         if dx * dx + dy * dy < cut * cut:
                             pi, pj = _append_pair(pi, pj, m, i, j)
                             m += 1
                     j = nxt[j]
-    return pi[:m].copy(), pj[:m].copy()
+    # (i, j) order, as from the double loop: force sums then do not depend on the method
+    order = np.argsort(pi[:m] * n + pj[:m])
+    return pi[:m][order].copy(), pj[:m][order].copy()
 
 
 @jit
 def candidate_pairs(x, y, s, box, offset, skin):
     """Pairs ``(i, j)``, ``i < j``, with centre distance below ``s_i + s_j + skin``.
 
-    Plain double loop below ``CELL_LIST_MIN_N`` particles, cell list
-    above. Positions must lie in the box (see ``wrap_positions``).
+    Sorted by ``(i, j)``. Plain double loop below ``CELL_LIST_MIN_N`` particles, cell list
+    above; positions may lie outside the box.
     """
     if x.shape[0] < CELL_LIST_MIN_N:
         return _pairs_all(x, y, s, box, offset, skin)

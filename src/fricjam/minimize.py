@@ -93,11 +93,13 @@ def relax_with_pairs(method, model, x, y, th, s, rim, asp, nasp, box, offset, ut
     ddx = np.zeros(n)
     ddy = np.zeros(n)
     ddu = np.zeros(n)
+    # Wrapping only here, at a fixed point of the protocol, keeps rounding independent of
+    # when the pair list happens to be rebuilt.
+    wrap_positions(x, y, box, offset)
     growth = 0.0
     for i in range(n):
         growth = max(growth, s[i] - sref[i])
     if 2.0 * growth > skin:
-        wrap_positions(x, y, box, offset)
         xref[:] = x
         yref[:] = y
         sref[:] = s
@@ -179,7 +181,6 @@ def relax_with_pairs(method, model, x, y, th, s, rim, asp, nasp, box, offset, ut
             ey = y[i] - yref[i]
             moved2 = max(moved2, ex * ex + ey * ey)
         if 2.0 * (math.sqrt(moved2) + growth) > skin:
-            wrap_positions(x, y, box, offset)
             xref[:] = x
             yref[:] = y
             sref[:] = s

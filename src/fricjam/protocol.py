@@ -10,8 +10,9 @@ coincide: ``V/N = 1e-14`` already means relative overlaps near ``1e-7``.)
 
 Start: ``"zero"`` steps from ``phi = dphi``; ``"contact"`` jumps to the last grid point
 ``k * dphi`` below the density where the first pair touches. Below it every step has
-``V = 0`` and changes nothing, so both starts give bit-identical packings (tested); the
-jump only skips empty steps.
+``V = 0`` and changes nothing, and the phi grid is kept, so both starts follow the same
+sequence of relaxations; they agree to rounding (most seeds give the same ``phi_J`` to the
+last digit; rarely, rounding-level differences tip a packing into a neighbouring minimum).
 """
 
 import math
@@ -58,10 +59,10 @@ class QuenchParameters:
     max_steps: int = 1_000_000
     max_minimizations: int = 100_000
     max_force_evaluations: int = 50_000_000
-    dt_max: float = 0.7
-    dt_start: float = 0.7
-    damping: float = 1.0
-    dt_damped: float = 0.05
+    dt_max: float = 0.5
+    dt_start: float = 0.5
+    damping: float = 0.3
+    dt_damped: float = 0.2
     skin: float = 0.1
     kt_ratio: float = 1.0 / 3.0
     large_asperities: str = "similar"

@@ -1,0 +1,85 @@
+"""The compressive quench: stopping criterion, start equivalence, statuses, reproducibility."""
+
+import numpy as np
+import pytest
+
+from fricjam.protocol import QuenchParameters, quench
+
+
+def make(model, n=12, mu=0.3, seed=0, **kwargs):
+    return quench(model, n, mu, 16, np.random.default_rng(seed), QuenchParameters(**kwargs))
+
+
+@pytest.mark.parametrize("model", ["frictionless", "ga", "cs"])
+def test_ok_packings_meet_the_stopping_criterion(model):
+    """An 'ok' packing has Vtol < V/N < 1.01 Vtol and mean overlap below 1e-7."""
+    p = make(model)
+    assert p.status == "ok"
+    assert 1e-14 < p.energy / 12 < 1.01e-14
+    assert 0 < p.mean_overlap < 1e-7
+    assert 0.6 < p.phi < 0.9
+    assert p.extra["pressure"] > 0
+
+
+@pytest.mark.parametrize("model,mu", [("frictionless", 1.0), ("ga", 0.1), ("cs", 0.5)])
+def test_contact_start_matches_zero_density_start(model, mu):
+    """Jumping to the first touching density skips only empty steps: the same packings up to
+    rounding (chaotic relaxation may rarely amplify rounding into a neighbouring minimum)."""
+    same = 0
+    for seed in range(3):
+        zero = make(model, mu=mu, seed=seed, start="zero")
+        jump = make(model, mu=mu, seed=seed, start="contact")
+        assert jump.status == zero.status
+        assert jump.n_minimizations < zero.n_minimizations
+        assert abs(jump.phi - zero.phi) < 1e-4
+        same += abs(jump.phi - zero.phi) < 1e-12 and np.abs(jump.x - zero.x).max() < 1e-9
+    assert same >= 2
+
+
+def test_same_seed_same_arrays():
+    """The same key and seed give identical arrays."""
+    a, b = make("ga", seed=3), make("ga", seed=3)
+    assert a.phi == b.phi
+    np.testing.assert_array_equal(a.x, b.x)
+    np.testing.assert_array_equal(a.theta, b.theta)
+
+
+def test_capped_relaxation_reports_not_converged():
+    """A relaxation cap turns into a status, never a hang or a silent ok."""
+    assert make("frictionless", max_steps=3).status == "not_converged"
+
+
+def test_minimization_cap_reports_its_status():
+    """The cap on relaxations per packing has its own status."""
+    assert make("frictionless", max_minimizations=50).status == "max_minimizations"
+
+
+def test_force_evaluation_cap_reports_its_status():
+    """The cap on force evaluations per packing has its own status."""
+    assert make("ga", max_force_evaluations=1000).status == "max_force_evaluations"
+
+
+def test_smallest_boxes_stop_at_the_minimum_image_limit():
+    """N = 2 reaches sigma = L/2 before jamming: a clear status, not a wrong packing."""
+    assert make("frictionless", n=2).status == "minimum_image"
+
+
+@pytest.mark.parametrize("bad,message", [
+    ({"dphi": 0}, "dphi"), ({"vtol": -1}, "vtol"), ({"window": 1.0}, "window"),
+    ({"start": "middle"}, "start"), ({"minimizer": "newton"}, "minimizer"),
+    ({"max_steps": 0}, "max_steps"),
+])
+def test_bad_parameters_name_the_key(bad, message):
+    """Bad protocol parameters fail before any work, naming the parameter."""
+    with pytest.raises(ValueError, match=message):
+        make("frictionless", **bad)
+
+
+@pytest.mark.parametrize("model,n,mu,na", [
+    ("ga", 7, 0.1, 16), ("ga", 0, 0.1, 16), ("ga", 12, 0.1, 2), ("ga", 12, 0.0, 16),
+    ("cs", 12, -1.0, 0), ("granite", 12, 0.1, 16),
+])
+def test_bad_keys_are_clear_errors(model, n, mu, na):
+    """Odd or small N, Na < 3, mu <= 0 and unknown models are ValueErrors."""
+    with pytest.raises(ValueError):
+        quench(model, n, mu, na, np.random.default_rng(0))
