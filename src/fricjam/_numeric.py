@@ -13,6 +13,8 @@ import numba
 JIT_OPTIONS = {"cache": True, "fastmath": False, "nogil": True, "error_model": "numpy"}
 
 jit = numba.njit(**JIT_OPTIONS)
+# for small helpers called in the innermost loops (inlined at numba IR level)
+jit_inline = numba.njit(inline="always", **JIT_OPTIONS)
 
 
 def set_threads(threads: int | None) -> None:

@@ -14,12 +14,12 @@ import math
 
 import numpy as np
 
-from ._numeric import jit
+from ._numeric import jit, jit_inline
 
 CELL_LIST_MIN_N = 128
 
 
-@jit
+@jit_inline
 def minimum_image(dx, dy, box, offset):
     """Return the minimum image ``(dx, dy)`` of a separation vector (scalars)."""
     row = math.floor(dy / box + 0.5)

@@ -59,8 +59,9 @@ class _GAPair:
 
     def deepest_overlap(self, distance, angle, phase):
         x, theta = self._state(distance, angle, phase)
-        count = self._ga._pair_interactions(0, 1, x, self.y, theta, self.s, self.rim, self.asp,
-                                            self.nasp, _BOX, 0.0, self.buf)
+        cth, sth = self._ga.orientations(theta)
+        count = self._ga._pair_interactions(0, 1, x, self.y, theta, cth, sth, self.s, self.rim,
+                                            self.asp, self.nasp, _BOX, 0.0, self.buf)
         if count == 0:
             return -1.0
         gaps = self.buf[:count, self._ga.D0] - self.buf[:count, self._ga.DIST]

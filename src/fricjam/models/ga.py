@@ -13,80 +13,136 @@ the generalized rotational force is ``tau_i / s_i``.
 For a pair at centre distance ``d`` only asperities of ``i`` within ``a_i + s_j`` of ``r_j``
 can touch ``j``; they lie in the angular window ``|phi - alpha| < acos(c)`` with
 ``c = (d**2 + R_i**2 - (a_i + s_j)**2) / (2 d R_i)`` around the direction ``alpha`` of the
-line of centres. Only those are visited.
+line of centres. Only those are visited: the window is scanned outwards from the asperity
+nearest to ``alpha``, with asperity positions from a cos/sin table and the disks'
+orientations computed once per evaluation (no trigonometry per asperity).
 """
 
 import math
 
 import numpy as np
 
-from .._numeric import jit
+from .._numeric import jit, jit_inline
 from ..geometry import minimum_image
 
 # Columns of the per-pair interaction buffer filled by ``_pair_interactions``.
 LIX, LIY, LJX, LJY, DX, DY, DIST, D0, KIND, KI, KJ = range(11)
-# two more columns hold the lever arms of the window asperities of j while a pair is filled
-WJX, WJY = 11, 12
-N_COLUMNS = 13
+# Two more columns hold the lever arms of the window asperities of j while a pair is
+# filled; two more hold the table cos, sin(2 pi k / n) at row n (n - 1) / 2 + k.
+WJX, WJY, TAB_COS, TAB_SIN = 11, 12, 13, 14
+N_COLUMNS = 15
 KIND_ASPERITY_ASPERITY, KIND_ASPERITY_CORE, KIND_CORE_ASPERITY = 0, 1, 2
 
 TWO_PI = 2.0 * math.pi
 
 
 @jit
-def _window(theta, n, rim, reach, d, alpha):
-    """First asperity index and count of asperities of a disk within ``reach`` of a point.
-
-    The point lies at distance ``d`` in direction ``alpha`` from the disk centre.
-    """
-    c = (d * d + rim * rim - reach * reach) / (2.0 * d * rim)
-    if c <= -1.0:
-        return 0, n
-    if c >= 1.0:
-        return 0, 0
-    half = math.acos(c)
-    scale = n / TWO_PI
-    k_lo = math.ceil((alpha - half - theta) * scale)
-    k_hi = math.floor((alpha + half - theta) * scale)
-    return k_lo, min(k_hi - k_lo + 1, n)
-
-
-@jit
 def scratch_buffer(n_asperities):
-    """Buffer large enough for every interaction of any pair of these particles."""
+    """Buffer for the interactions of any pair of these particles, with the trig table."""
     nmax = 1
     for v in n_asperities:
         nmax = max(nmax, v)
-    return np.empty((nmax * nmax + 2 * nmax, N_COLUMNS))
+    rows = max(nmax * nmax + 2 * nmax, nmax * (nmax + 1) // 2)
+    buf = np.zeros((rows, N_COLUMNS))
+    for n in range(1, nmax + 1):
+        for k in range(n):
+            buf[n * (n - 1) // 2 + k, TAB_COS] = math.cos(TWO_PI * k / n)
+            buf[n * (n - 1) // 2 + k, TAB_SIN] = math.sin(TWO_PI * k / n)
+    return buf
 
 
 @jit
-def _pair_interactions(i, j, x, y, th, s, rim, asp, nasp, box, offset, buf):
+def orientations(th):
+    """``cos(theta_i), sin(theta_i)``: computed once per evaluation, not once per pair."""
+    return np.cos(th), np.sin(th)
+
+
+@jit_inline
+def _lever(k, n, rim, cth, sth, buf):
+    """Lever arm ``R (cos, sin)(theta + 2 pi k / n)`` from the table, ``0 <= k < n``."""
+    row = n * (n - 1) // 2 + k
+    c = buf[row, TAB_COS]
+    sn = buf[row, TAB_SIN]
+    return rim * (cth * c - sth * sn), rim * (sth * c + cth * sn)
+
+
+@jit_inline
+def _nearest(angle, n):
+    """Index in ``[0, n)`` of the asperity nearest to ``angle`` (relative to theta), in
+    floating point: integer division is slow in this innermost loop."""
+    k = math.floor(angle * n / TWO_PI + 0.5)
+    k -= n * math.floor(k / n)
+    return min(int(k), n - 1)
+
+
+@jit_inline
+def _wrap(k, n):
+    """``k mod n`` for ``0 <= k < 2n``."""
+    return k - n if k >= n else k
+
+
+@jit_inline
+def _window(k_near, n, rim, cth, sth, reach, px, py, buf):
+    """Asperities of a disk whose centres lie within ``reach`` of the point ``(px, py)``
+    (relative to the disk centre): ``(first index, count, lever arm of the first)``.
+
+    They form a contiguous arc around the asperity ``k_near`` nearest to the point's
+    direction (``0 <= k_near < n``), so the arc is scanned outwards from it. The first
+    index is returned in ``[0, n)``.
+    """
+    reach2 = reach * reach
+    lx, ly = _lever(k_near, n, rim, cth, sth, buf)
+    if (lx - px) ** 2 + (ly - py) ** 2 >= reach2:
+        return k_near, 0, lx, ly
+    step = n * (n - 1) // 2 + 1
+    c = buf[step, TAB_COS]
+    sn = buf[step, TAB_SIN]
+    count = 1
+    k_lo = k_near
+    lo_x, lo_y = lx, ly
+    while count < n:  # downwards
+        ax, ay = lo_x * c + lo_y * sn, lo_y * c - lo_x * sn
+        if (ax - px) ** 2 + (ay - py) ** 2 >= reach2:
+            break
+        lo_x, lo_y = ax, ay
+        k_lo = k_lo - 1 if k_lo > 0 else n - 1
+        count += 1
+    hx, hy = lx, ly
+    while count < n:  # upwards
+        hx, hy = hx * c - hy * sn, hy * c + hx * sn
+        if (hx - px) ** 2 + (hy - py) ** 2 >= reach2:
+            break
+        count += 1
+    return k_lo, count, lo_x, lo_y
+
+
+@jit_inline
+def _pair_interactions(i, j, x, y, th, cth, sth, s, rim, asp, nasp, box, offset, buf):
     """Fill ``buf`` with the overlapping interactions of pair ``(i, j)``; return their count.
 
-    Row: lever arms of both points (from their disk centres), ``P_i - P_j``, its length,
-    the contact distance ``d0``, the kind, and the asperity indices (-1 for a core).
+    ``cth, sth`` are ``orientations(th)``. Row: lever arms of both points (from their disk
+    centres), ``P_i - P_j``, its length, the contact distance ``d0``, the kind, and the
+    asperity indices (-1 for a core).
     """
     cdx, cdy = minimum_image(x[j] - x[i], y[j] - y[i], box, offset)
     d2 = cdx * cdx + cdy * cdy
     sig = s[i] + s[j]
     if d2 >= sig * sig:
         return 0
-    d = math.sqrt(d2)
     alpha = math.atan2(cdy, cdx)
     ni, nj = nasp[i], nasp[j]
-    ki0, kin = _window(th[i], ni, rim[i], asp[i] + s[j], d, alpha)
-    kj0, kjn = _window(th[j], nj, rim[j], asp[j] + s[i], d, alpha + math.pi)
-    # Lever arms of the window asperities of j (rotated by recurrence: no trig per asperity).
-    step_c = math.cos(TWO_PI / nj)
-    step_s = math.sin(TWO_PI / nj)
-    psi = th[j] + TWO_PI * kj0 / nj
-    cj = rim[j] * math.cos(psi)
-    sj = rim[j] * math.sin(psi)
+    ki0, kin, lix, liy = _window(_nearest(alpha - th[i], ni), ni, rim[i], cth[i], sth[i],
+                                 asp[i] + s[j], cdx, cdy, buf)
+    kj0, kjn, ljx, ljy = _window(_nearest(alpha + math.pi - th[j], nj), nj, rim[j], cth[j],
+                                 sth[j], asp[j] + s[i], -cdx, -cdy, buf)
+    # lever arms of the window asperities of j, rotated by recurrence
+    step = nj * (nj - 1) // 2 + 1
+    step_c = buf[step, TAB_COS]
+    step_s = buf[step, TAB_SIN]
     for b in range(kjn):
-        buf[b, WJX] = cj
-        buf[b, WJY] = sj
-        cj, sj = cj * step_c - sj * step_s, sj * step_c + cj * step_s
+        buf[b, WJX] = ljx
+        buf[b, WJY] = ljy
+        ljx, ljy = ljx * step_c - ljy * step_s, ljy * step_c + ljx * step_s
     count = 0
     d0 = rim[i] + asp[j]
     for b in range(kjn):
@@ -97,15 +153,13 @@ def _pair_interactions(i, j, x, y, th, s, rim, asp, nasp, box, offset, buf):
         r2 = dx * dx + dy * dy
         if r2 < d0 * d0:
             _store(buf, count, 0.0, 0.0, ljx, ljy, dx, dy, math.sqrt(r2), d0,
-                   KIND_CORE_ASPERITY, -1, (kj0 + b) % nj)
+                   KIND_CORE_ASPERITY, -1, _wrap(kj0 + b, nj))
             count += 1
-    step_c = math.cos(TWO_PI / ni)
-    step_s = math.sin(TWO_PI / ni)
-    phi = th[i] + TWO_PI * ki0 / ni
-    lix = rim[i] * math.cos(phi)
-    liy = rim[i] * math.sin(phi)
+    step = ni * (ni - 1) // 2 + 1
+    step_c = buf[step, TAB_COS]
+    step_s = buf[step, TAB_SIN]
     for a in range(kin):
-        kk = (ki0 + a) % ni
+        kk = _wrap(ki0 + a, ni)
         # asperity of i on the core of j
         dx = lix - cdx
         dy = liy - cdy
@@ -124,13 +178,13 @@ def _pair_interactions(i, j, x, y, th, s, rim, asp, nasp, box, offset, buf):
             r2 = dx * dx + dy * dy
             if r2 < d0 * d0:
                 _store(buf, count, lix, liy, ljx, ljy, dx, dy, math.sqrt(r2), d0,
-                       KIND_ASPERITY_ASPERITY, kk, (kj0 + b) % nj)
+                       KIND_ASPERITY_ASPERITY, kk, _wrap(kj0 + b, nj))
                 count += 1
         lix, liy = lix * step_c - liy * step_s, liy * step_c + lix * step_s
     return count
 
 
-@jit
+@jit_inline
 def _store(buf, row, lix, liy, ljx, ljy, dx, dy, dist, d0, kind, ki, kj):
     buf[row, LIX] = lix
     buf[row, LIY] = liy
@@ -155,9 +209,10 @@ def energy_forces(x, y, th, s, rim, asp, nasp, box, offset, pi, pj, fx, fy, fu, 
     fy[:] = 0.0
     fu[:] = 0.0
     energy = 0.0
+    cth, sth = orientations(th)
     for p in range(pi.shape[0]):
         i, j = pi[p], pj[p]
-        m = _pair_interactions(i, j, x, y, th, s, rim, asp, nasp, box, offset, buf)
+        m = _pair_interactions(i, j, x, y, th, cth, sth, s, rim, asp, nasp, box, offset, buf)
         if m == 0:
             continue
         sig = s[i] + s[j]
@@ -191,11 +246,12 @@ def hessian(x, y, th, s, rim, asp, nasp, box, offset, pi, pj, index, buf):
             m_kept += 1
     hess = np.zeros((3 * m_kept, 3 * m_kept))
     jac = np.zeros((2, 6))
+    cth, sth = orientations(th)
     for p in range(pi.shape[0]):
         i, j = pi[p], pj[p]
         if index[i] < 0 or index[j] < 0:
             continue
-        m = _pair_interactions(i, j, x, y, th, s, rim, asp, nasp, box, offset, buf)
+        m = _pair_interactions(i, j, x, y, th, cth, sth, s, rim, asp, nasp, box, offset, buf)
         if m == 0:
             continue
         sig = s[i] + s[j]
@@ -248,9 +304,10 @@ def contact_table(x, y, th, s, rim, asp, nasp, box, offset, pi, pj, buf):
     force = np.zeros((npairs, 2))
     overlap = np.zeros(npairs)
     c = 0
+    cth, sth = orientations(th)
     for p in range(npairs):
         i, j = pi[p], pj[p]
-        m = _pair_interactions(i, j, x, y, th, s, rim, asp, nasp, box, offset, buf)
+        m = _pair_interactions(i, j, x, y, th, cth, sth, s, rim, asp, nasp, box, offset, buf)
         if m == 0:
             continue
         sig = s[i] + s[j]
