@@ -137,7 +137,7 @@ def relax_with_pairs(method, model, x, y, th, s, rim, asp, nasp, box, offset, ut
                 if n_positive > 5:
                     dt = min(1.1 * dt, dt_max)
                     alpha *= 0.99
-            else:
+            elif power < 0.0:  # (zero only at rest, at the start: nothing to undo)
                 n_positive = 0
                 dt *= 0.5
                 alpha = 0.1
