@@ -431,25 +431,16 @@ def _slide(args, argv) -> int:
 
 
 def _write_csv(path: str, u_t, ratio) -> None:
-    """Write ``u_t,ratio`` rows atomically (temporary file, then ``os.replace``)."""
-    directory = os.path.dirname(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(dir=directory, prefix="." + os.path.basename(path) + ".",
-                               suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w") as handle:
+    """Write ``u_t,ratio`` rows atomically."""
+    from .io import atomic_write
+
+    def write(tmp):
+        with open(tmp, "w") as handle:
             handle.write("u_t,ratio\n")
             for u, r in zip(u_t, ratio):
                 handle.write(f"{float(u)!r},{float(r)!r}\n")
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
-        raise
+
+    atomic_write(path, write)
 
 
 # --------------------------------------------------------------------------- entry

@@ -363,10 +363,10 @@ def _encoding(ds) -> dict:
     return encoding
 
 
-def write_dataset(path, ds) -> None:
-    """Write ``ds`` to ``path`` atomically (temporary file in the same directory, then
-    ``os.replace``). On any failure the temporary file is removed and an existing file at
-    ``path`` is left as it was."""
+def atomic_write(path, write) -> None:
+    """Call ``write(tmp)`` on a temporary file in the directory of ``path``, then rename it
+    to ``path``. On any failure the temporary file is removed and an existing file at
+    ``path`` is left as it was, so a crash never leaves a partial file under the name."""
     path = os.fspath(path)
     directory = os.path.dirname(os.path.abspath(path))
     if os.path.isdir(path):
@@ -375,7 +375,7 @@ def write_dataset(path, ds) -> None:
                                suffix=".tmp")
     os.close(fd)
     try:
-        ds.to_netcdf(tmp, engine=ENGINE, format="NETCDF4", encoding=_encoding(ds))
+        write(tmp)
         with open(tmp, "rb+") as handle:
             os.fsync(handle.fileno())
         os.chmod(tmp, _file_mode(path))
@@ -394,6 +394,12 @@ def write_dataset(path, ds) -> None:
             os.close(dir_fd)
     except OSError:
         pass
+
+
+def write_dataset(path, ds) -> None:
+    """Write ``ds`` to ``path`` as netCDF-4, atomically (see ``atomic_write``)."""
+    atomic_write(path, lambda tmp: ds.to_netcdf(tmp, engine=ENGINE, format="NETCDF4",
+                                                encoding=_encoding(ds)))
 
 
 def _file_mode(path: str) -> int:
