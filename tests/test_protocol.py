@@ -83,3 +83,21 @@ def test_bad_keys_are_clear_errors(model, n, mu, na):
     """Odd or small N, Na < 3, mu <= 0 and unknown models are ValueErrors."""
     with pytest.raises(ValueError):
         quench(model, n, mu, na, np.random.default_rng(0))
+
+
+def test_touch_scale_is_the_first_contact():
+    """The jump target: just below the touch scale no pair overlaps, just above one does."""
+    from fricjam.particles import smooth_disks
+    from fricjam.protocol import _touch_scale
+
+    disks = smooth_disks(20)
+    x, y = np.random.default_rng(5).uniform(0, 1, (2, 20))
+    touch = _touch_scale(x, y, disks.outer_radius, 1.0)
+    dx = x[:, None] - x[None, :]
+    dy = y[:, None] - y[None, :]
+    dx -= np.round(dx)
+    dy -= np.round(dy)
+    dist = np.hypot(dx, dy) + np.eye(20) * 10
+    sigma = disks.outer_radius[:, None] + disks.outer_radius[None, :]
+    assert not np.any(dist < sigma * touch * (1 - 1e-12))
+    assert np.sum(np.triu(dist < sigma * touch * (1 + 1e-9))) == 1

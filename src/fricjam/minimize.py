@@ -123,6 +123,8 @@ def relax_with_pairs(method, model, x, y, th, s, rim, asp, nasp, box, offset, ut
         fmax = 0.0
         for i in range(n):
             fmax = max(fmax, abs(fx[i]), abs(fy[i]), abs(fu[i]))
+        if not math.isfinite(fmax):
+            return energy, NON_FINITE, evaluations, pi, pj
         if fmax < ftol * math.sqrt(2.0 * energy / n) / sigma_mean:
             return energy, CONVERGED, evaluations, pi, pj
         if evaluations > max_steps:
