@@ -24,9 +24,8 @@ import numpy as np
 from ._numeric import jit
 from .geometry import candidate_pairs, minimum_image, wrap_positions
 from .minimize import (
-    CONVERGED, MAX_STEPS, METHODS, N_PARAMS, NON_FINITE, P_DAMPING, P_DT_DAMPED, P_DT_MAX,
-    P_DT_START, P_FTOL, P_KT_RATIO, P_MAX_STEPS, P_MU, P_SKIN, P_VTOL, ZERO_ENERGY, relax_with_pairs,
-    rotational_masses,
+    MAX_STEPS, METHODS, N_PARAMS, NON_FINITE, P_DAMPING, P_DT_DAMPED, P_DT_MAX, P_DT_START,
+    P_FTOL, P_KT_RATIO, P_MAX_STEPS, P_MU, P_SKIN, P_VTOL, relax_with_pairs, rotational_masses,
 )
 from .models import MODEL_ID, MODELS, cs, disks, ga
 from .particles import Particles, ga_disks, smooth_disks, validate_size
@@ -181,8 +180,9 @@ def _quench(method, model, x, y, th, s_unit, rim_unit, asp_unit, nasp, area_unit
             mass_t, mass_r, params, dphi0, window, max_overlap, start_zero, max_min, max_eval):
     """The quench loop.
 
-    Returns ``(phi, energy, status, n_min, n_eval, mean_overlap, n_eval_search)``, the last
-    being the force evaluations spent after the first decompression (the bisection).
+    Returns ``(phi, energy, status, n_min, n_eval, mean_overlap, n_eval_search)``: ``phi``
+    of the last relaxed state (whatever the status), and the force evaluations spent after
+    the first decompression (the bisection).
     """
     n = x.shape[0]
     vtol = params[P_VTOL]
@@ -202,6 +202,7 @@ def _quench(method, model, x, y, th, s_unit, rim_unit, asp_unit, nasp, area_unit
     overlap = 0.0
     eval_at_overshoot = -1
     smax = np.max(s_unit)
+    phi_relaxed = phi  # the packing fraction the returned state was relaxed at
     # an empty list built at zero size: the first relaxation rebuilds it
     pi = np.empty(0, np.int64)
     pj = np.empty(0, np.int64)
@@ -211,7 +212,8 @@ def _quench(method, model, x, y, th, s_unit, rim_unit, asp_unit, nasp, area_unit
     while True:
         scale = math.sqrt(phi * box * box / area_unit)
         if 2.0 * smax * scale >= 0.5 * box:
-            return phi, energy, MINIMUM_IMAGE, n_min, n_eval, overlap, eval_at_overshoot
+            return (phi_relaxed, energy, MINIMUM_IMAGE, n_min, n_eval, overlap,
+                    _search(n_eval, eval_at_overshoot))
         s = s_unit * scale
         rim = rim_unit * scale
         asp = asp_unit * scale
@@ -220,16 +222,20 @@ def _quench(method, model, x, y, th, s_unit, rim_unit, asp_unit, nasp, area_unit
             buf, pi, pj, xref, yref, sref)
         n_min += 1
         n_eval += evals
+        phi_relaxed = phi
         if outcome == NON_FINITE:
-            return phi, energy, NON_FINITE_STATE, n_min, n_eval, overlap, _search(n_eval, eval_at_overshoot)
+            return (phi_relaxed, energy, NON_FINITE_STATE, n_min, n_eval, overlap,
+                    _search(n_eval, eval_at_overshoot))
         if outcome == MAX_STEPS:
-            return phi, energy, NOT_CONVERGED, n_min, n_eval, overlap, _search(n_eval, eval_at_overshoot)
+            return (phi_relaxed, energy, NOT_CONVERGED, n_min, n_eval, overlap,
+                    _search(n_eval, eval_at_overshoot))
         per_particle = energy / n
         if vtol < per_particle < window * vtol:
             overlap = mean_overlap(model, x, y, th, s, rim, asp, nasp, box, 0.0, pi, pj, ut,
                                    params[P_KT_RATIO], params[P_MU], buf)
             if overlap < max_overlap:
-                return phi, energy, OK, n_min, n_eval, overlap, _search(n_eval, eval_at_overshoot)
+                return (phi_relaxed, energy, OK, n_min, n_eval, overlap,
+                        _search(n_eval, eval_at_overshoot))
         if per_particle < vtol:
             if direction < 0:
                 dphi *= 0.5
@@ -248,11 +254,14 @@ def _quench(method, model, x, y, th, s_unit, rim_unit, asp_unit, nasp, area_unit
                 halved = True
             phi -= dphi
         if n_min >= max_min:
-            return phi, energy, MAX_MINIMIZATIONS, n_min, n_eval, overlap, _search(n_eval, eval_at_overshoot)
+            return (phi_relaxed, energy, MAX_MINIMIZATIONS, n_min, n_eval, overlap,
+                    _search(n_eval, eval_at_overshoot))
         if n_eval >= max_eval:
-            return phi, energy, MAX_FORCE_EVALUATIONS, n_min, n_eval, overlap, _search(n_eval, eval_at_overshoot)
+            return (phi_relaxed, energy, MAX_FORCE_EVALUATIONS, n_min, n_eval, overlap,
+                    _search(n_eval, eval_at_overshoot))
         if dphi < 1e-15 * phi:
-            return phi, energy, DPHI_UNDERFLOW, n_min, n_eval, overlap, _search(n_eval, eval_at_overshoot)
+            return (phi_relaxed, energy, DPHI_UNDERFLOW, n_min, n_eval, overlap,
+                    _search(n_eval, eval_at_overshoot))
 
 
 def contact_forces(model: str, particles: Particles, x, y, theta, box: float, ut=None,
