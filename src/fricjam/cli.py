@@ -8,6 +8,11 @@ Verbs:
   depend on ``count``: ``--count 1`` reproduces the first packing of ``--count 3``.
 - ``info``: print a summary of a dataset.
 - ``slide``: the two-disk sliding test (``fricjam.slide``).
+- ``validate``: rattlers and mechanical stability of a packing file (``fricjam.stability``).
+- ``contacts``: contact statistics of a packing file and its stability file
+  (``fricjam.contacts_stage``); the stability file must belong to the packing file.
+- ``aggregate``: per-(model, N, Na) averages over contacts files (``fricjam.aggregate``).
+- ``figure``: one of the paper's figures from aggregate files (``fricjam.plots``).
 
 Bad input (an invalid argument, an output directory that cannot be written, a file that is
 not a fricjam dataset) prints one line ``fricjam: error: <reason>`` to stderr and exits with
@@ -27,7 +32,8 @@ import sys
 import tempfile
 import time
 
-VERBS = ("pack", "info", "slide")
+VERBS = ("pack", "info", "slide", "validate", "contacts", "aggregate", "figure")
+FIGURES = ("fig2", "fig3", "fig4")
 SMOOTH_MODELS = ("frictionless", "cs")
 PAIRS = ("small-small", "small-large", "large-large")
 
@@ -139,6 +145,61 @@ def build_parser(verb: str | None = None) -> argparse.ArgumentParser:
     slide.add_argument("-o", "--output", metavar="CSV", default=None,
                        help="also write the curve (u_t, ratio) as CSV")
     slide.set_defaults(func=_slide)
+
+    validate = verbs.add_parser(
+        "validate", help="rattlers and mechanical stability of packings",
+        description="Find the rattlers of every packing and test mechanical stability: "
+                    "dynamical-matrix eigenvalues (ga, frictionless; stable with exactly "
+                    "3N'-2 or 2N'-2 positive modes) or force and torque balance (cs).")
+    validate.add_argument("packings", metavar="PACKINGS", help="a packing file (fricjam pack)")
+    validate.add_argument("--rattler-rule", choices=("constraints", "paper"),
+                          default="constraints",
+                          help="rattler rule: iterated constraint counting or the paper's "
+                               "literal rule (default: %(default)s)")
+    validate.add_argument("--eigen-tolerance", type=float, default=1e-12,
+                          help="a mode is positive when its eigenvalue exceeds this times the "
+                               "largest eigenvalue, in (0, 1) (default: %(default)g)")
+    validate.add_argument("-o", "--output", required=True, metavar="FILE",
+                          help="stability netCDF file to write (parent directories are "
+                               "created)")
+    validate.set_defaults(func=_validate)
+
+    contacts = verbs.add_parser(
+        "contacts", help="contact statistics and mobilization of packings",
+        description="Per-packing contact numbers, contact classes and mobilization, and the "
+                    "flat table of contacts between non-rattlers.")
+    contacts.add_argument("packings", metavar="PACKINGS", help="a packing file (fricjam pack)")
+    contacts.add_argument("stability", metavar="STABILITY",
+                          help="its stability file (fricjam validate PACKINGS)")
+    contacts.add_argument("--xi-split", type=float, default=0.5,
+                          help="mobilization separating low (xi < split) from high contacts "
+                               "(default: %(default)g)")
+    contacts.add_argument("-o", "--output", required=True, metavar="FILE",
+                          help="contacts netCDF file to write (parent directories are created)")
+    contacts.set_defaults(func=_contacts)
+
+    aggregate = verbs.add_parser(
+        "aggregate", help="averages over contacts files of one (model, N, Na)",
+        description="Average the contacts files of one (model, N, Na) over packings, by mu.")
+    aggregate.add_argument("contacts", metavar="CONTACTS", nargs="+",
+                           help="contacts files (fricjam contacts)")
+    aggregate.add_argument("--xi-bins", type=_int, default=50,
+                           help="bins of the mobilization distribution A(xi) in (0, 1], >= 1 "
+                                "(default: %(default)s)")
+    aggregate.add_argument("-o", "--output", required=True, metavar="FILE",
+                           help="aggregate netCDF file to write (parent directories are "
+                                "created)")
+    aggregate.set_defaults(func=_aggregate)
+
+    figure = verbs.add_parser("figure", help="draw one of the paper's figures",
+                              description="Draw fig2, fig3 or fig4 from aggregate files.")
+    figure.add_argument("name", metavar="FIGURE", choices=FIGURES,
+                        help="one of " + ", ".join(FIGURES))
+    figure.add_argument("aggregates", metavar="AGGREGATE", nargs="+",
+                        help="aggregate files (fricjam aggregate)")
+    figure.add_argument("-o", "--output", required=True, metavar="PDF",
+                        help="figure file to write (parent directories are created)")
+    figure.set_defaults(func=_figure)
     return parser
 
 
@@ -350,37 +411,47 @@ def _info(args, argv) -> int:
     except io.SchemaError as err:
         raise CLIError(f"argument FILE: {err}") from None
     a = ds.attrs
-    count = ds.sizes["packing"]
+    mu = a.get("mu")
     lines = [f"{path}: fricjam schema {a.get('fricjam_schema')}, written by fricjam "
-             f"{a.get('fricjam_version', '?')}",
-             f"model {a.get('model')}, N {a.get('N')}, Na {a.get('Na')}, mu {a.get('mu'):g}, "
-             f"seed {a.get('seed')}, packings {count}",
+             f"{a.get('fricjam_version', '?')}, stage {a.get('stage', 'packings')}",
+             f"model {a.get('model')}, N {a.get('N')}, Na {a.get('Na')}"
+             + (f", mu {mu:g}" if isinstance(mu, (int, float, np.number)) else "")
+             + f", seed {a.get('seed', '-')}, " + ", ".join(f"{k} {v}" for k, v in ds.sizes.items()),
              "attributes:"]
     for key, value in a.items():
         text = str(value).replace("\n", "\n    ")
         lines.append(f"  {key} = {text}")
-    lines.append("status counts:")
-    names = io.status_names(ds)
-    meanings = str(ds["status"].attrs["flag_meanings"]).split()
-    for name in meanings + sorted(set(names) - set(meanings)):
-        lines.append(f"  {name:<24}{int(np.sum(names == name))}")
+    if "status" in ds:
+        lines.append("status counts:")
+        names = io.status_names(ds)
+        meanings = str(ds["status"].attrs["flag_meanings"]).split()
+        for name in meanings + sorted(set(names) - set(meanings)):
+            lines.append(f"  {name:<24}{int(np.sum(names == name))}")
+    if "phi" in ds and "status" in ds and ds["phi"].dims == ("packing",):
+        def stats(label, values):
+            if values.size == 0:
+                return f"{label}: no packings"
+            std = f"{np.std(values, ddof=1):.6g}" if values.size > 1 else "n/a"
+            return f"{label}: mean {np.mean(values):.6g}, std {std} ({values.size} packings)"
 
-    def stats(label, values):
-        values = np.asarray(values, dtype=float)
-        if values.size == 0:
-            return f"{label}: no packings"
-        std = f"{np.std(values, ddof=1):.6g}" if values.size > 1 else "n/a"
-        return f"{label}: mean {np.mean(values):.6g}, std {std} ({values.size} packings)"
-
-    phi = ds["phi"].values
-    lines.append(stats("phi (all)", phi))
-    lines.append(stats("phi (status ok)", phi[names == "ok"]))
-    lines.append(stats("phi_outer (all)", ds["phi_outer"].values))
-    lines.append(stats("energy_per_particle (all)", ds["energy_per_particle"].values))
-    lines.append(f"wall time: total {_duration(float(np.sum(ds['wall_time_s'].values)))}, "
-                 f"force evaluations {int(np.sum(ds['n_force_evaluations'].values))}")
-    if "contact" in ds.sizes:
-        lines.append(f"contacts with stored history (ut != 0): {ds.sizes['contact']}")
+        phi = ds["phi"].values.astype(float)
+        lines.append(stats("phi (all)", phi))
+        lines.append(stats("phi (status ok)", phi[io.status_names(ds) == "ok"]))
+    dim = "packing" if "packing" in ds.sizes else "mu"
+    lines.append(f"variables along {dim} (finite values):")
+    for name, var in ds.data_vars.items():
+        if var.dims != (dim,) or var.dtype.kind not in "biuf" or name == "status":
+            continue
+        values = np.asarray(var.values, dtype=float)
+        finite = values[np.isfinite(values)]
+        if finite.size == 0:
+            lines.append(f"  {name:<32} no finite values")
+            continue
+        std = f"{np.std(finite, ddof=1):.6g}" if finite.size > 1 else "n/a"
+        lines.append(f"  {name:<32} mean {np.mean(finite):.6g}, std {std}, "
+                     f"min {np.min(finite):.6g}, max {np.max(finite):.6g} ({finite.size})")
+    if "wall_time_s" in ds:
+        lines.append(f"wall time: total {_duration(float(np.sum(ds['wall_time_s'].values)))}")
     print("\n".join(lines))
     return 0
 
@@ -441,6 +512,139 @@ def _write_csv(path: str, u_t, ratio) -> None:
                 handle.write(f"{float(u)!r},{float(r)!r}\n")
 
     atomic_write(path, write)
+
+
+def _stage_of(ds) -> str:
+    return str(ds.attrs.get("stage", "packing") or "packing")
+
+
+def _read_stage_file(path: str, label: str, stage: str):
+    """Read a fricjam dataset of a given ``stage`` or fail naming the argument ``label``."""
+    if not os.path.isfile(path):
+        raise CLIError(f"argument {label}: no such file: {path}")
+    from . import io
+
+    try:
+        ds = io.read_packings(path)
+    except io.SchemaError as err:
+        raise CLIError(f"argument {label}: {err}") from None
+    found = _stage_of(ds)
+    if found != stage:
+        raise CLIError(f"argument {label}: {path} is a {found} file, not a {stage} file")
+    return ds
+
+
+def _validate(args, argv) -> int:
+    tol = args.eigen_tolerance
+    if not (math.isfinite(tol) and 0 < tol < 1):
+        raise CLIError(f"argument --eigen-tolerance: must lie in (0, 1), got {tol:g}")
+    packings = _read_stage_file(args.packings, "PACKINGS", "packing")
+    output = _check_output(args.output, "-o/--output")
+
+    from . import io
+    from .stability import validate_packings
+
+    start = time.perf_counter()
+    ds = validate_packings(packings, rattler_rule=args.rattler_rule, eigen_tolerance=tol,
+                           command="fricjam " + shlex.join(argv))
+    io.write_dataset(output, ds)
+    names = io.status_names(ds)
+    ok = int((names == "ok").sum())
+    stable = int(ds["mechanically_stable"].values.sum())
+    _log(f"fricjam validate: wrote {output}: {ds.sizes['packing']} packings, {ok} ok, "
+         f"{stable} mechanically stable, {_duration(time.perf_counter() - start)}")
+    return 0
+
+
+def _contacts(args, argv) -> int:
+    xi_split = args.xi_split
+    if not (math.isfinite(xi_split) and xi_split > 0):
+        raise CLIError(f"argument --xi-split: must be a positive finite number, got "
+                       f"{xi_split:g}")
+    packings = _read_stage_file(args.packings, "PACKINGS", "packing")
+    stability = _read_stage_file(args.stability, "STABILITY", "stability")
+
+    from . import io
+    from .contacts_stage import contact_dataset, stability_mismatch
+
+    why = stability_mismatch(packings, stability)
+    if why is not None:
+        raise CLIError(f"argument STABILITY: {args.stability} does not belong to "
+                       f"{args.packings}: {why}")
+    output = _check_output(args.output, "-o/--output")
+    start = time.perf_counter()
+    try:
+        ds = contact_dataset(packings, stability, xi_split=xi_split,
+                             command="fricjam " + shlex.join(argv))
+    except ValueError as err:  # rattlers disagree: a stale or foreign stability file
+        raise CLIError(f"argument STABILITY: {err}") from None
+    io.write_dataset(output, ds)
+    _log(f"fricjam contacts: wrote {output}: {ds.sizes['packing']} packings, "
+         f"{ds.sizes['contact']} contacts, {_duration(time.perf_counter() - start)}")
+    return 0
+
+
+def _import_stage(module: str, verb: str):
+    import importlib
+
+    try:
+        return importlib.import_module(module)
+    except ModuleNotFoundError as err:
+        if err.name != module:
+            raise
+        raise Unavailable(f"the {verb} verb needs the module {module}, which this "
+                          "installation lacks") from None
+
+
+def _aggregate(args, argv) -> int:
+    if args.xi_bins < 1:
+        raise CLIError(f"argument --xi-bins: must be >= 1, got {args.xi_bins}")
+    datasets = [_read_stage_file(path, "CONTACTS", "contacts") for path in args.contacts]
+    output = _check_output(args.output, "-o/--output")
+    module = _import_stage("fricjam.aggregate", "aggregate")
+    from . import io
+
+    try:
+        ds = module.aggregate(datasets, xi_bins=args.xi_bins)
+    except ValueError as err:  # inputs that do not go together (model, N, Na, ...)
+        raise CLIError(f"argument CONTACTS: {err}") from None
+    io.write_dataset(output, ds)
+    _log(f"fricjam aggregate: wrote {output} from {len(datasets)} contacts files")
+    return 0
+
+
+def _read_aggregate(path: str):
+    if not os.path.isfile(path):
+        raise CLIError(f"argument AGGREGATE: no such file: {path}")
+    import xarray as xr
+
+    from .io import ENGINE
+
+    try:
+        with xr.open_dataset(path, engine=ENGINE, decode_times=False,
+                             decode_timedelta=False) as ds:
+            ds = ds.load()
+    except (OSError, ValueError) as err:
+        raise CLIError(f"argument AGGREGATE: {path} is not a readable netCDF file "
+                       f"({err})") from None
+    stage = ds.attrs.get("stage")
+    if "model" not in ds.attrs or "mu" not in ds.dims or (
+            stage is not None and str(stage) != "aggregate"):
+        raise CLIError(f"argument AGGREGATE: {path} is not a fricjam aggregate file "
+                       "(fricjam aggregate)")
+    return ds
+
+
+def _figure(args, argv) -> int:
+    datasets = [_read_aggregate(path) for path in args.aggregates]
+    output = _check_output(args.output, "-o/--output")
+    module = _import_stage("fricjam.plots", "figure")
+    try:
+        module.make_figure(args.name, datasets, output)
+    except ValueError as err:  # aggregates that cannot make this figure
+        raise CLIError(f"argument AGGREGATE: {err}") from None
+    _log(f"fricjam figure: wrote {output} from {len(datasets)} aggregate files")
+    return 0
 
 
 # --------------------------------------------------------------------------- entry

@@ -1,0 +1,312 @@
+"""Aggregation stage: contacts-stage datasets of one ``(model, N, Na)`` -> one aggregate
+dataset over every ``mu`` and seed (workflow/INTERFACES.md, 'Aggregate dataset').
+
+``aggregate(contact_datasets, xi_bins=50)`` groups the inputs by ``mu`` (the file attribute;
+``mu_eff`` for GA, 0 for frictionless) and, per ``mu``, pools every packing of every seed.
+
+Included packings: status ``ok`` (flag 0) and ``mechanically_stable == 1``. Excluded ones are
+counted per status name (``n_excluded_<status>``, names from the ``flag_meanings`` attribute
+of ``status``, every status other than ``ok``) and, for status-ok packings that are not
+mechanically stable, ``n_excluded_unstable``. Always
+``n_packings = n_included + sum(n_excluded_*)``.
+
+Per-packing quantities, averaged over included packings (``<q>_mean``) with the standard error
+``<q>_sem = std(ddof=1) / sqrt(n)`` (NaN when fewer than two finite values); non-finite
+per-packing values (e.g. ``z_pp`` of a packing without non-rattlers, ``nu`` of CS) are left
+out of that quantity's mean:
+
+- ``phi``, ``z_pp``, ``nu`` (copied), ``rattler_fraction = n_rattlers / N``;
+- ``p_single, p_double, p_triple = n_single, n_double, n_triple / n_pp`` (fractions of the
+  interparticle contacts between non-rattlers);
+- ``p_low, p_high = n_low, n_high / (n_low + n_high)``: fractions of the contacts with a
+  defined mobilization ``xi`` that have ``xi < xi_split`` / ``xi >= xi_split``. This equals
+  ``n_low / n_pp`` whenever every contact has a finite ``xi`` (CS, GA) and is NaN for
+  frictionless disks, whose ``xi`` is NaN.
+
+``A_xi(mu, xi)``: cumulative distribution of ``xi`` pooled over all contacts (finite ``xi``)
+of the included packings, on ``xi_bins`` bins ``[0, e_0), [e_0, e_1), ..., [e_{n-2}, inf)``
+with upper edges ``e = linspace(1/xi_bins, 1, xi_bins)`` (the coordinate ``xi``): the value at
+edge ``e_k < 1`` is the fraction of contacts with ``xi < e_k``, the last bin (``xi = 1``)
+holds every ``xi >= 1`` so ``A_xi = 1`` there. NaN when there is no finite ``xi`` (frictionless
+disks, or no included packing). ``n_xi_contacts(mu)`` counts the contacts used.
+
+Attributes: ``model``, ``N``, ``Na``, ``fricjam_version``, ``config_hash`` (the space-separated
+list of the inputs' ``config_hash``, in input order), ``inputs`` (one ``mu=..,seed=..`` per
+input, same order), ``xi_bins``, ``xi_split`` and, when every input agrees, ``rattler_rule``
+and ``eigen_tolerance``.
+"""
+
+from __future__ import annotations
+
+import datetime
+from typing import TYPE_CHECKING, Sequence
+
+import numpy as np
+
+if TYPE_CHECKING:  # pragma: no cover
+    import xarray
+
+#: Per-packing quantities whose mean and standard error the aggregate holds.
+QUANTITIES = ("phi", "z_pp", "rattler_fraction", "nu", "p_single", "p_double", "p_triple",
+              "p_low", "p_high")
+
+_LONG_NAMES = {
+    "phi": "packing fraction at jamming onset phi_J",
+    "z_pp": "interparticle contact number z_pp = 2 Npp / N'",
+    "rattler_fraction": "rattler fraction Nr / N",
+    "nu": "isostaticity parameter nu = [(Ncaa + 1)/3 + Nr] / N",
+    "p_single": "fraction of interparticle contacts that are single asperity contacts",
+    "p_double": "fraction of interparticle contacts that are double asperity contacts",
+    "p_triple": "fraction of interparticle contacts with three or more asperity contacts",
+    "p_low": "fraction of contacts with low mobilization xi < xi_split",
+    "p_high": "fraction of contacts with high mobilization xi >= xi_split",
+}
+
+_REQUIRED = ("status", "mechanically_stable", "phi", "n_pp", "z_pp", "n_rattlers", "nu",
+             "n_single", "n_double", "n_triple", "n_low", "n_high")
+
+
+def _key(ds) -> tuple[str, int, int]:
+    try:
+        return (str(ds.attrs["model"]), int(ds.attrs["N"]), int(ds.attrs["Na"]))
+    except KeyError as err:
+        raise ValueError(f"contacts dataset lacks the attribute {err.args[0]!r}") from None
+
+
+def _status_names(ds) -> np.ndarray:
+    var = ds["status"]
+    if "flag_meanings" not in var.attrs:
+        raise ValueError("contacts dataset: variable 'status' has no flag_meanings attribute")
+    meanings = str(var.attrs["flag_meanings"]).split()
+    values = var.attrs.get("flag_values", np.arange(len(meanings)))
+    values = [int(v) for v in np.atleast_1d(np.asarray(values)).ravel()]
+    if len(values) != len(meanings):
+        raise ValueError("contacts dataset: status flag_values and flag_meanings differ in "
+                         "length")
+    lookup = dict(zip(values, meanings))
+    return np.array([lookup.get(int(v), f"unknown_{int(v)}") for v in np.asarray(var.values)],
+                    dtype=object)
+
+
+def _ratio(num, den) -> np.ndarray:
+    num = np.asarray(num, dtype=np.float64)
+    den = np.asarray(den, dtype=np.float64)
+    out = np.full(num.shape, np.nan)
+    ok = den > 0
+    out[ok] = num[ok] / den[ok]
+    return out
+
+
+def _mean_sem(values: np.ndarray) -> tuple[float, float]:
+    values = np.asarray(values, dtype=np.float64)
+    values = values[np.isfinite(values)]
+    n = len(values)
+    if n == 0:
+        return np.nan, np.nan
+    mean = float(np.mean(values))
+    sem = float(np.std(values, ddof=1) / np.sqrt(n)) if n >= 2 else np.nan
+    return mean, sem
+
+
+def xi_edges(xi_bins: int) -> np.ndarray:
+    """Upper bin edges ``linspace(1/xi_bins, 1, xi_bins)`` of ``A_xi``."""
+    return np.linspace(1.0 / xi_bins, 1.0, xi_bins)
+
+
+def cumulative_xi(xi, xi_bins: int = 50) -> np.ndarray:
+    """``A(xi)`` at the upper edges ``xi_edges(xi_bins)`` of the finite values in ``xi``
+    (fraction with ``xi < e_k``; the last bin holds every ``xi >= 1``). NaN when none."""
+    edges = xi_edges(xi_bins)
+    xi = np.asarray(xi, dtype=np.float64).ravel()
+    xi = xi[np.isfinite(xi)]
+    if len(xi) == 0:
+        return np.full(xi_bins, np.nan)
+    index = np.clip(np.searchsorted(edges, xi, side="right"), 0, xi_bins - 1)
+    counts = np.bincount(index, minlength=xi_bins)
+    return np.cumsum(counts) / len(xi)
+
+
+def _per_packing(ds, n_particles: int) -> dict[str, np.ndarray]:
+    def get(name):  # negative counts (-1: packing not analysable) become NaN
+        values = np.asarray(ds[name].values, dtype=np.float64)
+        return np.where(values < 0, np.nan, values) if name.startswith("n_") else values
+
+    n_pp = get("n_pp")
+    n_low, n_high = get("n_low"), get("n_high")
+    return {
+        "phi": get("phi"),
+        "z_pp": get("z_pp"),
+        "rattler_fraction": get("n_rattlers") / n_particles,
+        "nu": get("nu"),
+        "p_single": _ratio(get("n_single"), n_pp),
+        "p_double": _ratio(get("n_double"), n_pp),
+        "p_triple": _ratio(get("n_triple"), n_pp),
+        "p_low": _ratio(n_low, n_low + n_high),
+        "p_high": _ratio(n_high, n_low + n_high),
+    }
+
+
+def aggregate(contact_datasets: Sequence["xarray.Dataset"], xi_bins: int = 50
+              ) -> "xarray.Dataset":
+    """The aggregate dataset of contacts-stage datasets of one ``(model, N, Na)`` (module
+    docstring). Raises ``ValueError`` for an empty list, inputs of several ``(model, N,
+    Na)``, a repeated ``(mu, seed)``, inconsistent ``xi_split`` or missing variables."""
+    import xarray as xr
+
+    from . import __version__
+
+    datasets = list(contact_datasets)
+    if not datasets:
+        raise ValueError("aggregate needs at least one contacts dataset")
+    if int(xi_bins) != xi_bins or xi_bins < 1:
+        raise ValueError(f"xi_bins must be a positive integer, got {xi_bins!r}")
+    xi_bins = int(xi_bins)
+    keys = [_key(ds) for ds in datasets]
+    if len(set(keys)) > 1:
+        listing = ", ".join(sorted({f"(model={m}, N={n}, Na={a})" for m, n, a in keys}))
+        raise ValueError("aggregate takes contacts datasets of one (model, N, Na); got a mix "
+                         f"of {listing}")
+    model, n_particles, na = keys[0]
+
+    seen: dict[tuple[float, int], int] = {}
+    groups: dict[float, list] = {}
+    split_values = set()
+    for k, ds in enumerate(datasets):
+        missing = [name for name in _REQUIRED if name not in ds.variables]
+        if missing:
+            raise ValueError(f"contacts dataset {k} (mu={ds.attrs.get('mu')}, "
+                             f"seed={ds.attrs.get('seed')}) lacks {', '.join(missing)}")
+        if "mu" not in ds.attrs:
+            raise ValueError(f"contacts dataset {k} lacks the attribute 'mu'")
+        mu = float(f"{float(ds.attrs['mu']):.12g}")
+        seed = int(ds.attrs.get("seed", -1))
+        if (mu, seed) in seen and seed >= 0:
+            raise ValueError(f"contacts datasets {seen[(mu, seed)]} and {k} are both "
+                             f"mu={mu:g}, seed={seed}: an input given twice?")
+        seen[(mu, seed)] = k
+        groups.setdefault(mu, []).append(ds)
+        if "xi_split" in ds.attrs:
+            split_values.add(float(ds.attrs["xi_split"]))
+    if len(split_values) > 1:
+        raise ValueError(f"contacts datasets disagree on xi_split: {sorted(split_values)}")
+
+    status_order: list[str] = []
+    for ds in datasets:
+        for name in str(ds["status"].attrs.get("flag_meanings", "")).split():
+            if name != "ok" and name not in status_order:
+                status_order.append(name)
+
+    mus = sorted(groups)
+    n_mu = len(mus)
+    edges = xi_edges(xi_bins)
+    out = {q: (np.full(n_mu, np.nan), np.full(n_mu, np.nan)) for q in QUANTITIES}
+    n_packings = np.zeros(n_mu, np.int64)
+    n_included = np.zeros(n_mu, np.int64)
+    n_unstable = np.zeros(n_mu, np.int64)
+    n_excluded: dict[str, np.ndarray] = {}
+    a_xi = np.full((n_mu, xi_bins), np.nan)
+    n_xi = np.zeros(n_mu, np.int64)
+
+    def excluded(name):
+        if name not in n_excluded:
+            n_excluded[name] = np.zeros(n_mu, np.int64)
+        return n_excluded[name]
+
+    for name in status_order:
+        excluded(name)
+
+    for m, mu in enumerate(mus):
+        pooled = {q: [] for q in QUANTITIES}
+        xi_values = []
+        for ds in groups[mu]:
+            names = _status_names(ds)
+            ok = names == "ok"
+            stable = np.asarray(ds["mechanically_stable"].values) == 1
+            include = ok & stable
+            n_packings[m] += len(names)
+            n_included[m] += int(include.sum())
+            n_unstable[m] += int((ok & ~stable).sum())
+            for name in np.unique(names[~ok]):
+                excluded(str(name))[m] += int(np.sum(names == name))
+            values = _per_packing(ds, n_particles)
+            for q in QUANTITIES:
+                pooled[q].append(values[q][include])
+            if "contact" in ds.dims and ds.sizes["contact"] > 0 and "xi" in ds.variables:
+                # contact_packing is the positional packing index k of the file
+                cp = np.asarray(ds["contact_packing"].values)
+                keep = np.isin(cp, np.flatnonzero(include))
+                xi_values.append(np.asarray(ds["xi"].values, dtype=np.float64)[keep])
+        for q in QUANTITIES:
+            out[q][0][m], out[q][1][m] = _mean_sem(np.concatenate(pooled[q]))
+        xi_all = np.concatenate(xi_values) if xi_values else np.zeros(0)
+        n_xi[m] = int(np.isfinite(xi_all).sum())
+        a_xi[m] = cumulative_xi(xi_all, xi_bins)
+
+    count = {"units": "1"}
+    data_vars = {
+        "n_packings": (("mu",), n_packings, {"long_name": "packings read", **count}),
+        "n_included": (("mu",), n_included, {
+            "long_name": "packings included: status ok and mechanically stable", **count}),
+    }
+    for name, values in n_excluded.items():
+        data_vars[f"n_excluded_{name}"] = (("mu",), values, {
+            "long_name": f"packings excluded for protocol status {name}", **count})
+    data_vars["n_excluded_unstable"] = (("mu",), n_unstable, {
+        "long_name": "packings excluded as not mechanically stable (status ok)", **count})
+    for q in QUANTITIES:
+        mean, sem = out[q]
+        data_vars[f"{q}_mean"] = (("mu",), mean, {
+            "long_name": f"mean over included packings of the {_LONG_NAMES[q]}", "units": "1"})
+        data_vars[f"{q}_sem"] = (("mu",), sem, {
+            "long_name": f"standard error (std ddof=1 / sqrt n) of the {_LONG_NAMES[q]}",
+            "units": "1", "comment": "NaN when fewer than two included packings"})
+    data_vars["A_xi"] = (("mu", "xi"), a_xi, {
+        "long_name": "cumulative mobilization distribution A(xi) = fraction of contacts with "
+                     "mobilization below the bin's upper edge (last bin: every xi >= 1)",
+        "units": "1"})
+    data_vars["n_xi_contacts"] = (("mu",), n_xi, {
+        "long_name": "contacts of included packings with a finite xi (used in A_xi)", **count})
+
+    coords = {
+        "mu": ("mu", np.asarray(mus, dtype=np.float64), {
+            "long_name": "friction coefficient mu (CS), mu_eff (GA), 0 (frictionless)",
+            "units": "1"}),
+        "xi": ("xi", edges, {"long_name": "upper edge of the mobilization bin "
+                                         "(the last bin holds every xi >= 1)", "units": "1"}),
+    }
+    ds_out = xr.Dataset(data_vars, coords=coords)
+
+    hashes = [str(ds.attrs.get("config_hash", "")) for ds in datasets]
+    inputs = [f"mu={float(ds.attrs['mu']):g},seed={ds.attrs.get('seed', '')}"
+              for ds in datasets]
+    stamp = datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
+    attrs = {
+        "title": f"fricjam aggregate: {model} N={n_particles} Na={na}",
+        "Conventions": "CF-1.10",
+        "fricjam_schema": 1,
+        "stage": "aggregate",
+        "model": model,
+        "N": n_particles,
+        "Na": na,
+        "fricjam_version": __version__,
+        "config_hash": " ".join(hashes),
+        "inputs": " ".join(inputs),
+        "n_inputs": len(datasets),
+        "xi_bins": xi_bins,
+        "xi_split": split_values.pop() if split_values else 0.5,
+        "inclusion": "status ok (flag 0) and mechanically_stable == 1",
+        "history": f"{stamp}: fricjam.aggregate.aggregate ({len(datasets)} inputs)",
+    }
+    for name in ("rattler_rule", "eigen_tolerance"):
+        values = {str(ds.attrs[name]) for ds in datasets if name in ds.attrs}
+        if len(values) == 1:
+            attrs[name] = datasets[0].attrs[name]
+    ds_out.attrs.update(attrs)
+    return ds_out
+
+
+def write_aggregate(path, ds) -> None:
+    """Write an aggregate dataset to ``path`` atomically (``fricjam.io.write_dataset``)."""
+    from .io import write_dataset
+
+    write_dataset(path, ds)

@@ -1,0 +1,190 @@
+"""Contact statistics of packings (MODEL.md, 'Rattlers, contacts, mobilization';
+``fricjam contacts``).
+
+``contact_dataset(packing_ds, stability_ds)`` analyses every packing with
+``analysis.ContactSummary`` under the rattler rule recorded in the stability file and checks
+that its rattlers are exactly the file's ``rattler`` mask, so both stages agree on ``N'``.
+Only contacts between two non-rattlers are kept.
+
+Output dataset: every attribute of the packing file, ``stage = 'contacts'``, ``xi_split``,
+``rattler_rule`` and a new ``history`` line followed by the stability file's history
+(which ends with the packing file's). Per packing: ``status``,
+``mechanically_stable`` (from the stability file), ``phi``, ``n_pp``, ``z_pp``,
+``n_rattlers``, ``n_nonrattlers``, ``n_caa``, ``nu``, ``n_single``, ``n_double``,
+``n_triple``, ``n_low`` (``xi < xi_split``), ``n_high`` (``xi >= xi_split``), ``n_sliding``.
+A packing whose coordinates are not finite gets ``-1`` counts, NaN ``z_pp`` and ``nu`` and
+no contacts. Flat ``contact`` dimension, ordered by packing then bond (``i < j``):
+``contact_packing``, ``contact_i``, ``contact_j``, ``f_n``, ``f_t``, ``xi`` (NaN for
+frictionless disks), ``n_asperity_contacts`` and ``sliding`` (int8; CS only can be 1).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+STAGE = "contacts"
+#: Attributes that must agree between a packing file and its stability file.
+MATCH_KEYS = ("model", "N", "Na", "mu", "seed", "packings", "config_hash")
+
+COUNTS = ("n_pp", "n_rattlers", "n_nonrattlers", "n_caa", "n_single", "n_double", "n_triple",
+          "n_low", "n_high", "n_sliding")
+
+PER_PACKING = {
+    "phi": {"long_name": "packing fraction (exact particle areas)", "units": "1"},
+    "n_pp": {"long_name": "contacting pairs among non-rattlers Npp", "units": "1"},
+    "z_pp": {"long_name": "interparticle contact number z_pp = 2 Npp / N'", "units": "1"},
+    "n_rattlers": {"long_name": "number of rattlers Nr", "units": "1"},
+    "n_nonrattlers": {"long_name": "number of non-rattlers N'", "units": "1"},
+    "n_caa": {"long_name": "asperity-level contacts among non-rattlers Ncaa (ga; Npp for "
+                           "smooth disks)", "units": "1"},
+    "nu": {"long_name": "isostaticity parameter: ga ((Ncaa + 1)/3 + Nr)/N, frictionless "
+                        "((Npp + 1)/2 + Nr)/N, NaN for cs", "units": "1"},
+    "n_single": {"long_name": "pairs with 1 asperity-level contact", "units": "1"},
+    "n_double": {"long_name": "pairs with 2 asperity-level contacts", "units": "1"},
+    "n_triple": {"long_name": "pairs with 3 or more asperity-level contacts", "units": "1"},
+    "n_low": {"long_name": "contacts with xi < xi_split", "units": "1"},
+    "n_high": {"long_name": "contacts with xi >= xi_split", "units": "1"},
+    "n_sliding": {"long_name": "cs contacts at the Coulomb limit", "units": "1"},
+}
+
+PER_CONTACT = {
+    "contact_packing": {"long_name": "packing index of the contact", "units": "1"},
+    "contact_i": {"long_name": "first disk of the contact (i < j)", "units": "1"},
+    "contact_j": {"long_name": "second disk of the contact", "units": "1"},
+    "f_n": {"long_name": "normal force F.n on j from i, n the unit vector from i to j "
+                         "(positive: repulsion)", "units": "1", "reduced_units": "eps L-1"},
+    "f_t": {"long_name": "tangential force F.t on j from i, t = (-n_y, n_x)", "units": "1",
+            "reduced_units": "eps L-1"},
+    "xi": {"long_name": "mobilization |f_t| / (mu f_n) (mu_eff for ga); NaN for frictionless",
+           "units": "1"},
+    "n_asperity_contacts": {"long_name": "asperity-level interactions of the pair (1 for "
+                                         "smooth disks)", "units": "1"},
+    "sliding": {"long_name": "cs contact at the Coulomb limit (1) or not (0)", "units": "1"},
+}
+
+
+def stability_mismatch(packing_ds, stability_ds) -> str | None:
+    """Why ``stability_ds`` does not belong to ``packing_ds`` (None when it does)."""
+    stage = str(stability_ds.attrs.get("stage", "packing"))
+    if stage != "stability":
+        return f"it is a {stage} file, not a stability file"
+    if "rattler" not in stability_ds:
+        return "it has no rattler variable"
+    for key in MATCH_KEYS:
+        if key == "packings":
+            a, b = packing_ds.sizes["packing"], stability_ds.sizes["packing"]
+        else:
+            a, b = packing_ds.attrs.get(key), stability_ds.attrs.get(key)
+            if a is None and b is None:
+                continue
+        if _differ(a, b):
+            return f"{key} differs: {b} in the stability file, {a} in the packing file"
+    if stability_ds.sizes.get("particle") != packing_ds.sizes["particle"]:
+        return "particle count differs"
+    if not np.array_equal(np.asarray(stability_ds["status"].values),
+                          np.asarray(packing_ds["status"].values)):
+        return "status differs"
+    return None
+
+
+def _differ(a, b) -> bool:
+    if a is None or b is None:
+        return True
+    try:
+        return not float(a) == float(b)
+    except (TypeError, ValueError):
+        return str(a) != str(b)
+
+
+def contact_dataset(packing_ds, stability_ds, xi_split: float = 0.5, *,
+                    command: str | None = None):
+    """The contacts dataset of a packing file and its stability file (module docstring)."""
+    import xarray as xr
+
+    from . import io
+    from .analysis import ContactSummary
+    from .stability import _finite_state, packing_offset
+
+    xi_split = float(xi_split)
+    if not (math.isfinite(xi_split) and xi_split > 0):
+        raise ValueError(f"xi_split must be a positive finite number, got {xi_split!r}")
+    stage = str(packing_ds.attrs.get("stage", "packing"))
+    if stage != "packing":
+        raise ValueError(f"the packing dataset is a {stage} file, not a packing file")
+    why = stability_mismatch(packing_ds, stability_ds)
+    if why is not None:
+        raise ValueError(f"the stability dataset does not belong to the packing dataset: {why}")
+    model = str(packing_ds.attrs["model"])
+    rule = str(stability_ds.attrs.get("rattler_rule", "constraints"))
+    count = packing_ds.sizes["packing"]
+    stored = np.asarray(stability_ds["rattler"].values).astype(bool)
+
+    counts = {name: np.full(count, -1, np.int32) for name in COUNTS}
+    z_pp = np.full(count, math.nan)
+    nu = np.full(count, math.nan)
+    columns = {name: [] for name in PER_CONTACT}
+    for k in range(count):
+        state = io.packing_state(packing_ds, k)
+        if not _finite_state(state):
+            continue
+        summary = ContactSummary().compute(model, state, rule=rule,
+                                           offset=packing_offset(packing_ds, k))
+        if not np.array_equal(summary.rattlers, stored[k]):
+            raise ValueError(f"packing {k}: the rattlers of the stability dataset differ from "
+                             f"those found now under rule {rule!r}")
+        bonds = summary.bonds.select(summary.nonrattler_bonds)
+        for name in COUNTS:
+            if name not in ("n_low", "n_high"):
+                counts[name][k] = getattr(summary, name)
+        counts["n_low"][k] = int(np.sum(bonds.xi < xi_split))
+        counts["n_high"][k] = int(np.sum(bonds.xi >= xi_split))
+        z_pp[k] = summary.z_pp
+        nu[k] = summary.nu
+        columns["contact_packing"].append(np.full(len(bonds), k, np.int32))
+        columns["contact_i"].append(bonds.i.astype(np.int32))
+        columns["contact_j"].append(bonds.j.astype(np.int32))
+        columns["f_n"].append(bonds.f_n)
+        columns["f_t"].append(bonds.f_t)
+        columns["xi"].append(bonds.xi)
+        columns["n_asperity_contacts"].append(bonds.n_asperity_contacts.astype(np.int32))
+        columns["sliding"].append(bonds.sliding.astype(np.int8))
+
+    dtypes = {"contact_packing": np.int32, "contact_i": np.int32, "contact_j": np.int32,
+              "n_asperity_contacts": np.int32, "sliding": np.int8}
+    status = packing_ds["status"]
+    stable = stability_ds["mechanically_stable"]
+    data_vars = {
+        "status": (("packing",), np.asarray(status.values), dict(status.attrs)),
+        "mechanically_stable": (("packing",), np.asarray(stable.values, np.int8),
+                                dict(stable.attrs)),
+        "phi": (("packing",), np.asarray(packing_ds["phi"].values, float), PER_PACKING["phi"]),
+    }
+    for name in ("n_pp", "z_pp", "n_rattlers", "n_nonrattlers", "n_caa", "nu", "n_single",
+                 "n_double", "n_triple", "n_low", "n_high", "n_sliding"):
+        values = {"z_pp": z_pp, "nu": nu}.get(name)
+        if values is None:
+            values = counts[name]
+        data_vars[name] = (("packing",), values, PER_PACKING[name])
+    for name, parts in columns.items():
+        dtype = dtypes.get(name, np.float64)
+        values = np.concatenate(parts).astype(dtype) if parts else np.zeros(0, dtype)
+        data_vars[name] = (("contact",), values, PER_CONTACT[name])
+    ds = xr.Dataset(data_vars, coords={"packing": packing_ds["packing"]})
+    attrs = dict(packing_ds.attrs)
+    # the stability file's history already ends with the packing file's
+    previous = str(stability_ds.attrs.get("history", "") or attrs.get("history", "") or "")
+    line = io._history_line(command or f"fricjam.contacts_stage.contact_dataset("
+                                       f"xi_split={xi_split!r})")
+    attrs.update({
+        "title": f"fricjam {model} packings: contacts and mobilization",
+        "stage": STAGE,
+        "xi_split": xi_split,
+        "rattler_rule": rule,
+        "contact_layout": "flat: entry c is the contact of packing contact_packing[c] between "
+                          "non-rattlers contact_i[c] < contact_j[c]",
+        "history": line + ("\n" + previous if previous else ""),
+    })
+    ds.attrs.update(attrs)
+    return ds

@@ -1,0 +1,102 @@
+"""Figures 2, 3, 4 of the paper from aggregate datasets (``fricjam.aggregate``).
+
+``make_figure(name, aggregate_datasets, output_path)`` picks the datasets it needs by their
+``model``, ``N``, ``Na`` attributes, draws the figure (``fig2``, ``fig3``, ``fig4`` modules)
+and writes it atomically (``fricjam.io.atomic_write``); the format follows the suffix of
+``output_path`` (pdf by default). Every figure needs at least one GA and one CS aggregate; a
+frictionless aggregate (``mu = 0``) is optional and drawn as a horizontal reference line
+(the ``mu -> 0`` limit) where the paper has one. matplotlib is imported only here, lazily,
+with the Agg canvas.
+"""
+
+from __future__ import annotations
+
+import os
+from typing import Sequence
+
+FIGURES = ("fig2", "fig3", "fig4")
+#: Models each figure cannot do without.
+REQUIRED_MODELS = {"fig2": ("ga", "cs"), "fig3": ("ga", "cs"), "fig4": ("ga", "cs")}
+#: Preferred asperity number of the main (largest N) GA curves (paper: N = 48, Na = 16).
+MAIN_NA = 16
+
+
+def key_of(ds) -> tuple[str, int, int]:
+    """``(model, N, Na)`` of an aggregate dataset."""
+    try:
+        return str(ds.attrs["model"]), int(ds.attrs["N"]), int(ds.attrs["Na"])
+    except KeyError as err:
+        raise ValueError(f"aggregate dataset lacks the attribute {err.args[0]!r} "
+                         "(is it an aggregate file?)") from None
+
+
+class Selection:
+    """Aggregate datasets by model, checked for duplicates."""
+
+    def __init__(self, datasets: Sequence):
+        self.by_key = {}
+        for ds in datasets:
+            key = key_of(ds)
+            if key in self.by_key:
+                raise ValueError(f"two aggregate datasets for model={key[0]}, N={key[1]}, "
+                                 f"Na={key[2]}")
+            if "mu" not in ds.coords and "mu" not in ds.variables:
+                raise ValueError(f"aggregate dataset {key} has no mu coordinate")
+            self.by_key[key] = ds
+
+    def model(self, model: str) -> list:
+        """Datasets of ``model`` sorted by ``(N, Na)``."""
+        return [self.by_key[k] for k in sorted(k for k in self.by_key if k[0] == model)]
+
+    def require(self, figure: str, models: Sequence[str]) -> None:
+        missing = [m for m in models if not self.model(m)]
+        if missing:
+            have = ", ".join(f"{m} N={n} Na={a}" for m, n, a in sorted(self.by_key)) or "none"
+            raise ValueError(f"{figure} needs aggregate datasets of model(s) "
+                             f"{', '.join(missing)} (given: {have})")
+
+    def main(self, model: str):
+        """The largest-N dataset of ``model`` (GA: ``Na = 16`` when present, else the
+        smallest Na at that N); None when there is none."""
+        items = self.model(model)
+        if not items:
+            return None
+        n_max = max(int(ds.attrs["N"]) for ds in items)
+        at_n = [ds for ds in items if int(ds.attrs["N"]) == n_max]
+        for ds in at_n:
+            if int(ds.attrs["Na"]) == MAIN_NA:
+                return ds
+        return min(at_n, key=lambda ds: int(ds.attrs["Na"]))
+
+    def frictionless(self, n: int | None = None):
+        """The frictionless dataset at ``N = n`` if present, else the largest N; or None."""
+        items = self.model("frictionless")
+        if not items:
+            return None
+        for ds in items:
+            if n is not None and int(ds.attrs["N"]) == int(n):
+                return ds
+        return items[-1]
+
+
+def make_figure(name: str, aggregate_datasets: Sequence, output_path) -> None:
+    """Draw figure ``name`` (fig2, fig3 or fig4) from aggregate datasets into
+    ``output_path``. Raises ``ValueError`` for an unknown name or a missing dataset."""
+    if name not in FIGURES:
+        raise ValueError(f"unknown figure {name!r}: choose one of {', '.join(FIGURES)}")
+    datasets = list(aggregate_datasets)
+    if not datasets:
+        raise ValueError(f"{name} needs aggregate datasets, none given")
+    selection = Selection(datasets)
+    selection.require(name, REQUIRED_MODELS[name])
+
+    from importlib import import_module
+
+    from ..io import atomic_write
+    from .style import style_context
+
+    module = import_module(f".{name}", __name__)
+    suffix = os.path.splitext(os.fspath(output_path))[1].lstrip(".").lower() or "pdf"
+    with style_context():
+        fig = module.draw(selection)
+        atomic_write(output_path, lambda tmp: fig.savefig(tmp, format=suffix))

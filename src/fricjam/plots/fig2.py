@@ -1,0 +1,75 @@
+"""Fig. 2: packing fraction and contact number versus friction.
+
+Top: ``<phi_J>`` versus ``mu`` (CS) / ``mu_eff`` (GA) at the largest N (GA: N = 48, Na = 16
+when present); lower-left inset: ``<phi_J>`` for every other (N, Na) of GA and CS (markers of
+the Fig. 4 caption, GA filled, CS open; the main curves are repeated there for reference;
+one legend of those markers right of the panels). Bottom: ``<z_pp>``
+the same way, with a lower-left inset of the other (N, Na) and an upper-right inset of the
+rattler fraction ``Nr/N`` of the main curves. The frictionless aggregate (mu = 0) is a black
+dotted line (the mu -> 0 limit), with its standard error as a grey band.
+"""
+
+from __future__ import annotations
+
+from . import style
+
+
+def _main_curves(ax, selection, name, main):
+    for model in ("cs", "ga"):
+        ds = main[model]
+        style.errorbar(ax, ds, name, label=style.size_label(ds))
+    fl = selection.frictionless(int(main["ga"].attrs["N"]))
+    if fl is not None:
+        style.reference_line(ax, fl, name, label=f"frictionless $N={int(fl.attrs['N'])}$")
+
+
+def _size_inset(ax, selection, name, main, bounds):
+    """Inset of ``name`` for every (N, Na) (same quantity as the main panel, so no y label);
+    None when there is no other (N, Na)."""
+    others = [ds for model in ("cs", "ga") for ds in selection.model(model)
+              if ds is not main[model]]
+    if not others:
+        return None
+    sub = style.inset(ax, bounds)
+    for model in ("cs", "ga"):
+        for ds in selection.model(model):
+            style.errorbar(sub, ds, name, label=style.size_label(ds), markersize=3,
+                           linewidth=0.8, fill=(model == "ga"))
+    fl = selection.frictionless(int(main["ga"].attrs["N"]))
+    if fl is not None:
+        style.reference_line(sub, fl, name, label=None, band=False)
+    style.log_mu_axis(sub, label=False)
+    return sub
+
+
+def draw(selection):
+    main = {model: selection.main(model) for model in ("cs", "ga")}
+    fig = style.new_figure(5.2, 6.4)
+    top, bottom = fig.subplots(2, 1, sharex=True)
+    fig.subplots_adjust(left=0.15, right=0.68, top=0.97, bottom=0.08, hspace=0.06)
+
+    _main_curves(top, selection, "phi", main)
+    style.log_mu_axis(top, label=False)
+    top.set_ylabel(style.SYMBOLS["phi"])
+    top.legend(loc="upper right")
+    size_inset = _size_inset(top, selection, "phi", main, [0.2, 0.08, 0.4, 0.4])
+
+    _main_curves(bottom, selection, "z_pp", main)
+    style.log_mu_axis(bottom)
+    bottom.set_ylabel(style.SYMBOLS["z_pp"])
+    _size_inset(bottom, selection, "z_pp", main, [0.2, 0.08, 0.4, 0.4])
+
+    sub = style.inset(bottom, [0.62, 0.58, 0.35, 0.38])
+    for model in ("cs", "ga"):
+        style.errorbar(sub, main[model], "rattler_fraction", markersize=3, linewidth=0.8)
+    fl = selection.frictionless(int(main["ga"].attrs["N"]))
+    if fl is not None:
+        style.reference_line(sub, fl, "rattler_fraction", label=None, band=False)
+    style.log_mu_axis(sub, label=False)
+    sub.set_ylabel(style.SYMBOLS["rattler_fraction"], labelpad=1)
+
+    if size_inset is not None:  # one legend of the (N, Na) markers of both insets
+        handles, labels = size_inset.get_legend_handles_labels()
+        fig.legend(handles, labels, loc="center left", bbox_to_anchor=(0.69, 0.5),
+                   title="insets: (N, Na)", title_fontsize=7, fontsize=6)
+    return fig

@@ -1,0 +1,279 @@
+"""Mechanical stability of packings (MODEL.md, 'Mechanical stability'; ``fricjam validate``).
+
+``validate_packings(packing_ds)`` rebuilds every packing of a schema-v1 packing dataset
+(``io.packing_state``), finds its rattlers (``analysis.ContactSummary``: the chosen rule and
+the paper's literal rule, for comparison) and checks that the non-rattlers are held:
+
+- GA: the dynamical matrix ``M = d2V/dq dq`` over the ``3N'`` generalized coordinates
+  ``(x, y, s theta)`` of the non-rattlers (``models.ga.hessian``, unit masses); its
+  eigenvalues come from ``numpy.linalg.eigvalsh``. A mode is *positive* when its eigenvalue
+  exceeds ``eigen_tolerance * max eigenvalue``. Stable iff exactly ``3N' - 2`` are positive
+  (the 2 zero modes are the global translations of the periodic box).
+- frictionless: the same with ``models.disks.hessian`` over the ``2N'`` translations,
+  stable iff exactly ``2N' - 2`` positive modes.
+- CS: no Hessian (``n_modes = 0``; the tangential springs make the state path dependent).
+  The net generalized forces at the stored state with the stored history, held fixed
+  (``models.cs.energy_forces(..., update=False)`` on a copy of ``ut``), give
+  ``force_residual = max |F_i|`` and ``torque_residual = max |tau_i / s_i|`` over the
+  non-rattlers, both divided by the mean ``f_n`` of the contacts between non-rattlers.
+  Stable iff both are below ``BALANCE_TOLERANCE`` (attribute ``balance_tolerance``).
+
+A packing whose status is not ``ok`` gets ``mechanically_stable = 0`` and NaN mode numbers
+and residuals; its rattlers are still found when its coordinates are finite (``-1`` counts
+and no rattlers otherwise). A packing with no non-rattler is not stable.
+
+Output dataset (dims ``packing``, ``particle``): every attribute of the packing file, plus
+``stage = 'stability'``, ``rattler_rule``, ``eigen_tolerance``, ``balance_tolerance`` and a
+new ``history`` line (first, as ``fricjam.io`` writes it). Variables: see ``VARIABLES``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+#: CS force and torque balance threshold (relative to the mean contact normal force).
+BALANCE_TOLERANCE = 1e-3
+#: Default relative eigenvalue tolerance: positive means ``> tol * max eigenvalue``.
+EIGEN_TOLERANCE = 1e-12
+STAGE = "stability"
+
+VARIABLES = {
+    "rattler": {"long_name": "rattler under the rattler_rule attribute (1 rattler, 0 not)",
+                "units": "1"},
+    "rattler_paper": {"long_name": "rattler under the paper's literal rule (fewer than 3 "
+                                   "interparticle contacts, applied once)", "units": "1"},
+    "n_rattlers": {"long_name": "number of rattlers Nr (rattler_rule); -1 when the state is "
+                                "not finite", "units": "1"},
+    "n_rattlers_paper": {"long_name": "number of rattlers under the paper's literal rule; -1 "
+                                      "when the state is not finite", "units": "1"},
+    "n_nonrattlers": {"long_name": "number of non-rattlers N'; -1 when the state is not finite",
+                      "units": "1"},
+    "n_modes": {"long_name": "size of the dynamical matrix (3N' ga, 2N' frictionless, 0 cs); "
+                             "NaN when not evaluated", "units": "1"},
+    "n_positive_modes": {"long_name": "eigenvalues > eigen_tolerance * max eigenvalue; NaN "
+                                      "when not evaluated", "units": "1"},
+    "n_expected_positive": {"long_name": "positive modes of a stable packing (3N'-2 ga, "
+                                         "2N'-2 frictionless); NaN for cs", "units": "1"},
+    "min_positive_eigenvalue": {"long_name": "smallest positive eigenvalue of the dynamical "
+                                             "matrix", "units": "1", "reduced_units": "eps L-2"},
+    "max_eigenvalue": {"long_name": "largest eigenvalue of the dynamical matrix", "units": "1",
+                       "reduced_units": "eps L-2"},
+    "mechanically_stable": {"long_name": "mechanically stable (1) or not (0)", "units": "1",
+                            "flag_values": np.array([0, 1], np.int8),
+                            "flag_meanings": "not_stable stable"},
+    "force_residual": {"long_name": "cs: largest |net force| over non-rattlers / mean contact "
+                                    "f_n; NaN otherwise", "units": "1"},
+    "torque_residual": {"long_name": "cs: largest |net torque / s| over non-rattlers / mean "
+                                     "contact f_n; NaN otherwise", "units": "1"},
+}
+
+
+def packing_offset(packing_ds, k: int) -> float:
+    """Lees-Edwards offset of packing ``k``: ``shear_strain * box_length`` (0 for quenches)."""
+    if "shear_strain" not in packing_ds:
+        return 0.0
+    return float(packing_ds["shear_strain"].values[k]) * float(packing_ds.attrs["box_length"])
+
+
+def _finite_state(state) -> bool:
+    arrays = [state.x, state.y, state.theta, state.outer_radius]
+    if state.ut is not None:
+        arrays.append(state.ut)
+    return all(np.all(np.isfinite(a)) for a in arrays)
+
+
+def dynamical_matrix(model: str, state, rattler, offset: float = 0.0) -> np.ndarray:
+    """Dense dynamical matrix over the non-rattlers (``rattler`` False) of a packing state.
+
+    GA: rows ``3*index + (x, y, u = s theta)``; frictionless: ``2*index + (x, y)``, with
+    ``index`` numbering the non-rattlers ``0..N'-1`` in particle order.
+    """
+    from .geometry import candidate_pairs, wrap_positions
+    from .models import disks, ga
+
+    rattler = np.asarray(rattler, dtype=bool)
+    index = np.full(len(rattler), -1, dtype=np.int64)
+    index[~rattler] = np.arange(int((~rattler).sum()), dtype=np.int64)
+    x = np.array(state.x, dtype=float)
+    y = np.array(state.y, dtype=float)
+    s = np.ascontiguousarray(state.outer_radius, dtype=float)
+    box = float(state.box_length)
+    wrap_positions(x, y, box, offset)
+    pi, pj = candidate_pairs(x, y, s, box, offset, 0.0)
+    if model == "ga":
+        th = np.ascontiguousarray(state.theta, dtype=float)
+        rim = np.ascontiguousarray(state.rim_radius, dtype=float)
+        asp = np.ascontiguousarray(state.asperity_radius, dtype=float)
+        nasp = np.ascontiguousarray(state.n_asperities, dtype=np.int64)
+        buf = ga.scratch_buffer(nasp)
+        return ga.hessian(x, y, th, s, rim, asp, nasp, box, offset, pi, pj, index, buf)
+    if model == "frictionless":
+        return disks.hessian(x, y, s, box, offset, pi, pj, index)
+    raise ValueError(f"no dynamical matrix for model {model!r}")
+
+
+def count_modes(hess: np.ndarray, eigen_tolerance: float = EIGEN_TOLERANCE) -> dict:
+    """Eigenvalue counts of a symmetric matrix: ``n_modes``, ``n_positive_modes``,
+    ``min_positive_eigenvalue``, ``max_eigenvalue`` (positive: ``> tol * max eigenvalue``)."""
+    n = hess.shape[0]
+    if n == 0:
+        return {"n_modes": 0, "n_positive_modes": 0, "min_positive_eigenvalue": math.nan,
+                "max_eigenvalue": math.nan}
+    eig = np.linalg.eigvalsh(hess)
+    top = float(eig[-1])
+    positive = eig[eig > eigen_tolerance * top] if top > 0 else eig[:0]
+    return {"n_modes": n, "n_positive_modes": int(positive.size),
+            "min_positive_eigenvalue": float(positive[0]) if positive.size else math.nan,
+            "max_eigenvalue": top}
+
+
+def balance_residuals(state, rattler, bonds=None, offset: float = 0.0) -> tuple[float, float]:
+    """CS ``(force_residual, torque_residual)`` of the non-rattlers (module docstring).
+
+    The history ``state.ut`` is held fixed (a copy is passed with ``update=False``).
+    ``bonds``: the packing's ``BondTable`` (computed when None), for the mean ``f_n``.
+    """
+    from .analysis import contact_bonds
+    from .geometry import candidate_pairs, wrap_positions
+    from .models import cs
+
+    rattler = np.asarray(rattler, dtype=bool)
+    if bonds is None:
+        bonds = contact_bonds("cs", state, offset=offset)
+    kept = ~(rattler[bonds.i] | rattler[bonds.j])
+    if not kept.any() or rattler.all():
+        return math.nan, math.nan
+    scale = float(np.mean(np.abs(bonds.f_n[kept])))
+    n = state.n
+    x = np.array(state.x, dtype=float)
+    y = np.array(state.y, dtype=float)
+    s = np.ascontiguousarray(state.outer_radius, dtype=float)
+    box = float(state.box_length)
+    wrap_positions(x, y, box, offset)
+    pi, pj = candidate_pairs(x, y, s, box, offset, 0.0)
+    ut = np.array(state.ut, dtype=float)
+    fx, fy, fu = np.zeros(n), np.zeros(n), np.zeros(n)
+    zero = np.zeros(n)
+    cs.energy_forces(x, y, s, box, offset, pi, pj, ut, float(state.kt_ratio), float(state.mu),
+                     fx, fy, fu, zero, zero, zero, False)
+    held = ~rattler
+    force = float(np.max(np.hypot(fx[held], fy[held])))
+    torque = float(np.max(np.abs(fu[held])))
+    if not scale > 0:
+        return math.inf, math.inf
+    return force / scale, torque / scale
+
+
+def _check_packing_ds(packing_ds) -> str:
+    for key in ("model", "N", "mu", "box_length"):
+        if key not in packing_ds.attrs:
+            raise ValueError(f"the packing dataset has no {key!r} attribute")
+    stage = str(packing_ds.attrs.get("stage", "packing"))
+    if stage != "packing":
+        raise ValueError(f"the dataset is a {stage} file, not a packing file")
+    model = str(packing_ds.attrs["model"])
+    if model not in ("ga", "frictionless", "cs"):
+        raise ValueError(f"unknown model {model!r}")
+    return model
+
+
+def validate_packings(packing_ds, rattler_rule: str = "constraints",
+                      eigen_tolerance: float = EIGEN_TOLERANCE, *, command: str | None = None):
+    """The stability dataset of a packing dataset (module docstring).
+
+    ``rattler_rule``: ``constraints`` (default; the model's iterated constraint count) or
+    ``paper``; ``eigen_tolerance``: relative threshold of a positive eigenvalue, in (0, 1).
+    ``command`` goes into the new ``history`` line.
+    """
+    import xarray as xr
+
+    from . import io
+    from .analysis import ContactSummary
+    from .analysis.rattlers import RULES
+
+    if rattler_rule not in RULES:
+        raise ValueError(f"rattler_rule must be one of {RULES}, got {rattler_rule!r}")
+    eigen_tolerance = float(eigen_tolerance)
+    if not (0 < eigen_tolerance < 1):
+        raise ValueError(f"eigen_tolerance must lie in (0, 1), got {eigen_tolerance!r}")
+    model = _check_packing_ds(packing_ds)
+    count = packing_ds.sizes["packing"]
+    n = packing_ds.sizes["particle"]
+    statuses = io.status_names(packing_ds)
+
+    rattler = np.zeros((count, n), np.int8)
+    rattler_paper = np.zeros((count, n), np.int8)
+    ints = {name: np.full(count, -1, np.int32)
+            for name in ("n_rattlers", "n_rattlers_paper", "n_nonrattlers")}
+    floats = {name: np.full(count, math.nan)
+              for name in ("n_modes", "n_positive_modes", "n_expected_positive",
+                           "min_positive_eigenvalue", "max_eigenvalue", "force_residual",
+                           "torque_residual")}
+    stable = np.zeros(count, np.int8)
+
+    for k in range(count):
+        state = io.packing_state(packing_ds, k)
+        if not _finite_state(state):
+            continue
+        offset = packing_offset(packing_ds, k)
+        summary = ContactSummary().compute(model, state, rule=rattler_rule, offset=offset)
+        mask = summary.rattlers
+        rattler[k] = mask
+        rattler_paper[k] = summary.rattlers_paper
+        ints["n_rattlers"][k] = summary.n_rattlers
+        ints["n_rattlers_paper"][k] = summary.n_rattlers_paper
+        ints["n_nonrattlers"][k] = summary.n_nonrattlers
+        if statuses[k] != "ok":
+            continue
+        kept = summary.n_nonrattlers
+        if model == "cs":
+            floats["n_modes"][k] = 0
+            force, torque = balance_residuals(state, mask, summary.bonds, offset)
+            floats["force_residual"][k] = force
+            floats["torque_residual"][k] = torque
+            stable[k] = int(kept > 0 and force < BALANCE_TOLERANCE
+                            and torque < BALANCE_TOLERANCE)
+            continue
+        dofs = 3 if model == "ga" else 2
+        expected = dofs * kept - 2
+        counts = count_modes(dynamical_matrix(model, state, mask, offset), eigen_tolerance)
+        for name, value in counts.items():
+            floats[name][k] = value
+        floats["n_expected_positive"][k] = expected
+        stable[k] = int(kept > 0 and counts["n_positive_modes"] == expected)
+
+    status = packing_ds["status"]
+    data_vars = {"status": (("packing",), np.asarray(status.values), dict(status.attrs))}
+    pp = ("packing", "particle")
+    data_vars["rattler"] = (pp, rattler, VARIABLES["rattler"])
+    data_vars["rattler_paper"] = (pp, rattler_paper, VARIABLES["rattler_paper"])
+    for name, values in ints.items():
+        data_vars[name] = (("packing",), values, VARIABLES[name])
+    for name in ("n_modes", "n_positive_modes", "n_expected_positive",
+                 "min_positive_eigenvalue", "max_eigenvalue"):
+        data_vars[name] = (("packing",), floats[name], VARIABLES[name])
+    data_vars["mechanically_stable"] = (("packing",), stable, VARIABLES["mechanically_stable"])
+    for name in ("force_residual", "torque_residual"):
+        data_vars[name] = (("packing",), floats[name], VARIABLES[name])
+    coords = {"packing": packing_ds["packing"]}
+    ds = xr.Dataset(data_vars, coords=coords)
+    attrs = dict(packing_ds.attrs)
+    previous = str(attrs.get("history", "") or "")
+    line = io._history_line(command or "fricjam.stability.validate_packings("
+                            f"rattler_rule={rattler_rule!r}, eigen_tolerance={eigen_tolerance!r})")
+    attrs.update({
+        "title": f"fricjam {model} packings: rattlers and mechanical stability",
+        "stage": STAGE,
+        "rattler_rule": rattler_rule,
+        "eigen_tolerance": eigen_tolerance,
+        "eigen_tolerance_meaning": "a mode is positive when its eigenvalue > eigen_tolerance "
+                                   "* the largest eigenvalue of the packing",
+        "balance_tolerance": BALANCE_TOLERANCE,
+        "balance_tolerance_meaning": "cs: stable when force_residual and torque_residual are "
+                                     "both below balance_tolerance",
+        "history": line + ("\n" + previous if previous else ""),
+    })
+    ds.attrs.update(attrs)
+    return ds

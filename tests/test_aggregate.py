@@ -1,0 +1,199 @@
+"""Aggregation stage against a direct numpy computation on hand-built contacts datasets."""
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from fricjam.aggregate import aggregate, cumulative_xi, write_aggregate
+
+STATUSES = "ok not_converged max_minimizations max_force_evaluations dphi_underflow"
+
+
+def contacts_ds(model="ga", n=12, na=16, mu=0.1, seed=0, count=5, rng=None,
+                status=None, stable=None, xi_split=0.5, frictionless=False):
+    """A contacts-stage dataset (INTERFACES.md layout) with random but consistent counts."""
+    rng = rng if rng is not None else np.random.default_rng(seed)
+    status = np.zeros(count, np.int8) if status is None else np.asarray(status, np.int8)
+    stable = np.ones(count, np.int8) if stable is None else np.asarray(stable, np.int8)
+    n_r = rng.integers(0, 3, count)
+    n_nr = n - n_r
+    n_pp = rng.integers(14, 20, count)
+    n_single = rng.integers(0, 6, count)
+    n_triple = rng.integers(0, 2, count)
+    n_double = n_pp - n_single - n_triple
+    cp, xi, nasp = [], [], []
+    n_low = np.zeros(count, np.int64)
+    n_high = np.zeros(count, np.int64)
+    for k in range(count):
+        cp.append(np.full(n_pp[k], k))
+        x = np.nan * np.ones(n_pp[k]) if frictionless else rng.uniform(0, 1.2, n_pp[k])
+        x[:2] = [0.5, 1.0] if not frictionless else np.nan  # edge values
+        xi.append(x)
+        n_low[k] = np.sum(x < xi_split)
+        n_high[k] = np.sum(x >= xi_split)
+        nasp.append(np.concatenate([np.ones(n_single[k]), 2 * np.ones(n_double[k]),
+                                    3 * np.ones(n_triple[k])]))
+    cp = np.concatenate(cp)
+    m = len(cp)
+    n_caa = n_single + 2 * n_double + 3 * n_triple
+    ds = xr.Dataset(
+        {
+            "status": ("packing", status, {"flag_values": np.arange(5, dtype=np.int8),
+                                           "flag_meanings": STATUSES}),
+            "mechanically_stable": ("packing", stable),
+            "phi": ("packing", rng.uniform(0.75, 0.84, count)),
+            "n_pp": ("packing", n_pp),
+            "z_pp": ("packing", 2.0 * n_pp / n_nr),
+            "n_rattlers": ("packing", n_r),
+            "n_nonrattlers": ("packing", n_nr),
+            "n_caa": ("packing", n_caa),
+            "nu": ("packing", ((n_caa + 1) / 3 + n_r) / n),
+            "n_single": ("packing", n_single),
+            "n_double": ("packing", n_double),
+            "n_triple": ("packing", n_triple),
+            "n_low": ("packing", n_low),
+            "n_high": ("packing", n_high),
+            "n_sliding": ("packing", np.zeros(count, np.int64)),
+            "contact_packing": ("contact", cp),
+            "contact_i": ("contact", np.zeros(m, np.int64)),
+            "contact_j": ("contact", np.ones(m, np.int64)),
+            "f_n": ("contact", np.ones(m)),
+            "f_t": ("contact", np.concatenate(xi) * mu),
+            "xi": ("contact", np.concatenate(xi)),
+            "n_asperity_contacts": ("contact", np.concatenate(nasp)),
+            "sliding": ("contact", np.zeros(m, np.int8)),
+        },
+        coords={"packing": np.arange(count)},
+        attrs={"model": model, "N": n, "Na": na, "mu": mu, "seed": seed, "xi_split": xi_split,
+               "config_hash": f"hash-{mu:g}-{seed}"},
+    )
+    return ds
+
+
+@pytest.fixture
+def inputs():
+    rng = np.random.default_rng(7)
+    a = contacts_ds(mu=0.1, seed=0, count=4, rng=rng, status=[0, 1, 0, 0])  # one not_converged
+    b = contacts_ds(mu=0.1, seed=1, count=3, rng=rng, stable=[1, 0, 1])  # one unstable
+    c = contacts_ds(mu=1.0, seed=0, count=5, rng=rng, status=[0, 0, 4, 0, 0])
+    d = contacts_ds(mu=1.0, seed=1, count=2, rng=rng)
+    return [c, a, d, b]  # unsorted on purpose
+
+
+def direct(datasets, mu, xi_bins=50):
+    """Straight numpy reference for one mu."""
+    sel = [ds for ds in datasets if float(ds.attrs["mu"]) == mu]
+    rows = {q: [] for q in ("phi", "z_pp", "rf", "nu", "ps", "pd", "pt", "pl", "ph")}
+    xi = []
+    for ds in sel:
+        inc = (ds.status.values == 0) & (ds.mechanically_stable.values == 1)
+        n = ds.attrs["N"]
+        npp = ds.n_pp.values
+        rows["phi"] += list(ds.phi.values[inc])
+        rows["z_pp"] += list(ds.z_pp.values[inc])
+        rows["rf"] += list(ds.n_rattlers.values[inc] / n)
+        rows["nu"] += list(ds.nu.values[inc])
+        rows["ps"] += list(ds.n_single.values[inc] / npp[inc])
+        rows["pd"] += list(ds.n_double.values[inc] / npp[inc])
+        rows["pt"] += list(ds.n_triple.values[inc] / npp[inc])
+        rows["pl"] += list(ds.n_low.values[inc] / npp[inc])
+        rows["ph"] += list(ds.n_high.values[inc] / npp[inc])
+        inc_ids = np.flatnonzero(inc)
+        xi += list(ds.xi.values[np.isin(ds.contact_packing.values, inc_ids)])
+    ref = {}
+    for q, v in rows.items():
+        v = np.array(v)
+        ref[q] = (v.mean(), v.std(ddof=1) / np.sqrt(len(v)))
+    xi = np.array(xi)
+    edges = np.linspace(1 / xi_bins, 1, xi_bins)
+    a = np.array([np.mean(xi < e) for e in edges[:-1]] + [1.0])
+    return ref, a
+
+
+def test_aggregate_matches_direct_numpy(inputs):
+    agg = aggregate(inputs)
+    assert list(agg.mu.values) == [0.1, 1.0]
+    assert agg.attrs["model"] == "ga" and agg.attrs["N"] == 12 and agg.attrs["Na"] == 16
+    names = {"phi": "phi", "z_pp": "z_pp", "rf": "rattler_fraction", "nu": "nu",
+             "ps": "p_single", "pd": "p_double", "pt": "p_triple", "pl": "p_low",
+             "ph": "p_high"}
+    for mu in (0.1, 1.0):
+        ref, a = direct(inputs, mu)
+        row = agg.sel(mu=mu)
+        for short, name in names.items():
+            np.testing.assert_allclose(row[f"{name}_mean"].item(), ref[short][0], rtol=1e-12)
+            np.testing.assert_allclose(row[f"{name}_sem"].item(), ref[short][1], rtol=1e-12)
+        np.testing.assert_allclose(row["A_xi"].values, a, rtol=1e-12)
+    # counts: mu = 0.1 has 7 packings, one not_converged, one unstable
+    r = agg.sel(mu=0.1)
+    assert int(r.n_packings) == 7 and int(r.n_included) == 5
+    assert int(r.n_excluded_not_converged) == 1 and int(r.n_excluded_unstable) == 1
+    assert int(r.n_excluded_dphi_underflow) == 0
+    r = agg.sel(mu=1.0)
+    assert int(r.n_packings) == 7 and int(r.n_included) == 6
+    assert int(r.n_excluded_dphi_underflow) == 1 and int(r.n_excluded_unstable) == 0
+    total = agg.n_included + agg.n_excluded_unstable + sum(
+        agg[v] for v in agg.data_vars if v.startswith("n_excluded_") and v != "n_excluded_unstable")
+    np.testing.assert_array_equal(total.values, agg.n_packings.values)
+    assert "n_excluded_ok" not in agg
+    assert len(agg.attrs["config_hash"].split()) == 4
+
+
+def test_a_xi_last_bin_one_and_monotone(inputs):
+    agg = aggregate(inputs, xi_bins=20)
+    assert agg.sizes["xi"] == 20
+    np.testing.assert_allclose(agg.xi.values, np.linspace(0.05, 1, 20))
+    a = agg.A_xi.values
+    np.testing.assert_array_equal(a[:, -1], 1.0)
+    assert np.all(np.diff(a, axis=1) >= 0)
+    assert np.all((a >= 0) & (a <= 1))
+
+
+def test_cumulative_xi_edges():
+    # xi = 0.5 is high (>= 0.5), so not counted below the edge 0.5; xi >= 1 only in last bin
+    a = cumulative_xi([0.1, 0.5, 1.0, 3.0], xi_bins=2)
+    np.testing.assert_allclose(a, [0.25, 1.0])
+    assert np.all(np.isnan(cumulative_xi([np.nan, np.nan], 4)))
+
+
+def test_frictionless_a_xi_nan_and_single_packing_sem_nan():
+    ds = contacts_ds(model="frictionless", na=0, mu=0.0, count=1, frictionless=True)
+    agg = aggregate([ds])
+    assert np.all(np.isnan(agg.A_xi.values))
+    assert np.isnan(agg.p_low_mean.item()) and np.isnan(agg.p_high_mean.item())
+    assert np.isfinite(agg.phi_mean.item()) and np.isnan(agg.phi_sem.item())
+    assert agg.mu.values.tolist() == [0.0]
+
+
+def test_mixed_inputs_raise():
+    a = contacts_ds(model="ga", n=12, na=16, mu=0.1)
+    with pytest.raises(ValueError, match="one \\(model, N, Na\\)"):
+        aggregate([a, contacts_ds(model="ga", n=12, na=32, mu=1.0)])
+    with pytest.raises(ValueError, match="mix"):
+        aggregate([a, contacts_ds(model="cs", n=12, na=16, mu=1.0)])
+    with pytest.raises(ValueError, match="mix"):
+        aggregate([a, contacts_ds(model="ga", n=24, na=16, mu=1.0)])
+    with pytest.raises(ValueError, match="at least one"):
+        aggregate([])
+    with pytest.raises(ValueError, match="given twice"):
+        aggregate([a, a])
+
+
+def test_write_aggregate_roundtrip(tmp_path, inputs):
+    agg = aggregate(inputs)
+    path = tmp_path / "agg.nc"
+    write_aggregate(path, agg)
+    with xr.open_dataset(path) as back:
+        back = back.load()
+    np.testing.assert_allclose(back.phi_mean.values, agg.phi_mean.values)
+    np.testing.assert_allclose(back.A_xi.values, agg.A_xi.values)
+    assert back.attrs["model"] == "ga" and int(back.attrs["N"]) == 12
+
+
+def test_aggregate_does_not_import_matplotlib():
+    import subprocess
+    import sys
+
+    code = ("import sys, fricjam.aggregate; "
+            "sys.exit(1 if any(m.startswith('matplotlib') for m in sys.modules) else 0)")
+    assert subprocess.run([sys.executable, "-c", code]).returncode == 0

@@ -1,0 +1,167 @@
+"""The validate, contacts, aggregate and figure verbs: round trips and one-line errors."""
+
+import importlib.util
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from fricjam import contacts_stage, io, stability
+from fricjam.cli import main
+
+sys.path.insert(0, os.path.dirname(__file__))
+from test_stability import write_file  # noqa: E402
+
+
+def run(*args):
+    return subprocess.run([sys.executable, "-m", "fricjam", *map(str, args)],
+                          capture_output=True, text=True, timeout=600)
+
+
+def error_of(capsys, *args):
+    """Exit status and the stderr of ``fricjam ARGS`` run in this process."""
+    status = main([str(a) for a in args])
+    return status, capsys.readouterr().err
+
+
+@pytest.fixture(scope="module")
+def tree(tmp_path_factory):
+    """Packing files: ga (seed 0), the same point with another seed, and cs."""
+    d = tmp_path_factory.mktemp("stages")
+    files = {"ga": d / "packings" / "ga.nc", "ga_seed": d / "packings" / "ga_seed.nc",
+             "cs": d / "packings" / "cs.nc"}
+    os.makedirs(d / "packings")
+    write_file(files["ga"], "ga", 8, 0.3, 16, seeds=(0, 1))
+    write_file(files["ga_seed"], "ga", 8, 0.3, 16, seeds=(3, 4), seed_attr=1)
+    write_file(files["cs"], "cs", 8, 0.3, 0, seeds=(0, 1))
+    return d, files
+
+
+@pytest.fixture(scope="module")
+def pipeline(tree):
+    """validate then contacts through the command line (subprocesses)."""
+    d, files = tree
+    st = d / "stability" / "ga.nc"
+    ct = d / "contacts" / "ga.nc"
+    validated = run("validate", files["ga"], "-o", st)
+    counted = run("contacts", files["ga"], st, "--xi-split", "0.4", "-o", ct)
+    return st, ct, validated, counted
+
+
+def test_validate_and_contacts_round_trip(tree, pipeline):
+    _, files = tree
+    st_path, ct_path, validated, counted = pipeline
+    assert validated.returncode == 0, validated.stderr
+    assert "fricjam validate: wrote" in validated.stderr and "mechanically stable" in \
+        validated.stderr
+    assert counted.returncode == 0, counted.stderr
+    packings = io.read_packings(files["ga"])
+    st = io.read_packings(st_path)
+    expected = stability.validate_packings(packings)
+    for name in expected.data_vars:
+        np.testing.assert_array_equal(st[name].values, expected[name].values)
+    assert st.attrs["stage"] == "stability" and st.attrs["rattler_rule"] == "constraints"
+    assert st.attrs["history"].splitlines()[0].endswith(
+        f"fricjam validate {files['ga']} -o {st_path}")
+    assert st.attrs["config_hash"] == packings.attrs["config_hash"]
+    ct = io.read_packings(ct_path)
+    expected = contacts_stage.contact_dataset(packings, expected, xi_split=0.4)
+    assert ct.attrs["xi_split"] == 0.4 and ct.attrs["stage"] == "contacts"
+    for name in expected.data_vars:
+        np.testing.assert_array_equal(ct[name].values, expected[name].values)
+    assert len(ct.attrs["history"].splitlines()) == len(packings.attrs["history"].splitlines()) + 2
+
+
+def test_validate_options(tree, tmp_path, capsys):
+    _, files = tree
+    out = tmp_path / "deep" / "st.nc"
+    status, err = error_of(capsys, "validate", files["cs"], "--rattler-rule", "paper",
+                           "--eigen-tolerance", "1e-10", "-o", out)
+    assert status == 0, err
+    st = io.read_packings(out)
+    assert st.attrs["rattler_rule"] == "paper" and st.attrs["eigen_tolerance"] == 1e-10
+    np.testing.assert_array_equal(st["rattler"].values, st["rattler_paper"].values)
+    assert np.isfinite(st["force_residual"].values).all()
+
+
+@pytest.mark.parametrize("args, message", [
+    (["validate", "{missing}", "-o", "{out}"], "argument PACKINGS: no such file: "),
+    (["validate", "{foreign}", "-o", "{out}"], "argument PACKINGS: "),
+    (["validate", "{st}", "-o", "{out}"], "argument PACKINGS: {st} is a stability file, "
+                                         "not a packing file"),
+    (["validate", "{ga}", "--eigen-tolerance", "0", "-o", "{out}"],
+     "argument --eigen-tolerance: must lie in (0, 1), got 0"),
+    (["validate", "{ga}", "--rattler-rule", "core", "-o", "{out}"], "argument --rattler-rule"),
+    (["validate", "{ga}"], "-o/--output"),
+    (["contacts", "{missing}", "{st}", "-o", "{out}"], "argument PACKINGS: no such file: "),
+    (["contacts", "{ga}", "{missing}", "-o", "{out}"], "argument STABILITY: no such file: "),
+    (["contacts", "{ga}", "{ga}", "-o", "{out}"],
+     "argument STABILITY: {ga} is a packing file, not a stability file"),
+    (["contacts", "{ga_seed}", "{st}", "-o", "{out}"],
+     "argument STABILITY: {st} does not belong to {ga_seed}: seed differs: 0 in the "
+     "stability file, 1 in the packing file"),
+    (["contacts", "{cs}", "{st}", "-o", "{out}"],
+     "argument STABILITY: {st} does not belong to {cs}: model differs"),
+    (["contacts", "{ga}", "{st}", "--xi-split", "nan", "-o", "{out}"],
+     "argument --xi-split: must be a positive finite number"),
+    (["aggregate", "{missing}", "-o", "{out}"], "argument CONTACTS: no such file: "),
+    (["aggregate", "{st}", "-o", "{out}"],
+     "argument CONTACTS: {st} is a stability file, not a contacts file"),
+    (["aggregate", "{ct}", "--xi-bins", "0", "-o", "{out}"],
+     "argument --xi-bins: must be >= 1, got 0"),
+    (["figure", "fig9", "{ct}", "-o", "{out}"], "argument FIGURE: invalid choice: 'fig9'"),
+    (["figure", "fig2", "{missing}", "-o", "{out}"], "argument AGGREGATE: no such file: "),
+    (["figure", "fig2", "{ct}", "-o", "{out}"],
+     "argument AGGREGATE: {ct} is not a fricjam aggregate file"),
+])
+def test_bad_input_is_one_line_exit_2(tree, pipeline, tmp_path, capsys, args, message):
+    d, files = tree
+    st, ct, validated, counted = pipeline
+    assert validated.returncode == 0 and counted.returncode == 0
+    foreign = tmp_path / "foreign.nc"
+    foreign.write_text("not netCDF\n")
+    names = {"missing": tmp_path / "missing.nc", "foreign": foreign, "st": st, "ct": ct,
+             "out": tmp_path / "out.nc", **files}
+    args = [a.format(**names) for a in args]
+    status, err = error_of(capsys, *args)
+    assert status == 2
+    assert err.count("\n") == 1 and err.startswith("fricjam: error: "), err
+    assert message.format(**names) in err
+    assert not (tmp_path / "out.nc").exists()
+
+
+def test_mismatched_stability_in_a_subprocess(tree, pipeline):
+    _, files = tree
+    st = pipeline[0]
+    result = run("contacts", files["ga_seed"], st, "-o", st.parent / "never.nc")
+    assert result.returncode == 2 and result.stdout == ""
+    assert result.stderr.strip().splitlines() == [
+        f"fricjam: error: argument STABILITY: {st} does not belong to {files['ga_seed']}: "
+        "seed differs: 0 in the stability file, 1 in the packing file"]
+    assert not (st.parent / "never.nc").exists()
+
+
+def test_help_of_every_new_verb():
+    for verb in ("validate", "contacts", "aggregate", "figure"):
+        result = run(verb, "--help")
+        assert result.returncode == 0 and f"fricjam {verb}" in result.stdout, verb
+
+
+@pytest.mark.skipif(importlib.util.find_spec("fricjam.aggregate") is None,
+                    reason="fricjam.aggregate not installed yet")
+def test_aggregate_verb_calls_the_aggregate_module(pipeline, tmp_path, capsys):
+    from fricjam.aggregate import aggregate
+
+    st, ct, _, _ = pipeline
+    out = tmp_path / "agg" / "ga.nc"
+    status, err = error_of(capsys, "aggregate", ct, "--xi-bins", "10", "-o", out)
+    assert status == 0, err
+    import xarray as xr
+
+    direct = aggregate([io.read_packings(ct)], xi_bins=10)
+    with xr.open_dataset(out) as ds:
+        assert ds.sizes["xi"] == 10
+        for name in direct.data_vars:
+            np.testing.assert_array_equal(ds[name].values, direct[name].values)

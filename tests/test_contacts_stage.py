@@ -1,0 +1,143 @@
+"""Contacts stage: per-packing counts and the flat contact table agree with ContactSummary."""
+
+import os
+import sys
+
+import numpy as np
+import pytest
+
+from fricjam import contacts_stage, io, stability
+from fricjam.analysis import ContactSummary
+
+sys.path.insert(0, os.path.dirname(__file__))
+from test_stability import write_file  # noqa: E402
+
+CASES = {"ga": ("ga", 10, 0.3, 16), "cs": ("cs", 10, 0.1, 0),
+         "frictionless": ("frictionless", 8, 0.0, 0)}
+
+
+@pytest.fixture(scope="module")
+def stages(tmp_path_factory):
+    directory = tmp_path_factory.mktemp("contacts")
+    out = {}
+    for key, case in CASES.items():
+        ds, packings = write_file(directory / f"{key}.nc", *case)
+        st = stability.validate_packings(ds)
+        out[key] = (ds, packings, st, contacts_stage.contact_dataset(ds, st))
+    return out
+
+
+@pytest.mark.parametrize("key", list(CASES))
+def test_counts_equal_a_direct_contact_summary(stages, key):
+    ds, packings, st, c = stages[key]
+    model = CASES[key][0]
+    assert c.attrs["stage"] == "contacts" and c.attrs["xi_split"] == 0.5
+    np.testing.assert_array_equal(c["status"].values, ds["status"].values)
+    np.testing.assert_array_equal(c["mechanically_stable"].values,
+                                  st["mechanically_stable"].values)
+    np.testing.assert_array_equal(c["phi"].values, ds["phi"].values)
+    cp = c["contact_packing"].values
+    for k, packing in enumerate(packings):
+        summary = ContactSummary().compute(model, packing)
+        for name in ("n_pp", "n_rattlers", "n_nonrattlers", "n_caa", "n_single", "n_double",
+                     "n_triple", "n_low", "n_high", "n_sliding"):
+            assert c[name].values[k] == getattr(summary, name), (name, k)
+        np.testing.assert_allclose(c["z_pp"].values[k], summary.z_pp, rtol=1e-12)
+        np.testing.assert_allclose(c["nu"].values[k], summary.nu, rtol=1e-12, equal_nan=True)
+        bonds = summary.bonds.select(summary.nonrattler_bonds)
+        sel = cp == k
+        assert sel.sum() == summary.n_pp
+        np.testing.assert_array_equal(c["contact_i"].values[sel], bonds.i)
+        np.testing.assert_array_equal(c["contact_j"].values[sel], bonds.j)
+        np.testing.assert_allclose(c["f_n"].values[sel], bonds.f_n, rtol=1e-9)
+        np.testing.assert_allclose(c["f_t"].values[sel], bonds.f_t, rtol=1e-9,
+                                   atol=1e-12 * np.max(bonds.f_n))
+        np.testing.assert_allclose(c["xi"].values[sel], bonds.xi, rtol=1e-8, atol=1e-9,
+                                   equal_nan=True)
+        np.testing.assert_array_equal(c["n_asperity_contacts"].values[sel],
+                                      bonds.n_asperity_contacts)
+        np.testing.assert_array_equal(c["sliding"].values[sel], bonds.sliding)
+        rattler = st["rattler"].values[k].astype(bool)
+        assert not rattler[c["contact_i"].values[sel]].any()
+        assert not rattler[c["contact_j"].values[sel]].any()
+    assert c["sliding"].dtype == np.int8
+    if model == "frictionless":
+        assert np.isnan(c["xi"].values).all() and c.sizes["contact"] > 0
+        assert (c["n_low"].values == 0).all() and (c["n_high"].values == 0).all()
+    else:
+        assert np.isfinite(c["xi"].values).all()
+        np.testing.assert_array_equal(c["n_low"].values + c["n_high"].values, c["n_pp"].values)
+
+
+def test_ga_packings_are_nearly_isostatic(stages):
+    _, _, st, c = stages["ga"]
+    ok = c["mechanically_stable"].values == 1
+    assert ok.any()
+    caa = c["n_caa"].values[ok]
+    kept = c["n_nonrattlers"].values[ok]
+    assert np.all(np.abs(caa - (3 * kept - 1)) <= 1)
+
+
+def test_xi_split_moves_contacts_between_classes(stages):
+    ds, _, st, c = stages["cs"]
+    high = contacts_stage.contact_dataset(ds, st, xi_split=0.9)
+    assert high.attrs["xi_split"] == 0.9
+    xi = c["xi"].values
+    cp = c["contact_packing"].values
+    for k in range(ds.sizes["packing"]):
+        assert high["n_high"].values[k] == int(np.sum(xi[cp == k] >= 0.9))
+    assert high["n_high"].values.sum() <= c["n_high"].values.sum()
+    np.testing.assert_array_equal(high["n_pp"].values, c["n_pp"].values)
+    with pytest.raises(ValueError, match="xi_split"):
+        contacts_stage.contact_dataset(ds, st, xi_split=0.0)
+
+
+def test_a_foreign_stability_file_is_refused(stages):
+    ga_ds, _, ga_st, _ = stages["ga"]
+    cs_ds, _, cs_st, _ = stages["cs"]
+    with pytest.raises(ValueError, match="model differs"):
+        contacts_stage.contact_dataset(cs_ds, ga_st)
+    assert "model differs" in contacts_stage.stability_mismatch(cs_ds, ga_st)
+    assert contacts_stage.stability_mismatch(ga_ds, ga_st) is None
+    other = ga_st.copy()
+    other.attrs = dict(ga_st.attrs, seed=5)
+    assert contacts_stage.stability_mismatch(ga_ds, other).startswith("seed differs")
+    other.attrs = dict(ga_st.attrs, mu=0.5)
+    assert contacts_stage.stability_mismatch(ga_ds, other).startswith("mu differs")
+    fewer = ga_st.isel(packing=slice(0, 2))
+    fewer.attrs = dict(ga_st.attrs)
+    assert contacts_stage.stability_mismatch(ga_ds, fewer).startswith("packings differs")
+    assert "not a stability file" in contacts_stage.stability_mismatch(ga_ds, ga_ds)
+    with pytest.raises(ValueError, match="not a packing file"):
+        contacts_stage.contact_dataset(ga_st, ga_st)
+
+
+def test_rattler_masks_must_agree(stages):
+    ds, _, st, _ = stages["ga"]
+    tampered = st.copy(deep=True)
+    mask = tampered["rattler"].values
+    mask[0, :] = 1 - mask[0, :]
+    tampered["rattler"].values = mask
+    with pytest.raises(ValueError, match="rattlers"):
+        contacts_stage.contact_dataset(ds, tampered)
+
+
+def test_paper_rule_stability_file_is_followed(stages):
+    ds, packings, _, _ = stages["ga"]
+    st = stability.validate_packings(ds, rattler_rule="paper")
+    c = contacts_stage.contact_dataset(ds, st)
+    assert c.attrs["rattler_rule"] == "paper"
+    for k, packing in enumerate(packings):
+        summary = ContactSummary().compute("ga", packing, rule="paper")
+        assert c["n_pp"].values[k] == summary.n_pp
+        assert c["n_rattlers"].values[k] == summary.n_rattlers_paper
+
+
+def test_contacts_file_round_trips(stages, tmp_path):
+    _, _, _, c = stages["frictionless"]
+    path = tmp_path / "c.nc"
+    io.write_dataset(path, c)
+    back = io.read_packings(path)
+    assert back.attrs["stage"] == "contacts"
+    for name in c.data_vars:
+        np.testing.assert_array_equal(back[name].values, c[name].values)

@@ -1,0 +1,119 @@
+"""Figures 2, 3, 4 render from small hand-built aggregate datasets."""
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from fricjam.aggregate import QUANTITIES
+from fricjam.plots import make_figure
+
+MUS = [1e-3, 1e-2, 1e-1, 1.0, 10.0]
+
+
+def aggregate_ds(model, n, na, mus=MUS, xi_bins=10, seed=0):
+    """A hand-built dataset with the aggregate layout (INTERFACES.md)."""
+    rng = np.random.default_rng(seed + n + na)
+    mus = np.asarray(mus, dtype=float)
+    m = len(mus)
+    s = np.log10(np.maximum(mus, 1e-4)) + 4  # 0..5
+    t = 1 / (1 + np.exp(-2 * (s - 3)))  # crossover near mu = 0.1
+    values = {
+        "phi": 0.84 - 0.09 * t, "z_pp": 4 - t, "rattler_fraction": 0.02 + 0.08 * t,
+        "nu": 1 + 0.01 * rng.standard_normal(m) if model != "cs" else np.full(m, np.nan),
+        "p_single": 0.5 * (1 - t), "p_double": 0.5 + 0.5 * t, "p_triple": np.zeros(m),
+        "p_low": 0.1 + 0.8 * t, "p_high": 0.9 - 0.8 * t,
+    }
+    if model == "frictionless":
+        for q in ("p_low", "p_high"):
+            values[q] = np.full(m, np.nan)
+    data = {}
+    for q in QUANTITIES:
+        data[f"{q}_mean"] = ("mu", values[q])
+        data[f"{q}_sem"] = ("mu", np.abs(0.005 * rng.standard_normal(m)))
+    edges = np.linspace(1 / xi_bins, 1, xi_bins)
+    if model == "frictionless":
+        a = np.full((m, xi_bins), np.nan)
+    else:
+        a = np.array([np.minimum(1, edges ** (0.3 + 2 * ti)) * (1 - 0.5 * (1 - ti))
+                      for ti in t])
+        a[:, -1] = 1.0
+    data["A_xi"] = (("mu", "xi"), a)
+    data["n_packings"] = ("mu", np.full(m, 10))
+    data["n_included"] = ("mu", np.full(m, 9))
+    data["n_xi_contacts"] = ("mu", np.full(m, 150))
+    return xr.Dataset(data, coords={"mu": mus, "xi": edges},
+                      attrs={"model": model, "N": n, "Na": na, "xi_split": 0.5})
+
+
+@pytest.fixture
+def datasets():
+    out = [aggregate_ds("ga", n, na) for n in (6, 12) for na in (16, 32)]
+    out += [aggregate_ds("cs", n, 0) for n in (6, 12)]
+    out += [aggregate_ds("frictionless", 12, 0, mus=[0.0])]
+    return out
+
+
+@pytest.mark.parametrize("name", ["fig2", "fig3", "fig4"])
+def test_figure_renders_pdf(tmp_path, datasets, name):
+    path = tmp_path / f"{name}.pdf"
+    make_figure(name, datasets, path)
+    assert path.stat().st_size > 1000
+    assert path.read_bytes()[:5] == b"%PDF-"
+    assert [p.name for p in tmp_path.iterdir()] == [f"{name}.pdf"]  # no temporary left
+
+
+@pytest.mark.parametrize("name", ["fig2", "fig3", "fig4"])
+def test_figure_minimal_inputs(tmp_path, name):
+    """One GA and one CS aggregate, no frictionless, mu values not among Fig. 3's."""
+    ds = [aggregate_ds("ga", 6, 16, mus=[0.05, 0.5]), aggregate_ds("cs", 6, 0, mus=[0.05, 0.5])]
+    path = tmp_path / f"{name}.pdf"
+    make_figure(name, ds, path)
+    assert path.stat().st_size > 1000
+
+
+@pytest.mark.parametrize("name", ["fig2", "fig3", "fig4"])
+def test_missing_dataset_is_clear_error(tmp_path, datasets, name):
+    only_ga = [ds for ds in datasets if ds.attrs["model"] == "ga"]
+    with pytest.raises(ValueError, match=f"{name} needs aggregate datasets of model.*cs"):
+        make_figure(name, only_ga, tmp_path / "x.pdf")
+    assert not (tmp_path / "x.pdf").exists()
+
+
+def test_bad_inputs(tmp_path, datasets):
+    with pytest.raises(ValueError, match="unknown figure"):
+        make_figure("fig9", datasets, tmp_path / "x.pdf")
+    with pytest.raises(ValueError, match="none given"):
+        make_figure("fig2", [], tmp_path / "x.pdf")
+    with pytest.raises(ValueError, match="two aggregate datasets"):
+        make_figure("fig2", datasets + [datasets[0]], tmp_path / "x.pdf")
+
+
+def test_main_selection_prefers_largest_n_na16(datasets):
+    from fricjam.plots import Selection
+
+    sel = Selection(datasets + [aggregate_ds("ga", 48, 32), aggregate_ds("ga", 48, 16)])
+    main = sel.main("ga")
+    assert (main.attrs["N"], main.attrs["Na"]) == (48, 16)
+    assert sel.main("cs").attrs["N"] == 12
+    assert sel.frictionless(48).attrs["N"] == 12
+
+
+def test_figure_from_aggregate_stage(tmp_path):
+    """End to end: contacts-layout inputs -> aggregate() -> written file -> figure."""
+    from test_aggregate import contacts_ds
+
+    from fricjam.aggregate import aggregate, write_aggregate
+
+    paths = []
+    for model, na in (("ga", 16), ("cs", 0)):
+        agg = aggregate([contacts_ds(model=model, na=na, mu=mu, seed=s)
+                         for mu in (0.001, 0.1, 1.0) for s in (0, 1)])
+        paths.append(tmp_path / f"{model}.nc")
+        write_aggregate(paths[-1], agg)
+    loaded = []
+    for p in paths:
+        with xr.open_dataset(p) as ds:
+            loaded.append(ds.load())
+    for name in ("fig2", "fig3", "fig4"):
+        make_figure(name, loaded, tmp_path / f"{name}.pdf")
+        assert (tmp_path / f"{name}.pdf").stat().st_size > 1000

@@ -1,0 +1,261 @@
+"""Mechanical stability stage: eigenvalue counting, rattler removal, CS force balance."""
+
+import math
+import sys
+import os
+
+import numpy as np
+import pytest
+
+from fricjam import io, protocol, stability
+from fricjam.analysis import ContactSummary
+from fricjam.geometry import candidate_pairs
+from fricjam.models import disks
+
+sys.path.insert(0, os.path.dirname(__file__))
+from test_contacts import ga_pair  # noqa: E402  (hand-placed GA pairs)
+
+# (model, N, mu, Na) of the small test batches
+CASES = {"frictionless": ("frictionless", 10, 0.0, 0), "ga_low": ("ga", 10, 0.1, 16),
+         "ga_high": ("ga", 8, 1.0, 16), "cs_low": ("cs", 10, 0.1, 0),
+         "cs_high": ("cs", 8, 1.0, 0)}
+SEEDS = (0, 1, 2)
+
+
+def make_packings(model, n, mu, na, seeds=SEEDS):
+    return [protocol.quench(model, n, mu, na, np.random.default_rng(seed)) for seed in seeds]
+
+
+def write_file(path, model, n, mu, na, seeds=SEEDS, seed_attr=0, packings=None):
+    """Write a packing file of ``packings`` (made here when None); return (dataset, packings)."""
+    if packings is None:
+        packings = make_packings(model, n, mu, na, seeds)
+    io.write_packings(path, packings, {"model": model, "Na": na, "mu": mu, "seed": seed_attr},
+                      params=protocol.QuenchParameters())
+    return io.read_packings(path), packings
+
+
+@pytest.fixture(scope="module")
+def files(tmp_path_factory):
+    directory = tmp_path_factory.mktemp("stability")
+    return {key: write_file(directory / f"{key}.nc", *case) for key, case in CASES.items()}
+
+
+@pytest.fixture(scope="module")
+def results(files):
+    return {key: stability.validate_packings(ds) for key, (ds, _) in files.items()}
+
+
+# ------------------------------------------------------------------ eigenvalue counting
+
+
+def test_two_touching_ga_disks_have_known_mode_counts():
+    """Two isolated GA disks: one positive mode per independent asperity constraint, the two
+    global translations exactly zero, the rest (stress terms) negative."""
+    for mu_eff, kind, constraints in [(0.1, "single", 1), (1.0, "single", 1),
+                                      (0.1, "double", 2), (1.0, "double", 2)]:
+        p = ga_pair(mu_eff, kind)
+        state = _state_of(p, "ga")
+        hess = stability.dynamical_matrix("ga", state, np.zeros(2, bool))
+        assert hess.shape == (6, 6)
+        np.testing.assert_allclose(hess, hess.T, atol=1e-12 * np.abs(hess).max())
+        counts = stability.count_modes(hess, 1e-12)
+        assert counts["n_modes"] == 6
+        assert counts["n_positive_modes"] == constraints, (mu_eff, kind)
+        eig = np.linalg.eigvalsh(hess)
+        assert np.sum(np.abs(eig) < 1e-12 * eig[-1]) == 2
+
+
+def test_frictionless_packing_has_exactly_two_zero_modes(files, results):
+    ds, packings = files["frictionless"]
+    st = results["frictionless"]
+    for k in range(ds.sizes["packing"]):
+        state = io.packing_state(ds, k)
+        mask = st["rattler"].values[k].astype(bool)
+        hess = stability.dynamical_matrix("frictionless", state, mask)
+        n_kept = int((~mask).sum())
+        assert hess.shape == (2 * n_kept, 2 * n_kept)
+        eig = np.linalg.eigvalsh(hess)
+        zero = np.abs(eig) <= 1e-12 * eig[-1]
+        assert zero.sum() == 2
+        assert np.all(eig[~zero] > 0)
+
+
+def test_removing_contacts_adds_a_zero_mode(files, results):
+    """Frictionless jammed packings have Npp = 2N' - 1 contacts between non-rattlers: one more
+    than the 2N' - 2 a rigid periodic network needs (the extra one carries the pressure).
+    Dropping one contact from the Hessian leaves it rigid; dropping two leaves exactly one
+    more zero mode (an eigenvalue at the prestress scale, ~overlap ~1e-7, so counted with a
+    tolerance of 1e-5 here)."""
+    ds, _ = files["frictionless"]
+    st = results["frictionless"]
+    tol = 1e-5
+    checked = 0
+    for k in range(ds.sizes["packing"]):
+        state = io.packing_state(ds, k)
+        mask = st["rattler"].values[k].astype(bool)
+        summary = ContactSummary().compute("frictionless", state)
+        n_kept = summary.n_nonrattlers
+        assert summary.n_pp == 2 * n_kept - 1
+        index = np.full(state.n, -1, np.int64)
+        index[~mask] = np.arange(n_kept)
+        pi, pj = candidate_pairs(state.x, state.y, state.outer_radius, 1.0, 0.0, 0.0)
+        bonds = summary.bonds.select(summary.nonrattler_bonds)
+
+        def positive(drop_bonds):
+            drop = np.zeros(len(pi), bool)
+            for c in drop_bonds:
+                hit = (pi == bonds.i[c]) & (pj == bonds.j[c])
+                assert hit.sum() == 1
+                drop |= hit
+            hess = disks.hessian(state.x, state.y, state.outer_radius, 1.0, 0.0,
+                                 pi[~drop], pj[~drop], index)
+            return stability.count_modes(hess, tol)["n_positive_modes"]
+
+        assert positive([]) == 2 * n_kept - 2
+        assert positive([0]) == 2 * n_kept - 2
+        for c in range(1, len(bonds), 4):
+            assert positive([0, c]) == 2 * n_kept - 3, (k, c)
+            checked += 1
+    assert checked > 0
+
+
+def test_count_modes_threshold_is_relative():
+    hess = np.diag([10.0, 1e-10, 0.0, -1e-11, 2.0])
+    counts = stability.count_modes(hess, 1e-12)
+    assert counts == {"n_modes": 5, "n_positive_modes": 3, "min_positive_eigenvalue": 1e-10,
+                      "max_eigenvalue": 10.0}
+    assert stability.count_modes(hess, 1e-9)["n_positive_modes"] == 2
+    empty = stability.count_modes(np.zeros((0, 0)))
+    assert empty["n_modes"] == 0 and empty["n_positive_modes"] == 0
+
+
+# ------------------------------------------------------------------ whole stage
+
+
+@pytest.mark.parametrize("key", ["frictionless", "ga_low", "ga_high"])
+def test_ok_ga_and_frictionless_packings_are_stable(files, results, key):
+    ds, _ = files[key]
+    st = results[key]
+    model = CASES[key][0]
+    dofs = 3 if model == "ga" else 2
+    ok = io.status_names(ds) == "ok"
+    assert ok.any()
+    n_kept = st["n_nonrattlers"].values
+    np.testing.assert_array_equal(st["n_modes"].values[ok], dofs * n_kept[ok])
+    np.testing.assert_array_equal(st["n_expected_positive"].values[ok], dofs * n_kept[ok] - 2)
+    np.testing.assert_array_equal(st["n_positive_modes"].values[ok],
+                                  st["n_expected_positive"].values[ok])
+    assert np.all(st["mechanically_stable"].values[ok] == 1)
+    assert np.all(st["min_positive_eigenvalue"].values[ok] > 0)
+    assert np.all(np.isnan(st["force_residual"].values))
+
+
+@pytest.mark.parametrize("key", ["cs_low", "cs_high"])
+def test_cs_ok_packings_balance_forces(files, results, key):
+    ds, _ = files[key]
+    st = results[key]
+    ok = io.status_names(ds) == "ok"
+    assert ok.any()
+    assert np.all(st["force_residual"].values[ok] < 1e-4)
+    assert np.all(st["torque_residual"].values[ok] < 1e-4)
+    assert np.all(st["mechanically_stable"].values[ok] == 1)
+    assert np.all(st["n_modes"].values[ok] == 0)
+    assert np.all(np.isnan(st["n_positive_modes"].values))
+    assert st.attrs["balance_tolerance"] == stability.BALANCE_TOLERANCE == 1e-3
+
+
+def test_cs_perturbed_packing_is_out_of_balance(files):
+    ds, _ = files["cs_low"]
+    st0 = stability.validate_packings(ds)
+    moved = ds.copy(deep=True)
+    mask = st0["rattler"].values[0].astype(bool)
+    i = int(np.flatnonzero(~mask)[0])
+    s = float(ds["outer_radius"].values[0, i])
+    x = moved["x"].values
+    x[0, i] += 1e-5 * s
+    moved["x"].values = x
+    st = stability.validate_packings(moved)
+    assert st["force_residual"].values[0] > 1.0
+    assert st["mechanically_stable"].values[0] == 0
+    np.testing.assert_array_equal(st["mechanically_stable"].values[1:],
+                                  st0["mechanically_stable"].values[1:])
+
+
+def test_rattlers_match_contact_summary(files, results):
+    for key, (ds, packings) in files.items():
+        st = results[key]
+        model = CASES[key][0]
+        for k, packing in enumerate(packings):
+            summary = ContactSummary().compute(model, packing)
+            np.testing.assert_array_equal(st["rattler"].values[k], summary.rattlers)
+            np.testing.assert_array_equal(st["rattler_paper"].values[k],
+                                          summary.rattlers_paper)
+            assert st["n_rattlers"].values[k] == summary.n_rattlers
+            assert st["n_rattlers_paper"].values[k] == summary.n_rattlers_paper
+            assert st["n_nonrattlers"].values[k] == summary.n_nonrattlers
+        assert st["rattler"].dtype == np.int8 and st["rattler_paper"].dtype == np.int8
+        assert st["mechanically_stable"].dtype == np.int8
+
+
+def test_paper_rule_and_attributes(files):
+    ds, _ = files["ga_high"]
+    st = stability.validate_packings(ds, rattler_rule="paper", eigen_tolerance=1e-10)
+    np.testing.assert_array_equal(st["rattler"].values, st["rattler_paper"].values)
+    assert st.attrs["rattler_rule"] == "paper" and st.attrs["eigen_tolerance"] == 1e-10
+    assert st.attrs["stage"] == "stability"
+    for key, value in ds.attrs.items():
+        if key not in ("history", "title"):
+            assert np.all(st.attrs[key] == value), key
+    assert st.attrs["history"].endswith(ds.attrs["history"])
+    assert st.attrs["history"].count("\n") == ds.attrs["history"].count("\n") + 1
+    np.testing.assert_array_equal(st["status"].values, ds["status"].values)
+    assert st["status"].attrs["flag_meanings"] == ds["status"].attrs["flag_meanings"]
+    with pytest.raises(ValueError, match="rattler_rule"):
+        stability.validate_packings(ds, rattler_rule="core")
+    with pytest.raises(ValueError, match="eigen_tolerance"):
+        stability.validate_packings(ds, eigen_tolerance=0.0)
+    with pytest.raises(ValueError, match="stability file"):
+        stability.validate_packings(st)
+
+
+def test_non_ok_packings_are_not_stable(files):
+    ds, _ = files["ga_low"]
+    bad = ds.copy(deep=True)
+    status = bad["status"].values
+    status[1] = protocol.STATUSES.index("not_converged")
+    bad["status"].values = status
+    x = bad["x"].values
+    x[2, 0] = math.nan
+    bad["x"].values = x
+    status[2] = protocol.STATUSES.index("non_finite")
+    bad["status"].values = status
+    st = stability.validate_packings(bad)
+    assert list(st["mechanically_stable"].values) == [1, 0, 0]
+    for name in ("n_modes", "n_positive_modes", "n_expected_positive",
+                 "min_positive_eigenvalue", "max_eigenvalue"):
+        assert np.isnan(st[name].values[1:]).all(), name
+    assert st["n_nonrattlers"].values[1] >= 0  # finite: rattlers still found
+    assert st["n_rattlers"].values[2] == -1 and st["rattler"].values[2].sum() == 0
+
+
+def test_written_stability_file_round_trips(files, results, tmp_path):
+    st = results["cs_high"]
+    path = tmp_path / "st.nc"
+    io.write_dataset(path, st)
+    back = io.read_packings(path)
+    assert back.attrs["stage"] == "stability"
+    for name in st.data_vars:
+        np.testing.assert_array_equal(back[name].values, st[name].values)
+
+
+def _state_of(packing, model):
+    """An io.PackingState of a hand-made protocol.Packing."""
+    p = packing.particles
+    return io.PackingState(model=model, mu=0.0, box_length=float(packing.box_length),
+                           x=np.asarray(packing.x, float), y=np.asarray(packing.y, float),
+                           theta=np.asarray(packing.theta, float),
+                           outer_radius=np.asarray(p.outer_radius, float),
+                           rim_radius=np.asarray(p.rim_radius, float),
+                           asperity_radius=np.asarray(p.asperity_radius, float),
+                           n_asperities=np.asarray(p.n_asperities, np.int64), ut=None)
