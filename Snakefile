@@ -1,0 +1,24 @@
+# fricjam workflow: packings -> stability -> contacts -> aggregate -> figures.
+# Paths and CLI verbs: workflow/INTERFACES.md; configuration: config/README.md.
+from snakemake.utils import min_version, validate
+
+min_version("8.0")
+
+
+configfile: "config/config.yaml"
+
+
+validate(config, "workflow/schemas/config.schema.yaml")
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/packings.smk"
+include: "workflow/rules/analysis.smk"
+include: "workflow/rules/aggregate.smk"
+include: "workflow/rules/figures.smk"
+
+
+rule all:
+    input:
+        FIGURE_FILES,
+    default_target: True

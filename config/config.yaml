@@ -1,0 +1,37 @@
+# Default study: the paper's parameter points for Figs. 2-4 at workstation statistics,
+# about 25 CPU-minutes (12-15 minutes on 2 cores); the estimate is in config/README.md.
+packings_per_seed: 8
+seeds: 1
+protocol: {}
+analysis:
+  rattler_rule: constraints
+  eigen_tolerance: 1.0e-12
+  xi_split: 0.5
+  xi_bins: 50
+figures:
+  main_N: 48
+studies:
+  # main panels: N = 48 over the whole friction range
+  - model: ga
+    N: [48]
+    Na: [16]
+    mu: [0.001, 0.01, 0.1, 1, 10]
+  - model: cs
+    N: [48]
+    mu: [0.001, 0.01, 0.1, 1, 10]
+  # Na dependence at the main size, fewer friction values
+  - model: ga
+    N: [48]
+    Na: [32]
+    mu: [0.01, 0.1, 1]
+  # size and Na dependence (insets, Fig. 4)
+  - model: ga
+    N: [6, 12, 24]
+    Na: [16, 32]
+    mu: [0.001, 0.01, 0.1, 1, 10]
+  - model: cs
+    N: [12, 24]
+    mu: [0.01, 0.1, 1]
+  # mu = 0 reference
+  - model: frictionless
+    N: [6, 12, 24, 48]

@@ -1,0 +1,17 @@
+# Conda environment for `snakemake --sdm conda`; the same minimum versions as pyproject.toml.
+name: fricjam
+channels:
+  - conda-forge
+dependencies:
+  - python>=3.11
+  - numpy>=1.26
+  - scipy>=1.11
+  - numba>=0.59
+  - xarray>=2024.1
+  - netcdf4>=1.6.5
+  - pandas>=2.1
+  - matplotlib-base>=3.8
+  - snakemake-minimal>=8.20
+  - pip
+  - pip:
+      - -e ..

@@ -1,0 +1,338 @@
+"""The Snakemake workflow: config validation, DAG shape, incremental builds, lint, smoke run.
+
+Every test runs snakemake in a subprocess with `--directory` pointing into a temporary
+directory and an explicit `--configfile`, so nothing is written into the repository.
+"""
+
+import copy
+import os
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+SNAKEFILE = ROOT / "Snakefile"
+SMOKE = ROOT / "config" / "smoke.yaml"
+DEFAULT = ROOT / "config" / "config.yaml"
+PAPER = ROOT / "config" / "paper.yaml"
+
+_exe = Path(sys.executable).with_name("snakemake")
+SNAKEMAKE = str(_exe) if _exe.exists() else shutil.which("snakemake")
+
+pytestmark = pytest.mark.skipif(SNAKEMAKE is None, reason="snakemake is not installed")
+
+STAGE_RULES = {"pack", "validate", "contacts", "aggregate"}
+FIGURE_RULES = {"figure_fig2", "figure_fig3", "figure_fig4"}
+
+
+def run_snakemake(workdir, configfile, *args, timeout=300, env=None):
+    cmd = [SNAKEMAKE, "-s", str(SNAKEFILE), "--directory", str(workdir),
+           "--configfile", str(configfile), *args]
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout,
+                          cwd=workdir, env=env)
+
+
+def write_config(path, config):
+    path.write_text(yaml.safe_dump(config, sort_keys=False))
+    return path
+
+
+def smoke_config():
+    return yaml.safe_load(SMOKE.read_text())
+
+
+def job_stats(output):
+    """{rule: count} from the 'Job stats' table of a (dry) run; {} when nothing to do."""
+    stats = {}
+    lines = output.splitlines()
+    for start, line in enumerate(lines):
+        if line.strip() == "Job stats:":
+            break
+    else:
+        return stats
+    for line in lines[start + 3:]:
+        parts = line.split()
+        if len(parts) != 2 or parts[0] == "total":
+            break
+        stats[parts[0]] = int(parts[1])
+    return stats
+
+
+def dry_run(workdir, configfile, *targets, env=None):
+    result = run_snakemake(workdir, configfile, "-n", *targets, env=env)
+    assert result.returncode == 0, result.stdout + result.stderr
+    return job_stats(result.stdout + result.stderr)
+
+
+# ------------------------------------------------------------------- configuration
+
+
+@pytest.mark.parametrize("configfile", [SMOKE, DEFAULT, PAPER], ids=lambda p: p.name)
+def test_shipped_configs_validate(tmp_path, configfile):
+    if configfile is PAPER:
+        # the full grid has ~5e4 jobs: only check that the config validates
+        result = run_snakemake(tmp_path, configfile, "--lint", "text")
+        output = result.stdout + result.stderr
+        assert "Error validating config" not in output, output
+        return
+    stats = dry_run(tmp_path, configfile)
+    assert set(stats) == STAGE_RULES | FIGURE_RULES | {"all"}
+    assert stats["pack"] == stats["validate"] == stats["contacts"]
+
+
+def test_default_study_job_counts(tmp_path):
+    config = yaml.safe_load(DEFAULT.read_text())
+    points = set()
+    for entry in config["studies"]:
+        for N in entry["N"]:
+            for Na in entry.get("Na", [0]):
+                for mu in entry.get("mu", [0]):
+                    points.add((entry["model"], N, Na, mu))
+    groups = {p[:3] for p in points}
+    stats = dry_run(tmp_path, DEFAULT)
+    assert stats["pack"] == len(points) * config["seeds"]
+    assert stats["aggregate"] == len(groups)
+
+
+def _mutate(config, path, value):
+    target = config
+    for key in path[:-1]:
+        target = target[key]
+    if value is _DELETE:
+        del target[path[-1]]
+    else:
+        target[path[-1]] = value
+    return config
+
+
+_DELETE = object()
+
+# (id, path into the smoke config, new value, strings the error must contain)
+BAD_CONFIGS = [
+    ("unknown-top-level-key", ("bogus",), 1, ["'bogus' was unexpected"]),
+    ("unknown-analysis-key", ("analysis", "xi_bin"), 10, ["'xi_bin' was unexpected"]),
+    ("unknown-protocol-key", ("protocol", "dphii"), 1e-4, ["'dphii' was unexpected"]),
+    ("unknown-study-key", ("studies", 1, "Nz"), [16], ["'Nz' was unexpected"]),
+    ("unknown-figures-key", ("figures", "main"), 12, ["'main' was unexpected"]),
+    ("wrong-type-seeds", ("seeds",), "two", ["'two' is not of type 'integer'", "['seeds']"]),
+    ("wrong-type-dphi", ("protocol", "dphi"), "small", ["['dphi']", "'small'"]),
+    ("wrong-type-N", ("studies", 1, "N"), 12, ["['N']", "not of type 'array'"]),
+    ("bad-rattler-rule", ("analysis", "rattler_rule"), "iterated", ["['rattler_rule']"]),
+    ("odd-N", ("studies", 1, "N"), [6, 7], ["7 is not a multiple of 2", "['N'][1]"]),
+    ("zero-N", ("studies", 0, "N"), [0], ["['N'][0]", "minimum of 2"]),
+    ("negative-N", ("studies", 0, "N"), [-4], ["['N'][0]", "minimum of 2"]),
+    ("Na-below-3", ("studies", 1, "Na"), [2], ["['Na'][0]", "minimum of 3"]),
+    ("mu-zero", ("studies", 1, "mu"), [0], ["['mu'][0]", "less than or equal to the minimum of 0"]),
+    ("mu-negative", ("studies", 2, "mu"), [-0.1], ["['mu'][0]"]),
+    ("mu-as-yaml-string", ("studies", 2, "mu"), ["1e-3"], ["['mu'][0]", "not of type 'number'"]),
+    ("ga-without-Na", ("studies", 1, "Na"), _DELETE, ["'Na' is a required property"]),
+    ("cs-with-Na", ("studies", 2, "Na"), [16], ["['studies'][2]['Na']"]),
+    ("frictionless-with-mu", ("studies", 0, "mu"), [0.1], ["['studies'][0]['mu']"]),
+    ("zero-packings-per-seed", ("packings_per_seed",), 0, ["['packings_per_seed']"]),
+    ("odd-main-N", ("figures", "main_N"), 13, ["['main_N']", "multiple of 2"]),
+]
+
+
+@pytest.mark.parametrize("path, value, expected", [c[1:] for c in BAD_CONFIGS],
+                         ids=[c[0] for c in BAD_CONFIGS])
+def test_bad_config_stops_dry_run_naming_the_key(tmp_path, path, value, expected):
+    config = smoke_config()
+    assert [e["model"] for e in config["studies"]] == ["frictionless", "ga", "cs"]
+    configfile = write_config(tmp_path / "bad.yaml", _mutate(config, path, value))
+    result = run_snakemake(tmp_path, configfile, "-n")
+    output = result.stdout + result.stderr
+    assert result.returncode != 0, output
+    assert "Error validating config file" in output, output
+    for text in expected:
+        assert text in output, f"{text!r} missing from:\n{output}"
+    assert not (tmp_path / "results").exists()
+
+
+def test_mu_that_percent_g_would_round_is_an_error(tmp_path):
+    config = smoke_config()
+    config["studies"][1]["mu"] = [0.1234567]
+    result = run_snakemake(tmp_path, write_config(tmp_path / "c.yaml", config), "-n")
+    assert result.returncode != 0
+    assert "mu = 0.1234567" in result.stdout + result.stderr
+
+
+def test_defaults_fill_missing_sections(tmp_path):
+    config = {"studies": [{"model": "frictionless", "N": [6]}]}
+    configfile = write_config(tmp_path / "minimal.yaml", config)
+    result = run_snakemake(tmp_path, configfile, "-n", "-p",
+                           "results/contacts/frictionless/N6_Na0_mu0/seed0.nc")
+    output = result.stdout + result.stderr
+    assert result.returncode == 0, output
+    assert "--count 8" in output  # packings_per_seed default
+    assert "--rattler-rule constraints --eigen-tolerance 1e-12" in output
+    assert "--xi-split 0.5" in output
+
+
+def test_protocol_overrides_become_pack_options(tmp_path):
+    config = smoke_config()
+    config["protocol"] = {"dphi": 0.001, "max_overlap": 1e-6, "minimizer": "fire"}
+    configfile = write_config(tmp_path / "c.yaml", config)
+    result = run_snakemake(tmp_path, configfile, "-n", "-p",
+                           "results/packings/cs/N6_Na0_mu0.01/seed0.nc")
+    output = result.stdout + result.stderr
+    assert result.returncode == 0, output
+    assert "--dphi 0.001 --max-overlap 1e-06 --minimizer fire" in output
+    assert "--threads 1" in output
+
+
+# ------------------------------------------------------------------- DAG shape
+
+
+def test_fig2_schedules_only_the_stages_it_needs(tmp_path):
+    stats = dry_run(tmp_path, DEFAULT, "figs/fig2.pdf")
+    assert set(stats) == STAGE_RULES | {"figure_fig2"}, stats
+    # fig2 needs every aggregate file, so every packing
+    full = dry_run(tmp_path, DEFAULT)
+    assert stats["pack"] == full["pack"] and stats["aggregate"] == full["aggregate"]
+
+
+def test_fig3_needs_only_the_main_size(tmp_path):
+    stats = dry_run(tmp_path, SMOKE, "figs/fig3.pdf")
+    assert set(stats) == STAGE_RULES | {"figure_fig3"}, stats
+    # smoke: main_N 12 -> ga N12 (2 mu) and cs N12 (2 mu), one seed
+    assert stats["pack"] == 4 and stats["aggregate"] == 2
+
+
+def test_paths_use_percent_g_mu_and_zero_for_smooth_disks(tmp_path):
+    config = smoke_config()
+    config["studies"][1]["mu"] = [1e-5, 0.001, 10.0]
+    configfile = write_config(tmp_path / "c.yaml", config)
+    result = run_snakemake(tmp_path, configfile, "--summary")
+    output = result.stdout
+    assert result.returncode == 0, result.stderr
+    for path in ("results/packings/ga/N6_Na16_mu1e-05/seed0.nc",
+                 "results/packings/ga/N6_Na16_mu0.001/seed0.nc",
+                 "results/packings/ga/N6_Na16_mu10/seed0.nc",
+                 "results/packings/cs/N12_Na0_mu0.01/seed0.nc",
+                 "results/packings/frictionless/N12_Na0_mu0/seed0.nc"):
+        assert path in output, path
+
+
+FAKE_FRICJAM = """#!/bin/sh
+# stands in for fricjam: writes a placeholder at the path after -o
+out=""
+while [ $# -gt 0 ]; do
+    if [ "$1" = "-o" ]; then out="$2"; fi
+    shift
+done
+mkdir -p "$(dirname "$out")" && echo placeholder > "$out"
+"""
+
+
+@pytest.fixture
+def fake_fricjam(tmp_path):
+    """An environment whose PATH starts with a placeholder-writing `fricjam`."""
+    bindir = tmp_path / "fakebin"
+    bindir.mkdir()
+    script = bindir / "fricjam"
+    script.write_text(FAKE_FRICJAM)
+    script.chmod(0o755)
+    return {**os.environ, "PATH": f"{bindir}{os.pathsep}{os.environ.get('PATH', '')}"}
+
+
+def _completed_run(workdir, configfile, env):
+    """Run the workflow with the placeholder fricjam, so outputs and metadata exist."""
+    result = run_snakemake(workdir, configfile, "--cores", "2", env=env)
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert dry_run(workdir, configfile, env=env) == {}, "a completed run must have nothing to do"
+
+
+def test_adding_a_mu_builds_only_the_new_point(tmp_path, fake_fricjam):
+    base = smoke_config()
+    base_file = write_config(tmp_path / "base.yaml", base)
+    _completed_run(tmp_path, base_file, fake_fricjam)
+
+    extended = copy.deepcopy(base)
+    extended["studies"][1]["mu"].append(0.1)  # ga, N 6 and 12, Na 16
+    extended_file = write_config(tmp_path / "extended.yaml", extended)
+    stats = dry_run(tmp_path, extended_file, env=fake_fricjam)
+    n_new = len(base["studies"][1]["N"]) * base["seeds"]
+    assert stats["pack"] == stats["validate"] == stats["contacts"] == n_new, stats
+    assert stats["aggregate"] == len(base["studies"][1]["N"])  # the two ga groups
+    # the figures plotting a ga group are redrawn; nothing else runs
+    assert set(stats) == STAGE_RULES | FIGURE_RULES | {"all"}
+
+    result = run_snakemake(tmp_path, extended_file, "-n", "-p", env=fake_fricjam)
+    new_packs = re.findall(r"fricjam pack .*?-o (\S+)", result.stdout)
+    assert sorted(new_packs) == sorted(
+        f"results/packings/ga/N{N}_Na16_mu0.1/seed{s}.nc"
+        for N in base["studies"][1]["N"] for s in range(base["seeds"]))
+    aggregates = re.findall(r"fricjam aggregate .*?-o (\S+)", result.stdout)
+    assert sorted(aggregates) == ["results/aggregate/ga/N12_Na16.nc",
+                                  "results/aggregate/ga/N6_Na16.nc"]
+
+
+def test_adding_a_seed_builds_only_the_new_seed(tmp_path, fake_fricjam):
+    base = smoke_config()
+    base_file = write_config(tmp_path / "base.yaml", base)
+    _completed_run(tmp_path, base_file, fake_fricjam)
+    more = copy.deepcopy(base)
+    more["seeds"] = base["seeds"] + 1
+    result = run_snakemake(tmp_path, write_config(tmp_path / "more.yaml", more), "-n", "-p",
+                           env=fake_fricjam)
+    assert result.returncode == 0, result.stderr
+    new_packs = re.findall(r"fricjam pack .*?-o (\S+)", result.stdout)
+    assert new_packs and all(p.endswith(f"/seed{base['seeds']}.nc") for p in new_packs)
+    assert len(new_packs) == 10  # one per smoke point
+
+
+def test_protocol_change_reruns_packings(tmp_path, fake_fricjam):
+    base = smoke_config()
+    _completed_run(tmp_path, write_config(tmp_path / "base.yaml", base), fake_fricjam)
+    changed = copy.deepcopy(base)
+    changed["protocol"] = {"dphi": 0.001}
+    stats = dry_run(tmp_path, write_config(tmp_path / "changed.yaml", changed),
+                    "--rerun-triggers", "mtime", "params", "input", env=fake_fricjam)
+    assert stats.get("pack") == 10, stats
+
+
+# ------------------------------------------------------------------- lint
+
+
+def test_lint_is_clean(tmp_path):
+    result = run_snakemake(tmp_path, SMOKE, "--lint", "text")
+    output = result.stdout + result.stderr
+    lints = [line.strip() for line in output.splitlines() if line.startswith("    * ")]
+    if not (ROOT / "envs" / "fricjam.yaml").exists():
+        # the rules name envs/fricjam.yaml only once it exists (common.smk: CONDA_ENV)
+        lints = [lint for lint in lints
+                 if not lint.startswith("* Specify a conda environment or container")]
+    else:
+        assert result.returncode == 0, output
+    assert lints == [], output
+    assert "Error" not in output, output
+
+
+# ------------------------------------------------------------------- end to end
+
+
+@pytest.mark.slow
+def test_smoke_study_end_to_end(tmp_path):
+    result = run_snakemake(tmp_path, SMOKE, "--cores", "2", "--show-failed-logs",
+                           timeout=900)
+    output = result.stdout + result.stderr
+    assert result.returncode == 0, output[-6000:]
+    for name in ("fig2", "fig3", "fig4"):
+        figure = tmp_path / "figs" / f"{name}.pdf"
+        assert figure.exists() and figure.stat().st_size > 0, name
+        assert figure.read_bytes().startswith(b"%PDF")
+    # every job left a log
+    assert len(list((tmp_path / "logs" / "pack").rglob("*.log"))) == 10
+    # a second run has nothing to do
+    assert dry_run(tmp_path, SMOKE) == {}
+    # the report embeds the three figures with their rendered captions
+    result = run_snakemake(tmp_path, SMOKE, "--report", "report.html")
+    assert result.returncode == 0, result.stdout + result.stderr
+    html = (tmp_path / "report.html").read_text()
+    assert "Paper&#39;s claim" in html or "Paper's claim" in html
+    assert "N = 12" in html  # figures.main_N of the smoke config, rendered by Jinja

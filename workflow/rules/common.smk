@@ -1,0 +1,141 @@
+# Expansion of config["studies"] into job keys, the input lists of the aggregate and
+# figure rules, and the wildcard constraints that keep every path unambiguous.
+import itertools
+import os
+import shlex
+import shutil
+import sys
+
+from snakemake.exceptions import WorkflowError
+
+MODELS = ("ga", "cs", "frictionless")
+FIGURES = ("fig2", "fig3", "fig4")
+
+
+wildcard_constraints:
+    model="|".join(MODELS),
+    # integers without leading zeros, so N6 and N06 cannot both name one point
+    N="[1-9][0-9]*",
+    Na="0|[1-9][0-9]*",
+    # %g style: 0, 0.001, 0.5, 10, 1e-05, 1.5e+06 (no trailing zeros, 2-digit exponent)
+    mu=r"(0|[1-9][0-9]*)(\.[0-9]*[1-9])?(e[-+][0-9][0-9]+)?",
+    seed="0|[1-9][0-9]*",
+    fig="|".join(FIGURES),
+
+
+# The rules call `fricjam` from PATH (an activated venv, or the conda env of --sdm conda).
+# When snakemake is started through a venv's absolute path without activating it, put
+# that venv's bin directory in front of the jobs' PATH, so they find the fricjam installed
+# next to it. (Kept out of params: another venv path must not trip the params trigger.)
+_BINDIR = os.path.dirname(sys.executable)
+if shutil.which("fricjam") is None and os.path.exists(os.path.join(_BINDIR, "fricjam")):
+    shell.prefix(f'export PATH={shlex.quote(_BINDIR)}:"$PATH"; ')
+
+
+# Software stack for --sdm conda (DESIGN.md: envs/fricjam.yaml, same pins as pyproject),
+# named relative to the rule files. Snakemake hashes the file into every job's metadata
+# even without --sdm conda, so the directive is set only once the file exists.
+CONDA_ENV = (
+    "../../envs/fricjam.yaml"
+    if os.path.exists(os.path.join(workflow.basedir, "envs", "fricjam.yaml"))
+    else None
+)
+
+
+def format_mu(value):
+    """mu as written in paths (%g style); refuse values %g would round."""
+    text = "%g" % value
+    if float(text) != float(value):
+        raise WorkflowError(
+            f"config: studies: mu = {value!r} has more than 6 significant digits; "
+            f"paths write mu in %g style ({text}), which would merge distinct values"
+        )
+    return text
+
+
+def expand_studies(studies):
+    """Cross product of every study entry: sorted unique (model, N, Na, mu) tuples.
+
+    Na is 0 for cs and frictionless, mu is "0" for frictionless (INTERFACES.md).
+    """
+    points = set()
+    for entry in studies:
+        model = entry["model"]
+        Na = entry.get("Na", [0]) if model == "ga" else [0]
+        mu = [format_mu(m) for m in entry["mu"]] if model != "frictionless" else ["0"]
+        for N, na, m in itertools.product(entry["N"], Na, mu):
+            points.add((model, int(N), int(na), m))
+    return sorted(points, key=lambda p: (MODELS.index(p[0]), p[1], p[2], float(p[3])))
+
+
+POINTS = expand_studies(config["studies"])
+SEEDS = list(range(config["seeds"]))
+# (model, N, Na) groups, one aggregate file each, with their mu values
+GROUPS = {}
+for _model, _N, _Na, _mu in POINTS:
+    GROUPS.setdefault((_model, _N, _Na), []).append(_mu)
+
+
+def point_key(model, N, Na, mu):
+    return f"{model}/N{N}_Na{Na}_mu{mu}"
+
+
+def stage_file(stage, model, N, Na, mu, seed):
+    return f"results/{stage}/{point_key(model, N, Na, mu)}/seed{seed}.nc"
+
+
+def aggregate_file(model, N, Na):
+    return f"results/aggregate/{model}/N{N}_Na{Na}.nc"
+
+
+def contacts_of_group(wildcards):
+    """Every contacts file of one (model, N, Na): all its mu values and seeds."""
+    group = (wildcards.model, int(wildcards.N), int(wildcards.Na))
+    if group not in GROUPS:
+        raise WorkflowError(
+            f"results/aggregate/{wildcards.model}/N{wildcards.N}_Na{wildcards.Na}.nc: "
+            "no study in the config has this (model, N, Na)"
+        )
+    return [
+        stage_file("contacts", *group, mu, seed)
+        for mu in GROUPS[group]
+        for seed in SEEDS
+    ]
+
+
+def figure_groups(name):
+    """(model, N, Na) groups a figure plots, derived from the studies."""
+    main_N = config["figures"]["main_N"]
+    if name == "fig2":  # phi_J, z_pp, Nr/N vs mu: every model and size
+        groups = list(GROUPS)
+    elif name == "fig3":  # A(xi) at the main size, frictional models
+        groups = [g for g in GROUPS if g[0] in ("ga", "cs") and g[1] == main_N]
+    elif name == "fig4":  # isostaticity and contact classes: all GA, CS at main size
+        groups = [g for g in GROUPS if g[0] == "ga" or (g[0] == "cs" and g[1] == main_N)]
+    else:
+        raise WorkflowError(f"unknown figure {name!r}")
+    if not groups:
+        raise WorkflowError(
+            f"figs/{name}.pdf: no study point fits it (figures: main_N = {main_N})"
+        )
+    return groups
+
+
+def figure_inputs(name):
+    """Input function of a figure rule (evaluated only when the figure is requested)."""
+
+    def inputs(wildcards):
+        return [aggregate_file(*g) for g in figure_groups(name)]
+
+    return inputs
+
+
+FIGURE_FILES = [f"figs/{name}.pdf" for name in FIGURES]
+
+
+def protocol_options():
+    """config["protocol"] as `fricjam pack` options in a fixed order, each with a leading space."""
+    return "".join(
+        f" --{field.replace('_', '-')} {shlex.quote(str(value))}"
+        for field, value in sorted(config["protocol"].items())
+    )

@@ -1,0 +1,60 @@
+# Figures of the paper from the aggregate files; which (model, N, Na) each one needs is
+# derived from the studies in common.smk (figure_groups). One rule per figure because a
+# report caption is fixed per rule.
+
+
+rule figure_fig2:
+    input:
+        figure_inputs("fig2"),
+    output:
+        report(
+            "figs/fig2.pdf",
+            caption="../report/fig2.rst",
+            category="Figures",
+            labels={"figure": "2", "shows": "phi_J, z_pp, Nr/N vs mu"},
+        ),
+    log:
+        "logs/figure/fig2.log",
+    threads: 1
+    conda:
+        CONDA_ENV
+    shell:
+        "fricjam figure fig2 {input} -o {output} > {log} 2>&1"
+
+
+rule figure_fig3:
+    input:
+        figure_inputs("fig3"),
+    output:
+        report(
+            "figs/fig3.pdf",
+            caption="../report/fig3.rst",
+            category="Figures",
+            labels={"figure": "3", "shows": "mobilization A(xi)"},
+        ),
+    log:
+        "logs/figure/fig3.log",
+    threads: 1
+    conda:
+        CONDA_ENV
+    shell:
+        "fricjam figure fig3 {input} -o {output} > {log} 2>&1"
+
+
+rule figure_fig4:
+    input:
+        figure_inputs("fig4"),
+    output:
+        report(
+            "figs/fig4.pdf",
+            caption="../report/fig4.rst",
+            category="Figures",
+            labels={"figure": "4", "shows": "isostaticity nu, contact classes"},
+        ),
+    log:
+        "logs/figure/fig4.log",
+    threads: 1
+    conda:
+        CONDA_ENV
+    shell:
+        "fricjam figure fig4 {input} -o {output} > {log} 2>&1"

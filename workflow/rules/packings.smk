@@ -1,0 +1,20 @@
+# generate-packing: one job per (model, N, Na, mu, seed), a batch of packings_per_seed
+# packings whose random streams are SeedSequence(seed).spawn(count).
+
+
+rule pack:
+    output:
+        "results/packings/{model}/N{N}_Na{Na}_mu{mu}/seed{seed}.nc",
+    log:
+        "logs/pack/{model}/N{N}_Na{Na}_mu{mu}/seed{seed}.log",
+    params:
+        packings=config["packings_per_seed"],
+        protocol=protocol_options(),
+    threads: 1
+    conda:
+        CONDA_ENV
+    shell:
+        "fricjam pack --model {wildcards.model} --N {wildcards.N}"
+        " --Na {wildcards.Na} --mu {wildcards.mu} --seed {wildcards.seed}"
+        " --count {params.packings} --threads {threads}{params.protocol}"
+        " -o {output} > {log} 2>&1"

@@ -1,0 +1,125 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+title: fricjam workflow configuration
+description: >
+  Configuration of the fricjam Snakemake workflow (see config/README.md). Every object
+  forbids unknown keys, so a misspelt key is an error, not a silently ignored setting.
+type: object
+additionalProperties: false
+required: [studies]
+properties:
+  packings_per_seed:
+    description: packings made by one pack job (one seed); their streams are SeedSequence(seed).spawn(count)
+    type: integer
+    minimum: 1
+    default: 8
+  seeds:
+    description: number of seeds per parameter point; seeds 0 .. seeds-1
+    type: integer
+    minimum: 1
+    default: 1
+  protocol:
+    description: >
+      overrides of fricjam.protocol.QuenchParameters fields, passed to `fricjam pack` as
+      --dphi, --max-overlap, ... (underscores become dashes); omitted fields keep the
+      fricjam defaults
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      dphi: {type: number, exclusiveMinimum: 0}
+      vtol: {type: number, exclusiveMinimum: 0}
+      window: {type: number, exclusiveMinimum: 1}
+      max_overlap: {type: number, exclusiveMinimum: 0}
+      start: {type: string, enum: [contact, zero]}
+      minimizer: {type: string, enum: ["", fire, damped]}
+      ftol: {type: number, exclusiveMinimum: 0}
+      max_steps: {type: integer, minimum: 1}
+      max_minimizations: {type: integer, minimum: 1}
+      max_force_evaluations: {type: integer, minimum: 1}
+      dt_max: {type: number, exclusiveMinimum: 0}
+      dt_start: {type: number, exclusiveMinimum: 0}
+      damping: {type: number, exclusiveMinimum: 0}
+      dt_damped: {type: number, exclusiveMinimum: 0}
+      skin: {type: number, exclusiveMinimum: 0}
+      kt_ratio: {type: number, exclusiveMinimum: 0}
+      large_asperities: {type: string, enum: [similar, same_count]}
+  analysis:
+    description: options of the validate, contacts and aggregate stages
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      rattler_rule:
+        description: rattler rule that defines the non-rattlers (fricjam validate --rattler-rule)
+        type: string
+        enum: [constraints, paper]
+        default: constraints
+      eigen_tolerance:
+        description: an eigenvalue is positive when > eigen_tolerance * max eigenvalue
+        type: number
+        exclusiveMinimum: 0
+        default: 1.0e-12
+      xi_split:
+        description: mobilization separating low from high (fricjam contacts --xi-split)
+        type: number
+        exclusiveMinimum: 0
+        default: 0.5
+      xi_bins:
+        description: bins of the cumulative mobilization distribution A(xi) in (0, 1]
+        type: integer
+        minimum: 1
+        default: 50
+  figures:
+    description: which parameter points the figures single out
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      main_N:
+        description: system size of the main panels (Fig. 3, CS in Fig. 4)
+        type: integer
+        multipleOf: 2
+        minimum: 2
+        default: 48
+  studies:
+    description: >
+      parameter points; each entry is expanded into the cross product of its lists
+      (model x N x Na x mu x seed)
+    type: array
+    minItems: 1
+    items:
+      type: object
+      additionalProperties: false
+      required: [model, N]
+      properties:
+        model:
+          type: string
+          enum: [ga, cs, frictionless]
+        N:
+          description: numbers of disks (even, >= 2)
+          type: array
+          minItems: 1
+          items: {type: integer, multipleOf: 2, minimum: 2}
+        Na:
+          description: asperities on a small disk (ga only, >= 3)
+          type: array
+          minItems: 1
+          items: {type: integer, minimum: 3}
+        mu:
+          description: mu_eff (ga) or Coulomb coefficient (cs), > 0; not for frictionless
+          type: array
+          minItems: 1
+          items: {type: number, exclusiveMinimum: 0}
+      allOf:
+        - if: {properties: {model: {const: ga}}}
+          then: {required: [Na, mu]}
+        - if: {properties: {model: {const: cs}}}
+          then:
+            required: [mu]
+            properties:
+              Na: {description: "cs has no asperities: omit Na", not: {}}
+        - if: {properties: {model: {const: frictionless}}}
+          then:
+            properties:
+              Na: {description: "frictionless disks have no asperities: omit Na", not: {}}
+              mu: {description: "frictionless disks have mu = 0: omit mu", not: {}}
