@@ -84,24 +84,31 @@ def _finite_state(state) -> bool:
     return all(np.all(np.isfinite(a)) for a in arrays)
 
 
-def dynamical_matrix(model: str, state, rattler, offset: float = 0.0) -> np.ndarray:
-    """Dense dynamical matrix over the non-rattlers (``rattler`` False) of a packing state.
-
-    GA: rows ``3*index + (x, y, u = s theta)``; frictionless: ``2*index + (x, y)``, with
-    ``index`` numbering the non-rattlers ``0..N'-1`` in particle order.
-    """
+def _positions_and_pairs(state, offset):
+    """Wrapped copies of the positions, outer radii, box and the touching pairs of a state."""
     from .geometry import candidate_pairs, wrap_positions
-    from .models import disks, ga
 
-    rattler = np.asarray(rattler, dtype=bool)
-    index = np.full(len(rattler), -1, dtype=np.int64)
-    index[~rattler] = np.arange(int((~rattler).sum()), dtype=np.int64)
     x = np.array(state.x, dtype=float)
     y = np.array(state.y, dtype=float)
     s = np.ascontiguousarray(state.outer_radius, dtype=float)
     box = float(state.box_length)
     wrap_positions(x, y, box, offset)
     pi, pj = candidate_pairs(x, y, s, box, offset, 0.0)
+    return x, y, s, box, pi, pj
+
+
+def dynamical_matrix(model: str, state, rattler, offset: float = 0.0) -> np.ndarray:
+    """Dense dynamical matrix over the non-rattlers (``rattler`` False) of a packing state.
+
+    GA: rows ``3*index + (x, y, u = s theta)``; frictionless: ``2*index + (x, y)``, with
+    ``index`` numbering the non-rattlers ``0..N'-1`` in particle order.
+    """
+    from .models import disks, ga
+
+    rattler = np.asarray(rattler, dtype=bool)
+    index = np.full(len(rattler), -1, dtype=np.int64)
+    index[~rattler] = np.arange(int((~rattler).sum()), dtype=np.int64)
+    x, y, s, box, pi, pj = _positions_and_pairs(state, offset)
     if model == "ga":
         th = np.ascontiguousarray(state.theta, dtype=float)
         rim = np.ascontiguousarray(state.rim_radius, dtype=float)
@@ -136,7 +143,6 @@ def balance_residuals(state, rattler, bonds=None, offset: float = 0.0) -> tuple[
     ``bonds``: the packing's ``BondTable`` (computed when None), for the mean ``f_n``.
     """
     from .analysis import contact_bonds
-    from .geometry import candidate_pairs, wrap_positions
     from .models import cs
 
     rattler = np.asarray(rattler, dtype=bool)
@@ -147,12 +153,7 @@ def balance_residuals(state, rattler, bonds=None, offset: float = 0.0) -> tuple[
         return math.nan, math.nan
     scale = float(np.mean(np.abs(bonds.f_n[kept])))
     n = state.n
-    x = np.array(state.x, dtype=float)
-    y = np.array(state.y, dtype=float)
-    s = np.ascontiguousarray(state.outer_radius, dtype=float)
-    box = float(state.box_length)
-    wrap_positions(x, y, box, offset)
-    pi, pj = candidate_pairs(x, y, s, box, offset, 0.0)
+    x, y, s, box, pi, pj = _positions_and_pairs(state, offset)
     ut = np.array(state.ut, dtype=float)
     fx, fy, fu = np.zeros(n), np.zeros(n), np.zeros(n)
     zero = np.zeros(n)
