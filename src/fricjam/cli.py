@@ -398,18 +398,25 @@ def _measured_friction(mu: float, na: int, large_asperities: str) -> dict:
             "measured_mu_eff_overlap": overlap}
 
 
+def _read_dataset(path: str, label: str):
+    """Read a fricjam dataset or fail with a one-line reason naming the argument ``label``."""
+    if not os.path.isfile(path):
+        raise CLIError(f"argument {label}: no such file: {path}")
+    from . import io
+
+    try:
+        return io.read_packings(path)
+    except io.SchemaError as err:
+        raise CLIError(f"argument {label}: {err}") from None
+
+
 def _info(args, argv) -> int:
     path = args.file
-    if not os.path.isfile(path):
-        raise CLIError(f"argument FILE: no such file: {path}")
     import numpy as np
 
     from . import io
 
-    try:
-        ds = io.read_packings(path)
-    except io.SchemaError as err:
-        raise CLIError(f"argument FILE: {err}") from None
+    ds = _read_dataset(path, "FILE")
     a = ds.attrs
     mu = a.get("mu")
     lines = [f"{path}: fricjam schema {a.get('fricjam_schema')}, written by fricjam "
@@ -520,14 +527,7 @@ def _stage_of(ds) -> str:
 
 def _read_stage_file(path: str, label: str, stage: str):
     """Read a fricjam dataset of a given ``stage`` or fail naming the argument ``label``."""
-    if not os.path.isfile(path):
-        raise CLIError(f"argument {label}: no such file: {path}")
-    from . import io
-
-    try:
-        ds = io.read_packings(path)
-    except io.SchemaError as err:
-        raise CLIError(f"argument {label}: {err}") from None
+    ds = _read_dataset(path, label)
     found = _stage_of(ds)
     if found != stage:
         raise CLIError(f"argument {label}: {path} is a {found} file, not a {stage} file")
