@@ -614,22 +614,8 @@ def _aggregate(args, argv) -> int:
 
 
 def _read_aggregate(path: str):
-    if not os.path.isfile(path):
-        raise CLIError(f"argument AGGREGATE: no such file: {path}")
-    import xarray as xr
-
-    from .io import ENGINE
-
-    try:
-        with xr.open_dataset(path, engine=ENGINE, decode_times=False,
-                             decode_timedelta=False) as ds:
-            ds = ds.load()
-    except (OSError, ValueError) as err:
-        raise CLIError(f"argument AGGREGATE: {path} is not a readable netCDF file "
-                       f"({err})") from None
-    stage = ds.attrs.get("stage")
-    if "model" not in ds.attrs or "mu" not in ds.dims or (
-            stage is not None and str(stage) != "aggregate"):
+    ds = _read_dataset(path, "AGGREGATE")
+    if _stage_of(ds) != "aggregate" or "mu" not in ds.dims:
         raise CLIError(f"argument AGGREGATE: {path} is not a fricjam aggregate file "
                        "(fricjam aggregate)")
     return ds
