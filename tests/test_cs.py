@@ -299,3 +299,88 @@ def test_relaxed_cs_history_obeys_coulomb_and_reset(method):
                 fn = (sig - r) / sig**2
                 assert KT_RATIO / sig**2 * abs(ut[i, j]) <= mu * fn * (1 + 1e-9)
     assert np.all(np.tril(ut) == 0.0)  # only [i, j] with i < j is used
+
+
+def _cs_forces_after_step(x, y, s, ut, mu, step):
+    """Generalized forces after moving by ``step`` (shape (3, N): dx, dy, du), history advancing."""
+    n = x.size
+    xs, ys = x + step[0], y + step[1]
+    pi, pj = geometry.candidate_pairs(xs, ys, s, BOX, 0.0, 0.0)
+    f = np.zeros((3, n))
+    cs.energy_forces(xs, ys, s, BOX, 0.0, pi, pj, ut.copy(), KT_RATIO, mu, f[0], f[1], f[2],
+                     step[0].copy(), step[1].copy(), step[2].copy(), True)
+    return f
+
+
+def _random_sticking_cluster(rng, n=6, mu=10.0):
+    """Overlapping disks with random histories well inside the Coulomb cone."""
+    s = rng.uniform(0.05, 0.07, n)
+    x = 0.5 + rng.uniform(-0.06, 0.06, n)
+    y = 0.5 + rng.uniform(-0.06, 0.06, n)
+    ut = np.zeros((n, n))
+    for i in range(n):
+        for j in range(i + 1, n):
+            r = np.hypot(x[j] - x[i], y[j] - y[i])
+            fn = max(s[i] + s[j] - r, 0.0) / (s[i] + s[j]) ** 2
+            cap = mu * fn / (KT_RATIO / (s[i] + s[j]) ** 2)
+            ut[i, j] = rng.uniform(-0.5, 0.5) * cap
+    return x, y, s, ut
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_stiffness_matches_finite_differences_of_forces_sticking(seed):
+    rng = np.random.default_rng(seed)
+    mu = 10.0
+    x, y, s, ut = _random_sticking_cluster(rng, mu=mu)
+    n = x.size
+    pi, pj = geometry.candidate_pairs(x, y, s, BOX, 0.0, 0.0)
+    tab = cs.contact_table(x, y, s, BOX, 0.0, pi, pj, ut, KT_RATIO, mu)
+    assert len(tab[0]) >= 4 and not tab[5].any()  # several contacts, none sliding
+    K = cs.stiffness(x, y, s, BOX, 0.0, pi, pj, ut, KT_RATIO, mu, np.arange(n))
+    h = 1e-7
+    numeric = np.zeros((3 * n, 3 * n))
+    for p in range(n):
+        for d in range(3):
+            step = np.zeros((3, n))
+            step[d, p] = h
+            plus = _cs_forces_after_step(x, y, s, ut, mu, step)
+            minus = _cs_forces_after_step(x, y, s, ut, mu, -step)
+            numeric[:, 3 * p + d] = -((plus - minus) / (2 * h)).T.ravel()
+    scale = np.abs(numeric).max()
+    assert np.abs(K - numeric).max() < 1e-6 * scale
+    # the rotating tangential force is the only asymmetry: none without history
+    assert np.abs(K - K.T).max() > 1e-3 * scale
+    K0 = cs.stiffness(x, y, s, BOX, 0.0, pi, pj, np.zeros_like(ut), KT_RATIO, mu, np.arange(n))
+    assert np.abs(K0 - K0.T).max() < 1e-12 * scale
+
+
+def test_stiffness_sliding_contact_keeps_only_the_normal_spring():
+    pair = Pair(mu=0.1, gap_ratio=0.99)
+    pair.ut[0, 1] = 10.0  # beyond the cone: the evaluation caps it, the contact slides
+    pair.step(update=False)
+    assert pair.table()[5][0]
+    K = cs.stiffness(pair.x, pair.y, pair.s, BOX, 0.0, pair.pi, pair.pj, pair.ut, KT_RATIO,
+                     pair.mu, np.arange(2))
+    r = pair.x[1] - pair.x[0]
+    expected_xx = pair.kn  # n along x
+    expected_yy = -pair.fn() / r  # t along y: the prestress term only
+    assert K[0, 0] == pytest.approx(expected_xx) and K[3, 3] == pytest.approx(expected_xx)
+    assert K[1, 1] == pytest.approx(expected_yy)
+    assert np.all(K[:, [2, 5]] == 0) and np.all(K[[2, 5], :] == 0)
+
+
+def test_stiffness_rattler_rows_are_dropped():
+    rng = np.random.default_rng(7)
+    x, y, s, ut = _random_sticking_cluster(rng)
+    pi, pj = geometry.candidate_pairs(x, y, s, BOX, 0.0, 0.0)
+    full = cs.stiffness(x, y, s, BOX, 0.0, pi, pj, ut, KT_RATIO, 10.0, np.arange(6))
+    index = np.array([0, 1, -1, 2, 3, 4])
+    kept = cs.stiffness(x, y, s, BOX, 0.0, pi, pj, ut, KT_RATIO, 10.0, index)
+    rows = [3 * p + d for p in (0, 1, 3, 4, 5) for d in range(3)]
+    # dropping disk 2 removes its rows, columns and its contacts' diagonal terms
+    pi2 = pi[(pi != 2) & (pj != 2)]
+    pj2 = pj[(pi != 2) & (pj != 2)]
+    reference = cs.stiffness(x, y, s, BOX, 0.0, pi2, pj2, ut, KT_RATIO, 10.0, np.arange(6))
+    assert kept.shape == (15, 15)
+    assert np.allclose(kept, reference[np.ix_(rows, rows)])
+    assert not np.allclose(kept, full[np.ix_(rows, rows)])

@@ -29,6 +29,15 @@ def minimum_image(dx, dy, box, offset):
     return dx, dy
 
 
+def minimum_image_array(dx, dy, box, offset):
+    """``minimum_image`` of arrays of separations (numpy; the same formula, so the same image)."""
+    row = np.floor(dy / box + 0.5)
+    dy = dy - row * box
+    dx = dx - row * offset
+    dx = dx - np.floor(dx / box + 0.5) * box
+    return dx, dy
+
+
 @jit
 def wrap_positions(x, y, box, offset):
     """Wrap positions into ``[0, L)`` in place, shifting x by the offset per y image."""

@@ -30,7 +30,7 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
-from ..geometry import candidate_pairs, wrap_positions
+from ..geometry import candidate_pairs, minimum_image_array, wrap_positions
 from ..models import MODELS, cs, disks, ga
 from ..particles import mu_eff_from_rho
 from .rattlers import RULES, rattlers_by_rule
@@ -76,15 +76,6 @@ class BondTable:
         mask = np.asarray(mask, dtype=bool)
         return BondTable(self.model, self.mu,
                          **{name: value[mask] for name, value in self.columns().items()})
-
-
-def _minimum_image(dx, dy, box, offset):
-    """Vectorized ``geometry.minimum_image`` (same formula, so the same image)."""
-    row = np.floor(dy / box + 0.5)
-    dy = dy - row * box
-    dx = dx - row * offset
-    dx = dx - np.floor(dx / box + 0.5) * box
-    return dx, dy
 
 
 def _shapes(packing):
@@ -166,7 +157,7 @@ def contact_bonds(model: str, packing, mu=None, kt_ratio=None,
             float(kt_ratio), mu)
 
     if model != "cs":
-        dx, dy = _minimum_image(x[cj] - x[ci], y[cj] - y[ci], box, offset)
+        dx, dy = minimum_image_array(x[cj] - x[ci], y[cj] - y[ci], box, offset)
         r = np.hypot(dx, dy)
         nx, ny = dx / r, dy / r
         f_n = fxj * nx + fyj * ny

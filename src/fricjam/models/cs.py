@@ -106,3 +106,69 @@ def contact_table(x, y, s, box, offset, pi, pj, ut, kt_ratio, mu):
         c += 1
     return (ci[:c].copy(), cj[:c].copy(), fn_out[:c].copy(), ft_out[:c].copy(),
             u_out[:c].copy(), sliding[:c].copy(), overlap[:c].copy())
+
+
+@jit
+def stiffness(x, y, s, box, offset, pi, pj, ut, kt_ratio, mu, index):
+    """Stiffness matrix ``K = -dF/dq`` at the stored history, over ``index[i] >= 0``.
+
+    Rows ``3*index[i] + (0, 1, 2)`` are ``(x_i, y_i, u_i = s_i theta_i)``; shape
+    ``(3M, 3M)``. ``F`` are the generalized forces of ``energy_forces`` when the history
+    advances with the displacement (``update``), so a sticking contact contributes, with
+    ``d = r_j - r_i``, ``r = |d|``, ``A = k_n n n^T + (k_t - f_n/r) t t^T + (f_t/r) n t^T``:
+    ``K[j, j] = K[i, i] = A`` and ``K[i, j] = K[j, i] = -A`` on the translations, and the
+    tangential spring couples rotations: ``K[(i|j)_xy, u_i] = K[(i|j)_xy, u_j] = -/+ k_t t``,
+    ``K[u_(i|j), (i|j)_xy] = -/+ k_t t^T``, ``K[u_a, u_b] = k_t`` (``a, b`` in ``i, j``).
+    A sliding contact (``k_t |u_t| = mu f_n`` to 1e-9) slips: the normal spring only,
+    ``A = k_n n n^T - (f_n/r) t t^T``. The ``(f_t/r) n t^T`` term, the rotation of the
+    tangential force with the contact, makes ``K`` slightly non-symmetric.
+    """
+    m_kept = 0
+    for v in index:
+        if v >= 0:
+            m_kept += 1
+    K = np.zeros((3 * m_kept, 3 * m_kept))
+    block = np.empty((2, 2))
+    for p in range(pi.shape[0]):
+        i, j = pi[p], pj[p]
+        if index[i] < 0 or index[j] < 0:
+            continue
+        dx, dy = minimum_image(x[j] - x[i], y[j] - y[i], box, offset)
+        sig = s[i] + s[j]
+        r2 = dx * dx + dy * dy
+        if r2 >= sig * sig:
+            continue
+        r = math.sqrt(r2)
+        nx, ny = dx / r, dy / r
+        tx, ty = -ny, nx
+        kn = 1.0 / (sig * sig)
+        kt = kt_ratio * kn
+        fn = kn * (sig - r)
+        ft = kt * ut[i, j]
+        sliding = abs(ft) >= mu * fn * (1.0 - 1e-9)
+        ktt = -fn / r if sliding else kt - fn / r
+        twist = 0.0 if sliding else ft / r
+        block[0, 0] = kn * nx * nx + ktt * tx * tx + twist * nx * tx
+        block[0, 1] = kn * nx * ny + ktt * tx * ty + twist * nx * ty
+        block[1, 0] = kn * ny * nx + ktt * ty * tx + twist * ny * tx
+        block[1, 1] = kn * ny * ny + ktt * ty * ty + twist * ny * ty
+        a, b = 3 * index[i], 3 * index[j]
+        for u in range(2):
+            for v in range(2):
+                K[a + u, a + v] += block[u, v]
+                K[b + u, b + v] += block[u, v]
+                K[a + u, b + v] -= block[u, v]
+                K[b + u, a + v] -= block[u, v]
+        if sliding:
+            continue
+        t = (tx, ty)
+        for u in range(2):
+            for rot in (a + 2, b + 2):
+                K[a + u, rot] += kt * t[u]
+                K[b + u, rot] -= kt * t[u]
+                K[rot, a + u] += kt * t[u]
+                K[rot, b + u] -= kt * t[u]
+        for ra in (a + 2, b + 2):
+            for rb in (a + 2, b + 2):
+                K[ra, rb] += kt
+    return K

@@ -1,0 +1,198 @@
+"""Vibrational modes of one packing (MODEL.md, 'Mechanical stability and vibrational modes').
+
+``ModeAnalysis().compute(model, packing, rattler)`` diagonalizes the dynamical matrix of the
+non-rattlers (unit masses) and characterizes every mode:
+
+- GA: ``M = d2V/dq dq`` over ``q = (x_i, y_i, u_i = s_i theta_i)`` (``models.ga.hessian``);
+- frictionless: over ``(x_i, y_i)`` (``models.disks.hessian``);
+- CS: the symmetric part of the stiffness matrix at the stored history
+  (``models.cs.stiffness``: normal and tangential springs, sliding contacts slip); its
+  relative asymmetry ``|K - K^T|_max / |K|_max`` is kept as ``asymmetry``.
+
+Eigenvalues ``lam_j`` ascending, ``omega_j = sqrt(max(lam_j, 0))``; a mode is *positive*
+when ``lam_j > eigen_tolerance * lam_max``. With unit eigenvector ``m_j`` and per-particle
+weights ``w_t,i = (m_j^{x,i})**2 + (m_j^{y,i})**2``, ``w_r,i = (m_j^{u,i})**2``:
+
+- translational and rotational content ``T_j = sum_i w_t,i``, ``R_j = 1 - T_j``;
+- participation ratios ``P_j = (sum_i w_i)**2 / (N' sum_i w_i**2)`` for ``w_t`` and ``w_r``;
+- optical order parameter over contacting non-rattler pairs ``<ik>``:
+  ``Q_opt_j = sum m^{u,i} m^{u,k} / sum [(m^{u,i})**2 + (m^{u,k})**2]`` in ``[-1/2, 1/2]``.
+
+Frictionless disks have no rotations: ``R = 0`` and ``P_r``, ``Q_opt`` are NaN.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+#: Relative eigenvalue threshold of a positive mode (as in the stability stage).
+EIGEN_TOLERANCE = 1e-12
+
+
+def dofs_of(model: str) -> int:
+    """Generalized coordinates per particle: 3 (GA, CS) or 2 (frictionless)."""
+    if model in ("ga", "cs"):
+        return 3
+    if model == "frictionless":
+        return 2
+    raise ValueError(f"model must be one of ('ga', 'cs', 'frictionless'), got {model!r}")
+
+
+def mode_character(vectors: np.ndarray, dofs: int, bond_i=None, bond_j=None) -> dict:
+    """Per-mode content, participation ratios and ``Q_opt`` (module docstring).
+
+    ``vectors``: ``(dofs * M, K)`` unit eigenvectors in columns, rows ``dofs * p + (x, y[, u])``
+    over ``M`` particles; ``bond_i``, ``bond_j``: particle indices ``0..M-1`` of contacting
+    pairs (used by ``Q_opt``). Returns arrays of shape ``(K,)``: ``translational``,
+    ``rotational``, ``participation_t``, ``participation_r``, ``q_opt``.
+    """
+    vectors = np.asarray(vectors, dtype=float)
+    m = vectors.shape[0] // dofs
+    comp = vectors.reshape(m, dofs, -1)
+    w_t = comp[:, 0] ** 2 + comp[:, 1] ** 2
+    translational = w_t.sum(axis=0)
+    out = {"translational": translational,
+           "participation_t": _participation(w_t)}
+    if dofs == 2:
+        nan = np.full(vectors.shape[1], math.nan)
+        out.update(rotational=np.zeros(vectors.shape[1]), participation_r=nan, q_opt=nan.copy())
+        return out
+    rot = comp[:, 2]
+    out["rotational"] = 1.0 - translational
+    out["participation_r"] = _participation(rot**2)
+    if bond_i is None or len(bond_i) == 0:
+        out["q_opt"] = np.full(vectors.shape[1], math.nan)
+    else:
+        a, b = rot[np.asarray(bond_i)], rot[np.asarray(bond_j)]
+        with np.errstate(invalid="ignore", divide="ignore"):
+            out["q_opt"] = (a * b).sum(axis=0) / (a**2 + b**2).sum(axis=0)
+    return out
+
+
+def _participation(w: np.ndarray) -> np.ndarray:
+    """``(sum w)**2 / (M sum w**2)`` per column of ``w`` (shape ``(M, K)``); NaN if ``w = 0``."""
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return w.sum(axis=0) ** 2 / (w.shape[0] * (w**2).sum(axis=0))
+
+
+def dynamical_matrix(model: str, packing, rattler, offset: float = 0.0, mu=None,
+                     kt_ratio=None) -> np.ndarray:
+    """The matrix whose eigenmodes ``ModeAnalysis`` takes (module docstring), non-rattlers
+    only, rows ``dofs * index + coordinate`` with ``index`` numbering them in particle order.
+
+    For CS this is the full (non-symmetric) stiffness; ``mu`` and ``kt_ratio`` default to the
+    packing's.
+    """
+    from ..geometry import candidate_pairs, wrap_positions
+    from ..models import cs, disks, ga
+
+    rattler = np.asarray(rattler, dtype=bool)
+    index = np.full(len(rattler), -1, dtype=np.int64)
+    index[~rattler] = np.arange(int((~rattler).sum()), dtype=np.int64)
+    x = np.array(packing.x, dtype=float)
+    y = np.array(packing.y, dtype=float)
+    s = np.ascontiguousarray(packing.outer_radius, dtype=float)
+    box = float(packing.box_length)
+    wrap_positions(x, y, box, offset)
+    pi, pj = candidate_pairs(x, y, s, box, offset, 0.0)
+    if model == "ga":
+        th = np.ascontiguousarray(packing.theta, dtype=float)
+        nasp = np.ascontiguousarray(packing.n_asperities, dtype=np.int64)
+        return ga.hessian(x, y, th, s, np.ascontiguousarray(packing.rim_radius, dtype=float),
+                          np.ascontiguousarray(packing.asperity_radius, dtype=float), nasp,
+                          box, offset, pi, pj, index, ga.scratch_buffer(nasp))
+    if model == "frictionless":
+        return disks.hessian(x, y, s, box, offset, pi, pj, index)
+    if model == "cs":
+        mu = float(packing.mu if mu is None else mu)
+        kt_ratio = float(getattr(packing, "kt_ratio", 1.0 / 3.0) if kt_ratio is None
+                         else kt_ratio)
+        return cs.stiffness(x, y, s, box, offset, pi, pj, np.ascontiguousarray(packing.ut),
+                            kt_ratio, mu, index)
+    raise ValueError(f"model must be one of ('ga', 'cs', 'frictionless'), got {model!r}")
+
+
+class ModeAnalysis:
+    """Eigenmodes of one packing's non-rattlers and their character (module docstring).
+
+    After ``compute``: ``eigenvalues`` ``(K,)`` ascending, ``omega`` ``(K,)``,
+    ``vectors`` ``(K, K)`` unit eigenvectors in columns (rows ``dofs * index + coordinate``),
+    ``positive`` ``(K,)`` bool, ``n_positive``, ``nonrattlers`` (particle indices, the order
+    of ``index``), ``bond_i``, ``bond_j`` (contacting non-rattler pairs as indices into
+    ``nonrattlers``), ``asymmetry`` (CS; 0 otherwise), and the arrays of ``mode_character``
+    as attributes.
+    """
+
+    def __init__(self, eigen_tolerance: float = EIGEN_TOLERANCE):
+        if not 0 < eigen_tolerance < 1:
+            raise ValueError(f"eigen_tolerance must lie in (0, 1), got {eigen_tolerance!r}")
+        self.eigen_tolerance = float(eigen_tolerance)
+
+    def compute(self, model: str, packing, rattler, offset: float = 0.0, bonds=None):
+        """Diagonalize; ``bonds``: an ``analysis.BondTable`` of the packing (found when None)."""
+        from .contacts import contact_bonds
+
+        dofs = dofs_of(model)
+        rattler = np.asarray(rattler, dtype=bool)
+        matrix = dynamical_matrix(model, packing, rattler, offset)
+        self.asymmetry = 0.0
+        if model == "cs":
+            top = np.abs(matrix).max() if matrix.size else 0.0
+            self.asymmetry = float(np.abs(matrix - matrix.T).max() / top) if top > 0 else 0.0
+            matrix = 0.5 * (matrix + matrix.T)
+        if bonds is None:
+            bonds = contact_bonds(model, packing, offset=offset)
+        index = np.full(len(rattler), -1, dtype=np.int64)
+        index[~rattler] = np.arange(int((~rattler).sum()))
+        kept = (index[bonds.i] >= 0) & (index[bonds.j] >= 0)
+        self.model = model
+        self.dofs = dofs
+        self.nonrattlers = np.flatnonzero(~rattler)
+        self.bond_i = index[bonds.i[kept]]
+        self.bond_j = index[bonds.j[kept]]
+        if matrix.shape[0]:
+            self.eigenvalues, self.vectors = np.linalg.eigh(matrix)
+        else:
+            self.eigenvalues, self.vectors = np.zeros(0), np.zeros((0, 0))
+        top = self.eigenvalues[-1] if self.eigenvalues.size else 0.0
+        self.positive = self.eigenvalues > self.eigen_tolerance * top if top > 0 else \
+            np.zeros(self.eigenvalues.size, bool)
+        self.n_positive = int(self.positive.sum())
+        self.omega = np.sqrt(np.clip(self.eigenvalues, 0.0, None))
+        for name, values in mode_character(self.vectors, dofs, self.bond_i,
+                                           self.bond_j).items():
+            setattr(self, name, values)
+        return self
+
+    def full_vectors(self, n_particles: int) -> np.ndarray:
+        """Eigenvectors over every particle, shape ``(K, dofs * N)``: row ``j`` is mode ``j``
+        with coordinate ``dofs * particle + (x, y[, u])``, zero on rattlers."""
+        out = np.zeros((self.vectors.shape[1], self.dofs * n_particles))
+        cols = (self.dofs * self.nonrattlers[:, None] + np.arange(self.dofs)).ravel()
+        out[:, cols] = self.vectors.T
+        return out
+
+
+def density_of_states(omega: np.ndarray, edges: np.ndarray) -> np.ndarray:
+    """``D(omega)`` on bins ``[edges[k], edges[k+1])``: mode counts over bin widths, so that
+    ``sum D * diff(edges)`` is the number of modes inside the bins. Shape ``(len(edges)-1,)``."""
+    counts, _ = np.histogram(np.asarray(omega, dtype=float), bins=edges)
+    return counts / np.diff(edges)
+
+
+def cumulative_overlap(omega: np.ndarray, overlap: np.ndarray, edges: np.ndarray) -> np.ndarray:
+    """``Otilde`` at each upper bin edge: ``sum_{omega_j < e} O_j / sum_j O_j``.
+
+    Shape ``(len(edges)-1,)``; NaN when every ``O_j`` is 0 or none is finite.
+    """
+    omega = np.asarray(omega, dtype=float)
+    overlap = np.asarray(overlap, dtype=float)
+    total = overlap.sum()
+    if not (np.isfinite(total) and total > 0):
+        return np.full(len(edges) - 1, math.nan)
+    order = np.argsort(omega, kind="stable")
+    cum = np.concatenate([[0.0], np.cumsum(overlap[order])])
+    below = np.searchsorted(omega[order], edges[1:], side="left")
+    return cum[below] / total

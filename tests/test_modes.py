@@ -1,0 +1,148 @@
+"""Vibrational modes: mode character, D(omega) normalization, the modes stage."""
+
+import math
+import os
+import sys
+
+import numpy as np
+import pytest
+
+from fricjam import geometry, io, protocol, stability
+from fricjam.analysis import modes as md
+from fricjam.modes_stage import mode_dataset
+from fricjam.models import cs
+
+sys.path.insert(0, os.path.dirname(__file__))
+from test_stability import write_file  # noqa: E402
+
+CASES = {"ga": ("ga", 10, 0.01, 16), "frictionless": ("frictionless", 10, 0.0, 0),
+         "cs": ("cs", 10, 0.1, 0)}
+
+
+@pytest.fixture(scope="module")
+def stages(tmp_path_factory):
+    directory = tmp_path_factory.mktemp("modes")
+    out = {}
+    for key, case in CASES.items():
+        ds, _ = write_file(directory / f"{key}.nc", *case, seeds=(0, 1, 2, 3))
+        stab = stability.validate_packings(ds)
+        out[key] = (ds, stab, mode_dataset(ds, stab))
+    return out
+
+
+# ------------------------------------------------------------------ mode character
+
+def _unit(v):
+    return v / np.linalg.norm(v)
+
+
+def test_q_opt_of_co_and_counter_rotating_patterns():
+    # a ring of 6 disks, neighbours in contact; pure rotations
+    bonds_i, bonds_j = np.arange(6), (np.arange(6) + 1) % 6
+    co = np.zeros((18, 1))
+    co[2::3, 0] = 1.0
+    counter = np.zeros((18, 1))
+    counter[2::3, 0] = [1, -1, 1, -1, 1, -1]
+    q_co = md.mode_character(_unit(co), 3, bonds_i, bonds_j)["q_opt"][0]
+    q_counter = md.mode_character(_unit(counter), 3, bonds_i, bonds_j)["q_opt"][0]
+    assert q_co == pytest.approx(0.5) and q_counter == pytest.approx(-0.5)
+    # incoherent: random signs over many bonds average towards 0
+    rng = np.random.default_rng(3)
+    n = 400
+    rand = np.zeros((3 * n, 1))
+    rand[2::3, 0] = rng.choice([-1.0, 1.0], n)
+    q = md.mode_character(_unit(rand), 3, np.arange(n), (np.arange(n) + 1) % n)["q_opt"][0]
+    assert abs(q) < 0.1
+
+
+def test_content_and_participation_of_hand_built_modes():
+    n = 8
+    localized = np.zeros((3 * n, 1))
+    localized[2, 0] = 1.0  # one disk rotates
+    extended = np.zeros((3 * n, 1))
+    extended[0::3, 0] = 1.0  # every disk translates along x
+    c_loc = md.mode_character(localized, 3)
+    c_ext = md.mode_character(_unit(extended), 3)
+    assert c_loc["rotational"][0] == pytest.approx(1.0)
+    assert c_loc["participation_r"][0] == pytest.approx(1.0 / n)
+    assert c_ext["translational"][0] == pytest.approx(1.0)
+    assert c_ext["participation_t"][0] == pytest.approx(1.0)
+
+
+@pytest.mark.parametrize("key", list(CASES))
+def test_eigenvectors_orthonormal_and_content_sums_to_one(stages, key):
+    ds, stab, _ = stages[key]
+    k = int(np.flatnonzero(stab.mechanically_stable.values)[0])
+    m = md.ModeAnalysis().compute(key, io.packing_state(ds, k), stab.rattler.values[k] == 1)
+    size = m.vectors.shape[0]
+    assert np.allclose(m.vectors.T @ m.vectors, np.eye(size), atol=1e-10)
+    assert np.allclose(m.translational + m.rotational, 1.0)
+    assert np.all((m.translational > -1e-12) & (m.translational < 1 + 1e-12))
+    finite = np.isfinite(m.q_opt)
+    assert np.all(np.abs(m.q_opt[finite]) <= 0.5 + 1e-12)
+    if key == "frictionless":
+        assert np.all(m.rotational == 0)
+
+
+@pytest.mark.parametrize("key,dofs", [("ga", 3), ("frictionless", 2)])
+def test_dos_area_is_the_number_of_nonzero_modes(stages, key, dofs):
+    ds, stab, modes = stages[key]
+    edges = np.logspace(-6, 3, 91)
+    for k in np.flatnonzero(modes.analysed.values):
+        sel = (modes.mode_packing.values == k) & (modes.positive.values == 1)
+        dos = md.density_of_states(modes.omega.values[sel], edges)
+        n_kept = int(modes.n_nonrattlers.values[k])
+        assert np.sum(dos * np.diff(edges)) == pytest.approx(dofs * n_kept - 2)
+
+
+def test_modes_stage_layout(stages):
+    ds, stab, modes = stages["ga"]
+    n = ds.sizes["particle"]
+    assert modes.attrs["stage"] == "modes" and modes.attrs["dofs"] == 3
+    assert modes.eigenvector.shape == (modes.sizes["mode"], 3 * n)
+    analysed = modes.analysed.values == 1
+    assert np.array_equal(analysed, (stab.mechanically_stable.values == 1)
+                          & (ds.status.values == 0))
+    for k in np.flatnonzero(analysed):
+        sel = modes.mode_packing.values == k
+        assert sel.sum() == 3 * modes.n_nonrattlers.values[k]
+        assert np.all(np.diff(modes.eigenvalue.values[sel]) >= 0)
+        # eigenvectors vanish on rattlers and reproduce the dynamical matrix
+        vec = modes.eigenvector.values[sel]
+        rattler = stab.rattler.values[k] == 1
+        assert np.all(vec.reshape(-1, n, 3)[:, rattler] == 0)
+        hess = stability.dynamical_matrix("ga", io.packing_state(ds, k), rattler)
+        kept = vec.reshape(-1, n, 3)[:, ~rattler].reshape(sel.sum(), -1)
+        lam = modes.eigenvalue.values[sel]
+        assert np.allclose(kept @ hess @ kept.T, np.diag(lam), atol=1e-8 * lam.max())
+
+
+def test_ga_stable_packings_have_two_zero_modes(stages):
+    _, _, modes = stages["ga"]
+    for k in np.flatnonzero(modes.analysed.values):
+        assert modes.n_positive_modes.values[k] == modes.n_modes.values[k] - 2
+
+
+def test_cs_modes_use_the_symmetric_stiffness(stages):
+    ds, stab, modes = stages["cs"]
+    k = int(np.flatnonzero(modes.analysed.values)[0])
+    state = io.packing_state(ds, k)
+    rattler = stab.rattler.values[k] == 1
+    K = md.dynamical_matrix("cs", state, rattler)
+    sel = modes.mode_packing.values == k
+    lam = np.linalg.eigvalsh(0.5 * (K + K.T))
+    assert np.allclose(modes.eigenvalue.values[sel], lam, atol=1e-10 * lam.max())
+    assert 0 <= modes.asymmetry.values[k] < 1e-3  # prestress is tiny at jamming
+
+
+def test_cumulative_overlap():
+    omega = np.array([0.1, 1.0, 10.0])
+    overlap = np.array([0.5, 0.25, 0.25])
+    edges = np.array([0.01, 0.5, 5.0, 50.0])
+    assert np.allclose(md.cumulative_overlap(omega, overlap, edges), [0.5, 0.75, 1.0])
+    assert np.all(np.isnan(md.cumulative_overlap(omega, np.zeros(3), edges)))
+
+
+def test_unknown_model_is_a_clear_error():
+    with pytest.raises(ValueError, match="model must be one of"):
+        md.dofs_of("foo")
