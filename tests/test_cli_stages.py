@@ -106,9 +106,18 @@ def test_validate_options(tree, tmp_path, capsys):
      "argument STABILITY: {st} does not belong to {cs}: model differs"),
     (["contacts", "{ga}", "{st}", "--xi-split", "nan", "-o", "{out}"],
      "argument --xi-split: must be a positive finite number"),
-    (["aggregate", "{missing}", "-o", "{out}"], "argument CONTACTS: no such file: "),
+    (["aggregate", "{missing}", "-o", "{out}"], "argument INPUT: no such file: "),
     (["aggregate", "{st}", "-o", "{out}"],
-     "argument CONTACTS: {st} is a stability file, not a contacts file"),
+     "argument INPUT: {st} is a stability file, not a contacts file"),
+    (["modes", "{missing}", "{st}", "-o", "{out}"], "argument PACKINGS: no such file: "),
+    (["modes", "{ga_seed}", "{st}", "-o", "{out}"],
+     "argument STABILITY: {st} does not belong to {ga_seed}: seed differs"),
+    (["response", "{ga}", "{st}", "--steps", "0", "-o", "{out}"],
+     "argument --steps: steps must be >= 1, got 0"),
+    (["response", "{ga}", "{st}", "--total", "-1", "-o", "{out}"],
+     "argument --total: total must be a positive number"),
+    (["response", "{ga}", "{ct}", "-o", "{out}"],
+     "argument STABILITY: {ct} is a contacts file, not a stability file"),
     (["aggregate", "{ct}", "--xi-bins", "0", "-o", "{out}"],
      "argument --xi-bins: must be >= 1, got 0"),
     (["figure", "fig9", "{ct}", "-o", "{out}"], "argument FIGURE: invalid choice: 'fig9'"),
@@ -144,7 +153,7 @@ def test_mismatched_stability_in_a_subprocess(tree, pipeline):
 
 
 def test_help_of_every_new_verb():
-    for verb in ("validate", "contacts", "aggregate", "figure"):
+    for verb in ("validate", "contacts", "modes", "response", "aggregate", "figure"):
         result = run(verb, "--help")
         assert result.returncode == 0 and f"fricjam {verb}" in result.stdout, verb
 
@@ -165,3 +174,32 @@ def test_aggregate_verb_calls_the_aggregate_module(pipeline, tmp_path, capsys):
         assert ds.sizes["xi"] == 10
         for name in direct.data_vars:
             np.testing.assert_array_equal(ds[name].values, direct[name].values)
+
+
+def test_modes_response_and_their_aggregate_round_trip(tree, pipeline, tmp_path, capsys):
+    from fricjam.aggregate_modes import aggregate_modes, frequency_edges
+    from fricjam.modes_stage import mode_dataset
+    from fricjam.response import ResponseParameters, response_dataset
+
+    _, files = tree
+    st = pipeline[0]
+    modes, response, agg = tmp_path / "m.nc", tmp_path / "r.nc", tmp_path / "a.nc"
+    assert error_of(capsys, "modes", files["ga"], st, "-o", modes)[0] == 0
+    status, err = error_of(capsys, "response", files["ga"], st, "--steps", "2", "-o", response)
+    assert status == 0 and "fricjam response: wrote" in err
+    status, err = error_of(capsys, "aggregate", modes, response, "--omega-bins", "30",
+                           "-o", agg)
+    assert status == 0, err
+    packings, stab = io.read_packings(files["ga"]), io.read_packings(st)
+    direct_modes = mode_dataset(packings, stab)
+    direct_response = response_dataset(packings, stab, ResponseParameters(steps=2))
+    direct = aggregate_modes([direct_modes], [direct_response],
+                             frequency_edges(1e-4, 1e2, 30))
+    for path, expected in ((modes, direct_modes), (response, direct_response), (agg, direct)):
+        written = io.read_packings(path)
+        for name in expected.data_vars:
+            np.testing.assert_array_equal(written[name].values, expected[name].values, name)
+    status, err = error_of(capsys, "aggregate", modes, "--omega-min", "10", "--omega-max",
+                           "1", "-o", tmp_path / "bad.nc")
+    assert status == 2 and "argument --omega-min/--omega-max/--omega-bins" in err
+    assert not (tmp_path / "bad.nc").exists()

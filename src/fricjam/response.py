@@ -20,7 +20,7 @@ alone, while the shear ``dD`` holds the affine field ``d_gamma * y`` too (MODEL.
 of the positions).
 
 Relaxations use the model's default minimizer of the quench (FIRE for GA and
-frictionless) with ``ftol`` (default 1e-9: the largest generalized force below ``ftol``
+frictionless) with ``ftol`` (default 1e-8: the largest generalized force below ``ftol``
 times ``sqrt(2V/N)/sigma_mean``), far tighter than the quench, because the perturbation
 forces are themselves tiny. A relaxation that hits ``max_steps`` marks the packing
 ``not_converged``. CS is not supported: its history makes the response path dependent.
@@ -45,7 +45,7 @@ class ResponseParameters:
     dphi0: float = 1e-6
     total: float = 1e-8
     steps: int = 10
-    ftol: float = 1e-9
+    ftol: float = 1e-8
     max_steps: int = 2_000_000
 
     def validate(self) -> None:
@@ -88,7 +88,8 @@ class _Relaxer:
         self.mass_r = rotational_masses(state.particles(), model, mu)
         self.ut = np.zeros((1, 1))
         n = self.x.size
-        self.disp = np.zeros((3, n))  # unwrapped dx, dy, s dtheta since the last reset
+        self.disp = np.zeros((3, n))  # unwrapped dx, dy, s dtheta since the start
+        self.evaluations = 0
 
     def scale(self, factor: float) -> None:
         """Grow every size by ``factor`` (rotations keep ``theta``)."""
@@ -109,9 +110,10 @@ class _Relaxer:
         from .minimize import CONVERGED, ZERO_ENERGY, relax
 
         x0, y0, th0 = self.x.copy(), self.y.copy(), self.th.copy()
-        _, outcome, _ = relax(self.method, self.model_id, self.x, self.y, self.th, self.s,
+        _, outcome, evaluations = relax(self.method, self.model_id, self.x, self.y, self.th, self.s,
                               self.rim, self.asp, self.nasp, self.box, self.offset, self.ut,
                               self.mass_t, self.mass_r, self.vec, self.buf)
+        self.evaluations += evaluations
         dx, dy = minimum_image_array(self.x - x0, self.y - y0, self.box, self.offset)
         self.disp[0] += dx
         self.disp[1] += dy

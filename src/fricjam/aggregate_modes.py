@@ -1,0 +1,266 @@
+"""Aggregation of the modes and response stages of one ``(model, N, Na)`` over ``mu`` and
+seeds (``fricjam aggregate MODES... [RESPONSE...]``; Figure 5).
+
+``aggregate_modes(mode_datasets, response_datasets, edges)`` pools, per ``mu``, the
+analysed packings of every seed (modes stage ``analysed == 1``; response stage
+``response_status == ok``) on logarithmic frequency bins ``edges`` (coordinate ``omega``: the
+geometric bin centres; ``omega_lower``, ``omega_upper``):
+
+- ``dos(mu, omega)``: ``D(omega)``, mode counts of the positive modes over bin widths,
+  averaged over packings, so that its area is the mean number of non-zero modes
+  (``n_nonzero_modes``; ``3N' - 2`` GA, ``2N' - 2`` frictionless);
+- ``rotational``, ``translational``, ``participation_t``, ``participation_r``, ``q_opt``
+  ``(mu, omega)``: means over the positive modes of each bin (NaN in empty bins);
+- ``otilde_compression``, ``otilde_shear`` ``(mu, omega)``: ``Otilde`` at each upper bin edge
+  averaged over packings (NaN for ``mu`` without response files);
+- the low-frequency peak, found on ``g = omega D(omega)`` (modes per unit ``ln omega``)
+  smoothed by a 3-bin running mean: the split bin ``b`` minimizing
+  ``g[b] / min(max g[:b], max g[b+1:])``; there is a peak when that ratio is below
+  ``PEAK_DIP`` and the modes below the split are at least ``PEAK_MIN_FRACTION`` of all.
+  Then ``omega_max``, ``dos_max`` (``D`` at its largest bin below the split),
+  ``omega_dip`` (the split bin's upper edge) and ``peak_fraction`` (modes below the split);
+  ``otilde_peak_compression``, ``otilde_peak_shear`` (``Otilde`` at ``omega_dip``). NaN
+  where there is no peak;
+- ``rotational_overlap_compression``, ``rotational_overlap_shear``: mean over packings of
+  ``sum O_j`` over modes with ``R_j > 1/2``;
+- counts ``n_packings``, ``n_analysed``, ``n_response``.
+"""
+
+from __future__ import annotations
+
+import datetime
+import math
+from typing import Sequence
+
+import numpy as np
+
+#: Largest dip-to-peak ratio of ``omega D(omega)`` that separates a low-frequency peak.
+PEAK_DIP = 0.5
+#: Smallest share of the modes a low-frequency peak holds.
+PEAK_MIN_FRACTION = 0.02
+CHARACTER = ("translational", "rotational", "participation_t", "participation_r", "q_opt")
+KINDS = ("compression", "shear")
+
+
+def frequency_edges(omega_min: float, omega_max: float, bins: int) -> np.ndarray:
+    """``bins + 1`` logarithmically spaced edges from ``omega_min`` to ``omega_max``."""
+    if not (0 < omega_min < omega_max and math.isfinite(omega_max)):
+        raise ValueError(f"omega_min and omega_max must satisfy 0 < omega_min < omega_max, "
+                         f"got {omega_min!r}, {omega_max!r}")
+    if int(bins) != bins or bins < 2:
+        raise ValueError(f"omega_bins must be an integer >= 2, got {bins!r}")
+    return np.logspace(math.log10(omega_min), math.log10(omega_max), int(bins) + 1)
+
+
+def low_frequency_peak(dos: np.ndarray, edges: np.ndarray) -> dict:
+    """The low-frequency peak of a mean ``D(omega)`` (module docstring); NaN values if none."""
+    none = {"omega_max": math.nan, "dos_max": math.nan, "omega_dip": math.nan,
+            "peak_fraction": math.nan}
+    widths = np.diff(edges)
+    counts = dos * widths
+    centres = np.sqrt(edges[:-1] * edges[1:])
+    g = dos * centres
+    if not np.all(np.isfinite(g)) or counts.sum() <= 0:
+        return none
+    smooth = np.convolve(np.pad(g, 1, mode="edge"), np.ones(3) / 3, mode="valid")
+    best, split = math.inf, -1
+    for b in range(1, len(g) - 1):
+        low, high = smooth[:b].max(), smooth[b + 1:].max()
+        if low > 0 and high > 0:
+            ratio = smooth[b] / min(low, high)
+            if ratio < best:
+                best, split = ratio, b
+    if split < 0 or best >= PEAK_DIP:
+        return none
+    fraction = counts[:split].sum() / counts.sum()
+    if fraction < PEAK_MIN_FRACTION:
+        return none
+    top = int(np.argmax(dos[:split]))
+    return {"omega_max": float(centres[top]), "dos_max": float(dos[top]),
+            "omega_dip": float(edges[split + 1]), "peak_fraction": float(fraction)}
+
+
+def _key(ds):
+    return (str(ds.attrs["model"]), int(ds.attrs["N"]), int(ds.attrs["Na"]))
+
+
+def _mu(ds) -> float:
+    return float(f"{float(ds.attrs['mu']):.12g}")
+
+
+def _by_mu(datasets, stage):
+    groups: dict[float, list] = {}
+    seen = set()
+    for ds in datasets:
+        if str(ds.attrs.get("stage")) != stage:
+            raise ValueError(f"expected {stage} datasets, got a {ds.attrs.get('stage')} file")
+        key = (_mu(ds), int(ds.attrs.get("seed", -1)))
+        if key in seen:
+            raise ValueError(f"two {stage} datasets are mu={key[0]:g}, seed={key[1]}: an "
+                             "input given twice?")
+        seen.add(key)
+        groups.setdefault(key[0], []).append(ds)
+    return groups
+
+
+def _mode_means(sums, counts):
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(counts > 0, sums / np.maximum(counts, 1), np.nan)
+
+
+def aggregate_modes(mode_datasets: Sequence, response_datasets: Sequence = (),
+                    edges: np.ndarray | None = None):
+    """The vibrations aggregate dataset (module docstring)."""
+    import xarray as xr
+
+    from . import __version__
+    from .analysis.modes import cumulative_overlap, density_of_states
+
+    modes = list(mode_datasets)
+    responses = list(response_datasets)
+    if not modes:
+        raise ValueError("aggregate needs at least one modes dataset")
+    edges = frequency_edges(1e-4, 1e2, 60) if edges is None else np.asarray(edges, float)
+    keys = {_key(ds) for ds in modes + responses}
+    if len(keys) > 1:
+        raise ValueError("aggregate takes datasets of one (model, N, Na); got "
+                         + ", ".join(f"(model={m}, N={n}, Na={a})" for m, n, a in sorted(keys)))
+    model, n_particles, na = keys.pop()
+    mode_groups = _by_mu(modes, "modes")
+    response_groups = _by_mu(responses, "response")
+    extra = set(response_groups) - set(mode_groups)
+    if extra:
+        raise ValueError(f"response datasets at mu={sorted(extra)} have no modes dataset")
+    mus = sorted(mode_groups)
+    n_mu, n_bins = len(mus), len(edges) - 1
+    centres = np.sqrt(edges[:-1] * edges[1:])
+
+    dos = np.full((n_mu, n_bins), math.nan)
+    character = {name: np.full((n_mu, n_bins), math.nan) for name in CHARACTER}
+    otilde = {kind: np.full((n_mu, n_bins), math.nan) for kind in KINDS}
+    rot_overlap = {kind: np.full(n_mu, math.nan) for kind in KINDS}
+    peak = {name: np.full(n_mu, math.nan) for name in
+            ("omega_max", "dos_max", "omega_dip", "peak_fraction")}
+    otilde_peak = {kind: np.full(n_mu, math.nan) for kind in KINDS}
+    counts = {name: np.zeros(n_mu, np.int64) for name in
+              ("n_packings", "n_analysed", "n_response", "n_out_of_range")}
+    nonzero = np.full(n_mu, math.nan)
+
+    for m, mu in enumerate(mus):
+        per_packing_dos, n_modes = [], []
+        sums = {name: np.zeros(n_bins) for name in CHARACTER}
+        hits = {name: np.zeros(n_bins) for name in CHARACTER}
+        for ds in mode_groups[mu]:
+            counts["n_packings"][m] += ds.sizes["packing"]
+            owner = np.asarray(ds["mode_packing"].values)
+            positive = np.asarray(ds["positive"].values) == 1
+            omega = np.asarray(ds["omega"].values)
+            bin_of = np.searchsorted(edges, omega, side="right") - 1
+            inside = positive & (bin_of >= 0) & (bin_of < n_bins)
+            for k in np.flatnonzero(np.asarray(ds["analysed"].values) == 1):
+                sel = (owner == k) & positive
+                per_packing_dos.append(density_of_states(omega[sel], edges))
+                n_modes.append(int(sel.sum()))
+                counts["n_out_of_range"][m] += int((sel & ~inside).sum())
+            for name in CHARACTER:
+                values = np.asarray(ds[name].values)
+                use = inside & np.isfinite(values)
+                sums[name] += np.bincount(bin_of[use], values[use], minlength=n_bins)
+                hits[name] += np.bincount(bin_of[use], minlength=n_bins)
+        counts["n_analysed"][m] = len(per_packing_dos)
+        if per_packing_dos:
+            dos[m] = np.mean(per_packing_dos, axis=0)
+            nonzero[m] = float(np.mean(n_modes))
+            for name, value in low_frequency_peak(dos[m], edges).items():
+                peak[name][m] = value
+        for name in CHARACTER:
+            character[name][m] = _mode_means(sums[name], hits[name])
+
+        curves = {kind: [] for kind in KINDS}
+        rotational = {kind: [] for kind in KINDS}
+        for ds in response_groups.get(mu, []):
+            owner = np.asarray(ds["mode_packing"].values)
+            omega = np.asarray(ds["omega"].values)
+            rot = np.asarray(ds["rotational"].values)
+            for k in np.flatnonzero(np.asarray(ds["response_status"].values) == 0):
+                sel = owner == k
+                for kind in KINDS:
+                    o = np.asarray(ds[f"overlap_{kind}"].values)[sel]
+                    curves[kind].append(cumulative_overlap(omega[sel], o, edges))
+                    rotational[kind].append(float(o[rot[sel] > 0.5].sum() / o.sum()))
+        counts["n_response"][m] = len(curves["shear"])
+        for kind in KINDS:
+            if curves[kind]:
+                otilde[kind][m] = np.nanmean(curves[kind], axis=0)
+                rot_overlap[kind][m] = float(np.nanmean(rotational[kind]))
+                if math.isfinite(peak["omega_dip"][m]):
+                    dip_bin = int(np.argmin(np.abs(edges[1:] - peak["omega_dip"][m])))
+                    otilde_peak[kind][m] = otilde[kind][m, dip_bin]
+
+    mo = ("mu", "omega")
+    unit = {"units": "1"}
+    data_vars = {
+        "dos": (mo, dos, {"long_name": "density of vibrational states D(omega), mean over "
+                                       "analysed packings (area: non-zero modes)",
+                          "units": "1", "reduced_units": "L eps^-1/2"}),
+        "n_nonzero_modes": (("mu",), nonzero, {"long_name": "mean number of positive modes "
+                                                            "per packing", **unit}),
+    }
+    for name in CHARACTER:
+        data_vars[name] = (mo, character[name], {"long_name": f"mean {name} of the positive "
+                                                              "modes in the bin", **unit})
+    for kind in KINDS:
+        data_vars[f"otilde_{kind}"] = (mo, otilde[kind], {
+            "long_name": f"cumulative overlap Otilde after {kind} at the bin's upper edge, "
+                         "mean over packings", **unit})
+        data_vars[f"otilde_peak_{kind}"] = (("mu",), otilde_peak[kind], {
+            "long_name": f"Otilde after {kind} at omega_dip: share of the low-frequency "
+                         "peak", **unit})
+        data_vars[f"rotational_overlap_{kind}"] = (("mu",), rot_overlap[kind], {
+            "long_name": f"share of the {kind} overlap on modes with R > 1/2, mean over "
+                         "packings", **unit})
+    data_vars["omega_max"] = (("mu",), peak["omega_max"], {
+        "long_name": "frequency of the low-frequency peak of D(omega) (NaN: no peak)",
+        "units": "1", "reduced_units": "eps^1/2 L-1"})
+    data_vars["dos_max"] = (("mu",), peak["dos_max"], {
+        "long_name": "D(omega_max)", "units": "1", "reduced_units": "L eps^-1/2"})
+    data_vars["omega_dip"] = (("mu",), peak["omega_dip"], {
+        "long_name": "upper frequency of the low-frequency peak (dip of omega D(omega))",
+        "units": "1", "reduced_units": "eps^1/2 L-1"})
+    data_vars["peak_fraction"] = (("mu",), peak["peak_fraction"], {
+        "long_name": "share of the positive modes in the low-frequency peak", **unit})
+    for name, values in counts.items():
+        data_vars[name] = (("mu",), values, {"long_name": {
+            "n_packings": "packings read from the modes files",
+            "n_analysed": "packings with modes (status ok, mechanically stable)",
+            "n_response": "packings with a converged response",
+            "n_out_of_range": "positive modes outside the frequency bins"}[name], **unit})
+    coords = {
+        "mu": ("mu", np.asarray(mus), {"long_name": "friction coefficient mu (CS), mu_eff "
+                                                    "(GA), 0 (frictionless)", **unit}),
+        "omega": ("omega", centres, {"long_name": "geometric centre of the frequency bin",
+                                     "units": "1", "reduced_units": "eps^1/2 L-1"}),
+        "omega_lower": ("omega", edges[:-1], {"long_name": "lower bin edge", "units": "1"}),
+        "omega_upper": ("omega", edges[1:], {"long_name": "upper bin edge", "units": "1"}),
+    }
+    out = xr.Dataset(data_vars, coords=coords)
+    everything = modes + responses
+    stamp = datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
+    out.attrs.update({
+        "title": f"fricjam vibrations aggregate: {model} N={n_particles} Na={na}",
+        "Conventions": "CF-1.10",
+        "fricjam_schema": 1,
+        "stage": "aggregate_modes",
+        "model": model,
+        "N": n_particles,
+        "Na": na,
+        "fricjam_version": __version__,
+        "config_hash": " ".join(str(ds.attrs.get("config_hash", "")) for ds in everything),
+        "inputs": " ".join(f"{ds.attrs['stage']}:mu={float(ds.attrs['mu']):g},"
+                           f"seed={ds.attrs.get('seed', '')}" for ds in everything),
+        "peak_dip": PEAK_DIP,
+        "peak_min_fraction": PEAK_MIN_FRACTION,
+        "history": f"{stamp}: fricjam.aggregate_modes.aggregate_modes "
+                   f"({len(modes)} modes, {len(responses)} response inputs)",
+    })
+    return out
