@@ -11,11 +11,18 @@ configfile: "config/config.yaml"
 validate(config, "workflow/schemas/config.schema.yaml")
 
 
+report: "workflow/report/workflow.rst"
+
+
 include: "workflow/rules/common.smk"
 include: "workflow/rules/packings.smk"
 include: "workflow/rules/analysis.smk"
+include: "workflow/rules/modes.smk"
 include: "workflow/rules/aggregate.smk"
 include: "workflow/rules/figures.smk"
+include: "workflow/rules/fig1.smk"
+include: "workflow/rules/stability_study.smk"
+include: "workflow/rules/speed_accuracy.smk"
 
 
 rule all:

@@ -15,15 +15,16 @@ studies:
   - model: ga
     N: [48]
     Na: [16]
-    mu: [0.001, 0.01, 0.1, 1, 10]
+    mu: [0.001, 0.01, 0.1, 1, 3.16228, 10]
   - model: cs
     N: [48]
     mu: [0.001, 0.01, 0.1, 1, 10]
-  # Na dependence at the main size, fewer friction values
+  # Na dependence at the main size; Fig. 5 (mu_eff = 10**0.5 written 3.16228) and the
+  # omega_max, D(omega_max) scaling at Na = 32
   - model: ga
     N: [48]
     Na: [32]
-    mu: [0.01, 0.1, 1]
+    mu: [0.001, 0.01, 0.1, 1, 3.16228]
   # size and Na dependence (insets, Fig. 4)
   - model: ga
     N: [6, 12, 24]

@@ -9,6 +9,9 @@ analysis:
   xi_bins: 20
 figures:
   main_N: 12
+response:
+  mu: [0.01, 1]
+  steps: 2
 studies:
   - model: frictionless
     N: [6, 12]

@@ -1,4 +1,5 @@
-# Conda environment for `snakemake --sdm conda`; the same minimum versions as pyproject.toml.
+# Conda environment for `snakemake --sdm conda`; the same minimum versions as pyproject.toml
+# (tests/test_envs.py). fricjam itself is installed by fricjam.post-deploy.sh beside this file.
 name: fricjam
 channels:
   - conda-forge
@@ -13,5 +14,3 @@ dependencies:
   - matplotlib-base>=3.8
   - snakemake-minimal>=8.20
   - pip
-  - pip:
-      - -e ..

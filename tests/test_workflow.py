@@ -28,6 +28,8 @@ pytestmark = pytest.mark.skipif(SNAKEMAKE is None, reason="snakemake is not inst
 
 STAGE_RULES = {"pack", "validate", "contacts", "aggregate"}
 FIGURE_RULES = {"figure_fig2", "figure_fig3", "figure_fig4"}
+MODE_RULES = {"modes", "aggregate_modes", "figure_fig5", "figure_fig5_cs"}
+FIG1_RULES = {"fig1_twins", "fig1_validate", "fig1_contacts", "fig1_slide", "figure_fig1"}
 
 
 def run_snakemake(workdir, configfile, *args, timeout=300, env=None):
@@ -81,7 +83,8 @@ def test_shipped_configs_validate(tmp_path, configfile):
         assert "Error validating config" not in output, output
         return
     stats = dry_run(tmp_path, configfile)
-    assert set(stats) == STAGE_RULES | FIGURE_RULES | {"all"}
+    assert set(stats) == (STAGE_RULES | FIGURE_RULES | MODE_RULES | FIG1_RULES
+                          | {"response", "all"}), stats
     assert stats["pack"] == stats["validate"] == stats["contacts"]
 
 
@@ -196,6 +199,14 @@ def test_fig2_schedules_only_the_stages_it_needs(tmp_path):
     assert stats["pack"] == full["pack"] and stats["aggregate"] == full["aggregate"]
 
 
+def test_fig5_schedules_modes_and_response_only_where_needed(tmp_path):
+    stats = dry_run(tmp_path, SMOKE, "figs/fig5.pdf")
+    assert set(stats) == {"pack", "validate", "modes", "response", "aggregate_modes",
+                          "figure_fig5"}, stats
+    # smoke: main_N 12 -> ga N12 (2 mu) and frictionless N12; response at ga mu 0.01 and 1
+    assert stats["modes"] == 3 and stats["response"] == 2 and stats["aggregate_modes"] == 2
+
+
 def test_fig3_needs_only_the_main_size(tmp_path):
     stats = dry_run(tmp_path, SMOKE, "figs/fig3.pdf")
     assert set(stats) == STAGE_RULES | {"figure_fig3"}, stats
@@ -219,13 +230,13 @@ def test_paths_use_percent_g_mu_and_zero_for_smooth_disks(tmp_path):
 
 
 FAKE_FRICJAM = """#!/bin/sh
-# stands in for fricjam: writes a placeholder at the path after -o
-out=""
+# stands in for fricjam: writes a placeholder at the path after -o and every --*-output
 while [ $# -gt 0 ]; do
-    if [ "$1" = "-o" ]; then out="$2"; fi
+    case "$1" in
+        -o|--*-output) mkdir -p "$(dirname "$2")" && echo placeholder > "$2" ;;
+    esac
     shift
 done
-mkdir -p "$(dirname "$out")" && echo placeholder > "$out"
 """
 
 
@@ -259,8 +270,10 @@ def test_adding_a_mu_builds_only_the_new_point(tmp_path, fake_fricjam):
     n_new = len(base["studies"][1]["N"]) * base["seeds"]
     assert stats["pack"] == stats["validate"] == stats["contacts"] == n_new, stats
     assert stats["aggregate"] == len(base["studies"][1]["N"])  # the two ga groups
-    # the figures plotting a ga group are redrawn; nothing else runs
-    assert set(stats) == STAGE_RULES | FIGURE_RULES | {"all"}
+    # the figures plotting a ga group are redrawn, the modes of the new point at the
+    # main size (12) feed Fig. 5; nothing else runs (0.1 gets no response stage)
+    assert set(stats) == STAGE_RULES | FIGURE_RULES | MODE_RULES | {"all"}, stats
+    assert stats["modes"] == base["seeds"] and stats["aggregate_modes"] == 1
 
     result = run_snakemake(tmp_path, extended_file, "-n", "-p", env=fake_fricjam)
     new_packs = re.findall(r"fricjam pack .*?-o (\S+)", result.stdout)
@@ -269,6 +282,7 @@ def test_adding_a_mu_builds_only_the_new_point(tmp_path, fake_fricjam):
         for N in base["studies"][1]["N"] for s in range(base["seeds"]))
     aggregates = re.findall(r"fricjam aggregate .*?-o (\S+)", result.stdout)
     assert sorted(aggregates) == ["results/aggregate/ga/N12_Na16.nc",
+                                  "results/aggregate/ga/N12_Na16_modes.nc",
                                   "results/aggregate/ga/N6_Na16.nc"]
 
 
@@ -322,7 +336,7 @@ def test_smoke_study_end_to_end(tmp_path):
                            timeout=900)
     output = result.stdout + result.stderr
     assert result.returncode == 0, output[-6000:]
-    for name in ("fig2", "fig3", "fig4"):
+    for name in ("fig1", "fig2", "fig3", "fig4", "fig5", "fig5_cs"):
         figure = tmp_path / "figs" / f"{name}.pdf"
         assert figure.exists() and figure.stat().st_size > 0, name
         assert figure.read_bytes().startswith(b"%PDF")

@@ -12,7 +12,8 @@ Verbs:
 - ``contacts``: contact statistics of a packing file and its stability file
   (``fricjam.contacts_stage``); the stability file must belong to the packing file.
 - ``aggregate``: per-(model, N, Na) averages over contacts files (``fricjam.aggregate``).
-- ``figure``: one of the paper's figures from aggregate files (``fricjam.plots``).
+- ``figure``: one of the paper's figures (``fricjam.plots``): fig2-4 from aggregate files,
+  fig1 from packing and contacts files of cs and ga and the CSV curves of ``slide``.
 
 Bad input (an invalid argument, an output directory that cannot be written, a file that is
 not a fricjam dataset) prints one line ``fricjam: error: <reason>`` to stderr and exits with
@@ -32,8 +33,16 @@ import sys
 import tempfile
 import time
 
-VERBS = ("pack", "info", "slide", "validate", "contacts", "aggregate", "figure")
-FIGURES = ("fig2", "fig3", "fig4")
+VERBS = ("pack", "info", "slide", "validate", "contacts", "modes", "response", "aggregate",
+         "figure")
+RESPONSE_OPTIONS = (
+    ("dphi0", float, "compression of the reference state"),
+    ("total", float, "total compression (in phi) and shear strain"),
+    ("steps", int, "relaxed increments of each perturbation"),
+    ("ftol", float, "relaxation tolerance, relative to the mean-energy force scale"),
+    ("max_steps", int, "cap on the steps of one relaxation"),
+)
+FIGURES = ("fig1", "fig2", "fig3", "fig4", "fig5", "fig5_cs")
 SMOOTH_MODELS = ("frictionless", "cs")
 PAIRS = ("small-small", "small-large", "large-large")
 
@@ -45,6 +54,8 @@ PROTOCOL_HELP = {
     "max_overlap": "and the mean overlap (box units) is below this",
     "start": "'contact': jump to just below the first touching density; 'zero': step from "
              "phi = dphi (identical packings)",
+    "search": "after the first overshoot: 'bisection' (halve dphi at each change of "
+              "direction) or 'secant' (root of sqrt(V/N) linear in phi, bisection safeguard)",
     "minimizer": "relaxation method; '' = model default (FIRE for ga/frictionless, damped "
                  "dynamics for cs)",
     "ftol": "relaxation converges when max |F| < ftol times the mean-energy force scale",
@@ -168,9 +179,7 @@ def build_parser(verb: str | None = None) -> argparse.ArgumentParser:
         "contacts", help="contact statistics and mobilization of packings",
         description="Per-packing contact numbers, contact classes and mobilization, and the "
                     "flat table of contacts between non-rattlers.")
-    contacts.add_argument("packings", metavar="PACKINGS", help="a packing file (fricjam pack)")
-    contacts.add_argument("stability", metavar="STABILITY",
-                          help="its stability file (fricjam validate PACKINGS)")
+    _add_packings_and_stability(contacts)
     contacts.add_argument("--xi-split", type=float, default=0.5,
                           help="mobilization separating low (xi < split) from high contacts "
                                "(default: %(default)g)")
@@ -178,38 +187,86 @@ def build_parser(verb: str | None = None) -> argparse.ArgumentParser:
                           help="contacts netCDF file to write (parent directories are created)")
     contacts.set_defaults(func=_contacts)
 
+    modes = verbs.add_parser(
+        "modes", help="vibrational modes of packings",
+        description="Eigenmodes of the dynamical matrix (ga, frictionless) or of the "
+                    "symmetric stiffness matrix (cs) of every stable packing's non-rattlers: "
+                    "frequencies, eigenvectors, translational and rotational content, "
+                    "participation ratios, Q_opt.")
+    _add_packings_and_stability(modes)
+    modes.add_argument("-o", "--output", required=True, metavar="FILE",
+                       help="modes netCDF file to write (parent directories are created)")
+    modes.set_defaults(func=_modes)
+
+    response = verbs.add_parser(
+        "response", help="quasistatic response to compression and shear",
+        description="From each stable packing compressed by DPHI0 and relaxed, compress "
+                    "isotropically and shear (Lees-Edwards) by TOTAL in STEPS relaxed "
+                    "increments; overlaps of the deformation with the reference modes "
+                    "(ga, frictionless).")
+    _add_packings_and_stability(response)
+    for name, kind, text in RESPONSE_OPTIONS:
+        response.add_argument(_option(name), type=kind, default=None,
+                              help=f"{text} (default: fricjam.response.ResponseParameters)")
+    response.add_argument("-o", "--output", required=True, metavar="FILE",
+                          help="response netCDF file to write (parent directories are "
+                               "created)")
+    response.set_defaults(func=_response)
+
     aggregate = verbs.add_parser(
-        "aggregate", help="averages over contacts files of one (model, N, Na)",
-        description="Average the contacts files of one (model, N, Na) over packings, by mu.")
-    aggregate.add_argument("contacts", metavar="CONTACTS", nargs="+",
-                           help="contacts files (fricjam contacts)")
+        "aggregate", help="averages over the files of one (model, N, Na)",
+        description="Average the contacts files of one (model, N, Na) over packings, by mu; "
+                    "or its modes files, with response files where there are some "
+                    "(D(omega), mode character, Otilde, the low-frequency peak).")
+    aggregate.add_argument("contacts", metavar="INPUT", nargs="+",
+                           help="contacts files (fricjam contacts), or modes files (fricjam "
+                                "modes) and response files (fricjam response)")
     aggregate.add_argument("--xi-bins", type=_int, default=50,
-                           help="bins of the mobilization distribution A(xi) in (0, 1], >= 1 "
-                                "(default: %(default)s)")
+                           help="contacts: bins of the mobilization distribution A(xi) in "
+                                "(0, 1], >= 1 (default: %(default)s)")
+    aggregate.add_argument("--omega-min", type=float, default=1e-4,
+                           help="modes: lowest frequency bin edge (default: %(default)g)")
+    aggregate.add_argument("--omega-max", type=float, default=1e2,
+                           help="modes: highest frequency bin edge (default: %(default)g)")
+    aggregate.add_argument("--omega-bins", type=_int, default=60,
+                           help="modes: logarithmic frequency bins (default: %(default)s)")
     aggregate.add_argument("-o", "--output", required=True, metavar="FILE",
                            help="aggregate netCDF file to write (parent directories are "
                                 "created)")
     aggregate.set_defaults(func=_aggregate)
 
     figure = verbs.add_parser("figure", help="draw one of the paper's figures",
-                              description="Draw fig2, fig3 or fig4 from aggregate files.")
+                              description="Draw one of the paper's figures: fig2, fig3, fig4 "
+                                          "from aggregate files; fig1 from the packing and "
+                                          "contacts files of cs and ga made from the same "
+                                          "seeds (it draws the first twin, fricjam.twins).")
     figure.add_argument("name", metavar="FIGURE", choices=FIGURES,
                         help="one of " + ", ".join(FIGURES))
-    figure.add_argument("aggregates", metavar="AGGREGATE", nargs="+",
-                        help="aggregate files (fricjam aggregate)")
+    figure.add_argument("aggregates", metavar="INPUT", nargs="+",
+                        help="aggregate files (fricjam aggregate); fig1: packing files "
+                             "(fricjam pack) and their contacts files (fricjam contacts)")
+    figure.add_argument("--slide", metavar="MODEL=CSV", action="append", default=[],
+                        help="fig1: sliding curve of model cs or ga (fricjam slide -o CSV); "
+                             "repeat for both")
+    figure.add_argument("--max-rattlers", type=_int, default=None,
+                        help="fig1: a twin has at most this many rattlers in each model, "
+                             ">= 0 (default: no limit)")
     figure.add_argument("-o", "--output", required=True, metavar="PDF",
                         help="figure file to write (parent directories are created)")
     figure.set_defaults(func=_figure)
+    _add_speed_accuracy_parser(verbs)
+    _add_twins_parser(verbs, verb)
     return parser
 
 
-def _add_pack_arguments(pack: argparse.ArgumentParser) -> None:
-    import dataclasses
+def _add_packings_and_stability(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("packings", metavar="PACKINGS", help="a packing file (fricjam pack)")
+    parser.add_argument("stability", metavar="STABILITY",
+                        help="its stability file (fricjam validate PACKINGS)")
 
-    from .minimize import METHODS
+
+def _add_pack_arguments(pack: argparse.ArgumentParser) -> None:
     from .models import MODELS
-    from .particles import LARGE_ASPERITY_CONVENTIONS
-    from .protocol import STARTS, QuenchParameters
 
     pack.add_argument("--model", required=True, choices=MODELS)
     pack.add_argument("--N", required=True, type=_int, help="number of disks (even, >= 2)")
@@ -226,8 +283,20 @@ def _add_pack_arguments(pack: argparse.ArgumentParser) -> None:
                       help="netCDF file to write (parent directories are created)")
     pack.add_argument("--threads", type=_int, default=None,
                       help="numba threads (default: $FRICJAM_THREADS or numba's default)")
-    group = pack.add_argument_group("protocol parameters (fricjam.protocol.QuenchParameters)")
-    choices = {"start": STARTS, "minimizer": ("",) + tuple(METHODS),
+    _add_protocol_arguments(pack)
+
+
+def _add_protocol_arguments(parser: argparse.ArgumentParser) -> None:
+    """One option per ``protocol.QuenchParameters`` field (``pack``, ``twins``)."""
+    import dataclasses
+
+    from .minimize import METHODS
+    from .particles import LARGE_ASPERITY_CONVENTIONS
+    from .protocol import SEARCHES, STARTS, QuenchParameters
+
+    group = parser.add_argument_group("protocol parameters "
+                                      "(fricjam.protocol.QuenchParameters)")
+    choices = {"start": STARTS, "search": SEARCHES, "minimizer": ("",) + tuple(METHODS),
                "large_asperities": LARGE_ASPERITY_CONVENTIONS}
     for field in dataclasses.fields(QuenchParameters):
         default = field.default
@@ -342,6 +411,7 @@ def _pack(args, argv) -> int:
 
     from . import io
     from ._numeric import set_threads
+    from .progress import Progress
     from .protocol import quench
 
     try:
@@ -359,14 +429,13 @@ def _pack(args, argv) -> int:
     streams = np.random.SeedSequence(args.seed).spawn(args.count)
     packings = []
     start = time.perf_counter()
-    for k, stream in enumerate(streams):
-        t0 = time.perf_counter()
-        packing = quench(args.model, args.N, mu, na, np.random.default_rng(stream), params)
-        packings.append(packing)
-        now = time.perf_counter()
-        eta = (now - start) / (k + 1) * (args.count - k - 1)
-        _log(f"fricjam pack: {k + 1}/{args.count} {packing.status} phi={packing.phi:.6f} "
-             f"time={_duration(now - t0)} ETA {_duration(eta)}")
+    with Progress(args.count, "fricjam pack") as progress:
+        for stream in streams:
+            t0 = time.perf_counter()
+            packing = quench(args.model, args.N, mu, na, np.random.default_rng(stream), params)
+            packings.append(packing)
+            progress.update(note=f"{packing.status} phi={packing.phi:.6f} "
+                                 f"time={_duration(time.perf_counter() - t0)}")
     command = "fricjam " + shlex.join(argv)
     io.write_packings(output, packings, attrs, params=params, command=command)
     ok = sum(p.status == "ok" for p in packings)
@@ -556,21 +625,29 @@ def _validate(args, argv) -> int:
     return 0
 
 
-def _contacts(args, argv) -> int:
-    xi_split = args.xi_split
-    if not (math.isfinite(xi_split) and xi_split > 0):
-        raise CLIError(f"argument --xi-split: must be a positive finite number, got "
-                       f"{xi_split:g}")
+def _read_packings_and_stability(args):
+    """The PACKINGS and STABILITY datasets of ``args``, checked to belong together."""
     packings = _read_stage_file(args.packings, "PACKINGS", "packing")
     stability = _read_stage_file(args.stability, "STABILITY", "stability")
-
-    from . import io
-    from .contacts_stage import contact_dataset, stability_mismatch
+    from .contacts_stage import stability_mismatch
 
     why = stability_mismatch(packings, stability)
     if why is not None:
         raise CLIError(f"argument STABILITY: {args.stability} does not belong to "
                        f"{args.packings}: {why}")
+    return packings, stability
+
+
+def _contacts(args, argv) -> int:
+    xi_split = args.xi_split
+    if not (math.isfinite(xi_split) and xi_split > 0):
+        raise CLIError(f"argument --xi-split: must be a positive finite number, got "
+                       f"{xi_split:g}")
+    packings, stability = _read_packings_and_stability(args)
+
+    from . import io
+    from .contacts_stage import contact_dataset
+
     output = _check_output(args.output, "-o/--output")
     start = time.perf_counter()
     try:
@@ -596,10 +673,69 @@ def _import_stage(module: str, verb: str):
                           "installation lacks") from None
 
 
+def _modes(args, argv) -> int:
+    packings, stability = _read_packings_and_stability(args)
+    output = _check_output(args.output, "-o/--output")
+    module = _import_stage("fricjam.modes_stage", "modes")
+    from . import io
+    from .progress import Progress
+
+    count = packings.sizes["packing"]
+    try:
+        with Progress(count, "fricjam modes") as progress:
+            ds = module.mode_dataset(packings, stability, command="fricjam " + shlex.join(argv),
+                                     progress=lambda k: progress.update())
+    except ValueError as err:
+        raise CLIError(f"argument STABILITY: {err}") from None
+    io.write_dataset(output, ds)
+    _log(f"fricjam modes: wrote {output}: {int(ds['analysed'].sum())} of {count} packings "
+         f"analysed, {ds.sizes['mode']} modes")
+    return 0
+
+
+def _response(args, argv) -> int:
+    import dataclasses
+
+    packings, stability = _read_packings_and_stability(args)
+    output = _check_output(args.output, "-o/--output")
+    module = _import_stage("fricjam.response", "response")
+    from . import io
+    from .progress import Progress
+
+    given = {name: getattr(args, name) for name, _, _ in RESPONSE_OPTIONS
+             if getattr(args, name) is not None}
+    params = dataclasses.replace(module.ResponseParameters(), **given)
+    try:
+        params.validate()
+    except ValueError as err:
+        raise CLIError(f"argument {_option(str(err).split()[0])}: {err}") from None
+    if str(packings.attrs.get("model")) == "cs":
+        raise CLIError("argument PACKINGS: the response stage supports ga and frictionless "
+                       "packings, not cs")
+    count = packings.sizes["packing"]
+    try:
+        with Progress(count, "fricjam response") as progress:
+            ds = module.response_dataset(packings, stability, params,
+                                         command="fricjam " + shlex.join(argv),
+                                         progress=lambda k: progress.update())
+    except ValueError as err:
+        raise CLIError(f"argument STABILITY: {err}") from None
+    io.write_dataset(output, ds)
+    names = module.RESPONSE_STATUSES
+    counts = ", ".join(f"{int((ds['response_status'].values == v).sum())} {name}"
+                       for v, name in enumerate(names))
+    _log(f"fricjam response: wrote {output}: {counts}")
+    return 0
+
+
 def _aggregate(args, argv) -> int:
     if args.xi_bins < 1:
         raise CLIError(f"argument --xi-bins: must be >= 1, got {args.xi_bins}")
-    datasets = [_read_stage_file(path, "CONTACTS", "contacts") for path in args.contacts]
+    datasets = [_read_dataset(path, "INPUT") for path in args.contacts]
+    stages = {_stage_of(ds) for ds in datasets}
+    if stages <= {"modes", "response"}:
+        return _aggregate_modes(args, datasets)
+    datasets = [_read_stage_file(path, "INPUT", "contacts") for path in args.contacts]
     output = _check_output(args.output, "-o/--output")
     module = _import_stage("fricjam.aggregate", "aggregate")
     from . import io
@@ -607,9 +743,30 @@ def _aggregate(args, argv) -> int:
     try:
         ds = module.aggregate(datasets, xi_bins=args.xi_bins)
     except ValueError as err:  # inputs that do not go together (model, N, Na, ...)
-        raise CLIError(f"argument CONTACTS: {err}") from None
+        raise CLIError(f"argument INPUT: {err}") from None
     io.write_dataset(output, ds)
     _log(f"fricjam aggregate: wrote {output} from {len(datasets)} contacts files")
+    return 0
+
+
+def _aggregate_modes(args, datasets) -> int:
+    output = _check_output(args.output, "-o/--output")
+    module = _import_stage("fricjam.aggregate_modes", "aggregate")
+    from . import io
+
+    try:
+        edges = module.frequency_edges(args.omega_min, args.omega_max, args.omega_bins)
+    except ValueError as err:
+        raise CLIError(f"argument --omega-min/--omega-max/--omega-bins: {err}") from None
+    modes = [ds for ds in datasets if _stage_of(ds) == "modes"]
+    responses = [ds for ds in datasets if _stage_of(ds) == "response"]
+    try:
+        ds = module.aggregate_modes(modes, responses, edges)
+    except ValueError as err:
+        raise CLIError(f"argument INPUT: {err}") from None
+    io.write_dataset(output, ds)
+    _log(f"fricjam aggregate: wrote {output} from {len(modes)} modes and {len(responses)} "
+         "response files")
     return 0
 
 
@@ -621,15 +778,218 @@ def _read_aggregate(path: str):
     return ds
 
 
+def _figure_options(args) -> dict:
+    """The figure-specific options of ``args`` as keywords of ``make_figure``."""
+    if args.name != "fig1":
+        for option, value in (("--slide", args.slide), ("--max-rattlers", args.max_rattlers)):
+            if value not in (None, []):
+                raise CLIError(f"argument {option}: only fig1 takes it")
+        return {}
+    if args.max_rattlers is not None and args.max_rattlers < 0:
+        raise CLIError(f"argument --max-rattlers: must be >= 0, got {args.max_rattlers}")
+    from .plots.fig1 import read_curve
+
+    curves = {}
+    for item in args.slide:
+        model, sep, path = item.partition("=")
+        if not sep or model not in ("cs", "ga") or not path:
+            raise CLIError(f"argument --slide: expected cs=CSV or ga=CSV, got {item!r}")
+        if model in curves:
+            raise CLIError(f"argument --slide: {model} given twice")
+        if not os.path.isfile(path):
+            raise CLIError(f"argument --slide: no such file: {path}")
+        try:
+            curves[model] = read_curve(path)
+        except (OSError, ValueError) as err:
+            raise CLIError(f"argument --slide: {err}") from None
+    return {"curves": curves, "max_rattlers": args.max_rattlers}
+
+
 def _figure(args, argv) -> int:
-    datasets = [_read_aggregate(path) for path in args.aggregates]
-    output = _check_output(args.output, "-o/--output")
     module = _import_stage("fricjam.plots", "figure")
+    stages = module.INPUT_STAGES[args.name]
+    options = _figure_options(args)
+    if stages == ("aggregate",):
+        label = "AGGREGATE"
+        datasets = [_read_aggregate(path) for path in args.aggregates]
+    else:
+        label = "INPUT"
+        datasets = [_read_dataset(path, label) for path in args.aggregates]
+        for path, ds in zip(args.aggregates, datasets):
+            if _stage_of(ds) not in stages:
+                raise CLIError(f"argument INPUT: {path} is a {_stage_of(ds)} file; "
+                               f"{args.name} reads {' and '.join(stages)} files")
+    output = _check_output(args.output, "-o/--output")
     try:
-        module.make_figure(args.name, datasets, output)
-    except ValueError as err:  # aggregates that cannot make this figure
-        raise CLIError(f"argument AGGREGATE: {err}") from None
-    _log(f"fricjam figure: wrote {output} from {len(datasets)} aggregate files")
+        summary = module.make_figure(args.name, datasets, output, **options)
+    except (ValueError, LookupError) as err:  # inputs that cannot make this figure
+        raise CLIError(f"argument {label}: {err}") from None
+    _log(f"fricjam figure: wrote {output} from {len(datasets)} files"
+         + (f": {summary}" if summary else ""))
+    return 0
+
+
+def _add_speed_accuracy_parser(verbs) -> None:
+    sa = verbs.add_parser(
+        "speed-accuracy", help="speed against accuracy of protocol settings",
+        description="compare: errors of packings made with several protocol settings "
+                    "against a reference setting of the same seeds (fricjam.speed_accuracy); "
+                    "figure: CPU time against each error, Pareto front and defaults marked.")
+    actions = sa.add_subparsers(dest="action", metavar="ACTION", required=True,
+                                parser_class=_Parser)
+    compare = actions.add_parser("compare", help="per-packing errors against the reference",
+                                 description="Pair packings with the reference packings of "
+                                             "the same (model, N, Na, mu, seed) and measure "
+                                             "time and errors; prints a summary.")
+    compare.add_argument("packings", metavar="SETTING=FILE", nargs="+",
+                         help="a packing file (fricjam pack) and the setting that made it")
+    compare.add_argument("--reference", default="reference",
+                         help="the reference setting (default: %(default)s)")
+    compare.add_argument("--rattler-rule", choices=("constraints", "paper"),
+                         default="constraints", help="rattler rule (default: %(default)s)")
+    compare.add_argument("-o", "--output", required=True, metavar="FILE",
+                         help="comparison netCDF file to write")
+    draw = actions.add_parser("figure", help="draw the speed-accuracy figure",
+                              description="Draw CPU time against each error from a "
+                                          "comparison file.")
+    draw.add_argument("table", metavar="TABLE", help="comparison file (speed-accuracy compare)")
+    draw.add_argument("--default", default="default",
+                      help="the setting of the defaults, marked (default: %(default)s)")
+    draw.add_argument("-o", "--output", required=True, metavar="PDF",
+                      help="figure file to write (parent directories are created)")
+    sa.set_defaults(func=_speed_accuracy)
+
+
+def _speed_accuracy(args, argv) -> int:
+    if args.action == "figure":
+        if not os.path.isfile(args.table):
+            raise CLIError(f"argument TABLE: no such file: {args.table}")
+        from . import io
+
+        table = io.read_packings(args.table)  # any fricjam dataset
+        if _stage_of(table) != "speed_accuracy":
+            raise CLIError(f"argument TABLE: {args.table} is a {_stage_of(table)} file, not a "
+                           "speed-accuracy comparison file")
+        output = _check_output(args.output, "-o/--output")
+        from .plots.speed_accuracy import make_speed_accuracy_figure
+
+        try:
+            make_speed_accuracy_figure(table, output, default=args.default)
+        except ValueError as err:
+            raise CLIError(f"argument TABLE: {err}") from None
+        _log(f"fricjam speed-accuracy: wrote {output}")
+        return 0
+    by_setting = {}
+    for item in args.packings:
+        setting, sep, path = item.partition("=")
+        if not sep or not setting or not path:
+            raise CLIError(f"argument SETTING=FILE: expected SETTING=FILE, got {item!r}")
+        by_setting.setdefault(setting, []).append(
+            _read_stage_file(path, "SETTING=FILE", "packing"))
+    output = _check_output(args.output, "-o/--output")
+    from . import io
+    from .speed_accuracy import compare_settings, format_summary, summarize
+
+    try:
+        table = compare_settings(by_setting, reference=args.reference,
+                                 rattler_rule=args.rattler_rule)
+    except ValueError as err:
+        raise CLIError(f"argument SETTING=FILE: {err}") from None
+    table.attrs.update({"fricjam_schema": io.SCHEMA_VERSION, "fricjam_version": _version(),
+                        "history": io._history_line("fricjam " + shlex.join(argv))})
+    io.write_dataset(output, table)
+    print(format_summary(summarize(table, by=("model", "setting")), by=("model", "setting")))
+    _log(f"fricjam speed-accuracy: wrote {output}: {table.sizes['record']} packings")
+    return 0
+
+
+# --------------------------------------------------------------------------- twins
+
+
+def _add_twins_parser(verbs, verb) -> None:
+    twins = verbs.add_parser(
+        "twins", help="first CS and GA packings of one seed with one contact network",
+        description="For root seeds SEED, SEED+1, ... make one CS and one GA packing each "
+                    "(as fricjam pack --seed S --count 1: the same initial configuration), "
+                    "validate them and compare their contacts; stop at the first twin: both "
+                    "ok, mechanically stable, with the same contacting pairs among "
+                    "non-rattlers (fricjam.twins). Writes the two packing files of that "
+                    "seed; exit status 1 when no seed holds a twin.")
+    twins.add_argument("--N", type=_int, default=6, help="number of disks (default: 6)")
+    twins.add_argument("--Na", type=_int, default=16,
+                       help="asperities on a small GA disk, >= 3 (default: 16)")
+    twins.add_argument("--mu", type=float, default=0.3,
+                       help="GA mu_eff and CS mu, > 0 (default: 0.3)")
+    twins.add_argument("--seed", type=_int, default=0, help="first root seed (default: 0)")
+    twins.add_argument("--max-seeds", type=_int, default=100,
+                       help="root seeds to try at most, >= 1 (default: 100)")
+    twins.add_argument("--max-rattlers", type=_int, default=None,
+                       help="a twin has at most this many rattlers in each model, >= 0 "
+                            "(default: no limit)")
+    twins.add_argument("--rattler-rule", choices=("constraints", "paper"),
+                       default="constraints", help="as fricjam validate (default: "
+                                                   "%(default)s)")
+    twins.add_argument("--eigen-tolerance", type=float, default=1e-12,
+                       help="as fricjam validate (default: %(default)g)")
+    twins.add_argument("--cs-output", required=True, metavar="FILE",
+                       help="CS packing file of the twin's seed")
+    twins.add_argument("--ga-output", required=True, metavar="FILE",
+                       help="GA packing file of the twin's seed")
+    if verb == "twins":
+        _add_protocol_arguments(twins)
+    twins.set_defaults(func=_twins)
+
+
+def _twins(args, argv) -> int:
+    import dataclasses
+
+    from .protocol import QuenchParameters, make_particles
+
+    if args.seed < 0:
+        raise CLIError(f"argument --seed: must be >= 0, got {args.seed}")
+    if args.max_seeds < 1:
+        raise CLIError(f"argument --max-seeds: must be >= 1, got {args.max_seeds}")
+    if args.max_rattlers is not None and args.max_rattlers < 0:
+        raise CLIError(f"argument --max-rattlers: must be >= 0, got {args.max_rattlers}")
+    tol = args.eigen_tolerance
+    if not (math.isfinite(tol) and 0 < tol < 1):
+        raise CLIError(f"argument --eigen-tolerance: must lie in (0, 1), got {tol:g}")
+    fields = [f.name for f in dataclasses.fields(QuenchParameters)]
+    names = {"N": "--N", "Na": "--Na", "mu": "--mu", **{name: _option(name) for name in fields}}
+    params = QuenchParameters(**{name: getattr(args, name) for name in fields})
+    try:
+        params.validate()
+        make_particles("ga", args.N, args.mu, args.Na, params.large_asperities)
+    except ValueError as err:
+        raise CLIError(_named(str(err), names)) from None
+    outputs = {"cs": _check_output(args.cs_output, "--cs-output"),
+               "ga": _check_output(args.ga_output, "--ga-output")}
+    if os.path.abspath(outputs["cs"]) == os.path.abspath(outputs["ga"]):
+        raise CLIError("argument --ga-output: must differ from --cs-output")
+
+    from . import twins
+
+    start = time.perf_counter()
+
+    def progress(cand):
+        _log(f"fricjam twins: seed {cand.seed}: {cand.reason or 'twin'} (cs {cand.status['cs']}, "
+             f"ga {cand.status['ga']}, {_duration(time.perf_counter() - start)})")
+
+    seeds = range(args.seed, args.seed + args.max_seeds)
+    try:
+        twin, _, contacts = twins.search(
+            seeds, args.N, args.Na, args.mu, params=params, rattler_rule=args.rattler_rule,
+            eigen_tolerance=tol, max_rattlers=args.max_rattlers, output=outputs,
+            progress=progress, command="fricjam " + shlex.join(argv))
+    except LookupError as err:
+        print(f"fricjam: error: {' '.join(str(err).split())}", file=sys.stderr)
+        return 1
+    cs, ga = (twins.packing_numbers(contacts[m], twin.packing) for m in ("cs", "ga"))
+    _log(f"fricjam twins: wrote {outputs['cs']}, {outputs['ga']}: seed {twin.seed} after "
+         f"{twin.searched} seeds in {_duration(time.perf_counter() - start)}; Npp {cs['n_pp']}, "
+         f"Nr cs {cs['n_rattlers']} ga {ga['n_rattlers']}; phi_J cs {cs['phi']:.4f}, ga "
+         f"{ga['phi']:.4f}; ga Ncaa {ga['n_caa']} (single {ga['n_single']}, double "
+         f"{ga['n_double']}, triple {ga['n_triple']})")
     return 0
 
 

@@ -13,6 +13,19 @@ Start: ``"zero"`` steps from ``phi = dphi``; ``"contact"`` jumps to the last gri
 ``V = 0`` and changes nothing, and the phi grid is kept, so both starts follow the same
 sequence of relaxations; they agree to rounding (most seeds give the same ``phi_J`` to the
 last digit; rarely, rounding-level differences tip a packing into a neighbouring minimum).
+
+Search (after the first overshoot, the first relaxed state with ``V/N >= vtol``):
+``"bisection"`` halves ``dphi`` at each change of direction (MODEL.md). ``"secant"`` is the
+same loop, except that a decompression from a jammed state uses that ``g = sqrt(V/N)`` is
+linear in ``phi`` just above onset, ``g = c (phi - phi_J)``: it steps to the root
+``phi*`` of the line through the two latest jammed states at the middle of the window in
+``g``, ``g* = sqrt(vtol) (1 + sqrt(window)) / 2``, and that step becomes ``dphi``. Empty
+states (``V/N < vtol``) are not fitted: their relaxation stops as soon as ``V/N < vtol``.
+Safeguard: the secant step is taken only when the line rises and ``phi*`` lies between the
+latest empty state and the current one; otherwise it is a bisection step. A compression
+from an empty state is always the bisection's, so a state whose history moved its onset
+(CS creep, rearrangements) is searched as robustly as by bisection. Both searches stop on
+the same criterion and end with the same statuses.
 """
 
 import math
@@ -42,6 +55,7 @@ STATUSES = (
 (OK, NOT_CONVERGED, MAX_MINIMIZATIONS, MAX_FORCE_EVALUATIONS, DPHI_UNDERFLOW, NON_FINITE_STATE,
  MINIMUM_IMAGE) = range(len(STATUSES))
 STARTS = ("contact", "zero")
+SEARCHES = ("bisection", "secant")
 
 
 @dataclass(frozen=True)
@@ -53,6 +67,7 @@ class QuenchParameters:
     window: float = 1.01
     max_overlap: float = 1e-7
     start: str = "contact"
+    search: str = "bisection"
     minimizer: str = ""  # "" = model default: FIRE for GA/frictionless, damped for CS
     ftol: float = 1e-6
     max_steps: int = 1_000_000
@@ -84,6 +99,8 @@ class QuenchParameters:
                 raise ValueError(f"{name} must be >= 1, got {getattr(self, name)!r}")
         if self.start not in STARTS:
             raise ValueError(f"start must be one of {STARTS}, got {self.start!r}")
+        if self.search not in SEARCHES:
+            raise ValueError(f"search must be one of {SEARCHES}, got {self.search!r}")
         if self.minimizer not in ("",) + tuple(METHODS):
             raise ValueError(f"minimizer must be one of {tuple(METHODS)}, got {self.minimizer!r}")
 
@@ -176,13 +193,28 @@ def _search(n_eval, eval_at_overshoot):
 
 
 @jit
+def _secant_guess(p1, g1, p2, g2, n_jammed, target):
+    """Root at ``g = target`` of the line through the two latest jammed states ``(p1, g1)``,
+    ``(p2, g2)`` (``g = sqrt(V/N)``); NaN when there are fewer than two or the line does
+    not rise with ``phi``."""
+    if n_jammed < 2 or p1 == p2:
+        return math.nan
+    slope = (g2 - g1) / (p2 - p1)
+    if not slope > 0.0:
+        return math.nan
+    return p2 + (target - g2) / slope
+
+
+@jit
 def _quench(method, model, x, y, th, s_unit, rim_unit, asp_unit, nasp, area_unit, box, ut,
-            mass_t, mass_r, params, dphi0, window, max_overlap, start_zero, max_min, max_eval):
-    """The quench loop.
+            mass_t, mass_r, params, dphi0, window, max_overlap, start_zero, max_min, max_eval,
+            secant):
+    """The quench loop (``secant``: the secant search after the first overshoot, else
+    bisection; module docstring).
 
     Returns ``(phi, energy, status, n_min, n_eval, mean_overlap, n_eval_search)``: ``phi``
     of the last relaxed state (whatever the status), and the force evaluations spent after
-    the first decompression (the bisection).
+    the first decompression (the search).
     """
     n = x.shape[0]
     vtol = params[P_VTOL]
@@ -209,6 +241,11 @@ def _quench(method, model, x, y, th, s_unit, rim_unit, asp_unit, nasp, area_unit
     xref = x.copy()
     yref = y.copy()
     sref = np.full(n, -np.inf)
+    # secant search: the latest empty phi, the two latest jammed (phi, sqrt(V/N))
+    target = math.sqrt(vtol) * 0.5 * (1.0 + math.sqrt(window))
+    lo = 0.0
+    p1 = g1 = p2 = g2 = 0.0
+    n_jammed = 0
     while True:
         scale = math.sqrt(phi * box * box / area_unit)
         if 2.0 * smax * scale >= 0.5 * box:
@@ -237,6 +274,7 @@ def _quench(method, model, x, y, th, s_unit, rim_unit, asp_unit, nasp, area_unit
                 return (phi_relaxed, energy, OK, n_min, n_eval, overlap,
                         _search(n_eval, eval_at_overshoot))
         if per_particle < vtol:
+            lo = phi
             if direction < 0:
                 dphi *= 0.5
                 direction = 1
@@ -252,6 +290,13 @@ def _quench(method, model, x, y, th, s_unit, rim_unit, asp_unit, nasp, area_unit
                 if not halved:
                     eval_at_overshoot = n_eval
                 halved = True
+            if secant:
+                p1, g1 = p2, g2
+                p2, g2 = phi, math.sqrt(per_particle)
+                n_jammed += 1
+                guess = _secant_guess(p1, g1, p2, g2, n_jammed, target)
+                if lo < guess < phi:  # NaN fails too: then a bisection step
+                    dphi = phi - guess
             phi -= dphi
         if n_min >= max_min:
             return (phi_relaxed, energy, MAX_MINIMIZATIONS, n_min, n_eval, overlap,
@@ -335,12 +380,15 @@ def quench(model: str, n_particles: int, mu: float, n_asperities: int,
     mass_r = rotational_masses(unit, model, mu)
     vec = parameter_vector(params, mu if model != "frictionless" else 0.0)
     start = time.perf_counter()
+    cpu_start = time.process_time()
     phi, energy, status, n_min, n_eval, overlap, n_search = _quench(
         method, MODEL_ID[model], x, y, theta, unit.outer_radius, unit.rim_radius,
         unit.asperity_radius, unit.n_asperities, float(np.sum(unit.area)), box, ut,
         mass_t, mass_r, vec, params.dphi, params.window, params.max_overlap,
-        params.start == "zero", params.max_minimizations, params.max_force_evaluations)
+        params.start == "zero", params.max_minimizations, params.max_force_evaluations,
+        params.search == "secant")
     wall = time.perf_counter() - start
+    cpu = time.process_time() - cpu_start  # unlike wall time, not stretched by other load
     scale = math.sqrt(phi * box * box / float(np.sum(unit.area)))
     wrap_positions(x, y, box, 0.0)
     particles = unit.scaled(scale)
@@ -351,5 +399,6 @@ def quench(model: str, n_particles: int, mu: float, n_asperities: int,
         wall_time_s=wall, mean_overlap=overlap, box_length=box, model=model,
         mu=mu if model != "frictionless" else 0.0, kt_ratio=params.kt_ratio,
         ut=ut if model == "cs" else None,
-        extra={"n_force_evaluations_search": n_search, "pressure": pressure},
+        extra={"n_force_evaluations_search": n_search, "pressure": pressure,
+               "cpu_time_s": cpu},
     )

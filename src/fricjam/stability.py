@@ -8,7 +8,13 @@ the paper's literal rule, for comparison) and checks that the non-rattlers are h
   ``(x, y, s theta)`` of the non-rattlers (``models.ga.hessian``, unit masses); its
   eigenvalues come from ``numpy.linalg.eigvalsh``. A mode is *positive* when its eigenvalue
   exceeds ``eigen_tolerance * max eigenvalue``. Stable iff exactly ``3N' - 2`` are positive
-  (the 2 zero modes are the global translations of the periodic box).
+  (the 2 zero modes are the global translations of the periodic box). The condition number
+  ``lambda_max / lambda_min`` is taken over the eigenvalues left after dropping the 2 of
+  smallest magnitude (the translations), independently of ``eigen_tolerance``; it is
+  ``inf`` when one of them is ``<= 0`` (a further zero mode or an unstable direction). It
+  grows as ``mu_eff**-2`` (soft rotations): about ``3e6`` at ``mu_eff = 1e-3``, so below
+  ``mu_eff`` of a few ``1e-6`` the soft modes fall under the default tolerance ``1e-12``
+  and stable packings would be counted unstable.
 - frictionless: the same with ``models.disks.hessian`` over the ``2N'`` translations,
   stable iff exactly ``2N' - 2`` positive modes.
 - CS: no Hessian (``n_modes = 0``; the tangential springs make the state path dependent).
@@ -60,6 +66,10 @@ VARIABLES = {
                                              "matrix", "units": "1", "reduced_units": "eps L-2"},
     "max_eigenvalue": {"long_name": "largest eigenvalue of the dynamical matrix", "units": "1",
                        "reduced_units": "eps L-2"},
+    "condition_number": {"long_name": "largest over smallest non-zero eigenvalue of the "
+                                      "dynamical matrix (the 2 translations dropped); inf "
+                                      "when another eigenvalue is <= 0, NaN when not "
+                                      "evaluated", "units": "1"},
     "mechanically_stable": {"long_name": "mechanically stable (1) or not (0)", "units": "1",
                             "flag_values": np.array([0, 1], np.int8),
                             "flag_meanings": "not_stable stable"},
@@ -124,11 +134,28 @@ def dynamical_matrix(model: str, state, rattler, offset: float = 0.0) -> np.ndar
 def count_modes(hess: np.ndarray, eigen_tolerance: float = EIGEN_TOLERANCE) -> dict:
     """Eigenvalue counts of a symmetric matrix: ``n_modes``, ``n_positive_modes``,
     ``min_positive_eigenvalue``, ``max_eigenvalue`` (positive: ``> tol * max eigenvalue``)."""
-    n = hess.shape[0]
+    return _counts(np.linalg.eigvalsh(hess) if hess.shape[0] else np.zeros(0), eigen_tolerance)
+
+
+def condition_number(eigenvalues: np.ndarray, n_zero: int = 2) -> float:
+    """``lambda_max / lambda_min`` of the eigenvalues left after dropping the ``n_zero`` of
+    smallest magnitude (the global translations): ``inf`` when one left is ``<= 0``, NaN when
+    none is left."""
+    eig = np.asarray(eigenvalues, dtype=float)
+    if eig.size <= n_zero:
+        return math.nan
+    rest = np.sort(eig[np.argsort(np.abs(eig), kind="stable")[n_zero:]])
+    if not rest[0] > 0:
+        return math.inf
+    return float(rest[-1] / rest[0])
+
+
+def _counts(eig: np.ndarray, eigen_tolerance: float) -> dict:
+    """``count_modes`` of the ascending eigenvalues ``eig``."""
+    n = eig.shape[0]
     if n == 0:
         return {"n_modes": 0, "n_positive_modes": 0, "min_positive_eigenvalue": math.nan,
                 "max_eigenvalue": math.nan}
-    eig = np.linalg.eigvalsh(hess)
     top = float(eig[-1])
     positive = eig[eig > eigen_tolerance * top] if top > 0 else eig[:0]
     return {"n_modes": n, "n_positive_modes": int(positive.size),
@@ -210,8 +237,8 @@ def validate_packings(packing_ds, rattler_rule: str = "constraints",
             for name in ("n_rattlers", "n_rattlers_paper", "n_nonrattlers")}
     floats = {name: np.full(count, math.nan)
               for name in ("n_modes", "n_positive_modes", "n_expected_positive",
-                           "min_positive_eigenvalue", "max_eigenvalue", "force_residual",
-                           "torque_residual")}
+                           "min_positive_eigenvalue", "max_eigenvalue", "condition_number",
+                           "force_residual", "torque_residual")}
     stable = np.zeros(count, np.int8)
 
     for k in range(count):
@@ -239,9 +266,12 @@ def validate_packings(packing_ds, rattler_rule: str = "constraints",
             continue
         dofs = 3 if model == "ga" else 2
         expected = dofs * kept - 2
-        counts = count_modes(dynamical_matrix(model, state, mask, offset), eigen_tolerance)
+        hess = dynamical_matrix(model, state, mask, offset)
+        eig = np.linalg.eigvalsh(hess) if hess.shape[0] else np.zeros(0)
+        counts = _counts(eig, eigen_tolerance)
         for name, value in counts.items():
             floats[name][k] = value
+        floats["condition_number"][k] = condition_number(eig)
         floats["n_expected_positive"][k] = expected
         stable[k] = int(kept > 0 and counts["n_positive_modes"] == expected)
 
@@ -253,7 +283,7 @@ def validate_packings(packing_ds, rattler_rule: str = "constraints",
     for name, values in ints.items():
         data_vars[name] = (("packing",), values, VARIABLES[name])
     for name in ("n_modes", "n_positive_modes", "n_expected_positive",
-                 "min_positive_eigenvalue", "max_eigenvalue"):
+                 "min_positive_eigenvalue", "max_eigenvalue", "condition_number"):
         data_vars[name] = (("packing",), floats[name], VARIABLES[name])
     data_vars["mechanically_stable"] = (("packing",), stable, VARIABLES["mechanically_stable"])
     for name in ("force_residual", "torque_residual"):

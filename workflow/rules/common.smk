@@ -9,7 +9,8 @@ import sys
 from snakemake.exceptions import WorkflowError
 
 MODELS = ("ga", "cs", "frictionless")
-FIGURES = ("fig2", "fig3", "fig4")
+FIGURES = ("fig1", "fig2", "fig3", "fig4")
+MODE_FIGURES = ("fig5", "fig5_cs")
 
 
 wildcard_constraints:
@@ -20,7 +21,7 @@ wildcard_constraints:
     # %g style: 0, 0.001, 0.5, 10, 1e-05, 1.5e+06 (no trailing zeros, 2-digit exponent)
     mu=r"(0|[1-9][0-9]*)(\.[0-9]*[1-9])?(e[-+][0-9][0-9]+)?",
     seed="0|[1-9][0-9]*",
-    fig="|".join(FIGURES),
+    fig="|".join(FIGURES + MODE_FIGURES),
 
 
 # The rules call `fricjam` from PATH (an activated venv, or the conda env of --sdm conda).
@@ -130,7 +131,68 @@ def figure_inputs(name):
     return inputs
 
 
-FIGURE_FILES = [f"figs/{name}.pdf" for name in FIGURES]
+def modes_aggregate_file(model, N, Na):
+    return f"results/aggregate/{model}/N{N}_Na{Na}_modes.nc"
+
+
+def response_points(group):
+    """mu values of a group that get the response stage: GA at figures.main_N with Na and
+    mu in config["response"]."""
+    model, N, Na = group
+    wanted = {format_mu(m) for m in config["response"]["mu"]}
+    if model != "ga" or N != config["figures"]["main_N"] or Na not in config["response"]["Na"]:
+        return []
+    return [mu for mu in GROUPS[group] if mu in wanted]
+
+
+def modes_of_group(wildcards):
+    """Every modes file of one (model, N, Na) and its response files (response_points)."""
+    group = (wildcards.model, int(wildcards.N), int(wildcards.Na))
+    if group not in GROUPS:
+        raise WorkflowError(
+            f"{modes_aggregate_file(*group)}: no study in the config has this (model, N, Na)"
+        )
+    modes = [stage_file("modes", *group, mu, seed) for mu in GROUPS[group] for seed in SEEDS]
+    response = [
+        stage_file("response", *group, mu, seed)
+        for mu in response_points(group)
+        for seed in SEEDS
+    ]
+    return modes + response
+
+
+def mode_figure_groups(name):
+    """(model, N, Na) groups of the vibrations figures: GA (every Na) and frictionless at
+    figures.main_N for fig5; GA, CS and frictionless there for fig5_cs."""
+    main_N = config["figures"]["main_N"]
+    models = ("ga", "frictionless") if name == "fig5" else ("ga", "cs", "frictionless")
+    groups = [g for g in GROUPS if g[0] in models and g[1] == main_N]
+    needed = ("ga",) if name == "fig5" else ("ga", "cs")
+    missing = [m for m in needed if not any(g[0] == m for g in groups)]
+    if missing:
+        raise WorkflowError(
+            f"figs/{name}.pdf: no {' or '.join(missing)} study point at figures.main_N = "
+            f"{main_N}"
+        )
+    return groups
+
+
+def mode_figure_inputs(name):
+    def inputs(wildcards):
+        return [modes_aggregate_file(*g) for g in mode_figure_groups(name)]
+
+    return inputs
+
+
+def response_options():
+    """config["response"] numeric options as `fricjam response` options."""
+    return "".join(
+        f" --{key.replace('_', '-')} {config['response'][key]}"
+        for key in ("dphi0", "total", "steps", "ftol")
+    )
+
+
+FIGURE_FILES = [f"figs/{name}.pdf" for name in FIGURES + MODE_FIGURES]
 
 
 def protocol_options():

@@ -10,7 +10,7 @@ rule figure_fig2:
         report(
             "figs/fig2.pdf",
             caption="../report/fig2.rst",
-            category="Figures",
+            category="Fig. 2",
             labels={"figure": "2", "shows": "phi_J, z_pp, Nr/N vs mu"},
         ),
     log:
@@ -29,7 +29,7 @@ rule figure_fig3:
         report(
             "figs/fig3.pdf",
             caption="../report/fig3.rst",
-            category="Figures",
+            category="Fig. 3",
             labels={"figure": "3", "shows": "mobilization A(xi)"},
         ),
     log:
@@ -48,7 +48,7 @@ rule figure_fig4:
         report(
             "figs/fig4.pdf",
             caption="../report/fig4.rst",
-            category="Figures",
+            category="Fig. 4",
             labels={"figure": "4", "shows": "isostaticity nu, contact classes"},
         ),
     log:
@@ -58,3 +58,41 @@ rule figure_fig4:
         CONDA_ENV
     shell:
         "fricjam figure fig4 {input} -o {output} > {log} 2>&1"
+
+
+rule figure_fig5:
+    input:
+        mode_figure_inputs("fig5"),
+    output:
+        report(
+            "figs/fig5.pdf",
+            caption="../report/fig5.rst",
+            category="Fig. 5",
+            labels={"figure": "5", "shows": "D(omega), Otilde, R/T, omega_max vs mu_eff"},
+        ),
+    log:
+        "logs/figure/fig5.log",
+    threads: 1
+    conda:
+        CONDA_ENV
+    shell:
+        "fricjam figure fig5 {input} -o {output} > {log} 2>&1"
+
+
+rule figure_fig5_cs:
+    input:
+        mode_figure_inputs("fig5_cs"),
+    output:
+        report(
+            "figs/fig5_cs.pdf",
+            caption="../report/fig5_cs.rst",
+            category="Fig. 5 (CS)",
+            labels={"figure": "5 CS", "shows": "D(omega) of GA and CS side by side"},
+        ),
+    log:
+        "logs/figure/fig5_cs.log",
+    threads: 1
+    conda:
+        CONDA_ENV
+    shell:
+        "fricjam figure fig5_cs {input} -o {output} > {log} 2>&1"

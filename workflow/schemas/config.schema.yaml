@@ -31,6 +31,7 @@ properties:
       window: {type: number, exclusiveMinimum: 1}
       max_overlap: {type: number, exclusiveMinimum: 0}
       start: {type: string, enum: [contact, zero]}
+      search: {type: string, enum: [bisection, secant]}
       minimizer: {type: string, enum: ["", fire, damped]}
       ftol: {type: number, exclusiveMinimum: 0}
       max_steps: {type: integer, minimum: 1}
@@ -81,6 +82,119 @@ properties:
         multipleOf: 2
         minimum: 2
         default: 48
+  modes:
+    description: frequency bins of D(omega) and of the mode and overlap curves (Fig. 5)
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      omega_min:
+        description: lowest edge of the logarithmic frequency bins (fricjam aggregate --omega-min)
+        type: number
+        exclusiveMinimum: 0
+        default: 1.0e-4
+      omega_max:
+        description: highest edge of the frequency bins (fricjam aggregate --omega-max)
+        type: number
+        exclusiveMinimum: 0
+        default: 100.0
+      omega_bins:
+        description: logarithmic frequency bins (fricjam aggregate --omega-bins)
+        type: integer
+        minimum: 2
+        default: 60
+  response:
+    description: >
+      response to compression and shear (Fig. 5 inset): which GA points at figures.main_N
+      get it, and the fricjam response options
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      mu:
+        description: GA mu_eff values (of the studies, at figures.main_N) with a response stage
+        type: array
+        items: {type: number, exclusiveMinimum: 0}
+        default: [0.001, 1]
+      Na:
+        description: GA asperity numbers (of the studies, at figures.main_N) with a response stage
+        type: array
+        items: {type: integer, minimum: 3}
+        default: [16]
+      dphi0:
+        description: compression of the reference state (fricjam response --dphi0)
+        type: number
+        exclusiveMinimum: 0
+        default: 1.0e-6
+      total:
+        description: total compression in phi and total shear strain (fricjam response --total)
+        type: number
+        exclusiveMinimum: 0
+        default: 1.0e-8
+      steps:
+        description: relaxed increments of each perturbation (fricjam response --steps)
+        type: integer
+        minimum: 1
+        default: 10
+      ftol:
+        description: relaxation tolerance of the response (fricjam response --ftol)
+        type: number
+        exclusiveMinimum: 0
+        default: 1.0e-8
+  fig1:
+    description: >
+      Fig. 1: twin CS and GA packings (same initial condition, same contact network), the
+      sliding curves of both force laws and the GA geometry (workflow/rules/fig1.smk)
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      N:
+        description: number of disks of the twin packings
+        type: integer
+        multipleOf: 2
+        minimum: 2
+        default: 6
+      Na:
+        description: asperities on a small GA disk
+        type: integer
+        minimum: 3
+        default: 16
+      mu:
+        description: GA mu_eff and CS Coulomb mu of the packings and the sliding curves
+        type: number
+        exclusiveMinimum: 0
+        default: 0.3
+      seed:
+        description: first root seed tried (fricjam twins --seed)
+        type: integer
+        minimum: 0
+        default: 0
+      max_seeds:
+        description: root seeds tried at most, seed .. seed + max_seeds - 1 (fricjam twins --max-seeds)
+        type: integer
+        minimum: 1
+        default: 100
+      max_rattlers:
+        description: a twin has at most this many rattlers in each model; null for no limit
+        type: [integer, "null"]
+        minimum: 0
+        default: 0
+      pair:
+        description: pair type of the sliding curves (fricjam slide --pair)
+        type: string
+        enum: [small-small, small-large, large-large]
+        default: small-small
+      overlap:
+        description: fixed overlap of the sliding curves relative to sigma_ij (fricjam slide --overlap)
+        type: number
+        exclusiveMinimum: 0
+        default: 1.0e-3
+      n_points:
+        description: points on each sliding curve (fricjam slide --n-points)
+        type: integer
+        minimum: 2
+        default: 400
   studies:
     description: >
       parameter points; each entry is expanded into the cross product of its lists

@@ -1,9 +1,11 @@
-"""Figures 2, 3, 4 of the paper from aggregate datasets (``fricjam.aggregate``).
+"""Figures of the paper: 2, 3, 4 from aggregate datasets (``fricjam.aggregate``), 5 and
+``fig5_cs`` from vibrations aggregates (``fricjam.aggregate_modes``), 1 from packing and
+contacts datasets (``fig1``, see ``INPUT_STAGES``).
 
 ``make_figure(name, aggregate_datasets, output_path)`` picks the datasets it needs by their
 ``model``, ``N``, ``Na`` attributes, draws the figure (``fig2``, ``fig3``, ``fig4`` modules)
 and writes it atomically (``fricjam.io.atomic_write``); the format follows the suffix of
-``output_path`` (pdf by default). Every figure needs at least one GA and one CS aggregate; a
+``output_path`` (pdf by default). Every aggregate figure needs a GA and a CS aggregate; a
 frictionless aggregate (``mu = 0``) is optional and drawn as a horizontal reference line
 (the ``mu -> 0`` limit) where the paper has one. matplotlib is imported only here, lazily,
 with the Agg canvas.
@@ -14,7 +16,12 @@ from __future__ import annotations
 import os
 from typing import Sequence
 
-FIGURES = ("fig2", "fig3", "fig4")
+FIGURES = ("fig1", "fig2", "fig3", "fig4", "fig5", "fig5_cs")
+#: Stages (the ``stage`` attribute) of the datasets each figure reads. Aggregate figures get
+#: a ``Selection``; the others get the datasets and the figure's keyword options.
+INPUT_STAGES = {"fig1": ("packing", "contacts"), "fig2": ("aggregate",),
+                "fig3": ("aggregate",), "fig4": ("aggregate",),
+                "fig5": ("aggregate_modes",), "fig5_cs": ("aggregate_modes",)}
 #: Models each figure cannot do without.
 REQUIRED_MODELS = {"fig2": ("ga", "cs"), "fig3": ("ga", "cs"), "fig4": ("ga", "cs")}
 #: Preferred asperity number of the main (largest N) GA curves (paper: N = 48, Na = 16).
@@ -79,16 +86,25 @@ class Selection:
         return items[-1]
 
 
-def make_figure(name: str, aggregate_datasets: Sequence, output_path) -> None:
-    """Draw figure ``name`` (fig2, fig3 or fig4) from aggregate datasets into
-    ``output_path``. Raises ``ValueError`` for an unknown name or a missing dataset."""
+def make_figure(name: str, aggregate_datasets: Sequence, output_path, **options):
+    """Draw figure ``name`` into ``output_path`` from datasets of its ``INPUT_STAGES``
+    (fig2-4: aggregate datasets; fig1: packing and contacts datasets, options ``curves``
+    and ``max_rattlers`` of ``fig1.draw``). Returns None, or the figure's one-line
+    description of what it drew (fig1). Raises ``ValueError`` for an unknown name, a
+    missing dataset or an option the figure does not take."""
     if name not in FIGURES:
         raise ValueError(f"unknown figure {name!r}: choose one of {', '.join(FIGURES)}")
     datasets = list(aggregate_datasets)
     if not datasets:
-        raise ValueError(f"{name} needs aggregate datasets, none given")
-    selection = Selection(datasets)
-    selection.require(name, REQUIRED_MODELS[name])
+        raise ValueError(f"{name} needs {' and '.join(INPUT_STAGES[name])} datasets, none given")
+    if INPUT_STAGES[name] == ("aggregate",):
+        if options:
+            raise ValueError(f"{name} takes no options, got {', '.join(sorted(options))}")
+        selection = Selection(datasets)
+        selection.require(name, REQUIRED_MODELS[name])
+        inputs, options = (selection,), {}
+    else:
+        inputs = (datasets,)
 
     from importlib import import_module
 
@@ -98,5 +114,7 @@ def make_figure(name: str, aggregate_datasets: Sequence, output_path) -> None:
     module = import_module(f".{name}", __name__)
     suffix = os.path.splitext(os.fspath(output_path))[1].lstrip(".").lower() or "pdf"
     with style_context():
-        fig = module.draw(selection)
+        drawn = module.draw(*inputs, **options)
+        fig, summary = drawn if isinstance(drawn, tuple) else (drawn, None)
         atomic_write(output_path, lambda tmp: fig.savefig(tmp, format=suffix))
+    return summary
