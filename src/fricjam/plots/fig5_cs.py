@@ -1,14 +1,17 @@
 """Beyond the paper: ``D(omega)`` of GA (left) and CS (right) packings at the largest ``N``
 side by side, from vibrations aggregates. GA modes come from the dynamical matrix, CS modes
 from the symmetric part of the stiffness matrix with sliding contacts slipping
-(``models.cs.stiffness``). Same ``mu`` colours in both panels (``fig5.TARGET_MU`` where
+(``models.cs.stiffness``). Same ``mu`` colours in both panels (``TARGETS`` where
 present), the frictionless ``D(omega)`` dotted in both.
 """
 
 from __future__ import annotations
 
 from . import Selection, style
-from .fig5 import chosen_mu, mu_colors
+from .fig5 import TARGET_MU, chosen_mu, mu_colors
+
+#: fig5's friction values and 10, the largest CS point of the default study.
+TARGETS = TARGET_MU + (10.0,)
 
 
 def _largest(selection, model, na=16):
@@ -21,7 +24,7 @@ def _largest(selection, model, na=16):
 
 
 def _panel(ax, ds, reference, colors, title):
-    for mu in chosen_mu(ds):
+    for mu in chosen_mu(ds, TARGETS):
         dos = ds["dos"].sel(mu=mu).values
         keep = dos > 0
         ax.plot(ds["omega"].values[keep], dos[keep], color=colors.get(mu, "gray"),
@@ -43,7 +46,7 @@ def draw(datasets):
     selection = Selection(datasets)
     ga = _largest(selection, "ga")
     cs = _largest(selection, "cs")
-    mus = sorted(set(chosen_mu(ga)) | set(chosen_mu(cs)))
+    mus = sorted(set(chosen_mu(ga, TARGETS)) | set(chosen_mu(cs, TARGETS)))
     colors = mu_colors(mus)
     fig = style.new_figure(7.0, 3.0)
     left, right = fig.subplots(1, 2, sharey=True)

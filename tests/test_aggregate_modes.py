@@ -1,0 +1,112 @@
+"""Vibrations aggregate: D(omega) normalization, the low-frequency peak, Otilde; Fig. 5."""
+
+import math
+import os
+import sys
+
+import numpy as np
+import pytest
+
+from fricjam import stability
+from fricjam.aggregate_modes import aggregate_modes, frequency_edges, low_frequency_peak
+from fricjam.analysis.modes import density_of_states
+from fricjam.modes_stage import mode_dataset
+from fricjam.plots import make_figure
+from fricjam.plots.fig5 import power_law_slope
+from fricjam.response import ResponseParameters, response_dataset
+
+sys.path.insert(0, os.path.dirname(__file__))
+from test_stability import write_file  # noqa: E402
+
+EDGES = frequency_edges(1e-4, 1e2, 60)
+
+
+def _bimodal(rng, low, high, n_low, n_high):
+    omega = np.concatenate([np.exp(rng.normal(np.log(low), 0.2, n_low)),
+                            np.exp(rng.normal(np.log(high), 0.3, n_high))])
+    return density_of_states(omega, EDGES)
+
+
+def test_peak_of_a_bimodal_spectrum_and_none_of_a_single_band():
+    rng = np.random.default_rng(0)
+    dos = _bimodal(rng, 0.01, 10.0, 3000, 6000)
+    peak = low_frequency_peak(dos, EDGES)
+    assert peak["omega_max"] == pytest.approx(0.01, rel=0.3)
+    assert peak["peak_fraction"] == pytest.approx(1 / 3, abs=0.01)
+    assert 0.01 < peak["omega_dip"] < 10.0
+    single = density_of_states(np.exp(rng.normal(np.log(10.0), 0.5, 9000)), EDGES)
+    assert all(math.isnan(v) for v in low_frequency_peak(single, EDGES).values())
+    # a handful of stray soft modes is not a peak
+    stray = single + density_of_states(np.full(20, 1e-3), EDGES)
+    assert math.isnan(low_frequency_peak(stray, EDGES)["omega_max"])
+
+
+def test_power_law_slope():
+    mu = np.array([1e-3, 1e-2, 1e-1, 1.0])
+    assert power_law_slope(mu, 3 * mu) == pytest.approx(1.0)
+    assert power_law_slope(mu, [np.nan, 5.0, 0.5, 99.0]) == pytest.approx(-1.0)
+    assert math.isnan(power_law_slope(mu, [1.0, np.nan, np.nan, np.nan]))
+
+
+def test_frequency_edges_reject_bad_ranges():
+    with pytest.raises(ValueError, match="omega_min and omega_max"):
+        frequency_edges(1.0, 0.1, 10)
+    with pytest.raises(ValueError, match="omega_bins"):
+        frequency_edges(1e-3, 1.0, 1)
+
+
+@pytest.fixture(scope="module")
+def vibrations(tmp_path_factory):
+    """Modes and response of GA at two mu, modes of frictionless and CS, aggregated."""
+    d = tmp_path_factory.mktemp("vibrations")
+    out = {}
+    for model, mu, na in (("ga", 0.001, 16), ("ga", 1.0, 16), ("frictionless", 0.0, 0),
+                          ("cs", 0.1, 0)):
+        ds, _ = write_file(d / f"{model}{mu}.nc", model, 10, mu, na, seeds=(0, 1, 2))
+        stab = stability.validate_packings(ds)
+        response = (response_dataset(ds, stab, ResponseParameters(steps=2))
+                    if model == "ga" else None)
+        out.setdefault(model, []).append((mode_dataset(ds, stab), response))
+    return {model: aggregate_modes([m for m, _ in items],
+                                   [r for _, r in items if r is not None], EDGES)
+            for model, items in out.items()}
+
+
+def test_aggregate_area_counts_and_overlaps(vibrations):
+    ga = vibrations["ga"]
+    widths = ga.omega_upper.values - ga.omega_lower.values
+    area = (ga.dos * widths).sum("omega").values
+    assert np.allclose(area, ga.n_nonzero_modes.values)
+    assert np.all(ga.n_out_of_range.values == 0)
+    assert list(ga.n_response.values) == list(ga.n_analysed.values)
+    for kind in ("compression", "shear"):
+        curve = ga[f"otilde_{kind}"].values
+        assert np.all(np.diff(curve, axis=1) >= -1e-12)  # cumulative
+        assert np.allclose(curve[:, -1], 1.0)
+    fl = vibrations["frictionless"]
+    assert np.all(fl.rotational.values[np.isfinite(fl.rotational.values)] == 0)
+    assert np.all(np.isnan(fl.otilde_shear.values))
+
+
+def test_aggregate_rejects_mixed_keys(vibrations, tmp_path):
+    ds, _ = write_file(tmp_path / "a.nc", "ga", 8, 0.1, 16, seeds=(0,))
+    other, _ = write_file(tmp_path / "b.nc", "ga", 10, 0.1, 16, seeds=(0,))
+    modes = [mode_dataset(x, stability.validate_packings(x)) for x in (ds, other)]
+    with pytest.raises(ValueError, match="one \\(model, N, Na\\)"):
+        aggregate_modes(modes, [], EDGES)
+    with pytest.raises(ValueError, match="at least one modes dataset"):
+        aggregate_modes([], [], EDGES)
+
+
+@pytest.mark.parametrize("name", ["fig5", "fig5_cs"])
+def test_fig5_figures_render(vibrations, tmp_path, name):
+    datasets = [vibrations["ga"], vibrations["frictionless"]]
+    if name == "fig5_cs":
+        datasets.append(vibrations["cs"])
+    out = tmp_path / f"{name}.pdf"
+    summary = make_figure(name, datasets, out)
+    assert out.read_bytes().startswith(b"%PDF")
+    if name == "fig5":
+        assert summary.startswith("slopes omega_max")
+    with pytest.raises(ValueError, match="needs vibrations aggregates of model"):
+        make_figure(name, [vibrations["frictionless"]], tmp_path / "x.pdf")
