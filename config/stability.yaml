@@ -6,8 +6,12 @@
 # --configfile) sets their protocol, packings_per_seed and analysis options, and a point
 # shared with the default study is computed once. No protocol key belongs here.
 #
-# Cost (8 packings per point, config/README.md and README.md: Speed): about 1,000 s of
-# packing CPU and 130 jobs; about 10-12 minutes on 2 cores from a clean clone.
+# Cost: 60 points, 8 packings each, 124 jobs. A first version with 64 points (also GA
+# N = 96 at mu_eff = 1, Na = 8 at N = 48, CS N = 48 at mu = 0.1) used 1,620 CPU-seconds
+# (user + sys of the whole run, on a machine shared with other jobs); this one about
+# 1,250 by the force-evaluation counts of that run: about 10-11 minutes on 2 cores from a
+# clean clone. GA N = 96 costs about 12 s per packing, N = 48 about 5 s, CS N = 48 at
+# mu = 10 about 15 s.
 seeds: 1  # per point: seeds 0 .. seeds-1, one pack job of packings_per_seed packings each
 points:
   # GA, Na = 16: every size of the paper up to 48 over the whole friction range
@@ -15,27 +19,23 @@ points:
     N: [6, 12, 24, 48]
     Na: [16]
     mu: [0.001, 0.01, 0.1, 1, 10]
-  # N = 96 costs about 12 s per packing: the two ends of the friction range only
+  # N = 96 costs about 12 s per packing: only the worst-conditioned end of the range
   - model: ga
     N: [96]
     Na: [16]
-    mu: [0.001, 1]
-  # Na = 8 and 32 at the small sizes over the whole range, Na = 8 also at N = 48
+    mu: [0.001]
+  # Na = 8 and 32 at the small sizes over the whole range
   - model: ga
     N: [6, 12, 24]
     Na: [8, 32]
     mu: [0.001, 0.01, 0.1, 1, 10]
-  - model: ga
-    N: [48]
-    Na: [8]
-    mu: [0.001, 10]
   # CS: status fractions (damped dynamics creeps at large mu and N)
   - model: cs
     N: [12, 24]
     mu: [0.01, 0.1, 1, 10]
   - model: cs
     N: [48]
-    mu: [0.1, 10]
+    mu: [10]
 # Two-disk sliding test (fricjam slide): measured against nominal mu_eff per pair type
 friction:
   Na: [8, 16, 32]

@@ -29,10 +29,10 @@ def run(*args):
 
 
 def packing_arrays(ds, k):
-    """Every per-particle and per-packing array of packing ``k`` except the wall time."""
+    """Every per-particle and per-packing array of packing ``k`` except the timings."""
     out = {}
     for name, var in ds.data_vars.items():
-        if "packing" in var.dims and name != "wall_time_s":
+        if "packing" in var.dims and not name.endswith("_time_s"):
             out[name] = var.isel(packing=k).values
     return out
 

@@ -280,7 +280,7 @@ def test_trapped_ga_disk_is_expelled_at_small_mu_eff():
 def test_quench_from_a_trapped_start_is_not_ok(monkeypatch):
     """Two coincident start points at mu_eff = 1: decompression cannot free the trapped
     pair (V is scale invariant), so the quench must end with a failure status, within its
-    caps (measured: not_converged at phi = 1.5e-15 after 55 relaxations)."""
+    caps: decompression reaches phi = 0 and the packing is 'interpenetrated'."""
     start = protocol.initial_state
 
     def coincident(n, rng, box=1.0):
@@ -290,7 +290,7 @@ def test_quench_from_a_trapped_start_is_not_ok(monkeypatch):
 
     monkeypatch.setattr(protocol, "initial_state", coincident)
     packing = quench("ga", 6, 1.0, 16, 0, max_steps=2_000)
-    assert packing.status != "ok"
+    assert packing.status == "interpenetrated"
     assert packing.n_minimizations < 1000
 
 
@@ -311,9 +311,6 @@ def test_validate_flags_non_finite_coordinates(model, bad):
     assert math.isnan(st["condition_number"].values[0])
 
 
-@pytest.mark.xfail(strict=True, reason="minimize.relax does not check its input: a NaN or "
-                   "inf coordinate never enters a pair and the relaxation returns "
-                   "ZERO_ENERGY with a finite energy")
 @pytest.mark.parametrize("bad", [math.nan, math.inf])
 @pytest.mark.parametrize("model", ["ga", "cs", "frictionless"])
 def test_relax_with_non_finite_coordinates_is_non_finite(model, bad):
@@ -326,8 +323,6 @@ def test_relax_with_non_finite_coordinates_is_non_finite(model, bad):
     assert outcome == minimize.NON_FINITE
 
 
-@pytest.mark.xfail(strict=True, reason="protocol._quench does not check the start state: a "
-                   "NaN disk never interacts and the N = 12 packing ends 'ok' with NaN x")
 @pytest.mark.parametrize("model", ["ga", "frictionless"])
 def test_quench_from_a_non_finite_start_is_non_finite(model, monkeypatch):
     start = protocol.initial_state

@@ -45,6 +45,7 @@ import os
 import sys
 import tempfile
 import time
+from importlib import metadata
 
 import numpy as np
 
@@ -339,12 +340,11 @@ def main():
                           {code: startup[code, case] for code in args.codes})
         print("\n".join(rows), flush=True)
         lines += rows
-    versions = [f"numpy {np.__version__}"]
-    for module in ("numba", "lammps", "jax", "jax_md"):
+    versions = []
+    for package in ("numpy", "numba", "lammps", "jax", "jax-md"):
         try:
-            mod = __import__(module)
-            versions.append(f"{module} {getattr(mod, '__version__', '')}".strip())
-        except ImportError:
+            versions.append(f"{package} {metadata.version(package)}")
+        except metadata.PackageNotFoundError:
             pass
     lines += ["", "Versions: " + ", ".join(versions) + "."]
     if not args.no_record:

@@ -11,9 +11,18 @@ Verbs:
 - ``validate``: rattlers and mechanical stability of a packing file (``fricjam.stability``).
 - ``contacts``: contact statistics of a packing file and its stability file
   (``fricjam.contacts_stage``); the stability file must belong to the packing file.
-- ``aggregate``: per-(model, N, Na) averages over contacts files (``fricjam.aggregate``).
+- ``modes``: vibrational modes of a packing file's stable packings
+  (``fricjam.modes_stage``).
+- ``response``: quasistatic response to compression and shear (``fricjam.response``).
+- ``aggregate``: per-(model, N, Na) averages over contacts files (``fricjam.aggregate``), or
+  over modes and response files (``fricjam.aggregate_modes``).
+- ``twins``: the first seed whose CS and GA packings share one contact network
+  (``fricjam.twins``, Fig. 1).
 - ``figure``: one of the paper's figures (``fricjam.plots``): fig2-4 from aggregate files,
-  fig1 from packing and contacts files of cs and ga and the CSV curves of ``slide``.
+  fig5 and fig5_cs from vibrations aggregates, fig1 from packing and contacts files of cs
+  and ga and the CSV curves of ``slide``.
+- ``speed-accuracy``: errors of protocol settings against a reference setting, and their
+  chart (``fricjam.speed_accuracy``).
 
 Bad input (an invalid argument, an output directory that cannot be written, a file that is
 not a fricjam dataset) prints one line ``fricjam: error: <reason>`` to stderr and exits with
@@ -34,7 +43,7 @@ import tempfile
 import time
 
 VERBS = ("pack", "info", "slide", "validate", "contacts", "modes", "response", "aggregate",
-         "figure")
+         "twins", "figure", "speed-accuracy")
 RESPONSE_OPTIONS = (
     ("dphi0", float, "compression of the reference state"),
     ("total", float, "total compression (in phi) and shear strain"),

@@ -79,6 +79,8 @@ COUNT = {"units": "1"}
 EXTRA_VARIABLES: dict[str, dict[str, str]] = {
     "n_force_evaluations_search": {
         "long_name": "force evaluations after the first decompression (bisection)", **COUNT},
+    "cpu_time_s": {"long_name": "CPU time of the quench (process time, one thread)",
+                   "units": "s"},
 }
 
 _ATTR_RESERVED = ("model", "N", "Na", "mu", "seed", "box_length")

@@ -16,7 +16,8 @@ Stopping rules (checked after every force evaluation):
 - ``ZERO_ENERGY``: ``V/N < vtol`` (the protocol only needs to know the minimum is empty);
 - ``CONVERGED``: ``max |F_q| < ftol * f0`` with the force scale
   ``f0 = sqrt(2 V / N) / sigma_mean`` of a spring carrying the mean energy per particle;
-- ``MAX_STEPS`` or ``NON_FINITE`` otherwise.
+- ``MAX_STEPS`` or ``NON_FINITE`` otherwise (``NON_FINITE`` at once for non-finite input
+  coordinates).
 
 CS history advances with the displacement of every step.
 """
@@ -93,6 +94,10 @@ def relax_with_pairs(method, model, x, y, th, s, rim, asp, nasp, box, offset, ut
     ddx = np.zeros(n)
     ddy = np.zeros(n)
     ddu = np.zeros(n)
+    # a non-finite coordinate would never enter a pair and pass for an empty state
+    for i in range(n):
+        if not (math.isfinite(x[i]) and math.isfinite(y[i]) and math.isfinite(th[i])):
+            return math.nan, NON_FINITE, 0, pi, pj
     # Wrapping only here, at a fixed point of the protocol, keeps rounding independent of
     # when the pair list happens to be rebuilt.
     wrap_positions(x, y, box, offset)

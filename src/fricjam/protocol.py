@@ -51,9 +51,10 @@ STATUSES = (
     "dphi_underflow",
     "non_finite",
     "minimum_image",
+    "interpenetrated",
 )
 (OK, NOT_CONVERGED, MAX_MINIMIZATIONS, MAX_FORCE_EVALUATIONS, DPHI_UNDERFLOW, NON_FINITE_STATE,
- MINIMUM_IMAGE) = range(len(STATUSES))
+ MINIMUM_IMAGE, INTERPENETRATED) = range(len(STATUSES))
 STARTS = ("contact", "zero")
 SEARCHES = ("bisection", "secant")
 
@@ -298,6 +299,9 @@ def _quench(method, model, x, y, th, s_unit, rim_unit, asp_unit, nasp, area_unit
                 if lo < guess < phi:  # NaN fails too: then a bisection step
                     dphi = phi - guess
             phi -= dphi
+            if phi <= 0.0:  # jammed at every size: disks inside one another
+                return (phi_relaxed, energy, INTERPENETRATED, n_min, n_eval, overlap,
+                        _search(n_eval, eval_at_overshoot))
         if n_min >= max_min:
             return (phi_relaxed, energy, MAX_MINIMIZATIONS, n_min, n_eval, overlap,
                     _search(n_eval, eval_at_overshoot))
@@ -307,6 +311,15 @@ def _quench(method, model, x, y, th, s_unit, rim_unit, asp_unit, nasp, area_unit
         if dphi < 1e-15 * phi:
             return (phi_relaxed, energy, DPHI_UNDERFLOW, n_min, n_eval, overlap,
                     _search(n_eval, eval_at_overshoot))
+
+
+def cores_overlap(particles: Particles, x, y, box: float) -> bool:
+    """Whether two GA cores overlap (centre distance below ``R_i + R_j``): GA has no
+    core-core term, so such a disk is trapped inside another, not jammed against it."""
+    pi, pj = candidate_pairs(x, y, particles.outer_radius, box, 0.0, 0.0)
+    dx, dy = _separations(x, y, pi, pj, box, 0.0)
+    reach = particles.rim_radius[pi] + particles.rim_radius[pj]
+    return bool(np.any(dx * dx + dy * dy < reach * reach))
 
 
 def contact_forces(model: str, particles: Particles, x, y, theta, box: float, ut=None,
@@ -379,6 +392,14 @@ def quench(model: str, n_particles: int, mu: float, n_asperities: int,
     mass_t = np.ones(n_particles)
     mass_r = rotational_masses(unit, model, mu)
     vec = parameter_vector(params, mu if model != "frictionless" else 0.0)
+    if not all(np.all(np.isfinite(a)) for a in (x, y, theta)):
+        return Packing(
+            particles=unit, x=x, y=y, theta=theta, phi=math.nan, energy=math.nan,
+            status=STATUSES[NON_FINITE_STATE], n_minimizations=0, n_force_evaluations=0,
+            wall_time_s=0.0, mean_overlap=math.nan, box_length=box, model=model,
+            mu=mu if model != "frictionless" else 0.0, kt_ratio=params.kt_ratio,
+            ut=ut if model == "cs" else None,
+            extra={"n_force_evaluations_search": 0, "pressure": math.nan, "cpu_time_s": 0.0})
     start = time.perf_counter()
     cpu_start = time.process_time()
     phi, energy, status, n_min, n_eval, overlap, n_search = _quench(
@@ -392,6 +413,8 @@ def quench(model: str, n_particles: int, mu: float, n_asperities: int,
     scale = math.sqrt(phi * box * box / float(np.sum(unit.area)))
     wrap_positions(x, y, box, 0.0)
     particles = unit.scaled(scale)
+    if status == OK and model == "ga" and cores_overlap(particles, x, y, box):
+        status = INTERPENETRATED  # held by asperities on a core it sits inside
     pressure = virial_pressure(model, particles, x, y, theta, box, ut, mu, params.kt_ratio)
     return Packing(
         particles=particles, x=x, y=y, theta=theta, phi=phi, energy=energy,

@@ -111,24 +111,14 @@ def dynamical_matrix(model: str, state, rattler, offset: float = 0.0) -> np.ndar
     """Dense dynamical matrix over the non-rattlers (``rattler`` False) of a packing state.
 
     GA: rows ``3*index + (x, y, u = s theta)``; frictionless: ``2*index + (x, y)``, with
-    ``index`` numbering the non-rattlers ``0..N'-1`` in particle order.
+    ``index`` numbering the non-rattlers ``0..N'-1`` in particle order
+    (``analysis.modes.dynamical_matrix``).
     """
-    from .models import disks, ga
+    if model not in ("ga", "frictionless"):
+        raise ValueError(f"no dynamical matrix for model {model!r}")
+    from .analysis.modes import dynamical_matrix as matrix
 
-    rattler = np.asarray(rattler, dtype=bool)
-    index = np.full(len(rattler), -1, dtype=np.int64)
-    index[~rattler] = np.arange(int((~rattler).sum()), dtype=np.int64)
-    x, y, s, box, pi, pj = _positions_and_pairs(state, offset)
-    if model == "ga":
-        th = np.ascontiguousarray(state.theta, dtype=float)
-        rim = np.ascontiguousarray(state.rim_radius, dtype=float)
-        asp = np.ascontiguousarray(state.asperity_radius, dtype=float)
-        nasp = np.ascontiguousarray(state.n_asperities, dtype=np.int64)
-        buf = ga.scratch_buffer(nasp)
-        return ga.hessian(x, y, th, s, rim, asp, nasp, box, offset, pi, pj, index, buf)
-    if model == "frictionless":
-        return disks.hessian(x, y, s, box, offset, pi, pj, index)
-    raise ValueError(f"no dynamical matrix for model {model!r}")
+    return matrix(model, state, rattler, offset)
 
 
 def count_modes(hess: np.ndarray, eigen_tolerance: float = EIGEN_TOLERANCE) -> dict:

@@ -8,7 +8,7 @@ extra address 127.0.0.2/8 on `lo` (name resolution of the node fails without it)
 slurmctld, slurmdbd and mariadbd listen on all addresses. Inside it starts, in order,
 munged (own key and socket), mariadbd (scratch data directory), slurmdbd (accounting: the
 executor plugin polls job states with sacct), slurmctld and slurmd; runs the smoke study
-once with `--cores 2` and once with `--executor slurm --workflow-profile
+twice at the same time, once with `--cores 2` and once with `--executor slurm --workflow-profile
 workflow/profiles/slurm`, the pack jobs as a job array; compares the netCDF data variables
 of every results file of the two runs (every stage) (attributes and the variables in seconds, wall
 and CPU time per packing, are excluded: they measure the machine); and stops
@@ -31,6 +31,7 @@ import socket
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 from pathlib import Path
 
@@ -259,17 +260,40 @@ def succeeds(command, shell=False):
     return subprocess.run(command, shell=shell, capture_output=True).returncode == 0
 
 
-def snakemake(workdir, *args):
-    exe = Path(sys.executable).with_name("snakemake")
-    command = [str(exe) if exe.exists() else "snakemake", "-s", str(SNAKEFILE),
-               "--directory", str(workdir), "--configfile", str(SMOKE), *args]
-    start = time.monotonic()
-    result = subprocess.run(command, capture_output=True, text=True, cwd=workdir)
-    (workdir / "snakemake.log").write_text(result.stdout + result.stderr)
-    if result.returncode != 0:
-        raise RuntimeError(f"snakemake {' '.join(args)} failed:\n"
-                           + (result.stdout + result.stderr)[-6000:])
-    return time.monotonic() - start, result.stdout + result.stderr
+class Snakemake:
+    """One Snakemake run of the smoke study in `workdir`, started at once; `wait()` gives
+    (wall time in s, output) and raises when it failed."""
+
+    def __init__(self, workdir, *args):
+        exe = Path(sys.executable).with_name("snakemake")
+        command = [str(exe) if exe.exists() else "snakemake", "-s", str(SNAKEFILE),
+                   "--directory", str(workdir), "--configfile", str(SMOKE), *args]
+        self.args = args
+        self.log = workdir / "snakemake.log"
+        self.start = time.monotonic()
+        with open(self.log, "w") as out:
+            self.process = subprocess.Popen(command, stdout=out, stderr=subprocess.STDOUT,
+                                            stdin=subprocess.DEVNULL, cwd=workdir)
+        # notes the end time while the caller waits for something else
+        self.waiter = threading.Thread(target=self._note_end, daemon=True)
+        self.waiter.start()
+
+    def _note_end(self):
+        self.process.wait()
+        self.end = time.monotonic()
+
+    def wait(self):
+        self.waiter.join()
+        wall = self.end - self.start
+        output = self.log.read_text()
+        if self.process.returncode != 0:
+            raise RuntimeError(f"snakemake {' '.join(self.args)} failed:\n{output[-6000:]}")
+        return wall, output
+
+    def stop(self):
+        if self.process.poll() is None:
+            self.process.terminate()
+            self.process.wait()
 
 
 def steps_done(output):
@@ -331,9 +355,9 @@ def run(work, log):
     remote = work / "slurm"
     local.mkdir()
     remote.mkdir()
-    wall, output = snakemake(local, "--cores", "2")
-    log(f"local run (--cores 2): {steps_done(output)} Snakemake jobs, {wall:.0f} s wall time")
-
+    # The local run is CPU-bound and the SLURM run mostly waits (sbatch, job start-up,
+    # polling), so they run side by side.
+    local_run = Snakemake(local, "--cores", "2")
     cluster = Cluster(work / "cluster", log)
     (work / "cluster").mkdir()
     t0 = time.monotonic()
@@ -341,13 +365,18 @@ def run(work, log):
         cluster.start()
         log(f"daemons up in {time.monotonic() - t0:.1f} s "
             f"(munged, mariadbd, slurmdbd, slurmctld, slurmd on {cluster.host})")
-        wall, output = snakemake(remote, "--executor", "slurm", "--workflow-profile", str(PROFILE),
-                         "--slurm-no-account", "--slurm-init-seconds-before-status-checks", "2",
-                         "--slurm-array-jobs", "pack", "--latency-wait", "5")
+        wall, output = Snakemake(
+            remote, "--executor", "slurm", "--workflow-profile", str(PROFILE),
+            "--slurm-no-account", "--slurm-init-seconds-before-status-checks", "2",
+            "--slurm-array-jobs", "pack", "--latency-wait", "5").wait()
         log(f"SLURM run: {steps_done(output)} Snakemake jobs, {wall:.0f} s wall time")
         jobs, arrays, states = slurm_job_count()
         log(f"SLURM jobs: {jobs} ({arrays} job array(s) among them), states {states}")
+        wall, output = local_run.wait()
+        log(f"local run (--cores 2): {steps_done(output)} Snakemake jobs, "
+            f"{wall:.0f} s wall time")
     finally:
+        local_run.stop()
         cluster.stop()
     equal, different = compare(local, remote)
     stages = sorted({Path(name).parts[1] for name in equal + different})

@@ -201,3 +201,18 @@ def protocol_options():
         f" --{field.replace('_', '-')} {shlex.quote(str(value))}"
         for field, value in sorted(config["protocol"].items())
     )
+
+
+# Fig. 1 (workflow/rules/fig1.smk): the twin packings, their analysis and the sliding curves
+FIG1 = config["fig1"]
+FIG1_MODELS = ("cs", "ga")
+FIG1_NA = {"cs": 0, "ga": FIG1["Na"]}
+FIG1_MU = format_mu(FIG1["mu"])
+FIG1_MAX_RATTLERS = (
+    "" if FIG1["max_rattlers"] is None else f" --max-rattlers {FIG1['max_rattlers']}"
+)
+
+
+def fig1_file(kind, model):
+    suffix = "csv" if kind == "slide" else "nc"
+    return f"results/fig1/{kind}_{model}.{suffix}"

@@ -11,19 +11,6 @@
 # The files live under results/fig1/, apart from the per-point files of the studies,
 # because they hold one chosen seed rather than seeds 0 .. seeds-1.
 
-FIG1 = config["fig1"]
-FIG1_MODELS = ("cs", "ga")
-FIG1_NA = {"cs": 0, "ga": FIG1["Na"]}
-FIG1_MU = format_mu(FIG1["mu"])
-FIG1_MAX_RATTLERS = (
-    "" if FIG1["max_rattlers"] is None else f" --max-rattlers {FIG1['max_rattlers']}"
-)
-
-
-def fig1_file(kind, model):
-    suffix = "csv" if kind == "slide" else "nc"
-    return f"results/fig1/{kind}_{model}.{suffix}"
-
 
 rule fig1_twins:
     output:

@@ -35,11 +35,12 @@ import numpy as np
 
 #: Category order of the stacked bars: ok, failing the stability check, protocol statuses.
 CATEGORIES = ("ok", "unstable", "not_converged", "max_minimizations",
-              "max_force_evaluations", "dphi_underflow", "non_finite", "minimum_image")
+              "max_force_evaluations", "dphi_underflow", "non_finite", "minimum_image",
+              "interpenetrated")
 CATEGORY_COLORS = {"ok": "#4daf4a", "unstable": "#e41a1c", "not_converged": "#377eb8",
                    "max_minimizations": "#984ea3", "max_force_evaluations": "#ff7f00",
                    "dphi_underflow": "#a65628", "non_finite": "black",
-                   "minimum_image": "#999999"}
+                   "minimum_image": "#999999", "interpenetrated": "#8c564b"}
 TABLE_COLUMNS = ("model", "N", "Na", "mu", "seed", "packing", "status", "category",
                  "phi", "n_force_evaluations", "n_minimizations", "n_nonrattlers",
                  "condition_number")
