@@ -16,8 +16,8 @@ import pytest
 sys.path.insert(0, str(Path(__file__).parent / "slurm"))
 import smoke_on_slurm  # noqa: E402
 
-# the script took 10.5 minutes on a 2-core machine shared with other work (load 10-13);
-# past 30 minutes something hangs
+# the script took 4.7 minutes on a 2-core machine, 10.5 when it was shared with other
+# work; past 30 minutes something hangs
 TIMEOUT = 1800
 
 

@@ -89,6 +89,29 @@ def stability_mismatch(packing_ds, stability_ds) -> str | None:
     return None
 
 
+def check_inputs(packing_ds, stability_ds) -> str:
+    """The model of a packing dataset and the stability dataset that belongs to it;
+    ``ValueError`` naming what does not fit."""
+    stage = str(packing_ds.attrs.get("stage", "packing"))
+    if stage != "packing":
+        raise ValueError(f"the packing dataset is a {stage} file, not a packing file")
+    why = stability_mismatch(packing_ds, stability_ds)
+    if why is not None:
+        raise ValueError(f"the stability dataset does not belong to the packing dataset: {why}")
+    return str(packing_ds.attrs["model"])
+
+
+def stage_attributes(packing_ds, stability_ds, line: str, **attrs) -> dict:
+    """Attributes of a stage computed from a packing file and its stability file: the
+    packing file's, then ``attrs``, and ``history``: ``line`` above the stability file's
+    history (which ends with the packing file's)."""
+    out = dict(packing_ds.attrs)
+    previous = str(stability_ds.attrs.get("history", "") or out.get("history", "") or "")
+    out.update(attrs)
+    out["history"] = line + ("\n" + previous if previous else "")
+    return out
+
+
 def _differ(a, b) -> bool:
     if a is None or b is None:
         return True
@@ -110,13 +133,7 @@ def contact_dataset(packing_ds, stability_ds, xi_split: float = 0.5, *,
     xi_split = float(xi_split)
     if not (math.isfinite(xi_split) and xi_split > 0):
         raise ValueError(f"xi_split must be a positive finite number, got {xi_split!r}")
-    stage = str(packing_ds.attrs.get("stage", "packing"))
-    if stage != "packing":
-        raise ValueError(f"the packing dataset is a {stage} file, not a packing file")
-    why = stability_mismatch(packing_ds, stability_ds)
-    if why is not None:
-        raise ValueError(f"the stability dataset does not belong to the packing dataset: {why}")
-    model = str(packing_ds.attrs["model"])
+    model = check_inputs(packing_ds, stability_ds)
     rule = str(stability_ds.attrs.get("rattler_rule", "constraints"))
     count = packing_ds.sizes["packing"]
     stored = np.asarray(stability_ds["rattler"].values).astype(bool)
@@ -172,19 +189,12 @@ def contact_dataset(packing_ds, stability_ds, xi_split: float = 0.5, *,
         values = np.concatenate(parts).astype(dtype) if parts else np.zeros(0, dtype)
         data_vars[name] = (("contact",), values, PER_CONTACT[name])
     ds = xr.Dataset(data_vars, coords={"packing": packing_ds["packing"]})
-    attrs = dict(packing_ds.attrs)
-    # the stability file's history already ends with the packing file's
-    previous = str(stability_ds.attrs.get("history", "") or attrs.get("history", "") or "")
     line = io._history_line(command or f"fricjam.contacts_stage.contact_dataset("
                                        f"xi_split={xi_split!r})")
-    attrs.update({
-        "title": f"fricjam {model} packings: contacts and mobilization",
-        "stage": STAGE,
-        "xi_split": xi_split,
-        "rattler_rule": rule,
-        "contact_layout": "flat: entry c is the contact of packing contact_packing[c] between "
-                          "non-rattlers contact_i[c] < contact_j[c]",
-        "history": line + ("\n" + previous if previous else ""),
-    })
-    ds.attrs.update(attrs)
+    ds.attrs.update(stage_attributes(
+        packing_ds, stability_ds, line,
+        title=f"fricjam {model} packings: contacts and mobilization", stage=STAGE,
+        xi_split=xi_split, rattler_rule=rule,
+        contact_layout="flat: entry c is the contact of packing contact_packing[c] between "
+                       "non-rattlers contact_i[c] < contact_j[c]"))
     return ds

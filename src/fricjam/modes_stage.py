@@ -60,16 +60,10 @@ def mode_dataset(packing_ds, stability_ds, *, command: str | None = None, progre
 
     from . import io
     from .analysis.modes import ModeAnalysis, dofs_of
-    from .contacts_stage import stability_mismatch
+    from .contacts_stage import check_inputs, stage_attributes
     from .stability import packing_offset
 
-    stage = str(packing_ds.attrs.get("stage", "packing"))
-    if stage != "packing":
-        raise ValueError(f"the packing dataset is a {stage} file, not a packing file")
-    why = stability_mismatch(packing_ds, stability_ds)
-    if why is not None:
-        raise ValueError(f"the stability dataset does not belong to the packing dataset: {why}")
-    model = str(packing_ds.attrs["model"])
+    model = check_inputs(packing_ds, stability_ds)
     dofs = dofs_of(model)
     tolerance = float(stability_ds.attrs.get("eigen_tolerance", 1e-12))
     count = packing_ds.sizes["packing"]
@@ -124,23 +118,17 @@ def mode_dataset(packing_ds, stability_ds, *, command: str | None = None, progre
         {"long_name": "unit eigenvector; coordinate = dofs * particle + (x, y[, u = s "
                       "theta]), zero on rattlers", "units": "1"})
     ds = xr.Dataset(data_vars, coords={"packing": packing_ds["packing"]})
-    attrs = dict(packing_ds.attrs)
-    previous = str(stability_ds.attrs.get("history", "") or attrs.get("history", "") or "")
     line = io._history_line(command or "fricjam.modes_stage.mode_dataset()")
-    attrs.update({
-        "title": f"fricjam {model} packings: vibrational modes",
-        "stage": STAGE,
-        "eigen_tolerance": tolerance,
-        "rattler_rule": str(stability_ds.attrs.get("rattler_rule", "constraints")),
-        "dofs": dofs,
-        "mode_layout": "flat: entry m is a mode of packing mode_packing[m]; modes of one "
-                       "packing are contiguous, by ascending eigenvalue",
-        "matrix": {"ga": "dynamical matrix d2V/dq dq, q = (x, y, s theta), unit masses",
-                   "frictionless": "dynamical matrix d2V/dq dq, q = (x, y), unit masses",
-                   "cs": "symmetric part of the stiffness -dF/dq at the stored history, "
-                         "q = (x, y, s theta); sliding contacts keep the normal spring only"
-                   }[model],
-        "history": line + ("\n" + previous if previous else ""),
-    })
-    ds.attrs.update(attrs)
+    ds.attrs.update(stage_attributes(
+        packing_ds, stability_ds, line,
+        title=f"fricjam {model} packings: vibrational modes", stage=STAGE,
+        eigen_tolerance=tolerance,
+        rattler_rule=str(stability_ds.attrs.get("rattler_rule", "constraints")), dofs=dofs,
+        mode_layout="flat: entry m is a mode of packing mode_packing[m]; modes of one "
+                    "packing are contiguous, by ascending eigenvalue",
+        matrix={"ga": "dynamical matrix d2V/dq dq, q = (x, y, s theta), unit masses",
+                "frictionless": "dynamical matrix d2V/dq dq, q = (x, y), unit masses",
+                "cs": "symmetric part of the stiffness -dF/dq at the stored history, "
+                      "q = (x, y, s theta); sliding contacts keep the normal spring only"
+                }[model]))
     return ds

@@ -202,16 +202,10 @@ def response_dataset(packing_ds, stability_ds, params: ResponseParameters = Resp
     from . import io
     from .analysis import ContactSummary
     from .analysis.modes import ModeAnalysis, dofs_of
-    from .contacts_stage import stability_mismatch
+    from .contacts_stage import check_inputs, stage_attributes
 
     params.validate()
-    stage = str(packing_ds.attrs.get("stage", "packing"))
-    if stage != "packing":
-        raise ValueError(f"the packing dataset is a {stage} file, not a packing file")
-    why = stability_mismatch(packing_ds, stability_ds)
-    if why is not None:
-        raise ValueError(f"the stability dataset does not belong to the packing dataset: {why}")
-    model = str(packing_ds.attrs["model"])
+    model = check_inputs(packing_ds, stability_ds)
     if model == "cs":
         raise ValueError("the response stage supports ga and frictionless packings, not cs")
     if "shear_strain" in packing_ds and np.any(packing_ds["shear_strain"].values != 0):
@@ -257,21 +251,14 @@ def response_dataset(packing_ds, stability_ds, params: ResponseParameters = Resp
         values = np.concatenate(parts).astype(dtype) if parts else np.zeros(0, dtype)
         data_vars[name] = (("mode",), values, PER_MODE[name])
     ds = xr.Dataset(data_vars, coords={"packing": packing_ds["packing"]})
-    attrs = dict(packing_ds.attrs)
-    previous = str(stability_ds.attrs.get("history", "") or attrs.get("history", "") or "")
     line = io._history_line(command or f"fricjam.response.response_dataset({params!r})")
-    attrs.update({
-        "title": f"fricjam {model} packings: response to compression and shear",
-        "stage": STAGE,
-        "eigen_tolerance": tolerance,
-        "rattler_rule": rule,
-        "dofs": dofs,
+    ds.attrs.update(stage_attributes(
+        packing_ds, stability_ds, line,
+        title=f"fricjam {model} packings: response to compression and shear", stage=STAGE,
+        eigen_tolerance=tolerance, rattler_rule=rule, dofs=dofs,
         **{f"response_{name}": value for name, value in asdict(params).items()},
-        "mode_layout": "flat: entry m is a mode of the reference state of packing "
-                       "mode_packing[m], by ascending eigenvalue",
-        "history": line + ("\n" + previous if previous else ""),
-    })
-    ds.attrs.update(attrs)
+        mode_layout="flat: entry m is a mode of the reference state of packing "
+                    "mode_packing[m], by ascending eigenvalue"))
     return ds
 
 
