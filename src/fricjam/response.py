@@ -21,8 +21,9 @@ of the positions).
 
 Relaxations use the model's default minimizer of the quench (FIRE for GA and
 frictionless) with ``ftol`` (default 1e-8: the largest generalized force below ``ftol``
-times ``sqrt(2V/N)/sigma_mean``), far tighter than the quench, because the perturbation
-forces are themselves tiny. A relaxation that hits ``max_steps`` marks the packing
+times ``sqrt(2V/N)/sigma_mean``), 100 times tighter than the quench, because the
+perturbation forces are themselves tiny (the test against linear response: ``dD`` within
+1e-4 of ``H^+ dF`` at this tolerance). A relaxation that hits ``max_steps`` marks the packing
 ``not_converged``. CS is not supported: its history makes the response path dependent.
 """
 
@@ -89,7 +90,6 @@ class _Relaxer:
         self.ut = np.zeros((1, 1))
         n = self.x.size
         self.disp = np.zeros((3, n))  # unwrapped dx, dy, s dtheta since the start
-        self.evaluations = 0
 
     def scale(self, factor: float) -> None:
         """Grow every size by ``factor`` (rotations keep ``theta``)."""
@@ -110,10 +110,9 @@ class _Relaxer:
         from .minimize import CONVERGED, ZERO_ENERGY, relax
 
         x0, y0, th0 = self.x.copy(), self.y.copy(), self.th.copy()
-        _, outcome, evaluations = relax(self.method, self.model_id, self.x, self.y, self.th, self.s,
+        _, outcome, _ = relax(self.method, self.model_id, self.x, self.y, self.th, self.s,
                               self.rim, self.asp, self.nasp, self.box, self.offset, self.ut,
                               self.mass_t, self.mass_r, self.vec, self.buf)
-        self.evaluations += evaluations
         dx, dy = minimum_image_array(self.x - x0, self.y - y0, self.box, self.offset)
         self.disp[0] += dx
         self.disp[1] += dy
