@@ -1,5 +1,5 @@
-# Default study: the paper's parameter points for Figs. 2-4 at workstation statistics,
-# about 25 CPU-minutes (12-15 minutes on 2 cores); the estimate is in config/README.md.
+# Default study: the paper's parameter points for Figs. 1-5 at workstation statistics,
+# about 13.5 minutes on 2 idle cores (measured; config/README.md: Cost of the default study).
 packings_per_seed: 8
 seeds: 1
 protocol: {}
