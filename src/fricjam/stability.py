@@ -94,19 +94,6 @@ def _finite_state(state) -> bool:
     return all(np.all(np.isfinite(a)) for a in arrays)
 
 
-def _positions_and_pairs(state, offset):
-    """Wrapped copies of the positions, outer radii, box and the touching pairs of a state."""
-    from .geometry import candidate_pairs, wrap_positions
-
-    x = np.array(state.x, dtype=float)
-    y = np.array(state.y, dtype=float)
-    s = np.ascontiguousarray(state.outer_radius, dtype=float)
-    box = float(state.box_length)
-    wrap_positions(x, y, box, offset)
-    pi, pj = candidate_pairs(x, y, s, box, offset, 0.0)
-    return x, y, s, box, pi, pj
-
-
 def dynamical_matrix(model: str, state, rattler, offset: float = 0.0) -> np.ndarray:
     """Dense dynamical matrix over the non-rattlers (``rattler`` False) of a packing state.
 
@@ -170,7 +157,9 @@ def balance_residuals(state, rattler, bonds=None, offset: float = 0.0) -> tuple[
         return math.nan, math.nan
     scale = float(np.mean(np.abs(bonds.f_n[kept])))
     n = state.n
-    x, y, s, box, pi, pj = _positions_and_pairs(state, offset)
+    from .analysis.modes import positions_and_pairs
+
+    x, y, s, box, pi, pj = positions_and_pairs(state, offset)
     ut = np.array(state.ut, dtype=float)
     fx, fy, fu = np.zeros(n), np.zeros(n), np.zeros(n)
     zero = np.zeros(n)

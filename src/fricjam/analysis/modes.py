@@ -77,6 +77,29 @@ def _participation(w: np.ndarray) -> np.ndarray:
         return w.sum(axis=0) ** 2 / (w.shape[0] * (w**2).sum(axis=0))
 
 
+def nonrattler_index(rattler) -> np.ndarray:
+    """Per particle: its index ``0..N'-1`` among the non-rattlers (particle order), -1 for
+    rattlers."""
+    rattler = np.asarray(rattler, dtype=bool)
+    index = np.full(len(rattler), -1, dtype=np.int64)
+    index[~rattler] = np.arange(int((~rattler).sum()), dtype=np.int64)
+    return index
+
+
+def positions_and_pairs(packing, offset: float = 0.0):
+    """Wrapped copies of the positions, outer radii, box side and the touching pairs of a
+    packing: ``(x, y, s, box, pi, pj)``."""
+    from ..geometry import candidate_pairs, wrap_positions
+
+    x = np.array(packing.x, dtype=float)
+    y = np.array(packing.y, dtype=float)
+    s = np.ascontiguousarray(packing.outer_radius, dtype=float)
+    box = float(packing.box_length)
+    wrap_positions(x, y, box, offset)
+    pi, pj = candidate_pairs(x, y, s, box, offset, 0.0)
+    return x, y, s, box, pi, pj
+
+
 def dynamical_matrix(model: str, packing, rattler, offset: float = 0.0, mu=None,
                      kt_ratio=None) -> np.ndarray:
     """The matrix whose eigenmodes ``ModeAnalysis`` takes (module docstring), non-rattlers
@@ -85,18 +108,10 @@ def dynamical_matrix(model: str, packing, rattler, offset: float = 0.0, mu=None,
     For CS this is the full (non-symmetric) stiffness; ``mu`` and ``kt_ratio`` default to the
     packing's.
     """
-    from ..geometry import candidate_pairs, wrap_positions
     from ..models import cs, disks, ga
 
-    rattler = np.asarray(rattler, dtype=bool)
-    index = np.full(len(rattler), -1, dtype=np.int64)
-    index[~rattler] = np.arange(int((~rattler).sum()), dtype=np.int64)
-    x = np.array(packing.x, dtype=float)
-    y = np.array(packing.y, dtype=float)
-    s = np.ascontiguousarray(packing.outer_radius, dtype=float)
-    box = float(packing.box_length)
-    wrap_positions(x, y, box, offset)
-    pi, pj = candidate_pairs(x, y, s, box, offset, 0.0)
+    index = nonrattler_index(rattler)
+    x, y, s, box, pi, pj = positions_and_pairs(packing, offset)
     if model == "ga":
         th = np.ascontiguousarray(packing.theta, dtype=float)
         nasp = np.ascontiguousarray(packing.n_asperities, dtype=np.int64)
@@ -144,8 +159,7 @@ class ModeAnalysis:
             matrix = 0.5 * (matrix + matrix.T)
         if bonds is None:
             bonds = contact_bonds(model, packing, offset=offset)
-        index = np.full(len(rattler), -1, dtype=np.int64)
-        index[~rattler] = np.arange(int((~rattler).sum()))
+        index = nonrattler_index(rattler)
         kept = (index[bonds.i] >= 0) & (index[bonds.j] >= 0)
         self.model = model
         self.dofs = dofs
