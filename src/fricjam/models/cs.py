@@ -22,6 +22,7 @@ import numpy as np
 
 from .._numeric import jit
 from ..geometry import minimum_image
+from .disks import add_pair_block
 
 
 @jit
@@ -153,12 +154,7 @@ def stiffness(x, y, s, box, offset, pi, pj, ut, kt_ratio, mu, index):
         block[1, 0] = kn * ny * nx + ktt * ty * tx + twist * ny * tx
         block[1, 1] = kn * ny * ny + ktt * ty * ty + twist * ny * ty
         a, b = 3 * index[i], 3 * index[j]
-        for u in range(2):
-            for v in range(2):
-                K[a + u, a + v] += block[u, v]
-                K[b + u, b + v] += block[u, v]
-                K[a + u, b + v] -= block[u, v]
-                K[b + u, a + v] -= block[u, v]
+        add_pair_block(K, a, b, block)
         if sliding:
             continue
         t = (tx, ty)

@@ -7,8 +7,20 @@ import math
 
 import numpy as np
 
-from .._numeric import jit
+from .._numeric import jit, jit_inline
 from ..geometry import minimum_image
+
+
+@jit_inline
+def add_pair_block(matrix, a, b, block):
+    """Add a pair's 2x2 translational block: ``+block`` on the diagonal blocks at rows
+    ``a`` and ``b``, ``-block`` on the two off-diagonal ones."""
+    for u in range(2):
+        for v in range(2):
+            matrix[a + u, a + v] += block[u, v]
+            matrix[b + u, b + v] += block[u, v]
+            matrix[a + u, b + v] -= block[u, v]
+            matrix[b + u, a + v] -= block[u, v]
 
 
 @jit
@@ -66,13 +78,7 @@ def hessian(x, y, s, box, offset, pi, pj, index):
         block[1, 1] = k * (ny * ny - t * (1.0 - ny * ny))
         block[0, 1] = k * (nx * ny + t * nx * ny)
         block[1, 0] = block[0, 1]
-        a, b = 2 * index[i], 2 * index[j]
-        for u in range(2):
-            for v in range(2):
-                hess[a + u, a + v] += block[u, v]
-                hess[b + u, b + v] += block[u, v]
-                hess[a + u, b + v] -= block[u, v]
-                hess[b + u, a + v] -= block[u, v]
+        add_pair_block(hess, 2 * index[i], 2 * index[j], block)
     return hess
 
 
