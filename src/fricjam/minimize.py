@@ -27,7 +27,7 @@ import math
 import numpy as np
 
 from ._numeric import jit
-from .geometry import candidate_pairs, wrap_positions
+from .geometry import candidate_pairs, minimum_image, wrap_positions
 from .models import cs, disks, ga
 
 FIRE, DAMPED = 0, 1
@@ -35,10 +35,12 @@ METHODS = {"fire": FIRE, "damped": DAMPED}
 
 ZERO_ENERGY, CONVERGED, MAX_STEPS, NON_FINITE = 0, 1, 2, 3
 
-# Indices of the float parameter vector passed to ``relax``.
+# Indices of the float parameter vector passed to ``relax``. ``P_ASPERITY_SKIN`` > 0 makes
+# GA use the asperity-level neighbour list with that skin (in units of the smallest core
+# radius R, capped at the pair skin); 0 searches asperity windows at every evaluation.
 (P_VTOL, P_FTOL, P_MAX_STEPS, P_DT_MAX, P_DT_START, P_DAMPING, P_DT_DAMPED,
- P_SKIN, P_KT_RATIO, P_MU) = range(10)
-N_PARAMS = 10
+ P_SKIN, P_KT_RATIO, P_MU, P_ASPERITY_SKIN) = range(11)
+N_PARAMS = 11
 
 
 @jit
@@ -58,22 +60,81 @@ def evaluate(model, x, y, th, s, rim, asp, nasp, box, offset, pi, pj, ut, kt_rat
 def relax(method, model, x, y, th, s, rim, asp, nasp, box, offset, ut, mass_t, mass_r,
           params, buf):
     """Relax in place. Returns ``(energy, outcome, force_evaluations)``."""
-    skin = params[P_SKIN] * np.min(s)
-    pi, pj = candidate_pairs(x, y, s, box, offset, skin)
-    energy, outcome, evaluations, pi, pj = relax_with_pairs(
+    energy, outcome, evaluations, _ = relax_with_pairs(
         method, model, x, y, th, s, rim, asp, nasp, box, offset, ut, mass_t, mass_r, params,
-        buf, pi, pj, x.copy(), y.copy(), s.copy())
+        buf, empty_neighbours(), empty_reference(x.shape[0]))
     return energy, outcome, evaluations
 
 
 @jit
+def empty_neighbours():
+    """Neighbour lists ``(pi, pj, first, kind, lever)`` that the first relaxation rebuilds:
+    candidate pairs (``geometry.candidate_pairs``) and, for GA with ``P_ASPERITY_SKIN``,
+    their asperity-level list (``models.ga.interaction_list``)."""
+    return (np.empty(0, np.int64), np.empty(0, np.int64), np.zeros(1, np.int64),
+            np.empty(0, np.int64), np.empty((0, 4)))
+
+
+@jit
+def empty_reference(n):
+    """Positions ``(x, y, theta)`` and outer radii ``s`` the lists were built at: sizes
+    ``-inf`` force the first rebuild."""
+    return np.zeros(n), np.zeros(n), np.zeros(n), np.full(n, -np.inf)
+
+
+@jit
+def _rebuild(x, y, th, s, rim, asp, nasp, box, offset, skin, asperity_skin, listed, buf,
+             ref):
+    xref, yref, thref, sref = ref
+    xref[:] = x
+    yref[:] = y
+    thref[:] = th
+    sref[:] = s
+    pi, pj = candidate_pairs(x, y, s, box, offset, skin)
+    if listed:
+        first, kind, lever = ga.interaction_list(x, y, th, s, rim, asp, nasp, box, offset,
+                                                 pi, pj, asperity_skin, buf)
+    else:
+        first, kind, lever = np.zeros(pi.shape[0] + 1, np.int64), np.empty(0, np.int64), \
+            np.empty((0, 4))
+    return pi, pj, first, kind, lever
+
+
+@jit
+def _stale(x, y, th, s, rim, box, offset, skin, asperity_skin, listed, ref):
+    """Whether a list built at ``ref`` may miss an interaction: a pair list while twice the
+    largest displacement plus twice the largest radius growth stays below ``skin``; the
+    asperity list while twice the largest point displacement ``|dr| + R |dtheta|`` plus
+    twice the growth stays below ``asperity_skin`` (growth moves a point by ``dR`` and
+    widens ``d0`` by ``da`` on each side, and ``dR + da = ds``)."""
+    xref, yref, thref, sref = ref
+    growth = 0.0
+    moved = 0.0
+    points = 0.0
+    for i in range(x.shape[0]):
+        growth = max(growth, s[i] - sref[i])
+        dx, dy = minimum_image(x[i] - xref[i], y[i] - yref[i], box, offset)
+        d = math.sqrt(dx * dx + dy * dy)
+        moved = max(moved, d)
+        points = max(points, d + rim[i] * abs(th[i] - thref[i]))
+    if 2.0 * (moved + growth) > skin:
+        return True
+    return listed and 2.0 * (points + growth) > asperity_skin
+
+
+@jit
 def relax_with_pairs(method, model, x, y, th, s, rim, asp, nasp, box, offset, ut, mass_t,
-                     mass_r, params, buf, pi, pj, xref, yref, sref):
-    """``relax`` reusing a candidate-pair list built at positions ``xref, yref`` and outer
-    radii ``sref`` (updated in place on rebuild). The list stays valid while twice the
-    largest displacement plus twice the largest radius growth stays below the skin.
-    Returns ``(energy, outcome, force_evaluations, pi, pj)``.
+                     mass_r, params, buf, neighbours, ref):
+    """``relax`` reusing ``neighbours`` (see ``empty_neighbours``) built at the state
+    ``ref`` (see ``empty_reference``; updated in place on rebuild).
+
+    Without the asperity list (``P_ASPERITY_SKIN = 0``) the pair list is rebuilt when twice
+    the largest displacement plus twice the largest radius growth exceeds the skin; with it,
+    whenever ``_stale`` says so. Returns ``(energy, outcome, force_evaluations,
+    neighbours)``.
     """
+    pi, pj, first, kind, lever = neighbours
+    xref, yref, thref, sref = ref
     n = x.shape[0]
     vtol = params[P_VTOL]
     ftol = params[P_FTOL]
@@ -94,17 +155,23 @@ def relax_with_pairs(method, model, x, y, th, s, rim, asp, nasp, box, offset, ut
     ddx = np.zeros(n)
     ddy = np.zeros(n)
     ddu = np.zeros(n)
+    listed = model == 1 and params[P_ASPERITY_SKIN] > 0.0
+    asperity_skin = min(params[P_ASPERITY_SKIN] * np.min(rim), skin)
     # a non-finite coordinate would never enter a pair and pass for an empty state
     for i in range(n):
         if not (math.isfinite(x[i]) and math.isfinite(y[i]) and math.isfinite(th[i])):
-            return math.nan, NON_FINITE, 0, pi, pj
+            return math.nan, NON_FINITE, 0, (pi, pj, first, kind, lever)
     # Wrapping only here, at a fixed point of the protocol, keeps rounding independent of
     # when the pair list happens to be rebuilt.
     wrap_positions(x, y, box, offset)
     growth = 0.0
     for i in range(n):
         growth = max(growth, s[i] - sref[i])
-    if 2.0 * growth > skin:
+    if listed:
+        if _stale(x, y, th, s, rim, box, offset, skin, asperity_skin, listed, ref):
+            pi, pj, first, kind, lever = _rebuild(x, y, th, s, rim, asp, nasp, box, offset,
+                                                  skin, asperity_skin, listed, buf, ref)
+    elif 2.0 * growth > skin:
         xref[:] = x
         yref[:] = y
         sref[:] = s
@@ -117,23 +184,27 @@ def relax_with_pairs(method, model, x, y, th, s, rim, asp, nasp, box, offset, ut
     alpha = 0.1
     n_positive = 0
 
-    energy = evaluate(model, x, y, th, s, rim, asp, nasp, box, offset, pi, pj, ut,
-                      kt_ratio, mu, fx, fy, fu, ddx, ddy, ddu, False, buf)
+    if listed:
+        energy = ga.energy_forces_listed(x, y, th, s, rim, asp, box, offset, pi, pj, first,
+                                         kind, lever, fx, fy, fu)
+    else:
+        energy = evaluate(model, x, y, th, s, rim, asp, nasp, box, offset, pi, pj, ut,
+                          kt_ratio, mu, fx, fy, fu, ddx, ddy, ddu, False, buf)
     evaluations = 1
     while True:
         if not math.isfinite(energy):
-            return energy, NON_FINITE, evaluations, pi, pj
+            return energy, NON_FINITE, evaluations, (pi, pj, first, kind, lever)
         if energy / n < vtol:
-            return energy, ZERO_ENERGY, evaluations, pi, pj
+            return energy, ZERO_ENERGY, evaluations, (pi, pj, first, kind, lever)
         fmax = 0.0
         for i in range(n):
             fmax = max(fmax, abs(fx[i]), abs(fy[i]), abs(fu[i]))
         if not math.isfinite(fmax):
-            return energy, NON_FINITE, evaluations, pi, pj
+            return energy, NON_FINITE, evaluations, (pi, pj, first, kind, lever)
         if fmax < ftol * math.sqrt(2.0 * energy / n) / sigma_mean:
-            return energy, CONVERGED, evaluations, pi, pj
+            return energy, CONVERGED, evaluations, (pi, pj, first, kind, lever)
         if evaluations > max_steps:
-            return energy, MAX_STEPS, evaluations, pi, pj
+            return energy, MAX_STEPS, evaluations, (pi, pj, first, kind, lever)
 
         if method == FIRE:
             power = 0.0
@@ -187,14 +258,22 @@ def relax_with_pairs(method, model, x, y, th, s, rim, asp, nasp, box, offset, ut
             ex = x[i] - xref[i]
             ey = y[i] - yref[i]
             moved2 = max(moved2, ex * ex + ey * ey)
-        if 2.0 * (math.sqrt(moved2) + growth) > skin:
-            xref[:] = x
-            yref[:] = y
-            sref[:] = s
-            growth = 0.0
-            pi, pj = candidate_pairs(x, y, s, box, offset, skin)
-        energy = evaluate(model, x, y, th, s, rim, asp, nasp, box, offset, pi, pj, ut,
-                          kt_ratio, mu, fx, fy, fu, ddx, ddy, ddu, True, buf)
+        if listed:
+            if _stale(x, y, th, s, rim, box, offset, skin, asperity_skin, listed, ref):
+                pi, pj, first, kind, lever = _rebuild(x, y, th, s, rim, asp, nasp, box,
+                                                      offset, skin, asperity_skin, listed,
+                                                      buf, ref)
+            energy = ga.energy_forces_listed(x, y, th, s, rim, asp, box, offset, pi, pj,
+                                             first, kind, lever, fx, fy, fu)
+        else:
+            if 2.0 * (math.sqrt(moved2) + growth) > skin:
+                xref[:] = x
+                yref[:] = y
+                sref[:] = s
+                growth = 0.0
+                pi, pj = candidate_pairs(x, y, s, box, offset, skin)
+            energy = evaluate(model, x, y, th, s, rim, asp, nasp, box, offset, pi, pj, ut,
+                              kt_ratio, mu, fx, fy, fu, ddx, ddy, ddu, True, buf)
         evaluations += 1
 
 

@@ -38,7 +38,8 @@ from ._numeric import jit
 from .geometry import candidate_pairs, minimum_image, wrap_positions
 from .minimize import (
     MAX_STEPS, METHODS, N_PARAMS, NON_FINITE, P_DAMPING, P_DT_DAMPED, P_DT_MAX, P_DT_START,
-    P_FTOL, P_KT_RATIO, P_MAX_STEPS, P_MU, P_SKIN, P_VTOL, relax_with_pairs, rotational_masses,
+    P_ASPERITY_SKIN, P_FTOL, P_KT_RATIO, P_MAX_STEPS, P_MU, P_SKIN, P_VTOL, empty_neighbours,
+    empty_reference, relax_with_pairs, rotational_masses,
 )
 from .models import MODEL_ID, MODELS, cs, disks, ga
 from .particles import Particles, ga_disks, smooth_disks, validate_size
@@ -81,6 +82,7 @@ class QuenchParameters:
     skin: float = 0.1
     kt_ratio: float = 1.0 / 3.0
     large_asperities: str = "similar"
+    asperity_skin: float = 0.1  # GA asperity-level neighbour list; 0: windows (previous)
 
     def resolved_minimizer(self, model: str) -> str:
         return self.minimizer or ("damped" if model == "cs" else "fire")
@@ -93,6 +95,8 @@ class QuenchParameters:
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
                 raise ValueError(f"{name} must be a positive number, got {value!r}")
+        if not (math.isfinite(self.asperity_skin) and self.asperity_skin >= 0):
+            raise ValueError(f"asperity_skin must be a number >= 0, got {self.asperity_skin!r}")
         if not self.window > 1:
             raise ValueError(f"window must be > 1, got {self.window!r}")
         for name in ("max_steps", "max_minimizations", "max_force_evaluations"):
@@ -209,9 +213,10 @@ def _secant_guess(p1, g1, p2, g2, n_jammed, target):
 @jit
 def _quench(method, model, x, y, th, s_unit, rim_unit, asp_unit, nasp, area_unit, box, ut,
             mass_t, mass_r, params, dphi0, window, max_overlap, start_zero, max_min, max_eval,
-            secant):
+            secant, trace):
     """The quench loop (``secant``: the secant search after the first overshoot, else
-    bisection; module docstring).
+    bisection; module docstring). Row ``m`` of ``trace`` (shape ``(rows, 3)``, may have no
+    rows) receives ``phi``, ``V/N`` and the force evaluations of relaxation ``m``.
 
     Returns ``(phi, energy, status, n_min, n_eval, mean_overlap, n_eval_search)``: ``phi``
     of the last relaxed state (whatever the status), and the force evaluations spent after
@@ -236,12 +241,8 @@ def _quench(method, model, x, y, th, s_unit, rim_unit, asp_unit, nasp, area_unit
     eval_at_overshoot = -1
     smax = np.max(s_unit)
     phi_relaxed = phi  # the packing fraction the returned state was relaxed at
-    # an empty list built at zero size: the first relaxation rebuilds it
-    pi = np.empty(0, np.int64)
-    pj = np.empty(0, np.int64)
-    xref = x.copy()
-    yref = y.copy()
-    sref = np.full(n, -np.inf)
+    neighbours = empty_neighbours()
+    ref = empty_reference(n)
     # secant search: the latest empty phi, the two latest jammed (phi, sqrt(V/N))
     target = math.sqrt(vtol) * 0.5 * (1.0 + math.sqrt(window))
     lo = 0.0
@@ -255,9 +256,13 @@ def _quench(method, model, x, y, th, s_unit, rim_unit, asp_unit, nasp, area_unit
         s = s_unit * scale
         rim = rim_unit * scale
         asp = asp_unit * scale
-        energy, outcome, evals, pi, pj = relax_with_pairs(
+        energy, outcome, evals, neighbours = relax_with_pairs(
             method, model, x, y, th, s, rim, asp, nasp, box, 0.0, ut, mass_t, mass_r, params,
-            buf, pi, pj, xref, yref, sref)
+            buf, neighbours, ref)
+        if n_min < trace.shape[0]:
+            trace[n_min, 0] = phi
+            trace[n_min, 1] = energy / n
+            trace[n_min, 2] = evals
         n_min += 1
         n_eval += evals
         phi_relaxed = phi
@@ -269,7 +274,8 @@ def _quench(method, model, x, y, th, s_unit, rim_unit, asp_unit, nasp, area_unit
                     _search(n_eval, eval_at_overshoot))
         per_particle = energy / n
         if vtol < per_particle < window * vtol:
-            overlap = mean_overlap(model, x, y, th, s, rim, asp, nasp, box, 0.0, pi, pj, ut,
+            overlap = mean_overlap(model, x, y, th, s, rim, asp, nasp, box, 0.0,
+                                   neighbours[0], neighbours[1], ut,
                                    params[P_KT_RATIO], params[P_MU], buf)
             if overlap < max_overlap:
                 return (phi_relaxed, energy, OK, n_min, n_eval, overlap,
@@ -374,15 +380,18 @@ def parameter_vector(params: QuenchParameters, mu: float) -> np.ndarray:
     vec[P_SKIN] = params.skin
     vec[P_KT_RATIO] = params.kt_ratio
     vec[P_MU] = mu
+    vec[P_ASPERITY_SKIN] = params.asperity_skin
     return vec
 
 
 def quench(model: str, n_particles: int, mu: float, n_asperities: int,
            rng: np.random.Generator, params: QuenchParameters = QuenchParameters(),
-           box: float = 1.0) -> Packing:
+           box: float = 1.0, trace: np.ndarray | None = None) -> Packing:
     """Make one packing at jamming onset by the compressive quench.
 
     ``mu`` is ``mu_eff`` for GA, the Coulomb coefficient for CS, ignored for frictionless.
+    ``trace``: optional array of shape ``(rows, 3)`` that receives, per relaxation,
+    ``phi``, ``V/N`` and its force evaluations (profiling; see ``benchmarks/``).
     """
     params.validate()
     unit = make_particles(model, n_particles, mu, n_asperities, params.large_asperities)
@@ -407,7 +416,7 @@ def quench(model: str, n_particles: int, mu: float, n_asperities: int,
         unit.asperity_radius, unit.n_asperities, float(np.sum(unit.area)), box, ut,
         mass_t, mass_r, vec, params.dphi, params.window, params.max_overlap,
         params.start == "zero", params.max_minimizations, params.max_force_evaluations,
-        params.search == "secant")
+        params.search == "secant", np.zeros((0, 3)) if trace is None else trace)
     wall = time.perf_counter() - start
     cpu = time.process_time() - cpu_start  # unlike wall time, not stretched by other load
     scale = math.sqrt(phi * box * box / float(np.sum(unit.area)))

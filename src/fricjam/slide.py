@@ -61,7 +61,7 @@ class _GAPair:
         x, theta = self._state(distance, angle, phase)
         cth, sth = self._ga.orientations(theta)
         count = self._ga._pair_interactions(0, 1, x, self.y, theta, cth, sth, self.s, self.rim,
-                                            self.asp, self.nasp, _BOX, 0.0, self.buf)
+                                            self.asp, self.nasp, _BOX, 0.0, self.buf, 0.0)
         if count == 0:
             return -1.0
         gaps = self.buf[:count, self._ga.D0] - self.buf[:count, self._ga.DIST]

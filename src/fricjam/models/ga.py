@@ -117,8 +117,10 @@ def _window(k_near, n, rim, cth, sth, reach, px, py, buf):
 
 
 @jit_inline
-def _pair_interactions(i, j, x, y, th, cth, sth, s, rim, asp, nasp, box, offset, buf):
-    """Fill ``buf`` with the overlapping interactions of pair ``(i, j)``; return their count.
+def _pair_interactions(i, j, x, y, th, cth, sth, s, rim, asp, nasp, box, offset, buf,
+                       skin):
+    """Fill ``buf`` with the interactions of pair ``(i, j)`` whose points are closer than
+    ``d0 + skin`` (``skin = 0``: the overlapping ones); return their count.
 
     ``cth, sth`` are ``orientations(th)``. Row: lever arms of both points (from their disk
     centres), ``P_i - P_j``, its length, the contact distance ``d0``, the kind, and the
@@ -126,15 +128,15 @@ def _pair_interactions(i, j, x, y, th, cth, sth, s, rim, asp, nasp, box, offset,
     """
     cdx, cdy = minimum_image(x[j] - x[i], y[j] - y[i], box, offset)
     d2 = cdx * cdx + cdy * cdy
-    sig = s[i] + s[j]
+    sig = s[i] + s[j] + skin
     if d2 >= sig * sig:
         return 0
     alpha = math.atan2(cdy, cdx)
     ni, nj = nasp[i], nasp[j]
     ki0, kin, lix, liy = _window(_nearest(alpha - th[i], ni), ni, rim[i], cth[i], sth[i],
-                                 asp[i] + s[j], cdx, cdy, buf)
+                                 asp[i] + s[j] + skin, cdx, cdy, buf)
     kj0, kjn, ljx, ljy = _window(_nearest(alpha + math.pi - th[j], nj), nj, rim[j], cth[j],
-                                 sth[j], asp[j] + s[i], -cdx, -cdy, buf)
+                                 sth[j], asp[j] + s[i] + skin, -cdx, -cdy, buf)
     # lever arms of the window asperities of j, rotated by recurrence
     step = nj * (nj - 1) // 2 + 1
     step_c = buf[step, TAB_COS]
@@ -145,13 +147,14 @@ def _pair_interactions(i, j, x, y, th, cth, sth, s, rim, asp, nasp, box, offset,
         ljx, ljy = ljx * step_c - ljy * step_s, ljy * step_c + ljx * step_s
     count = 0
     d0 = rim[i] + asp[j]
+    reach = d0 + skin
     for b in range(kjn):
         ljx = buf[b, WJX]
         ljy = buf[b, WJY]
         dx = -cdx - ljx
         dy = -cdy - ljy
         r2 = dx * dx + dy * dy
-        if r2 < d0 * d0:
+        if r2 < reach * reach:
             _store(buf, count, 0.0, 0.0, ljx, ljy, dx, dy, math.sqrt(r2), d0,
                    KIND_CORE_ASPERITY, -1, _wrap(kj0 + b, nj))
             count += 1
@@ -164,19 +167,21 @@ def _pair_interactions(i, j, x, y, th, cth, sth, s, rim, asp, nasp, box, offset,
         dx = lix - cdx
         dy = liy - cdy
         d0 = asp[i] + rim[j]
+        reach = d0 + skin
         r2 = dx * dx + dy * dy
-        if r2 < d0 * d0:
+        if r2 < reach * reach:
             _store(buf, count, lix, liy, 0.0, 0.0, dx, dy, math.sqrt(r2), d0,
                    KIND_ASPERITY_CORE, kk, -1)
             count += 1
         d0 = asp[i] + asp[j]
+        reach = d0 + skin
         for b in range(kjn):
             ljx = buf[b, WJX]
             ljy = buf[b, WJY]
             dx = lix - cdx - ljx
             dy = liy - cdy - ljy
             r2 = dx * dx + dy * dy
-            if r2 < d0 * d0:
+            if r2 < reach * reach:
                 _store(buf, count, lix, liy, ljx, ljy, dx, dy, math.sqrt(r2), d0,
                        KIND_ASPERITY_ASPERITY, kk, _wrap(kj0 + b, nj))
                 count += 1
@@ -212,7 +217,8 @@ def energy_forces(x, y, th, s, rim, asp, nasp, box, offset, pi, pj, fx, fy, fu, 
     cth, sth = orientations(th)
     for p in range(pi.shape[0]):
         i, j = pi[p], pj[p]
-        m = _pair_interactions(i, j, x, y, th, cth, sth, s, rim, asp, nasp, box, offset, buf)
+        m = _pair_interactions(i, j, x, y, th, cth, sth, s, rim, asp, nasp, box, offset, buf,
+                               0.0)
         if m == 0:
             continue
         sig = s[i] + s[j]
@@ -234,6 +240,98 @@ def energy_forces(x, y, th, s, rim, asp, nasp, box, offset, pi, pj, fx, fy, fu, 
 
 
 @jit
+def interaction_list(x, y, th, s, rim, asp, nasp, box, offset, pi, pj, skin, buf):
+    """Asperity-level neighbour list: the interactions of the candidate pairs ``pi, pj``
+    whose points are closer than ``d0 + skin``.
+
+    Returns ``(first, kind, lever)``: the interactions of pair ``p`` are rows
+    ``first[p]:first[p + 1]`` (``first`` has shape ``(P + 1,)``); ``kind`` (shape ``(M,)``)
+    is the interaction kind and ``lever[:, 0:2]``, ``lever[:, 2:4]`` (shape ``(M, 4)``) the
+    body-frame directions ``(cos, sin)(2 pi k / n)`` of the asperities of ``i`` and ``j``
+    (zero for a core). The list stays complete while no point has moved by more than
+    ``skin / 2`` relative to another, counting the growth of ``d0`` (``minimize``).
+    """
+    npairs = pi.shape[0]
+    first = np.zeros(npairs + 1, np.int64)
+    capacity = 4 * npairs + 16
+    kind = np.empty(capacity, np.int64)
+    lever = np.zeros((capacity, 4))
+    cth, sth = orientations(th)
+    c = 0
+    for p in range(npairs):
+        i, j = pi[p], pj[p]
+        m = _pair_interactions(i, j, x, y, th, cth, sth, s, rim, asp, nasp, box, offset, buf,
+                               skin)
+        if c + m > capacity:
+            capacity = 2 * (c + m)
+            kind2 = np.empty(capacity, np.int64)
+            lever2 = np.zeros((capacity, 4))
+            kind2[:c] = kind[:c]
+            lever2[:c] = lever[:c]
+            kind, lever = kind2, lever2
+        for row in range(m):
+            kind[c] = int(buf[row, KIND])
+            for side, column, count in ((0, KI, nasp[i]), (2, KJ, nasp[j])):
+                k = int(buf[row, column])
+                if k >= 0:
+                    lever[c, side] = buf[count * (count - 1) // 2 + k, TAB_COS]
+                    lever[c, side + 1] = buf[count * (count - 1) // 2 + k, TAB_SIN]
+                else:
+                    lever[c, side] = 0.0
+                    lever[c, side + 1] = 0.0
+            c += 1
+        first[p + 1] = c
+    return first, kind[:c].copy(), lever[:c].copy()
+
+
+@jit
+def energy_forces_listed(x, y, th, s, rim, asp, box, offset, pi, pj, first, kind, lever, fx,
+                         fy, fu):
+    """``energy_forces`` over an ``interaction_list``: the same energy and forces (to
+    rounding) while the list is complete, without searching asperity windows."""
+    fx[:] = 0.0
+    fy[:] = 0.0
+    fu[:] = 0.0
+    energy = 0.0
+    cth, sth = orientations(th)
+    for p in range(pi.shape[0]):
+        if first[p] == first[p + 1]:
+            continue
+        i, j = pi[p], pj[p]
+        cdx, cdy = minimum_image(x[j] - x[i], y[j] - y[i], box, offset)
+        sig = s[i] + s[j]
+        k = 1.0 / (sig * sig)
+        ri, ci, si = rim[i], cth[i], sth[i]
+        rj, cj, sj = rim[j], cth[j], sth[j]
+        for c in range(first[p], first[p + 1]):
+            lix = ri * (ci * lever[c, 0] - si * lever[c, 1])
+            liy = ri * (si * lever[c, 0] + ci * lever[c, 1])
+            ljx = rj * (cj * lever[c, 2] - sj * lever[c, 3])
+            ljy = rj * (sj * lever[c, 2] + cj * lever[c, 3])
+            kd = kind[c]
+            d0 = (ri if kd == KIND_CORE_ASPERITY else asp[i]) + (
+                rj if kd == KIND_ASPERITY_CORE else asp[j])
+            dx = lix - cdx - ljx
+            dy = liy - cdy - ljy
+            r2 = dx * dx + dy * dy
+            if r2 >= d0 * d0:
+                continue
+            r = math.sqrt(r2)
+            gap = d0 - r
+            energy += 0.5 * k * gap * gap
+            mag = k * gap / r
+            ffx = mag * dx
+            ffy = mag * dy
+            fx[i] += ffx
+            fy[i] += ffy
+            fx[j] -= ffx
+            fy[j] -= ffy
+            fu[i] += (lix * ffy - liy * ffx) / s[i]
+            fu[j] -= (ljx * ffy - ljy * ffx) / s[j]
+    return energy
+
+
+@jit
 def hessian(x, y, th, s, rim, asp, nasp, box, offset, pi, pj, index, buf):
     """Dense Hessian ``d2V/dq dq`` over the particles with ``index[i] >= 0``.
 
@@ -251,7 +349,8 @@ def hessian(x, y, th, s, rim, asp, nasp, box, offset, pi, pj, index, buf):
         i, j = pi[p], pj[p]
         if index[i] < 0 or index[j] < 0:
             continue
-        m = _pair_interactions(i, j, x, y, th, cth, sth, s, rim, asp, nasp, box, offset, buf)
+        m = _pair_interactions(i, j, x, y, th, cth, sth, s, rim, asp, nasp, box, offset, buf,
+                               0.0)
         if m == 0:
             continue
         sig = s[i] + s[j]
@@ -307,7 +406,8 @@ def contact_table(x, y, th, s, rim, asp, nasp, box, offset, pi, pj, buf):
     cth, sth = orientations(th)
     for p in range(npairs):
         i, j = pi[p], pj[p]
-        m = _pair_interactions(i, j, x, y, th, cth, sth, s, rim, asp, nasp, box, offset, buf)
+        m = _pair_interactions(i, j, x, y, th, cth, sth, s, rim, asp, nasp, box, offset, buf,
+                               0.0)
         if m == 0:
             continue
         sig = s[i] + s[j]

@@ -148,7 +148,7 @@ def interaction_points(state, i: int, j: int) -> np.ndarray:
     buf = ga.scratch_buffer(state.n_asperities)
     m = ga._pair_interactions(i, j, x, y, th, cth, sth, state.outer_radius, state.rim_radius,
                               state.asperity_radius, state.n_asperities, state.box_length,
-                              0.0, buf)
+                              0.0, buf, 0.0)
     rows = buf[:m]
     ri = np.where(rows[:, ga.KI] >= 0, state.asperity_radius[i], state.rim_radius[i])
     rj = np.where(rows[:, ga.KJ] >= 0, state.asperity_radius[j], state.rim_radius[j])

@@ -1,0 +1,146 @@
+"""Statistical equivalence of two packing engines: the gate for any change that can move
+results (kernel, minimizer, stopping rule, list policy).
+
+Each arm is a set of ``QuenchParameters`` overrides; both arms make the same packings
+``0..P-1`` of seed 0 (streams ``SeedSequence(0).spawn(P)``), so that any difference is the
+engine's. For every point the script compares the ensembles of status-ok packings:
+``<phi_J>``, ``<z_pp>``, ``<nu>`` and ``<Nr/N>`` (constraint-counting rattlers) as the
+difference of means in units of the combined standard error, a two-sample
+Kolmogorov-Smirnov test on ``phi_J``, and the share of mechanically stable packings
+(dynamical-matrix mode count of the stability stage). Verdict per point: every difference
+below 2 combined standard errors, ``|delta <phi_J>| < 0.001``, KS ``p >= 0.01`` and the
+stable shares within 1%. Packings run in a process pool, one thread each. Appends the table
+(machine, date, commit) to benchmarks/results/equivalence.md.
+
+    python benchmarks/equivalence.py --packings 256 --workers 2
+    python benchmarks/equivalence.py --points ga:0.1 --packings 16 --no-record
+"""
+
+import argparse
+import math
+import time
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+import numpy as np
+
+from pack_speed import machine  # noqa: E402  (same folder)
+
+RESULTS = Path(__file__).parent / "results" / "equivalence.md"
+# the engine before the asperity-level neighbour list, and the current default
+ARMS = {"windowed (previous)": {"asperity_skin": 0.0}, "listed (default)": {}}
+POINTS = ("ga:0.1", "ga:1", "frictionless:0")
+METRICS = ("phi", "z_pp", "nu", "rattler_share")
+
+
+def one(job):
+    """Metrics of packing ``k``: status, phi_J, z_pp, nu, Nr/N, stable, CPU seconds."""
+    from fricjam import io
+    from fricjam._numeric import set_threads
+    from fricjam.analysis import ContactSummary
+    from fricjam.protocol import QuenchParameters, quench
+    from fricjam.stability import validate_packings
+
+    arm, overrides, model, n, mu, na, count, k = job
+    set_threads(1)
+    stream = np.random.SeedSequence(0).spawn(count)[k]
+    params = QuenchParameters(**overrides)
+    start = time.process_time()
+    packing = quench(model, n, mu, na, np.random.default_rng(stream), params)
+    cpu = time.process_time() - start
+    dataset = io.build_dataset([packing], {"model": model, "Na": na, "mu": mu, "seed": 0},
+                               params=params)
+    stable = validate_packings(dataset)["mechanically_stable"].values[0]
+    summary = ContactSummary().compute(model, io.packing_state(dataset, 0))
+    return {"arm": arm, "k": k, "status": packing.status, "phi": packing.phi,
+            "z_pp": summary.z_pp, "nu": summary.nu,
+            "rattler_share": summary.n_rattlers / summary.n_particles,
+            "stable": bool(stable), "cpu": cpu}
+
+
+def mean_sem(values):
+    values = np.asarray(values, dtype=float)
+    values = values[np.isfinite(values)]
+    if values.size < 2:
+        return math.nan, math.nan
+    return float(values.mean()), float(values.std(ddof=1) / math.sqrt(values.size))
+
+
+def compare(rows_a, rows_b):
+    """Per metric ``(mean a, sem a, mean b, sem b, difference / combined sem)``, the KS
+    test on phi_J, stable shares and the verdict."""
+    from scipy.stats import ks_2samp
+
+    ok_a = [r for r in rows_a if r["status"] == "ok"]
+    ok_b = [r for r in rows_b if r["status"] == "ok"]
+    out = {}
+    for name in METRICS:
+        ma, sa = mean_sem([r[name] for r in ok_a])
+        mb, sb = mean_sem([r[name] for r in ok_b])
+        combined = math.hypot(sa, sb)
+        out[name] = (ma, sa, mb, sb, (mb - ma) / combined if combined > 0 else 0.0)
+    ks = ks_2samp([r["phi"] for r in ok_a], [r["phi"] for r in ok_b])
+    stable_a = sum(r["stable"] for r in ok_a) / max(len(rows_a), 1)
+    stable_b = sum(r["stable"] for r in ok_b) / max(len(rows_b), 1)
+    passed = (all(abs(out[name][4]) < 2.0 for name in METRICS if math.isfinite(out[name][4]))
+              and abs(out["phi"][2] - out["phi"][0]) < 1e-3 and ks.pvalue >= 0.01
+              and abs(stable_b - stable_a) <= 0.01)
+    return out, ks, (stable_a, stable_b), passed
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--points", nargs="+", default=list(POINTS),
+                        help="MODEL:MU items (mu = mu_eff for GA)")
+    parser.add_argument("--N", type=int, default=48)
+    parser.add_argument("--Na", type=int, default=16)
+    parser.add_argument("--packings", type=int, default=256, help="packings per arm")
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--no-record", action="store_true")
+    args = parser.parse_args()
+
+    lines = []
+    for point in args.points:
+        model, mu = point.split(":")
+        mu = float(mu) if model != "frictionless" else 1.0
+        na = args.Na if model == "ga" else 0
+        jobs = [(arm, overrides, model, args.N, mu, na, args.packings, k)
+                for k in range(args.packings) for arm, overrides in ARMS.items()]
+        wall = time.perf_counter()
+        with ProcessPoolExecutor(args.workers) as pool:
+            results = list(pool.map(one, jobs, chunksize=4))
+        wall = time.perf_counter() - wall
+        names = list(ARMS)
+        rows = {arm: [r for r in results if r["arm"] == arm] for arm in names}
+        out, ks, stable, passed = compare(rows[names[0]], rows[names[1]])
+        same = sum(1 for a, b in zip(rows[names[0]], rows[names[1]]) if a["phi"] == b["phi"])
+        label = f"{model} N = {args.N}" + (f", Na = {na}, mu_eff = {mu:g}" if na else "")
+        lines += [f"### {label}: {args.packings} packings per arm, {wall:.0f} s wall on "
+                  f"{args.workers} workers", "",
+                  "| quantity | " + " | ".join(names) + " | difference / combined sem |",
+                  "|---|---|---|---|"]
+        for name in METRICS:
+            ma, sa, mb, sb, z = out[name]
+            lines.append(f"| <{name}> | {ma:.5f} +- {sa:.5f} | {mb:.5f} +- {sb:.5f} | "
+                         f"{z:+.2f} |")
+        statuses = {arm: {s: [r["status"] for r in rows[arm]].count(s)
+                          for s in sorted({r["status"] for r in rows[arm]})} for arm in names}
+        cpu = {arm: np.median([r["cpu"] for r in rows[arm]]) for arm in names}
+        lines += [f"| stable share | {stable[0]:.4f} | {stable[1]:.4f} | "
+                  f"{stable[1] - stable[0]:+.4f} |",
+                  f"| statuses | {statuses[names[0]]} | {statuses[names[1]]} | |",
+                  f"| median CPU s / packing | {cpu[names[0]]:.3f} | {cpu[names[1]]:.3f} | "
+                  f"ratio {cpu[names[0]] / cpu[names[1]]:.2f} |", "",
+                  f"delta <phi_J> = {out['phi'][2] - out['phi'][0]:+.5f}; KS D = "
+                  f"{ks.statistic:.3f}, p = {ks.pvalue:.3f}; identical phi_J seed by seed: "
+                  f"{same} of {args.packings}; gate: {'PASS' if passed else 'FAIL'}", ""]
+        print("\n".join(lines[-(len(METRICS) + 10):]), flush=True)
+    if not args.no_record:
+        arms = "; ".join(f"{arm}: {overrides or 'defaults'}" for arm, overrides in ARMS.items())
+        with RESULTS.open("a") as out:
+            out.write(f"\n## {machine()}\n\nArms: {arms}\n\n" + "\n".join(lines))
+        print(f"recorded in {RESULTS}")
+
+
+if __name__ == "__main__":
+    main()
