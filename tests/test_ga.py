@@ -268,3 +268,90 @@ def test_scratch_buffer_holds_every_interaction():
     assert tab[2][k] == 22 * 22
     e_ref, _ = ref.ga_energy_loops(*c.reference_args())
     assert c.forces()[0] == pytest.approx(e_ref, rel=1e-12)
+
+
+def _listed(c, skin, x=None, y=None, th=None, s=None, rim=None, asp=None, lists=None):
+    """``energy_forces_listed`` at (optionally) other coordinates and sizes, over the
+    interaction list built at the configuration itself (or ``lists``)."""
+    x, y, th = (c.x if x is None else x), (c.y if y is None else y), (c.th if th is None else th)
+    s, rim, asp = (c.s if s is None else s), (c.rim if rim is None else rim), \
+        (c.asp if asp is None else asp)
+    if lists is None:
+        lists = ga.interaction_list(c.x, c.y, c.th, c.s, c.rim, c.asp, c.nasp, BOX, c.offset,
+                                    c.pi, c.pj, skin, c.buf)
+    fx, fy, fu = np.zeros(c.n), np.zeros(c.n), np.zeros(c.n)
+    e = ga.energy_forces_listed(x, y, th, s, rim, asp, BOX, c.offset, c.pi, c.pj, *lists,
+                                fx, fy, fu)
+    return e, fx, fy, fu
+
+
+def _pair_force_scale(c, x, y, th, s, rim, asp):
+    """Sum of the magnitudes of the pair forces: the scale rounding errors live on."""
+    tab = ga.contact_table(x, y, th, s, rim, asp, c.nasp, BOX, c.offset, c.pi, c.pj, c.buf)
+    return float(np.sum(np.hypot(tab[5], tab[6])))
+
+
+@pytest.mark.parametrize("mu_eff,na", PARAMS)
+def test_listed_kernel_equals_window_kernel(mu_eff, na):
+    """The asperity-level list gives the window kernel's energy and forces to rounding, on
+    dense and on grazing configurations, with and without a skin."""
+    for c in (dense_config(mu_eff, na, 0.0, 1), dense_config(mu_eff, na, LE_OFFSET, 2),
+              grazing_config(mu_eff, na, 3)):
+        e, fx, fy, fu = c.forces()
+        scale = _pair_force_scale(c, c.x, c.y, c.th, c.s, c.rim, c.asp)
+        for skin in (0.0, 0.1 * c.rim.min()):
+            el, gx, gy, gu = _listed(c, skin)
+            assert el == pytest.approx(e, rel=1e-12, abs=1e-300)
+            assert _max_abs(gx - fx, gy - fy, gu - fu) <= 1e-12 * scale
+
+
+def test_listed_kernel_skin_zero_lists_only_overlaps():
+    """With no skin the list holds exactly the overlapping interactions."""
+    c = dense_config(0.1, 16, 0.0, 1)
+    first, kind, lever = ga.interaction_list(c.x, c.y, c.th, c.s, c.rim, c.asp, c.nasp, BOX,
+                                             c.offset, c.pi, c.pj, 0.0, c.buf)
+    n_aa, n_ac, n_ca = c.table()[2:5]
+    assert kind.shape[0] == first[-1] == int(n_aa.sum() + n_ac.sum() + n_ca.sum())
+    assert np.all(np.diff(first) >= 0) and lever.shape == (kind.shape[0], 4)
+
+
+@pytest.mark.parametrize("mu_eff,na", [(1e-3, 16), (0.1, 8), (1.0, 16), (10.0, 32)])
+def test_interaction_list_stays_complete_within_its_skin(mu_eff, na):
+    """After moves the staleness rule allows (point displacement |dr| + R |dtheta| plus size
+    growth just inside half the skin), the list built before still gives the window
+    kernel's energy and forces: no interaction that can overlap is missing. A skin-free list
+    under the same moves misses some (the test can fail)."""
+    from fricjam.minimize import _stale
+
+    g = np.random.default_rng(11)
+    missed = 0
+    for seed in range(4):
+        c = grazing_config(mu_eff, na, seed)
+        skin = 0.1 * c.rim.min()
+        lists = ga.interaction_list(c.x, c.y, c.th, c.s, c.rim, c.asp, c.nasp, BOX, c.offset,
+                                    c.pi, c.pj, skin, c.buf)
+        # share the allowed budget between translation, rotation and growth
+        budget = 0.49 * skin
+        growth = 0.2 * budget
+        factor = 1.0 + growth / c.s.max()
+        s, rim, asp = c.s * factor, c.rim * factor, c.asp * factor
+        ang = g.uniform(0, 2 * np.pi, c.n)
+        step = 0.5 * (budget - growth)
+        x = c.x + step * np.cos(ang)
+        y = c.y + step * np.sin(ang)
+        th = c.th + g.choice([-1, 1], c.n) * (budget - growth - step) / rim
+        ref_state = (c.x, c.y, c.th, c.s)
+        assert not _stale(x, y, th, s, rim, BOX, c.offset, 0.1 * c.s.min(), skin, True,
+                          ref_state)
+        fx, fy, fu = np.zeros(c.n), np.zeros(c.n), np.zeros(c.n)
+        e = ga.energy_forces(x, y, th, s, rim, asp, c.nasp, BOX, c.offset, c.pi, c.pj,
+                             fx, fy, fu, c.buf)
+        el, gx, gy, gu = _listed(c, skin, x, y, th, s, rim, asp, lists)
+        scale = _pair_force_scale(c, x, y, th, s, rim, asp)
+        assert el == pytest.approx(e, rel=1e-12, abs=1e-300)
+        assert _max_abs(gx - fx, gy - fy, gu - fu) <= 1e-12 * scale
+        bare = _listed(c, 0.0, x, y, th, s, rim, asp)[0]
+        missed += bare != pytest.approx(e, rel=1e-12, abs=1e-300)
+        assert _stale(x + 2 * budget, y, th, s, rim, BOX, c.offset, 0.1 * c.s.min(), skin,
+                      True, ref_state)
+    assert missed > 0, "the moves never changed the overlapping set: the test proves nothing"
