@@ -197,3 +197,64 @@ def test_aggregate_does_not_import_matplotlib():
     code = ("import sys, fricjam.aggregate; "
             "sys.exit(1 if any(m.startswith('matplotlib') for m in sys.modules) else 0)")
     assert subprocess.run([sys.executable, "-c", code]).returncode == 0
+
+
+def _with_rule_and_measured_columns(ds, rng, xi_split=0.5):
+    """Add the per-rule counts and xi_measured of a newer contacts file to ``contacts_ds``."""
+    count = ds.sizes["packing"]
+    n = ds.attrs["N"]
+    n_r_paper = ds.n_rattlers.values + rng.integers(0, 3, count)
+    xi_m = ds.xi.values * rng.uniform(0.5, 2.0, ds.sizes["contact"])
+    cp = ds.contact_packing.values
+    return ds.assign(
+        z_pp_constraints=("packing", ds.z_pp.values),
+        z_pp_paper=("packing", ds.z_pp.values + rng.uniform(0, 0.3, count)),
+        n_rattlers_constraints=("packing", ds.n_rattlers.values),
+        n_rattlers_paper=("packing", n_r_paper),
+        xi_measured=("contact", xi_m),
+        n_low_measured=("packing", np.bincount(cp[xi_m < xi_split], minlength=count)),
+        n_high_measured=("packing", np.bincount(cp[xi_m >= xi_split], minlength=count)),
+    ), n
+
+
+def test_rule_and_measured_quantities_match_direct_numpy():
+    rng = np.random.default_rng(3)
+    parts = [_with_rule_and_measured_columns(contacts_ds(mu=1.0, seed=s, count=4, rng=rng,
+                                                         status=[0, 0, 1, 0]), rng)
+             for s in (0, 1)]
+    xi_bins = 10
+    out = aggregate([ds for ds, _ in parts], xi_bins=xi_bins)
+    rows = {q: [] for q in ("zp", "rfp", "spp", "dpp", "plm", "top", "topm", "next")}
+    xi_m = []
+    for ds, n in parts:
+        inc = np.flatnonzero((ds.status.values == 0) & (ds.mechanically_stable.values == 1))
+        for k in inc:
+            sel = ds.contact_packing.values == k
+            x, xm = ds.xi.values[sel], ds.xi_measured.values[sel]
+            rows["zp"].append(ds.z_pp_paper.values[k])
+            rows["rfp"].append(ds.n_rattlers_paper.values[k] / n)
+            rows["spp"].append(2 * ds.n_single.values[k] / ds.n_nonrattlers.values[k])
+            rows["dpp"].append(2 * ds.n_double.values[k] / ds.n_nonrattlers.values[k])
+            rows["plm"].append(np.mean(xm < 0.5))
+            rows["top"].append(np.mean(x >= 0.9))
+            rows["topm"].append(np.mean(xm >= 0.9))
+            rows["next"].append(np.mean((x >= 0.8) & (x < 0.9)))
+            xi_m.extend(xm)
+    names = {"zp": "z_pp_paper", "rfp": "rattler_fraction_paper", "spp": "single_per_particle",
+             "dpp": "double_per_particle", "plm": "p_low_measured", "top": "p_xi_top",
+             "topm": "p_xi_top_measured", "next": "p_xi_next"}
+    for key, name in names.items():
+        v = np.array(rows[key])
+        np.testing.assert_allclose(out[f"{name}_mean"].values[0], v.mean(), rtol=1e-12)
+        np.testing.assert_allclose(out[f"{name}_sem"].values[0],
+                                   v.std(ddof=1) / np.sqrt(len(v)), rtol=1e-12)
+    np.testing.assert_allclose(out["A_xi_measured"].values[0],
+                               cumulative_xi(np.array(xi_m), xi_bins))
+    assert out["n_xi_measured_contacts"].values[0] == len(xi_m)
+
+
+def test_files_without_the_newer_columns_give_nan_not_an_error(inputs):
+    out = aggregate(inputs)
+    for name in ("z_pp_paper", "p_low_measured", "rattler_fraction_constraints"):
+        assert np.all(np.isnan(out[f"{name}_mean"].values)), name
+    assert np.all(np.isnan(out["A_xi_measured"].values))

@@ -141,3 +141,47 @@ def test_contacts_file_round_trips(stages, tmp_path):
     assert back.attrs["stage"] == "contacts"
     for name in c.data_vars:
         np.testing.assert_array_equal(back[name].values, c[name].values)
+
+
+@pytest.mark.parametrize("key", list(CASES))
+def test_contact_numbers_under_both_rattler_rules(stages, key):
+    """z_pp under each rule from the bond table directly: the configured rule reproduces
+    z_pp; the paper's literal rule (fewer than 3 contacts, once) is the stability file's."""
+    ds, packings, st, c = stages[key]
+    for k, packing in enumerate(packings):
+        bonds = ContactSummary().compute(CASES[key][0], packing).bonds
+        degree = np.bincount(bonds.i, minlength=len(packing.x)) + \
+            np.bincount(bonds.j, minlength=len(packing.x))
+        paper = degree < 3
+        assert c["n_rattlers_paper"].values[k] == paper.sum() == st["n_rattlers_paper"].values[k]
+        kept = ~(paper[bonds.i] | paper[bonds.j])
+        n_kept = len(paper) - paper.sum()
+        np.testing.assert_allclose(c["z_pp_paper"].values[k], 2 * kept.sum() / n_kept)
+        assert c["n_pp_paper"].values[k] == kept.sum()
+        np.testing.assert_allclose(c["z_pp_constraints"].values[k], c["z_pp"].values[k])
+        assert c["n_rattlers_constraints"].values[k] == c["n_rattlers"].values[k]
+
+
+def test_measured_mobilization_divides_by_the_pair_types_friction(stages):
+    ds, packings, st, _ = stages["ga"]
+    friction = {"small_small": 0.25, "small_large": 0.2, "large_large": 0.15}
+    ds = ds.assign_attrs({f"measured_mu_eff_{p}": v for p, v in friction.items()})
+    c = contacts_stage.contact_dataset(ds, st)
+    mu = float(ds.attrs["mu"])
+    s = ds["outer_radius"].values[c["contact_packing"].values]
+    rows = np.arange(c.sizes["contact"])
+    large_i = np.isclose(s[rows, c["contact_i"].values], s.max(axis=1))
+    large_j = np.isclose(s[rows, c["contact_j"].values], s.max(axis=1))
+    mu_pair = np.choose(large_i.astype(int) + large_j, list(friction.values()))
+    assert len(set(mu_pair)) > 1  # the packings hold more than one pair type
+    np.testing.assert_allclose(c["xi_measured"].values * mu_pair, c["xi"].values * mu,
+                               rtol=1e-12)
+    split = c.attrs["xi_split"]
+    for k in range(c.sizes["packing"]):
+        xi = c["xi_measured"].values[c["contact_packing"].values == k]
+        assert c["n_low_measured"].values[k] == np.sum(xi < split)
+        assert c["n_high_measured"].values[k] == np.sum(xi >= split)
+    # without the attributes there is no measured friction; CS friction is exact
+    assert np.all(np.isnan(stages["ga"][3]["xi_measured"].values))
+    np.testing.assert_array_equal(stages["cs"][3]["xi_measured"].values,
+                                  stages["cs"][3]["xi"].values)

@@ -23,8 +23,17 @@ def aggregate_ds(model, n, na, mus=MUS, xi_bins=10, seed=0):
         "p_single": 0.5 * (1 - t), "p_double": 0.5 + 0.5 * t, "p_triple": np.zeros(m),
         "p_low": 0.1 + 0.8 * t, "p_high": 0.9 - 0.8 * t,
     }
+    values.update({
+        "z_pp_constraints": values["z_pp"], "z_pp_paper": values["z_pp"] + 0.2 * t,
+        "rattler_fraction_constraints": values["rattler_fraction"],
+        "rattler_fraction_paper": values["rattler_fraction"] + 0.1 * t,
+        "single_per_particle": 4 * values["p_single"], "double_per_particle":
+        4 * values["p_double"], "p_low_measured": 0.1 + 0.5 * t,
+        "p_high_measured": 0.9 - 0.5 * t, "p_xi_top": 0.4 * (1 - t),
+        "p_xi_top_measured": 0.4 * (1 - t), "p_xi_next": np.full(m, 0.02),
+        "p_xi_next_measured": np.full(m, 0.02)})
     if model == "frictionless":
-        for q in ("p_low", "p_high"):
+        for q in ("p_low", "p_high", "p_low_measured", "p_high_measured"):
             values[q] = np.full(m, np.nan)
     data = {}
     for q in QUANTITIES:
@@ -38,9 +47,11 @@ def aggregate_ds(model, n, na, mus=MUS, xi_bins=10, seed=0):
                       for ti in t])
         a[:, -1] = 1.0
     data["A_xi"] = (("mu", "xi"), a)
+    data["A_xi_measured"] = (("mu", "xi"), a ** 1.5)
     data["n_packings"] = ("mu", np.full(m, 10))
     data["n_included"] = ("mu", np.full(m, 9))
     data["n_xi_contacts"] = ("mu", np.full(m, 150))
+    data["n_xi_measured_contacts"] = ("mu", np.full(m, 150))
     return xr.Dataset(data, coords={"mu": mus, "xi": edges},
                       attrs={"model": model, "N": n, "Na": na, "xi_split": 0.5})
 

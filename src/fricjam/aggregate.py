@@ -23,12 +23,27 @@ out of that quantity's mean:
   ``n_low / n_pp`` whenever every contact has a finite ``xi`` (CS, GA) and is NaN for
   frictionless disks, whose ``xi`` is NaN.
 
+Also, from the contacts files' per-rule counts and measured mobilization (NaN when a file
+predates them):
+
+- ``z_pp_constraints``, ``z_pp_paper``, ``rattler_fraction_constraints``,
+  ``rattler_fraction_paper``: ``z_pp`` and ``Nr/N`` under each rattler rule (``z_pp`` and
+  ``rattler_fraction`` follow the configured one);
+- ``single_per_particle``, ``double_per_particle = 2 n_single / N'``, ``2 n_double / N'``
+  (a contact touches two disks);
+- ``p_low_measured``, ``p_high_measured``: ``p_low``, ``p_high`` of ``xi_measured``
+  (``fricjam.contacts_stage``: ``xi`` against the pair type's measured friction);
+- ``p_xi_top``, ``p_xi_top_measured``: the per-packing share of contacts in the last
+  ``A(xi)`` bin, ``xi >= 1 - 1/xi_bins`` (the weight of the peak at ``xi = 1``), and
+  ``p_xi_next``, ``p_xi_next_measured``: the share in the bin below it.
+
 ``A_xi(mu, xi)``: cumulative distribution of ``xi`` pooled over all contacts (finite ``xi``)
 of the included packings, on ``xi_bins`` bins ``[0, e_0), [e_0, e_1), ..., [e_{n-2}, inf)``
 with upper edges ``e = linspace(1/xi_bins, 1, xi_bins)`` (the coordinate ``xi``): the value at
 edge ``e_k < 1`` is the fraction of contacts with ``xi < e_k``, the last bin (``xi = 1``)
 holds every ``xi >= 1`` so ``A_xi = 1`` there. NaN when there is no finite ``xi`` (frictionless
 disks, or no included packing). ``n_xi_contacts(mu)`` counts the contacts used.
+``A_xi_measured``, ``n_xi_measured_contacts``: the same for ``xi_measured``.
 
 Attributes: ``model``, ``N``, ``Na``, ``fricjam_version``, ``config_hash`` (the space-separated
 list of the inputs' ``config_hash``, in input order), ``inputs`` (one ``mu=..,seed=..`` per
@@ -48,7 +63,12 @@ if TYPE_CHECKING:  # pragma: no cover
 
 #: Per-packing quantities whose mean and standard error the aggregate holds.
 QUANTITIES = ("phi", "z_pp", "rattler_fraction", "nu", "p_single", "p_double", "p_triple",
-              "p_low", "p_high")
+              "p_low", "p_high", "z_pp_constraints", "z_pp_paper",
+              "rattler_fraction_constraints", "rattler_fraction_paper", "single_per_particle",
+              "double_per_particle", "p_low_measured", "p_high_measured", "p_xi_top",
+              "p_xi_top_measured", "p_xi_next", "p_xi_next_measured")
+#: Mobilization columns of the contacts files: suffix of the aggregate names -> column.
+XI_COLUMNS = {"": "xi", "_measured": "xi_measured"}
 
 _LONG_NAMES = {
     "phi": "packing fraction at jamming onset phi_J",
@@ -60,7 +80,21 @@ _LONG_NAMES = {
     "p_triple": "fraction of interparticle contacts with three or more asperity contacts",
     "p_low": "fraction of contacts with low mobilization xi < xi_split",
     "p_high": "fraction of contacts with high mobilization xi >= xi_split",
+    "single_per_particle": "single asperity contacts per non-rattler 2 n_single / N'",
+    "double_per_particle": "double asperity contacts per non-rattler 2 n_double / N'",
 }
+for _rule in ("constraints", "paper"):
+    _LONG_NAMES[f"z_pp_{_rule}"] = f"{_LONG_NAMES['z_pp']} under the {_rule} rattler rule"
+    _LONG_NAMES[f"rattler_fraction_{_rule}"] = (f"{_LONG_NAMES['rattler_fraction']} under the "
+                                                f"{_rule} rattler rule")
+for _suffix in XI_COLUMNS:
+    _what = " of xi_measured (against the measured pair friction)" if _suffix else " of xi"
+    _LONG_NAMES[f"p_low{_suffix}"] = _LONG_NAMES["p_low"] + _what
+    _LONG_NAMES[f"p_high{_suffix}"] = _LONG_NAMES["p_high"] + _what
+    _LONG_NAMES[f"p_xi_top{_suffix}"] = ("fraction of contacts in the last A(xi) bin, "
+                                          "xi >= 1 - 1/xi_bins" + _what)
+    _LONG_NAMES[f"p_xi_next{_suffix}"] = ("fraction of contacts in the bin below the last, "
+                                           "1 - 2/xi_bins <= xi < 1 - 1/xi_bins" + _what)
 
 _REQUIRED = ("status", "mechanically_stable", "phi", "n_pp", "z_pp", "n_rattlers", "nu",
              "n_single", "n_double", "n_triple", "n_low", "n_high")
@@ -126,14 +160,34 @@ def cumulative_xi(xi, xi_bins: int = 50) -> np.ndarray:
     return np.cumsum(counts) / len(xi)
 
 
-def _per_packing(ds, n_particles: int) -> dict[str, np.ndarray]:
-    def get(name):  # negative counts (-1: packing not analysable) become NaN
+def _top_bin_shares(ds, column: str, xi_bins: int) -> tuple[np.ndarray, np.ndarray]:
+    """Per packing: shares of its finite ``column`` values in the last ``A(xi)`` bin and in
+    the bin below it (NaN without contacts or without the column)."""
+    count = ds.sizes["packing"]
+    top, below = np.full(count, np.nan), np.full(count, np.nan)
+    if column not in ds.variables or "contact" not in ds.dims:
+        return top, below
+    owner = np.asarray(ds["contact_packing"].values)
+    xi = np.asarray(ds[column].values, dtype=np.float64)
+    finite = np.isfinite(xi)
+    edge = xi_edges(xi_bins)[-2] if xi_bins > 1 else 0.0
+    lower = edge - 1.0 / xi_bins
+    n = np.bincount(owner[finite], minlength=count).astype(float)
+    n_top = np.bincount(owner[finite & (xi >= edge)], minlength=count)
+    n_below = np.bincount(owner[finite & (xi >= lower) & (xi < edge)], minlength=count)
+    return _ratio(n_top, n), _ratio(n_below, n)
+
+
+def _per_packing(ds, n_particles: int, xi_bins: int) -> dict[str, np.ndarray]:
+    def get(name):  # negative counts (-1: packing not analysable) become NaN; absent: NaN
+        if name not in ds.variables:
+            return np.full(ds.sizes["packing"], np.nan)
         values = np.asarray(ds[name].values, dtype=np.float64)
         return np.where(values < 0, np.nan, values) if name.startswith("n_") else values
 
     n_pp = get("n_pp")
-    n_low, n_high = get("n_low"), get("n_high")
-    return {
+    n_nonrattlers = n_particles - get("n_rattlers")
+    out = {
         "phi": get("phi"),
         "z_pp": get("z_pp"),
         "rattler_fraction": get("n_rattlers") / n_particles,
@@ -141,9 +195,19 @@ def _per_packing(ds, n_particles: int) -> dict[str, np.ndarray]:
         "p_single": _ratio(get("n_single"), n_pp),
         "p_double": _ratio(get("n_double"), n_pp),
         "p_triple": _ratio(get("n_triple"), n_pp),
-        "p_low": _ratio(n_low, n_low + n_high),
-        "p_high": _ratio(n_high, n_low + n_high),
+        "single_per_particle": _ratio(2 * get("n_single"), n_nonrattlers),
+        "double_per_particle": _ratio(2 * get("n_double"), n_nonrattlers),
     }
+    for rule in ("constraints", "paper"):
+        out[f"z_pp_{rule}"] = get(f"z_pp_{rule}")
+        out[f"rattler_fraction_{rule}"] = get(f"n_rattlers_{rule}") / n_particles
+    for suffix, column in XI_COLUMNS.items():
+        n_low, n_high = get(f"n_low{suffix}"), get(f"n_high{suffix}")
+        out[f"p_low{suffix}"] = _ratio(n_low, n_low + n_high)
+        out[f"p_high{suffix}"] = _ratio(n_high, n_low + n_high)
+        out[f"p_xi_top{suffix}"], out[f"p_xi_next{suffix}"] = _top_bin_shares(ds, column,
+                                                                             xi_bins)
+    return out
 
 
 def aggregate(contact_datasets: Sequence["xarray.Dataset"], xi_bins: int = 50
@@ -204,8 +268,8 @@ def aggregate(contact_datasets: Sequence["xarray.Dataset"], xi_bins: int = 50
     n_included = np.zeros(n_mu, np.int64)
     n_unstable = np.zeros(n_mu, np.int64)
     n_excluded: dict[str, np.ndarray] = {}
-    a_xi = np.full((n_mu, xi_bins), np.nan)
-    n_xi = np.zeros(n_mu, np.int64)
+    a_xi = {suffix: np.full((n_mu, xi_bins), np.nan) for suffix in XI_COLUMNS}
+    n_xi = {suffix: np.zeros(n_mu, np.int64) for suffix in XI_COLUMNS}
 
     def excluded(name):
         if name not in n_excluded:
@@ -217,7 +281,7 @@ def aggregate(contact_datasets: Sequence["xarray.Dataset"], xi_bins: int = 50
 
     for m, mu in enumerate(mus):
         pooled = {q: [] for q in QUANTITIES}
-        xi_values = []
+        xi_values = {suffix: [] for suffix in XI_COLUMNS}
         for ds in groups[mu]:
             names = _status_names(ds)
             ok = names == "ok"
@@ -228,19 +292,22 @@ def aggregate(contact_datasets: Sequence["xarray.Dataset"], xi_bins: int = 50
             n_unstable[m] += int((ok & ~stable).sum())
             for name in np.unique(names[~ok]):
                 excluded(str(name))[m] += int(np.sum(names == name))
-            values = _per_packing(ds, n_particles)
+            values = _per_packing(ds, n_particles, xi_bins)
             for q in QUANTITIES:
                 pooled[q].append(values[q][include])
-            if "contact" in ds.dims and ds.sizes["contact"] > 0 and "xi" in ds.variables:
-                # contact_packing is the positional packing index k of the file
-                cp = np.asarray(ds["contact_packing"].values)
-                keep = np.isin(cp, np.flatnonzero(include))
-                xi_values.append(np.asarray(ds["xi"].values, dtype=np.float64)[keep])
+            for suffix, column in XI_COLUMNS.items():
+                if "contact" in ds.dims and ds.sizes["contact"] > 0 and column in ds.variables:
+                    # contact_packing is the positional packing index k of the file
+                    cp = np.asarray(ds["contact_packing"].values)
+                    keep = np.isin(cp, np.flatnonzero(include))
+                    xi_values[suffix].append(
+                        np.asarray(ds[column].values, dtype=np.float64)[keep])
         for q in QUANTITIES:
             out[q][0][m], out[q][1][m] = _mean_sem(np.concatenate(pooled[q]))
-        xi_all = np.concatenate(xi_values) if xi_values else np.zeros(0)
-        n_xi[m] = int(np.isfinite(xi_all).sum())
-        a_xi[m] = cumulative_xi(xi_all, xi_bins)
+        for suffix, parts in xi_values.items():
+            xi_all = np.concatenate(parts) if parts else np.zeros(0)
+            n_xi[suffix][m] = int(np.isfinite(xi_all).sum())
+            a_xi[suffix][m] = cumulative_xi(xi_all, xi_bins)
 
     count = {"units": "1"}
     data_vars = {
@@ -260,12 +327,15 @@ def aggregate(contact_datasets: Sequence["xarray.Dataset"], xi_bins: int = 50
         data_vars[f"{q}_sem"] = (("mu",), sem, {
             "long_name": f"standard error (std ddof=1 / sqrt n) of the {_LONG_NAMES[q]}",
             "units": "1", "comment": "NaN when fewer than two included packings"})
-    data_vars["A_xi"] = (("mu", "xi"), a_xi, {
-        "long_name": "cumulative mobilization distribution A(xi) = fraction of contacts with "
-                     "mobilization below the bin's upper edge (last bin: every xi >= 1)",
-        "units": "1"})
-    data_vars["n_xi_contacts"] = (("mu",), n_xi, {
-        "long_name": "contacts of included packings with a finite xi (used in A_xi)", **count})
+    for suffix in XI_COLUMNS:
+        what = " of xi_measured (against the measured pair friction)" if suffix else ""
+        data_vars[f"A_xi{suffix}"] = (("mu", "xi"), a_xi[suffix], {
+            "long_name": "cumulative mobilization distribution A(xi) = fraction of contacts "
+                         "with mobilization below the bin's upper edge (last bin: every "
+                         "xi >= 1)" + what, "units": "1"})
+        data_vars[f"n_xi{suffix}_contacts"] = (("mu",), n_xi[suffix], {
+            "long_name": f"contacts of included packings with a finite xi{suffix} (used in "
+                         f"A_xi{suffix})", **count})
 
     coords = {
         "mu": ("mu", np.asarray(mus, dtype=np.float64), {

@@ -11,11 +11,24 @@ Output dataset: every attribute of the packing file, ``stage = 'contacts'``, ``x
 (which ends with the packing file's). Per packing: ``status``,
 ``mechanically_stable`` (from the stability file), ``phi``, ``n_pp``, ``z_pp``,
 ``n_rattlers``, ``n_nonrattlers``, ``n_caa``, ``nu``, ``n_single``, ``n_double``,
-``n_triple``, ``n_low`` (``xi < xi_split``), ``n_high`` (``xi >= xi_split``), ``n_sliding``.
+``n_triple``, ``n_low`` (``xi < xi_split``), ``n_high`` (``xi >= xi_split``), ``n_sliding``;
+the same counts under each rattler rule whatever the configured one (the stability file
+stores both rattler sets): ``n_rattlers_<rule>``, ``n_pp_<rule>`` (contacting pairs of two
+non-rattlers of that rule) and ``z_pp_<rule> = 2 n_pp_<rule> / (N - n_rattlers_<rule>)``
+for ``rule`` in ``constraints``, ``paper``; and ``n_low_measured``, ``n_high_measured``
+(below).
 A packing whose coordinates are not finite gets ``-1`` counts, NaN ``z_pp`` and ``nu`` and
 no contacts. Flat ``contact`` dimension, ordered by packing then bond (``i < j``):
 ``contact_packing``, ``contact_i``, ``contact_j``, ``f_n``, ``f_t``, ``xi`` (NaN for
-frictionless disks), ``n_asperity_contacts`` and ``sliding`` (int8; CS only can be 1).
+frictionless disks), ``xi_measured``, ``n_asperity_contacts`` and ``sliding`` (int8; CS
+only can be 1).
+
+``xi_measured = |f_t| / (mu_pair f_n)`` divides by the friction the pair type really has:
+for GA the two-disk sliding test's largest ``|f_t/f_n|`` of that pair type (small-small,
+small-large, large-large; the packing file's ``measured_mu_eff_*`` attributes), which the
+core caps near 1.45 however large the nominal ``mu_eff`` (MODEL.md); for CS the Coulomb
+``mu`` itself (so ``xi_measured = xi``); NaN for frictionless disks and for GA files without
+the measured attributes.
 """
 
 from __future__ import annotations
@@ -30,6 +43,11 @@ MATCH_KEYS = ("model", "N", "Na", "mu", "seed", "packings", "config_hash")
 
 COUNTS = ("n_pp", "n_rattlers", "n_nonrattlers", "n_caa", "n_single", "n_double", "n_triple",
           "n_low", "n_high", "n_sliding")
+#: Rattler rules whose counts every contacts file carries (``analysis.rattlers.RULES``).
+RULE_COUNTS = {"constraints": "iterated constraint counting", "paper": "the paper's literal "
+               "rule, fewer than 3 interparticle contacts, applied once"}
+#: Pair types of the GA sliding test, as in the ``measured_mu_eff_<pair>`` attributes.
+PAIR_TYPES = ("small_small", "small_large", "large_large")
 
 PER_PACKING = {
     "phi": {"long_name": "packing fraction (exact particle areas)", "units": "1"},
@@ -47,7 +65,16 @@ PER_PACKING = {
     "n_low": {"long_name": "contacts with xi < xi_split", "units": "1"},
     "n_high": {"long_name": "contacts with xi >= xi_split", "units": "1"},
     "n_sliding": {"long_name": "cs contacts at the Coulomb limit", "units": "1"},
+    "n_low_measured": {"long_name": "contacts with xi_measured < xi_split", "units": "1"},
+    "n_high_measured": {"long_name": "contacts with xi_measured >= xi_split", "units": "1"},
 }
+for _rule, _text in RULE_COUNTS.items():
+    PER_PACKING[f"n_rattlers_{_rule}"] = {"long_name": f"rattlers under {_text}",
+                                          "units": "1"}
+    PER_PACKING[f"n_pp_{_rule}"] = {"long_name": f"contacting pairs among non-rattlers under "
+                                                 f"{_text}", "units": "1"}
+    PER_PACKING[f"z_pp_{_rule}"] = {"long_name": f"z_pp = 2 Npp / N' under {_text}",
+                                    "units": "1"}
 
 PER_CONTACT = {
     "contact_packing": {"long_name": "packing index of the contact", "units": "1"},
@@ -59,6 +86,9 @@ PER_CONTACT = {
             "reduced_units": "eps L-1"},
     "xi": {"long_name": "mobilization |f_t| / (mu f_n) (mu_eff for ga); NaN for frictionless",
            "units": "1"},
+    "xi_measured": {"long_name": "mobilization |f_t| / (mu_pair f_n) against the measured "
+                                 "friction of the pair type (ga: sliding test; cs: mu)",
+                    "units": "1"},
     "n_asperity_contacts": {"long_name": "asperity-level interactions of the pair (1 for "
                                          "smooth disks)", "units": "1"},
     "sliding": {"long_name": "cs contact at the Coulomb limit (1) or not (0)", "units": "1"},
@@ -112,6 +142,32 @@ def stage_attributes(packing_ds, stability_ds, line: str, **attrs) -> dict:
     return out
 
 
+def pair_friction(packing_ds) -> dict[str, float] | None:
+    """The measured friction of each GA pair type (``measured_mu_eff_<pair>`` attributes of
+    the packing file), or None when the file lacks one."""
+    try:
+        return {pair: float(packing_ds.attrs[f"measured_mu_eff_{pair}"]) for pair in PAIR_TYPES}
+    except KeyError:
+        return None
+
+
+def measured_mobilization(model: str, bonds, outer_radius, friction) -> np.ndarray:
+    """``xi_measured`` of every bond (module docstring): ``|f_t| / (mu_pair f_n)``.
+
+    ``friction``: ``pair_friction`` of the packing file (GA). A disk is large when its
+    outer radius exceeds the smallest one by more than 10% (the size ratio is 1.4).
+    """
+    if model == "cs":
+        return np.asarray(bonds.xi, dtype=float).copy()
+    if model != "ga" or friction is None:
+        return np.full(len(bonds), math.nan)
+    s = np.asarray(outer_radius, dtype=float)
+    large = s > 1.1 * s.min()
+    n_large = large[bonds.i].astype(int) + large[bonds.j].astype(int)
+    mu_pair = np.array([friction[pair] for pair in PAIR_TYPES])[n_large]
+    return np.abs(bonds.f_t) / (mu_pair * bonds.f_n)
+
+
 def _differ(a, b) -> bool:
     if a is None or b is None:
         return True
@@ -138,9 +194,12 @@ def contact_dataset(packing_ds, stability_ds, xi_split: float = 0.5, *,
     count = packing_ds.sizes["packing"]
     stored = np.asarray(stability_ds["rattler"].values).astype(bool)
 
-    counts = {name: np.full(count, -1, np.int32) for name in COUNTS}
-    z_pp = np.full(count, math.nan)
-    nu = np.full(count, math.nan)
+    extra_counts = ["n_low_measured", "n_high_measured"]
+    extra_counts += [f"n_{kind}_{r}" for r in RULE_COUNTS for kind in ("rattlers", "pp")]
+    counts = {name: np.full(count, -1, np.int32) for name in COUNTS + tuple(extra_counts)}
+    floats = {name: np.full(count, math.nan) for name in
+              ["z_pp", "nu"] + [f"z_pp_{r}" for r in RULE_COUNTS]}
+    friction = pair_friction(packing_ds)
     columns = {name: [] for name in PER_CONTACT}
     for k in range(count):
         state = io.packing_state(packing_ds, k)
@@ -152,19 +211,29 @@ def contact_dataset(packing_ds, stability_ds, xi_split: float = 0.5, *,
             raise ValueError(f"packing {k}: the rattlers of the stability dataset differ from "
                              f"those found now under rule {rule!r}")
         bonds = summary.bonds.select(summary.nonrattler_bonds)
+        xi_measured = measured_mobilization(model, bonds, state.outer_radius, friction)
         for name in COUNTS:
             if name not in ("n_low", "n_high"):
                 counts[name][k] = getattr(summary, name)
-        counts["n_low"][k] = int(np.sum(bonds.xi < xi_split))
-        counts["n_high"][k] = int(np.sum(bonds.xi >= xi_split))
-        z_pp[k] = summary.z_pp
-        nu[k] = summary.nu
+        for suffix, xi in (("", bonds.xi), ("_measured", xi_measured)):
+            counts[f"n_low{suffix}"][k] = int(np.sum(xi < xi_split))
+            counts[f"n_high{suffix}"][k] = int(np.sum(xi >= xi_split))
+        for r in RULE_COUNTS:
+            mask = getattr(summary, f"rattlers_{r}")
+            n_pp = int(np.sum(~(mask[summary.bonds.i] | mask[summary.bonds.j])))
+            n_kept = len(mask) - int(mask.sum())
+            counts[f"n_rattlers_{r}"][k] = len(mask) - n_kept
+            counts[f"n_pp_{r}"][k] = n_pp
+            floats[f"z_pp_{r}"][k] = 2.0 * n_pp / n_kept if n_kept else math.nan
+        floats["z_pp"][k] = summary.z_pp
+        floats["nu"][k] = summary.nu
         columns["contact_packing"].append(np.full(len(bonds), k, np.int32))
         columns["contact_i"].append(bonds.i.astype(np.int32))
         columns["contact_j"].append(bonds.j.astype(np.int32))
         columns["f_n"].append(bonds.f_n)
         columns["f_t"].append(bonds.f_t)
         columns["xi"].append(bonds.xi)
+        columns["xi_measured"].append(xi_measured)
         columns["n_asperity_contacts"].append(bonds.n_asperity_contacts.astype(np.int32))
         columns["sliding"].append(bonds.sliding.astype(np.int8))
 
@@ -178,12 +247,10 @@ def contact_dataset(packing_ds, stability_ds, xi_split: float = 0.5, *,
                                 dict(stable.attrs)),
         "phi": (("packing",), np.asarray(packing_ds["phi"].values, float), PER_PACKING["phi"]),
     }
-    for name in ("n_pp", "z_pp", "n_rattlers", "n_nonrattlers", "n_caa", "nu", "n_single",
-                 "n_double", "n_triple", "n_low", "n_high", "n_sliding"):
-        values = {"z_pp": z_pp, "nu": nu}.get(name)
-        if values is None:
-            values = counts[name]
-        data_vars[name] = (("packing",), values, PER_PACKING[name])
+    for name in PER_PACKING:
+        if name != "phi":
+            values = floats[name] if name in floats else counts[name]
+            data_vars[name] = (("packing",), values, PER_PACKING[name])
     for name, parts in columns.items():
         dtype = dtypes.get(name, np.float64)
         values = np.concatenate(parts).astype(dtype) if parts else np.zeros(0, dtype)
