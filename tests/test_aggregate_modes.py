@@ -110,3 +110,41 @@ def test_fig5_figures_render(vibrations, tmp_path, name):
         assert summary.startswith("slopes omega_max")
     with pytest.raises(ValueError, match="needs vibrations aggregates of model"):
         make_figure(name, [vibrations["frictionless"]], tmp_path / "x.pdf")
+
+
+def test_band_and_peak_summaries_of_a_hand_built_packing():
+    import xarray as xr
+
+    from fricjam.aggregate_modes import BAND_FRACTION, packing_summaries
+
+    omega = np.array([0.0, 0.01, 0.02, 0.5, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0,
+                      9.0, 10.0, 11.0, 12.0, 13.0, 14.0, 15.0, 16.0, 17.0])
+    m = len(omega)
+    rot = np.linspace(1.0, 0.0, m)
+    q = np.linspace(-0.5, 0.5, m)
+    ds = xr.Dataset({"mode_packing": ("mode", np.zeros(m, int)),
+                     "positive": ("mode", (omega > 0).astype(int)),
+                     "omega": ("mode", omega), "rotational": ("mode", rot),
+                     "translational": ("mode", 1 - rot),
+                     "participation_t": ("mode", np.full(m, 0.3)),
+                     "participation_r": ("mode", np.full(m, 0.1)), "q_opt": ("mode", q)})
+    out = packing_summaries(ds, 0, omega_dip=0.1, readings=("q_opt",))
+    assert BAND_FRACTION * (m - 1) == 2  # 20 positive modes: bands of 2
+    assert out["peak_rotational"] == pytest.approx(np.mean(rot[1:3]))
+    assert out["low_q_opt"] == pytest.approx(np.mean(q[1:3]))
+    assert out["high_q_opt"] == pytest.approx(np.mean(q[-2:]))
+    assert out["low_q_opt_rweighted"] == pytest.approx(np.sum(rot[1:3] * q[1:3])
+                                                       / np.sum(rot[1:3]))
+    assert out["high_participation_t"] == pytest.approx(0.3)
+
+
+def test_peak_errors_are_at_least_the_bin_resolution(vibrations):
+    ga = vibrations["ga"]
+    resolution = np.log10(EDGES[1] / EDGES[0]) / np.sqrt(12)
+    have = np.isfinite(ga["omega_max"].values)
+    assert have.any()
+    sem = ga["omega_max_log10_sem"].values[have]
+    # NaN where leaving one packing out loses the peak (no error estimate then)
+    assert np.all(np.isnan(sem) | (sem >= resolution * (1 - 1e-12)))
+    assert np.all(np.isnan(ga["omega_max_log10_sem"].values[~have]))
+    assert np.all(np.isfinite(ga["low_q_opt_mean"].values))

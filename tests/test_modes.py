@@ -55,6 +55,41 @@ def test_q_opt_of_co_and_counter_rotating_patterns():
     assert abs(q) < 0.1
 
 
+def test_q_opt_readings_on_a_ring():
+    """Six disks in a ring (z = 2 each), pure rotations: the readings' closed forms."""
+    n = 6
+    bonds_i, bonds_j = np.arange(n), (np.arange(n) + 1) % n
+    patterns = {"co": np.ones(n), "counter": np.array([1, -1, 1, -1, 1, -1.0])}
+    expected = {  # reading: (co-rotating, counter-rotating)
+        "q_opt": (0.5, -0.5), "q_opt_theta": (0.5, -0.5), "q_opt_asperity": (0.5, -0.5),
+        "q_opt_mean_field": (0.5, -0.5), "q_opt_literal": (1 / 6, -1 / 6),
+        "q_opt_global": (1 - 1 / n, -1 / n)}
+    assert set(expected) == set(md.Q_READINGS)
+    for k, name in enumerate(patterns):
+        v = np.zeros((3 * n, 1))
+        v[2::3, 0] = patterns[name]
+        out = md.mode_character(_unit(v), 3, bonds_i, bonds_j)
+        for reading, values in expected.items():
+            assert out[reading][0] == pytest.approx(values[k]), (reading, name)
+    # unequal disks: gears roll without slip, s_i theta_i = -s_k theta_k, so u = s theta
+    # counter-rotates exactly while the angles do not
+    radius = np.array([1.0, 1.4] * 3)
+    v = np.zeros((3 * n, 1))
+    v[2::3, 0] = patterns["counter"]
+    out = md.mode_character(_unit(v), 3, bonds_i, bonds_j, radius=radius)
+    assert out["q_opt"][0] == pytest.approx(-0.5)
+    assert out["q_opt_theta"][0] == pytest.approx(-1.4 / (1 + 1.4**2))
+    # weights: a double contact between co-rotating disks 0, 1 in a counter-rotating ring
+    u = np.array([1, 1, -1, 1, -1, 1.0])
+    v[2::3, 0] = u
+    weight = np.array([2, 1, 1, 1, 1, 1])
+    out = md.mode_character(_unit(v), 3, bonds_i, bonds_j, bond_weight=weight)
+    a, b = u[bonds_i], u[bonds_j]
+    assert out["q_opt_asperity"][0] == pytest.approx((weight * a * b).sum()
+                                                     / (weight * (a * a + b * b)).sum())
+    assert out["q_opt_asperity"][0] > out["q_opt"][0]
+
+
 def test_content_and_participation_of_hand_built_modes():
     n = 8
     localized = np.zeros((3 * n, 1))

@@ -24,6 +24,25 @@ geometric bin centres; ``omega_lower``, ``omega_upper``):
 - ``rotational_overlap_compression``, ``rotational_overlap_shear``: mean over packings of
   ``sum O_j`` over modes with ``R_j > 1/2``;
 - counts ``n_packings``, ``n_analysed``, ``n_response``.
+
+Per-packing summaries, as ``<name>_mean`` and ``<name>_sem`` (standard error over the
+analysed packings, ``std(ddof=1) / sqrt(n)``) per ``mu``:
+
+- ``peak_<c>`` for ``c`` in ``rotational``, ``participation_t``, ``participation_r``,
+  ``q_opt``: the mean of ``c`` over a packing's positive modes below ``omega_dip`` (NaN
+  without a peak);
+- ``low_<c>``, ``high_<c>`` for the mode character and every ``Q_opt`` reading
+  (``analysis.modes.Q_READINGS``): the mean over the lowest and the highest
+  ``BAND_FRACTION`` of a packing's positive modes; ``low_<q>_rweighted``,
+  ``high_<q>_rweighted``: the ``Q_opt`` readings averaged with weights ``R_j`` (modes with
+  little rotation, whose ``Q_opt`` rests on tiny components, count less);
+- ``otilde_peak_<kind>_sem``, ``rotational_overlap_<kind>_sem`` beside the means above.
+
+``omega_max_log10_sem``, ``dos_max_log10_sem``: standard errors of ``log10 omega_max`` and
+``log10 D(omega_max)``: the jackknife over analysed packings (the peak found on the mean
+``D`` without packing ``k``, ``sqrt((n-1)/n sum (x_k - mean x)**2)``) combined in quadrature
+with the bin width in ``log10`` over ``sqrt(12)`` (a peak located to one bin); NaN when
+some packing left out loses the peak.
 """
 
 from __future__ import annotations
@@ -38,8 +57,10 @@ import numpy as np
 PEAK_DIP = 0.5
 #: Smallest share of the modes a low-frequency peak holds.
 PEAK_MIN_FRACTION = 0.02
-CHARACTER = ("translational", "rotational", "participation_t", "participation_r", "q_opt")
+CONTENT = ("translational", "rotational", "participation_t", "participation_r")
 KINDS = ("compression", "shear")
+#: Share of a packing's positive modes in its low- and high-frequency bands.
+BAND_FRACTION = 0.1
 
 
 def frequency_edges(omega_min: float, omega_max: float, bins: int) -> np.ndarray:
@@ -103,6 +124,64 @@ def _by_mu(datasets, stage):
     return groups
 
 
+def _mean_sem(values) -> tuple[float, float]:
+    values = np.asarray(values, dtype=float)
+    values = values[np.isfinite(values)]
+    if len(values) == 0:
+        return math.nan, math.nan
+    sem = float(np.std(values, ddof=1) / math.sqrt(len(values))) if len(values) > 1 else math.nan
+    return float(np.mean(values)), sem
+
+
+def _weighted_mean(values, weights) -> float:
+    keep = np.isfinite(values) & np.isfinite(weights)
+    total = weights[keep].sum()
+    return float((values[keep] * weights[keep]).sum() / total) if total > 0 else math.nan
+
+
+def packing_summaries(ds, k: int, omega_dip: float, readings) -> dict[str, float]:
+    """Peak and band means of packing ``k`` of a modes dataset (module docstring)."""
+    sel = (np.asarray(ds["mode_packing"].values) == k) & (np.asarray(ds["positive"].values) == 1)
+    omega = np.asarray(ds["omega"].values)[sel]
+    order = np.argsort(omega, kind="stable")
+    values = {name: np.asarray(ds[name].values, float)[sel][order]
+              for name in CONTENT + tuple(readings) if name in ds.variables}
+    out = {}
+    peak = omega[order] < omega_dip
+    for name in ("rotational", "participation_t", "participation_r", "q_opt"):
+        out[f"peak_{name}"] = (float(np.nanmean(values[name][peak]))
+                               if peak.any() and np.isfinite(values[name][peak]).any()
+                               else math.nan)
+    size = max(1, int(round(BAND_FRACTION * len(omega))))
+    for band, part in (("low", slice(0, size)), ("high", slice(len(omega) - size, None))):
+        for name, v in values.items():
+            chunk = v[part]
+            out[f"{band}_{name}"] = (float(np.nanmean(chunk)) if np.isfinite(chunk).any()
+                                     else math.nan)
+            if name in readings:
+                out[f"{band}_{name}_rweighted"] = _weighted_mean(chunk,
+                                                                 values["rotational"][part])
+    return out
+
+
+def _peak_log10_sem(per_packing_dos, edges) -> dict[str, float]:
+    """Jackknife standard errors of ``log10 omega_max`` and ``log10 D(omega_max)`` combined
+    with the bin resolution (module docstring)."""
+    n = len(per_packing_dos)
+    resolution = float(np.mean(np.diff(np.log10(edges)))) / math.sqrt(12.0)
+    out = {"omega_max": math.nan, "dos_max": math.nan}
+    if n < 2:
+        return out
+    total = np.sum(per_packing_dos, axis=0)
+    peaks = [low_frequency_peak((total - d) / (n - 1), edges) for d in per_packing_dos]
+    for name in out:
+        x = np.log10([p[name] for p in peaks])
+        if np.all(np.isfinite(x)):
+            jackknife = math.sqrt((n - 1) / n * float(np.sum((x - x.mean()) ** 2)))
+            out[name] = math.hypot(jackknife, resolution)
+    return out
+
+
 def _mode_means(sums, counts):
     with np.errstate(invalid="ignore", divide="ignore"):
         return np.where(counts > 0, sums / np.maximum(counts, 1), np.nan)
@@ -114,7 +193,9 @@ def aggregate_modes(mode_datasets: Sequence, response_datasets: Sequence = (),
     import xarray as xr
 
     from . import __version__
-    from .analysis.modes import cumulative_overlap, density_of_states
+    from .analysis.modes import Q_READINGS, cumulative_overlap, density_of_states
+
+    character_names = CONTENT + tuple(Q_READINGS)
 
     modes = list(mode_datasets)
     responses = list(response_datasets)
@@ -136,20 +217,24 @@ def aggregate_modes(mode_datasets: Sequence, response_datasets: Sequence = (),
     centres = np.sqrt(edges[:-1] * edges[1:])
 
     dos = np.full((n_mu, n_bins), math.nan)
-    character = {name: np.full((n_mu, n_bins), math.nan) for name in CHARACTER}
+    character = {name: np.full((n_mu, n_bins), math.nan) for name in character_names}
     otilde = {kind: np.full((n_mu, n_bins), math.nan) for kind in KINDS}
     rot_overlap = {kind: np.full(n_mu, math.nan) for kind in KINDS}
     peak = {name: np.full(n_mu, math.nan) for name in
             ("omega_max", "dos_max", "omega_dip", "peak_fraction")}
     otilde_peak = {kind: np.full(n_mu, math.nan) for kind in KINDS}
+    otilde_peak_sem = {kind: np.full(n_mu, math.nan) for kind in KINDS}
+    rot_overlap_sem = {kind: np.full(n_mu, math.nan) for kind in KINDS}
     counts = {name: np.zeros(n_mu, np.int64) for name in
               ("n_packings", "n_analysed", "n_response", "n_out_of_range")}
     nonzero = np.full(n_mu, math.nan)
+    summaries: dict[str, np.ndarray] = {}  # name -> (n_mu, 2): mean, sem
+    log10_sem = {name: np.full(n_mu, math.nan) for name in ("omega_max", "dos_max")}
 
     for m, mu in enumerate(mus):
         per_packing_dos, n_modes = [], []
-        sums = {name: np.zeros(n_bins) for name in CHARACTER}
-        hits = {name: np.zeros(n_bins) for name in CHARACTER}
+        sums = {name: np.zeros(n_bins) for name in character_names}
+        hits = {name: np.zeros(n_bins) for name in character_names}
         for ds in mode_groups[mu]:
             counts["n_packings"][m] += ds.sizes["packing"]
             owner = np.asarray(ds["mode_packing"].values)
@@ -162,7 +247,9 @@ def aggregate_modes(mode_datasets: Sequence, response_datasets: Sequence = (),
                 per_packing_dos.append(density_of_states(omega[sel], edges))
                 n_modes.append(int(sel.sum()))
                 counts["n_out_of_range"][m] += int((sel & ~inside).sum())
-            for name in CHARACTER:
+            for name in character_names:
+                if name not in ds.variables:  # a modes file without this reading
+                    continue
                 values = np.asarray(ds[name].values)
                 use = inside & np.isfinite(values)
                 sums[name] += np.bincount(bin_of[use], values[use], minlength=n_bins)
@@ -173,11 +260,22 @@ def aggregate_modes(mode_datasets: Sequence, response_datasets: Sequence = (),
             nonzero[m] = float(np.mean(n_modes))
             for name, value in low_frequency_peak(dos[m], edges).items():
                 peak[name][m] = value
-        for name in CHARACTER:
+            if math.isfinite(peak["omega_max"][m]):
+                for name, value in _peak_log10_sem(per_packing_dos, edges).items():
+                    log10_sem[name][m] = value
+        rows = [packing_summaries(ds, k, peak["omega_dip"][m], Q_READINGS)
+                for ds in mode_groups[mu]
+                for k in np.flatnonzero(np.asarray(ds["analysed"].values) == 1)]
+        for name in sorted({key for row in rows for key in row}):
+            summaries.setdefault(name, np.full((n_mu, 2), math.nan))[m] = _mean_sem(
+                [row.get(name, math.nan) for row in rows])
+        for name in character_names:
             character[name][m] = _mode_means(sums[name], hits[name])
 
         curves = {kind: [] for kind in KINDS}
         rotational = {kind: [] for kind in KINDS}
+        dip_bin = (int(np.argmin(np.abs(edges[1:] - peak["omega_dip"][m])))
+                   if math.isfinite(peak["omega_dip"][m]) else None)
         for ds in response_groups.get(mu, []):
             owner = np.asarray(ds["mode_packing"].values)
             omega = np.asarray(ds["omega"].values)
@@ -192,10 +290,10 @@ def aggregate_modes(mode_datasets: Sequence, response_datasets: Sequence = (),
         for kind in KINDS:
             if curves[kind]:
                 otilde[kind][m] = np.nanmean(curves[kind], axis=0)
-                rot_overlap[kind][m] = float(np.nanmean(rotational[kind]))
-                if math.isfinite(peak["omega_dip"][m]):
-                    dip_bin = int(np.argmin(np.abs(edges[1:] - peak["omega_dip"][m])))
-                    otilde_peak[kind][m] = otilde[kind][m, dip_bin]
+                rot_overlap[kind][m], rot_overlap_sem[kind][m] = _mean_sem(rotational[kind])
+                if dip_bin is not None:
+                    otilde_peak[kind][m], otilde_peak_sem[kind][m] = _mean_sem(
+                        [curve[dip_bin] for curve in curves[kind]])
 
     mo = ("mu", "omega")
     unit = {"units": "1"}
@@ -206,7 +304,7 @@ def aggregate_modes(mode_datasets: Sequence, response_datasets: Sequence = (),
         "n_nonzero_modes": (("mu",), nonzero, {"long_name": "mean number of positive modes "
                                                             "per packing", **unit}),
     }
-    for name in CHARACTER:
+    for name in character_names:
         data_vars[name] = (mo, character[name], {"long_name": f"mean {name} of the positive "
                                                               "modes in the bin", **unit})
     for kind in KINDS:
@@ -219,6 +317,26 @@ def aggregate_modes(mode_datasets: Sequence, response_datasets: Sequence = (),
         data_vars[f"rotational_overlap_{kind}"] = (("mu",), rot_overlap[kind], {
             "long_name": f"share of the {kind} overlap on modes with R > 1/2, mean over "
                          "packings", **unit})
+        data_vars[f"otilde_peak_{kind}_sem"] = (("mu",), otilde_peak_sem[kind], {
+            "long_name": f"standard error over packings of otilde_peak_{kind}", **unit})
+        data_vars[f"rotational_overlap_{kind}_sem"] = (("mu",), rot_overlap_sem[kind], {
+            "long_name": f"standard error over packings of rotational_overlap_{kind}",
+            **unit})
+    for name, values in summaries.items():
+        band, _, what = name.partition("_")
+        where = {"peak": "below omega_dip (the low-frequency peak)",
+                 "low": f"in the lowest {BAND_FRACTION:g} of the positive modes",
+                 "high": f"in the highest {BAND_FRACTION:g} of the positive modes"}[band]
+        weighting = ", weighted by R" if what.endswith("_rweighted") else ""
+        text = f"{what.removesuffix('_rweighted')} of a packing's positive modes {where}{weighting}"
+        data_vars[f"{name}_mean"] = (("mu",), values[:, 0], {
+            "long_name": f"mean over packings of the mean {text}", **unit})
+        data_vars[f"{name}_sem"] = (("mu",), values[:, 1], {
+            "long_name": f"standard error over packings of the mean {text}", **unit})
+    for name, values in log10_sem.items():
+        data_vars[f"{name}_log10_sem"] = (("mu",), values, {
+            "long_name": f"standard error of log10 {name}: jackknife over packings and bin "
+                         "resolution in quadrature", **unit})
     data_vars["omega_max"] = (("mu",), peak["omega_max"], {
         "long_name": "frequency of the low-frequency peak of D(omega) (NaN: no peak)",
         "units": "1", "reduced_units": "eps^1/2 L-1"})
@@ -260,6 +378,7 @@ def aggregate_modes(mode_datasets: Sequence, response_datasets: Sequence = (),
                            f"seed={ds.attrs.get('seed', '')}" for ds in everything),
         "peak_dip": PEAK_DIP,
         "peak_min_fraction": PEAK_MIN_FRACTION,
+        "band_fraction": BAND_FRACTION,
         "history": f"{stamp}: fricjam.aggregate_modes.aggregate_modes "
                    f"({len(modes)} modes, {len(responses)} response inputs)",
     })

@@ -11,13 +11,16 @@ by the stability file's. Per packing: ``status``, ``mechanically_stable``, ``ana
 (int8), ``n_nonrattlers``, ``n_modes``, ``n_positive_modes``, ``asymmetry``. Flat ``mode``
 dimension, ordered by packing then ascending eigenvalue: ``mode_packing``, ``eigenvalue``,
 ``omega``, ``positive`` (int8), ``translational``, ``rotational``, ``participation_t``,
-``participation_r``, ``q_opt``; ``eigenvector(mode, coordinate)``, ``coordinate = dofs *
+``participation_r``, ``q_opt`` and its other readings (``analysis.modes.Q_READINGS``);
+``eigenvector(mode, coordinate)``, ``coordinate = dofs *
 particle + (x, y[, u = s theta])``, zero on rattlers.
 """
 
 from __future__ import annotations
 
 import numpy as np
+
+from .analysis.modes import Q_READINGS
 
 STAGE = "modes"
 
@@ -46,9 +49,9 @@ PER_MODE = {
     "participation_t": {"long_name": "participation ratio of the translations", "units": "1"},
     "participation_r": {"long_name": "participation ratio of the rotations (NaN "
                                      "frictionless)", "units": "1"},
-    "q_opt": {"long_name": "optical order parameter over contacting non-rattlers (NaN "
-                           "frictionless)", "units": "1"},
 }
+PER_MODE.update({name: {"long_name": f"optical order parameter: {text} (NaN frictionless)",
+                        "units": "1"} for name, text in Q_READINGS.items()})
 
 
 def mode_dataset(packing_ds, stability_ds, *, command: str | None = None, progress=None):
@@ -92,7 +95,7 @@ def mode_dataset(packing_ds, stability_ds, *, command: str | None = None, progre
             columns["omega"].append(modes.omega)
             columns["positive"].append(modes.positive.astype(np.int8))
             for name in ("translational", "rotational", "participation_t", "participation_r",
-                         "q_opt"):
+                         *Q_READINGS):
                 columns[name].append(getattr(modes, name))
             vectors.append(modes.full_vectors(n))
         if progress is not None:

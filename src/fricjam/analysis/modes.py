@@ -18,6 +18,26 @@ weights ``w_t,i = (m_j^{x,i})**2 + (m_j^{y,i})**2``, ``w_r,i = (m_j^{u,i})**2``:
 - optical order parameter over contacting non-rattler pairs ``<ik>``:
   ``Q_opt_j = sum m^{u,i} m^{u,k} / sum [(m^{u,i})**2 + (m^{u,k})**2]`` in ``[-1/2, 1/2]``.
 
+The paper prints ``Q_opt_j = sum_{i,k} m^{theta,i} m^{theta,k} / [N sum_i (m^{theta,i})**2]``
+(symbols garbled in the text) and quotes values near -1/2 and +1/2, which that literal
+formula cannot reach. ``Q_READINGS`` are the readings computed side by side, with ``u``
+the rotational components (the paper's coordinate ``(R + R^a) theta = s theta``), sums
+over contacting non-rattler pairs ``<ik>`` counted once, ``N'`` non-rattlers and ``Npp``
+such pairs:
+
+- ``q_opt`` (MODEL.md): ``sum u_i u_k / sum (u_i**2 + u_k**2)``; +1/2 for uniform
+  co-rotation, -1/2 when every contact counter-rotates (gears);
+- ``q_opt_theta``: the same with the angles ``theta_i = u_i / s_i``;
+- ``q_opt_asperity``: the same with every pair weighted by its asperity-level contacts;
+- ``q_opt_mean_field``: ``N' sum u_i u_k / (2 Npp sum_i u_i**2)``, the mean contact number
+  ``z = 2 Npp / N'`` in place of each disk's (equal to ``q_opt`` when all disks have ``z``
+  contacts) - the printed denominator with ``N`` read as ``z``;
+- ``q_opt_literal``: ``sum u_i u_k / (N' sum_i u_i**2)``, the printed formula with
+  ``N = N'``, bounded by ``z / 2N'`` in magnitude;
+- ``q_opt_global``: ``sum_{i != k} u_i u_k / (N' sum_i u_i**2)`` over all pairs of disks,
+  ``((sum u)**2 - sum u**2) / (N' sum u**2)`` in ``[-1/N', 1 - 1/N']``: global coherence,
+  which cannot be negative beyond ``-1/N'``.
+
 Frictionless disks have no rotations: ``R = 0`` and ``P_r``, ``Q_opt`` are NaN.
 """
 
@@ -29,6 +49,15 @@ import numpy as np
 
 #: Relative eigenvalue threshold of a positive mode (as in the stability stage).
 EIGEN_TOLERANCE = 1e-12
+#: Readings of the paper's optical order parameter (module docstring).
+Q_READINGS = {
+    "q_opt": "pair-normalized sum over contacting non-rattlers, u = s theta (MODEL.md)",
+    "q_opt_theta": "as q_opt with the angles theta = u / s",
+    "q_opt_asperity": "as q_opt with pairs weighted by their asperity-level contacts",
+    "q_opt_mean_field": "contact sum over z sum_i u_i^2, z = 2 Npp / N'",
+    "q_opt_literal": "contact sum over N' sum_i u_i^2 (the printed formula, N = N')",
+    "q_opt_global": "sum over all pairs of disks i != k over N' sum_i u_i^2",
+}
 
 
 def dofs_of(model: str) -> int:
@@ -40,13 +69,16 @@ def dofs_of(model: str) -> int:
     raise ValueError(f"model must be one of ('ga', 'cs', 'frictionless'), got {model!r}")
 
 
-def mode_character(vectors: np.ndarray, dofs: int, bond_i=None, bond_j=None) -> dict:
-    """Per-mode content, participation ratios and ``Q_opt`` (module docstring).
+def mode_character(vectors: np.ndarray, dofs: int, bond_i=None, bond_j=None, *,
+                   radius=None, bond_weight=None) -> dict:
+    """Per-mode content, participation ratios and the ``Q_opt`` readings (module docstring).
 
     ``vectors``: ``(dofs * M, K)`` unit eigenvectors in columns, rows ``dofs * p + (x, y[, u])``
     over ``M`` particles; ``bond_i``, ``bond_j``: particle indices ``0..M-1`` of contacting
-    pairs (used by ``Q_opt``). Returns arrays of shape ``(K,)``: ``translational``,
-    ``rotational``, ``participation_t``, ``participation_r``, ``q_opt``.
+    pairs (used by ``Q_opt``); ``radius``: outer radii ``(M,)`` (``q_opt_theta``; 1 when
+    None); ``bond_weight``: asperity-level contacts per pair (``q_opt_asperity``; 1 when
+    None). Returns arrays of shape ``(K,)``: ``translational``, ``rotational``,
+    ``participation_t``, ``participation_r`` and every ``Q_READINGS`` name.
     """
     vectors = np.asarray(vectors, dtype=float)
     m = vectors.shape[0] // dofs
@@ -55,20 +87,42 @@ def mode_character(vectors: np.ndarray, dofs: int, bond_i=None, bond_j=None) -> 
     translational = w_t.sum(axis=0)
     out = {"translational": translational,
            "participation_t": _participation(w_t)}
+    nan = np.full(vectors.shape[1], math.nan)
     if dofs == 2:
-        nan = np.full(vectors.shape[1], math.nan)
-        out.update(rotational=np.zeros(vectors.shape[1]), participation_r=nan, q_opt=nan.copy())
+        out.update(rotational=np.zeros(vectors.shape[1]), participation_r=nan)
+        out.update({name: nan.copy() for name in Q_READINGS})
         return out
     rot = comp[:, 2]
     out["rotational"] = 1.0 - translational
     out["participation_r"] = _participation(rot**2)
     if bond_i is None or len(bond_i) == 0:
-        out["q_opt"] = np.full(vectors.shape[1], math.nan)
-    else:
-        a, b = rot[np.asarray(bond_i)], rot[np.asarray(bond_j)]
-        with np.errstate(invalid="ignore", divide="ignore"):
-            out["q_opt"] = (a * b).sum(axis=0) / (a**2 + b**2).sum(axis=0)
+        out.update({name: nan.copy() for name in Q_READINGS})
+        return out
+    out.update(_q_readings(rot, np.asarray(bond_i), np.asarray(bond_j), radius, bond_weight))
     return out
+
+
+def _q_readings(rot, bond_i, bond_j, radius, bond_weight) -> dict:
+    """Every ``Q_READINGS`` of the rotational components ``rot`` ``(M, K)``."""
+    m = rot.shape[0]
+    weight = np.ones(len(bond_i)) if bond_weight is None else np.asarray(bond_weight, float)
+    theta = rot / (np.ones(m) if radius is None else np.asarray(radius, float))[:, None]
+
+    def pair_normalized(u, w):
+        a, b = u[bond_i], u[bond_j]
+        return (w[:, None] * a * b).sum(axis=0) / (w[:, None] * (a**2 + b**2)).sum(axis=0)
+
+    contact_sum = (rot[bond_i] * rot[bond_j]).sum(axis=0)
+    squares = (rot**2).sum(axis=0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return {
+            "q_opt": pair_normalized(rot, np.ones(len(bond_i))),
+            "q_opt_theta": pair_normalized(theta, np.ones(len(bond_i))),
+            "q_opt_asperity": pair_normalized(rot, weight),
+            "q_opt_mean_field": m * contact_sum / (2 * len(bond_i) * squares),
+            "q_opt_literal": contact_sum / (m * squares),
+            "q_opt_global": (rot.sum(axis=0) ** 2 - squares) / (m * squares),
+        }
 
 
 def _participation(w: np.ndarray) -> np.ndarray:
@@ -175,8 +229,11 @@ class ModeAnalysis:
             np.zeros(self.eigenvalues.size, bool)
         self.n_positive = int(self.positive.sum())
         self.omega = np.sqrt(np.clip(self.eigenvalues, 0.0, None))
-        for name, values in mode_character(self.vectors, dofs, self.bond_i,
-                                           self.bond_j).items():
+        radius = np.asarray(packing.outer_radius, dtype=float)[self.nonrattlers]
+        for name, values in mode_character(self.vectors, dofs, self.bond_i, self.bond_j,
+                                           radius=radius,
+                                           bond_weight=bonds.n_asperity_contacts[kept]
+                                           ).items():
             setattr(self, name, values)
         return self
 
