@@ -1,4 +1,4 @@
-# fricjam workflow: packings -> stability -> contacts -> aggregate -> figures.
+# fricjam workflow: packings -> stability -> contacts -> aggregate -> figures, claims.
 # Paths and CLI verbs: workflow/INTERFACES.md; configuration: config/README.md.
 from snakemake.utils import min_version, validate
 
@@ -21,6 +21,7 @@ include: "workflow/rules/modes.smk"
 include: "workflow/rules/aggregate.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/fig1.smk"
+include: "workflow/rules/claims.smk"
 include: "workflow/rules/stability_study.smk"
 include: "workflow/rules/speed_accuracy.smk"
 
@@ -28,4 +29,5 @@ include: "workflow/rules/speed_accuracy.smk"
 rule all:
     input:
         FIGURE_FILES,
+        CLAIMS_FILES,
     default_target: True

@@ -23,6 +23,8 @@ Verbs:
   and ga and the CSV curves of ``slide``.
 - ``speed-accuracy``: errors of protocol settings against a reference setting, and their
   chart (``fricjam.speed_accuracy``).
+- ``claims``: the paper's headline claims measured on a study's aggregate files, as a CSV
+  table (and an HTML one for the report), or a claims CSV as Markdown (``fricjam.claims``).
 
 Bad input (an invalid argument, an output directory that cannot be written, a file that is
 not a fricjam dataset) prints one line ``fricjam: error: <reason>`` to stderr and exits with
@@ -43,7 +45,7 @@ import tempfile
 import time
 
 VERBS = ("pack", "info", "slide", "validate", "contacts", "modes", "response", "aggregate",
-         "twins", "figure", "speed-accuracy")
+         "twins", "figure", "speed-accuracy", "claims")
 RESPONSE_OPTIONS = (
     ("dphi0", float, "compression of the reference state"),
     ("total", float, "total compression (in phi) and shear strain"),
@@ -265,7 +267,67 @@ def build_parser(verb: str | None = None) -> argparse.ArgumentParser:
     figure.set_defaults(func=_figure)
     _add_speed_accuracy_parser(verbs)
     _add_twins_parser(verbs, verb)
+    _add_claims_parser(verbs)
     return parser
+
+
+def _add_claims_parser(verbs) -> None:
+    claims = verbs.add_parser(
+        "claims", help="the paper's claims measured on aggregate files",
+        description="One row per checkable statement of the paper's headline results "
+                    "(MODEL.md): the measured value, its standard error, the packings and "
+                    "points used and a verdict (agrees, disagrees, not resolved; "
+                    "fricjam.claims). Or, with --markdown, print a claims CSV as a Markdown "
+                    "table.")
+    claims.add_argument("inputs", metavar="INPUT", nargs="*",
+                        help="aggregate files (fricjam aggregate, contacts and modes) and "
+                             "optionally the two Fig. 1 twin contacts files")
+    claims.add_argument("--main-N", type=_int, default=None,
+                        help="size of the main curves (figures.main_N; default: the largest "
+                             "N of the inputs)")
+    claims.add_argument("--study", default="",
+                        help="description of the study, written in every row")
+    claims.add_argument("-o", "--output", metavar="CSV", help="claims CSV file to write")
+    claims.add_argument("--html", metavar="HTML", help="also write the table as HTML")
+    claims.add_argument("--markdown", metavar="CSV",
+                        help="print this claims CSV as a Markdown table (no INPUT)")
+    claims.set_defaults(func=_claims)
+
+
+def _claims(args, argv) -> int:
+    from . import claims
+
+    if args.markdown is not None:
+        if args.inputs or args.output or args.html:
+            raise CLIError("argument --markdown: takes no INPUT, -o or --html")
+        if not os.path.isfile(args.markdown):
+            raise CLIError(f"argument --markdown: no such file: {args.markdown}")
+        try:
+            print(claims.to_markdown(claims.read_csv(args.markdown)), end="")
+        except ValueError as err:
+            raise CLIError(f"argument --markdown: {err}") from None
+        return 0
+    if not args.inputs:
+        raise CLIError("argument INPUT: give aggregate files (or --markdown CSV)")
+    if args.output is None:
+        raise CLIError("argument -o/--output: required with INPUT")
+    if args.main_N is not None and args.main_N < 2:
+        raise CLIError(f"argument --main-N: must be >= 2, got {args.main_N}")
+    datasets = [_read_dataset(path, "INPUT") for path in args.inputs]
+    outputs = [_check_output(args.output, "-o/--output")]
+    if args.html:
+        outputs.append(_check_output(args.html, "--html"))
+    from .io import write_text
+
+    try:
+        rows = claims.claim_rows(datasets, main_n=args.main_N, study=args.study)
+    except ValueError as err:
+        raise CLIError(f"argument INPUT: {err}") from None
+    for path, text in zip(outputs, (claims.to_csv(rows), claims.to_html(rows))):
+        write_text(path, text)
+    counts = ", ".join(f"{sum(r['verdict'] == v for r in rows)} {v}" for v in claims.VERDICTS)
+    _log(f"fricjam claims: wrote {' and '.join(outputs)}: {len(rows)} claims, {counts}")
+    return 0
 
 
 def _add_packings_and_stability(parser: argparse.ArgumentParser) -> None:

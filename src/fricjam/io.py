@@ -398,6 +398,16 @@ def atomic_write(path, write) -> None:
         pass
 
 
+def write_text(path, text: str) -> None:
+    """Write ``text`` to ``path`` atomically (``atomic_write``)."""
+
+    def write(tmp):
+        with open(tmp, "w") as handle:
+            handle.write(text)
+
+    atomic_write(path, write)
+
+
 def write_dataset(path, ds) -> None:
     """Write ``ds`` to ``path`` as netCDF-4, atomically (see ``atomic_write``)."""
     atomic_write(path, lambda tmp: ds.to_netcdf(tmp, engine=ENGINE, format="NETCDF4",

@@ -193,6 +193,23 @@ def response_options():
 
 
 FIGURE_FILES = [f"figs/{name}.pdf" for name in FIGURES + MODE_FIGURES]
+CLAIMS_FILES = ["results/claims.csv", "figs/claims.html"]
+
+
+def claims_inputs(wildcards):
+    """What `fricjam claims` reads: every aggregate file, the vibrations aggregates of GA at
+    figures.main_N and the Fig. 1 twins' contacts files."""
+    main_N = config["figures"]["main_N"]
+    modes = [modes_aggregate_file(*g) for g in GROUPS if g[0] == "ga" and g[1] == main_N]
+    fig1 = [fig1_file("contacts", model) for model in FIG1_MODELS]
+    return [aggregate_file(*g) for g in GROUPS] + modes + fig1
+
+
+def study_label():
+    """The study as the claims table names it: config file names, points and statistics."""
+    files = ", ".join(os.path.basename(f) for f in workflow.configfiles) or "config"
+    return (f"{files}: {len(POINTS)} points, {config['seeds']} seed(s) x "
+            f"{config['packings_per_seed']} packings per point")
 
 
 def protocol_options():
