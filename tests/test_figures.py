@@ -64,7 +64,7 @@ def datasets():
     return out
 
 
-@pytest.mark.parametrize("name", ["fig2", "fig3", "fig4"])
+@pytest.mark.parametrize("name", ["fig2", "fig3", "fig4", "fig3_measured"])
 def test_figure_renders_pdf(tmp_path, datasets, name):
     path = tmp_path / f"{name}.pdf"
     make_figure(name, datasets, path)
@@ -73,7 +73,7 @@ def test_figure_renders_pdf(tmp_path, datasets, name):
     assert [p.name for p in tmp_path.iterdir()] == [f"{name}.pdf"]  # no temporary left
 
 
-@pytest.mark.parametrize("name", ["fig2", "fig3", "fig4"])
+@pytest.mark.parametrize("name", ["fig2", "fig3", "fig4", "fig3_measured"])
 def test_figure_minimal_inputs(tmp_path, name):
     """One GA and one CS aggregate, no frictionless, mu values not among Fig. 3's."""
     ds = [aggregate_ds("ga", 6, 16, mus=[0.05, 0.5]), aggregate_ds("cs", 6, 0, mus=[0.05, 0.5])]
@@ -128,3 +128,28 @@ def test_figure_from_aggregate_stage(tmp_path):
     for name in ("fig2", "fig3", "fig4"):
         make_figure(name, loaded, tmp_path / f"{name}.pdf")
         assert (tmp_path / f"{name}.pdf").stat().st_size > 1000
+
+
+def test_fig2_draws_the_other_rattler_rule_where_the_aggregates_carry_it(tmp_path, datasets):
+    from fricjam.plots import Selection, fig2
+    from fricjam.plots.style import style_context
+
+    main = {m: Selection(datasets).main(m) for m in ("cs", "ga")}
+    assert fig2.other_rule(main["ga"]) == "paper"
+    with style_context():
+        fig = fig2.draw(Selection(datasets))
+    labels = [t.get_text() for ax in fig.axes if ax.get_legend() for t in
+              ax.get_legend().get_texts()]
+    assert sum("paper rattler rule" in text for text in labels) == 2  # GA and CS
+    without = [ds.drop_vars([v for v in ds.data_vars if "_paper" in v]) for ds in datasets]
+    with style_context():
+        fig = fig2.draw(Selection(without))
+    labels = [t.get_text() for ax in fig.axes if ax.get_legend() for t in
+              ax.get_legend().get_texts()]
+    assert not any("rattler rule" in text for text in labels)
+
+
+def test_fig3_measured_needs_the_measured_distribution(tmp_path, datasets):
+    old = [ds.drop_vars("A_xi_measured") for ds in datasets]
+    with pytest.raises(ValueError, match="A_xi_measured"):
+        make_figure("fig3_measured", old, tmp_path / "x.pdf")

@@ -27,7 +27,7 @@ SNAKEMAKE = str(_exe) if _exe.exists() else shutil.which("snakemake")
 pytestmark = pytest.mark.skipif(SNAKEMAKE is None, reason="snakemake is not installed")
 
 STAGE_RULES = {"pack", "validate", "contacts", "aggregate"}
-FIGURE_RULES = {"figure_fig2", "figure_fig3", "figure_fig4"}
+FIGURE_RULES = {"figure_fig2", "figure_fig3", "figure_fig4", "figure_fig3_measured"}
 MODE_RULES = {"modes", "aggregate_modes", "figure_fig5", "figure_fig5_cs"}
 FIG1_RULES = {"fig1_twins", "fig1_validate", "fig1_contacts", "fig1_slide", "figure_fig1"}
 
@@ -84,7 +84,7 @@ def test_shipped_configs_validate(tmp_path, configfile):
         return
     stats = dry_run(tmp_path, configfile)
     assert set(stats) == (STAGE_RULES | FIGURE_RULES | MODE_RULES | FIG1_RULES
-                          | {"response", "all"}), stats
+                          | {"response", "claims", "all"}), stats
     assert stats["pack"] == stats["validate"] == stats["contacts"]
 
 
@@ -336,10 +336,18 @@ def test_smoke_study_end_to_end(tmp_path):
                            timeout=900)
     output = result.stdout + result.stderr
     assert result.returncode == 0, output[-6000:]
-    for name in ("fig1", "fig2", "fig3", "fig4", "fig5", "fig5_cs"):
+    for name in ("fig1", "fig2", "fig3", "fig4", "fig5", "fig5_cs", "fig3_measured"):
         figure = tmp_path / "figs" / f"{name}.pdf"
         assert figure.exists() and figure.stat().st_size > 0, name
         assert figure.read_bytes().startswith(b"%PDF")
+    # the claims table of the smoke study: missing points are named, not guessed
+    from fricjam.claims import read_csv
+
+    rows = {r["claim"]: r for r in read_csv(tmp_path / "results" / "claims.csv")}
+    assert rows["phi_low_friction_ga"]["verdict"] == "not resolved"
+    assert rows["phi_low_friction_ga"]["note"] == "missing: ga N12 Na16 mu=0.001"
+    assert rows["fig1_isostatic_ga"]["verdict"] in ("agrees", "disagrees")
+    assert all(r["study"].startswith("smoke.yaml: 10 points") for r in rows.values())
     # every job left a log
     assert len(list((tmp_path / "logs" / "pack").rglob("*.log"))) == 10
     # a second run has nothing to do
@@ -350,3 +358,4 @@ def test_smoke_study_end_to_end(tmp_path):
     html = (tmp_path / "report.html").read_text()
     assert "Paper&#39;s claim" in html or "Paper's claim" in html
     assert "N = 12" in html  # figures.main_N of the smoke config, rendered by Jinja
+    assert "claims against this run" in html

@@ -53,7 +53,7 @@ RESPONSE_OPTIONS = (
     ("ftol", float, "relaxation tolerance, relative to the mean-energy force scale"),
     ("max_steps", int, "cap on the steps of one relaxation"),
 )
-FIGURES = ("fig1", "fig2", "fig3", "fig4", "fig5", "fig5_cs")
+FIGURES = ("fig1", "fig2", "fig3", "fig4", "fig5", "fig5_cs", "fig3_measured")
 SMOOTH_MODELS = ("frictionless", "cs")
 PAIRS = ("small-small", "small-large", "large-large")
 

@@ -9,7 +9,7 @@ import sys
 from snakemake.exceptions import WorkflowError
 
 MODELS = ("ga", "cs", "frictionless")
-FIGURES = ("fig1", "fig2", "fig3", "fig4")
+FIGURES = ("fig1", "fig2", "fig3", "fig4", "fig3_measured")
 MODE_FIGURES = ("fig5", "fig5_cs")
 
 
@@ -111,6 +111,8 @@ def figure_groups(name):
         groups = list(GROUPS)
     elif name == "fig3":  # A(xi) at the main size, frictional models
         groups = [g for g in GROUPS if g[0] in ("ga", "cs") and g[1] == main_N]
+    elif name == "fig3_measured":  # GA A(xi) against nominal and measured friction
+        groups = [g for g in GROUPS if g[0] == "ga" and g[1] == main_N]
     elif name == "fig4":  # isostaticity and contact classes: all GA, CS at main size
         groups = [g for g in GROUPS if g[0] == "ga" or (g[0] == "cs" and g[1] == main_N)]
     else:

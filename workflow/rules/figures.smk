@@ -41,6 +41,25 @@ rule figure_fig3:
         "fricjam figure fig3 {input} -o {output} > {log} 2>&1"
 
 
+rule figure_fig3_measured:
+    input:
+        figure_inputs("fig3_measured"),
+    output:
+        report(
+            "figs/fig3_measured.pdf",
+            caption="../report/fig3_measured.rst",
+            category="Fig. 3 (measured friction)",
+            labels={"figure": "3 measured", "shows": "GA A(xi) against the measured friction"},
+        ),
+    log:
+        "logs/figure/fig3_measured.log",
+    threads: 1
+    conda:
+        CONDA_ENV
+    shell:
+        "fricjam figure fig3_measured {input} -o {output} > {log} 2>&1"
+
+
 rule figure_fig4:
     input:
         figure_inputs("fig4"),

@@ -1,4 +1,5 @@
-"""Figures of the paper: 2, 3, 4 from aggregate datasets (``fricjam.aggregate``), 5 and
+"""Figures of the paper: 2, 3, 4 (and ``fig3_measured``, GA mobilization against the measured
+friction) from aggregate datasets (``fricjam.aggregate``), 5 and
 ``fig5_cs`` from vibrations aggregates (``fricjam.aggregate_modes``), 1 from packing and
 contacts datasets (``fig1``, see ``INPUT_STAGES``).
 
@@ -16,14 +17,15 @@ from __future__ import annotations
 import os
 from typing import Sequence
 
-FIGURES = ("fig1", "fig2", "fig3", "fig4", "fig5", "fig5_cs")
+FIGURES = ("fig1", "fig2", "fig3", "fig4", "fig5", "fig5_cs", "fig3_measured")
 #: Stages (the ``stage`` attribute) of the datasets each figure reads. Aggregate figures get
 #: a ``Selection``; the others get the datasets and the figure's keyword options.
 INPUT_STAGES = {"fig1": ("packing", "contacts"), "fig2": ("aggregate",),
-                "fig3": ("aggregate",), "fig4": ("aggregate",),
+                "fig3": ("aggregate",), "fig4": ("aggregate",), "fig3_measured": ("aggregate",),
                 "fig5": ("aggregate_modes",), "fig5_cs": ("aggregate_modes",)}
 #: Models each figure cannot do without.
-REQUIRED_MODELS = {"fig2": ("ga", "cs"), "fig3": ("ga", "cs"), "fig4": ("ga", "cs")}
+REQUIRED_MODELS = {"fig2": ("ga", "cs"), "fig3": ("ga", "cs"), "fig4": ("ga", "cs"),
+                   "fig3_measured": ("ga",)}
 #: Preferred asperity number of the main (largest N) GA curves (paper: N = 48, Na = 16).
 MAIN_NA = 16
 

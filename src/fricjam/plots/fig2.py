@@ -6,12 +6,32 @@ the Fig. 4 caption, GA filled, CS open; the main curves are repeated there for r
 one legend of those markers right of the panels). Bottom: ``<z_pp>``
 the same way, with a lower-left inset of the other (N, Na) and an upper-right inset of the
 rattler fraction ``Nr/N`` of the main curves. The frictionless aggregate (mu = 0) is a black
-dotted line (the mu -> 0 limit), with its standard error as a grey band.
+dotted line (the mu -> 0 limit), with its standard error as a grey band. The main ``<z_pp>``
+and ``Nr/N`` curves are drawn a second time, thin with open markers, under the other
+rattler rule (``other_rule``: the paper's literal rule when the study counts constraints),
+where the aggregates carry it.
 """
 
 from __future__ import annotations
 
 from . import style
+
+
+def other_rule(ds) -> str:
+    """The rattler rule the main curves do not use."""
+    return "paper" if str(ds.attrs.get("rattler_rule", "constraints")) == "constraints" \
+        else "constraints"
+
+
+def _other_rule_curves(ax, main, name, label=True):
+    """``name`` of the main curves under ``other_rule``, thin with open markers."""
+    for model in ("cs", "ga"):
+        ds = main[model]
+        rule = other_rule(ds)
+        if f"{name}_{rule}_mean" in ds:
+            text = f"{style.size_label(ds)}, {rule} rattler rule" if label else None
+            style.errorbar(ax, ds, f"{name}_{rule}", label=text, fill=False, linewidth=0.7,
+                           alpha=0.8)
 
 
 def _main_curves(ax, selection, name, main):
@@ -55,6 +75,8 @@ def draw(selection):
     size_inset = _size_inset(top, selection, "phi", main, [0.2, 0.08, 0.4, 0.4])
 
     _main_curves(bottom, selection, "z_pp", main)
+    _other_rule_curves(bottom, main, "z_pp")
+    bottom.legend(loc="lower left", bbox_to_anchor=(1.0, 0.0), fontsize=6)
     style.log_mu_axis(bottom)
     bottom.set_ylabel(style.SYMBOLS["z_pp"])
     _size_inset(bottom, selection, "z_pp", main, [0.2, 0.08, 0.4, 0.4])
@@ -62,6 +84,7 @@ def draw(selection):
     sub = style.inset(bottom, [0.62, 0.58, 0.35, 0.38])
     for model in ("cs", "ga"):
         style.errorbar(sub, main[model], "rattler_fraction", markersize=3, linewidth=0.8)
+    _other_rule_curves(sub, main, "rattler_fraction", label=False)
     fl = selection.frictionless(int(main["ga"].attrs["N"]))
     if fl is not None:
         style.reference_line(sub, fl, "rattler_fraction", label=None, band=False)

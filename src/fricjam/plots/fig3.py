@@ -24,17 +24,18 @@ def select_mu(mu_values, targets=TARGET_MU, rtol=1e-6):
     return chosen
 
 
-def _panel(ax, ds, title):
+def _panel(ax, ds, title, variable="A_xi", count="n_xi_contacts"):
+    """``variable`` (an ``A(xi)`` of the aggregate) against ``xi``, one curve per chosen mu."""
     model = str(ds.attrs["model"])
     mus = select_mu(ds["mu"].values)
     colors = _colors(len(mus))
     xi = np.concatenate([[0.0], np.asarray(ds["xi"].values, dtype=float)])
     drawn = 0
     for mu, color in zip(mus, colors):
-        a = np.asarray(ds["A_xi"].sel(mu=mu).values, dtype=float)
+        a = np.asarray(ds[variable].sel(mu=mu).values, dtype=float)
         if not np.all(np.isfinite(a)):
             continue
-        n = int(ds["n_xi_contacts"].sel(mu=mu)) if "n_xi_contacts" in ds else None
+        n = int(ds[count].sel(mu=mu)) if count in ds else None
         symbol = r"\mu_{\rm eff}" if model == "ga" else r"\mu"
         label = rf"${symbol}={mu:g}$" + (f" ({n})" if n is not None else "")
         ax.plot(xi, np.concatenate([[0.0], a]), color=color,
