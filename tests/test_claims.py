@@ -249,7 +249,7 @@ def test_cli_writes_the_table_and_prints_markdown(tmp_path):
         paths.append(str(path))
     out, html = tmp_path / "claims.csv", tmp_path / "claims.html"
     run = [sys.executable, "-m", "fricjam", "claims"]
-    result = subprocess.run(run + paths + ["--study", "t", "-o", str(out), "--html",
+    result = subprocess.run(run + paths + ["--study", "t", "-o", str(out), "--html-output",
                                            str(html)], capture_output=True, text=True)
     assert result.returncode == 0, result.stderr
     assert out.read_text().startswith(",".join(claims.COLUMNS))

@@ -288,7 +288,7 @@ def _add_claims_parser(verbs) -> None:
     claims.add_argument("--study", default="",
                         help="description of the study, written in every row")
     claims.add_argument("-o", "--output", metavar="CSV", help="claims CSV file to write")
-    claims.add_argument("--html", metavar="HTML", help="also write the table as HTML")
+    claims.add_argument("--html-output", metavar="HTML", help="also write the table as HTML")
     claims.add_argument("--markdown", metavar="CSV",
                         help="print this claims CSV as a Markdown table (no INPUT)")
     claims.set_defaults(func=_claims)
@@ -298,8 +298,8 @@ def _claims(args, argv) -> int:
     from . import claims
 
     if args.markdown is not None:
-        if args.inputs or args.output or args.html:
-            raise CLIError("argument --markdown: takes no INPUT, -o or --html")
+        if args.inputs or args.output or args.html_output:
+            raise CLIError("argument --markdown: takes no INPUT, -o or --html-output")
         if not os.path.isfile(args.markdown):
             raise CLIError(f"argument --markdown: no such file: {args.markdown}")
         try:
@@ -315,8 +315,8 @@ def _claims(args, argv) -> int:
         raise CLIError(f"argument --main-N: must be >= 2, got {args.main_N}")
     datasets = [_read_dataset(path, "INPUT") for path in args.inputs]
     outputs = [_check_output(args.output, "-o/--output")]
-    if args.html:
-        outputs.append(_check_output(args.html, "--html"))
+    if args.html_output:
+        outputs.append(_check_output(args.html_output, "--html-output"))
     from .io import write_text
 
     try:

@@ -23,4 +23,4 @@ rule claims:
         CONDA_ENV
     shell:
         "fricjam claims {input} --main-N {params.main_N} --study {params.study:q}"
-        " -o {output.csv} --html {output.html} > {log} 2>&1"
+        " -o {output.csv} --html-output {output.html} > {log} 2>&1"
