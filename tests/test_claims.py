@@ -207,6 +207,12 @@ def test_mode_claims():
     everywhere = vibrations(peaks=(True,) * 5)
     row = rows_by_claim([aggregate("ga"), aggregate("cs"), everywhere])["peak_disappears"]
     assert row["verdict"] == "disagrees"
+    # a study above mu* only, or below it only, cannot place the disappearance
+    for peaks, mus in (((False, False), np.array([1.0, 10.0])),
+                       ((True, True), np.array([1e-3, 0.1]))):
+        row = rows_by_claim([aggregate("ga"), aggregate("cs"),
+                             vibrations(peaks=peaks, mus=mus)])["peak_disappears"]
+        assert row["verdict"] == "not resolved" and row["note"].startswith("missing: ")
 
 
 def test_fig1_rows_from_twin_contacts_files():
@@ -255,6 +261,11 @@ def test_cli_writes_the_table_and_prints_markdown(tmp_path):
     assert out.read_text().startswith(",".join(claims.COLUMNS))
     result = subprocess.run(run + ["--markdown", str(out)], capture_output=True, text=True)
     assert result.returncode == 0 and result.stdout.startswith("Study: t.")
+    result = subprocess.run(run + ["--markdown", str(out), "--select", "hyperstatic"],
+                            capture_output=True, text=True)
+    table = [line for line in result.stdout.splitlines() if line.startswith("| `")]
+    assert len(table) == 4 and all("hyperstatic" in line for line in table)
+    assert "4 " in result.stdout.splitlines()[0]  # the counts are of the rows shown
     result = subprocess.run(run + ["--markdown", str(tmp_path / "none.csv")],
                             capture_output=True, text=True)
     assert result.returncode == 2

@@ -219,18 +219,20 @@ def difference(a: Measure, b: Measure) -> Measure:
                    _merge(a.points, b.points))
 
 
+def quotient(a: Measure, b: Measure) -> Measure:
+    """``a / b`` with independent errors; packings of both (of the larger when the two rest
+    on the same points, as the shares of one curve's rise do)."""
+    ratio = a.value / b.value
+    sem = abs(ratio) * math.hypot(a.sem / a.value, b.sem / b.value)
+    shared = set(a.points) & set(b.points)
+    n = max(a.n_packings, b.n_packings) if shared else a.n_packings + b.n_packings
+    return Measure(ratio, sem, n, _merge(a.points, b.points))
+
+
 def relative_excess(a: Measure, b: Measure) -> Measure:
     """``a / b - 1`` with independent errors."""
-    ratio = a.value / b.value
-    sem = abs(ratio) * math.hypot(a.sem / a.value, b.sem / b.value)
-    return Measure(ratio - 1.0, sem, a.n_packings + b.n_packings, _merge(a.points, b.points))
-
-
-def quotient(a: Measure, b: Measure) -> Measure:
-    """``a / b`` with independent errors."""
-    ratio = a.value / b.value
-    sem = abs(ratio) * math.hypot(a.sem / a.value, b.sem / b.value)
-    return Measure(ratio, sem, max(a.n_packings, b.n_packings), _merge(a.points, b.points))
+    q = quotient(a, b)
+    return Measure(q.value - 1.0, q.sem, q.n_packings, q.points)
 
 
 def _merge(*lists) -> list[str]:
@@ -332,20 +334,24 @@ def slope(ds, name: str) -> Measure:
 def peak_disappears(ds) -> Measure:
     """``log10`` of the friction where the low-frequency peak disappears: the geometric
     midpoint between the largest ``mu`` with a peak below the smallest without one, with
-    the bracket's width over ``sqrt(12)`` as standard error."""
+    the bracket's width over ``sqrt(12)`` as standard error; ``inf`` when there is still a
+    peak at a largest ``mu`` more than half a decade above ``mu*``."""
     mus = np.asarray(ds["mu"].values, dtype=float)
     has = np.isfinite(np.asarray(ds["omega_max"].values, dtype=float))
     keep = mus > 0
     mus, has = mus[keep], has[keep]
     points = [point_label(ds) + " mu=" + ",".join(f"{m:g}" for m in mus)]
     n = int(np.sum(np.asarray(ds["n_analysed"].values)[keep]))
-    if has.all() or not has.any() or not has[0]:
-        # a peak everywhere (or nowhere, or not at the lowest mu): no disappearance to place
-        value = math.inf if has.all() else -math.inf
-        return Measure(value, math.nan, n, points)
+    if not has.any():
+        raise Missing(f"a low-frequency peak at some mu_eff of {point_label(ds)}")
+    if has.all():  # still a peak at the largest mu: beyond the tolerance, or undecided
+        if math.log10(mus[-1]) > LOG_MU_STAR + 0.5:
+            return Measure(math.inf, math.nan, n, points)
+        raise Missing(f"a mu_eff without a low-frequency peak at {point_label(ds)}")
     last = int(np.flatnonzero(has)[-1])
-    if last + 1 >= len(mus) or has[last + 1:].any():
-        return Measure(math.nan, math.nan, n, points)
+    if not has[:last + 1].all():
+        raise Missing(f"peaks at every mu_eff up to the last one with a peak at "
+                      f"{point_label(ds)}")
     lo, hi = math.log10(mus[last]), math.log10(mus[last + 1])
     return Measure(0.5 * (lo + hi), (hi - lo) / math.sqrt(12.0), n, points)
 

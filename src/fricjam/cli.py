@@ -291,6 +291,9 @@ def _add_claims_parser(verbs) -> None:
     claims.add_argument("--html-output", metavar="HTML", help="also write the table as HTML")
     claims.add_argument("--markdown", metavar="CSV",
                         help="print this claims CSV as a Markdown table (no INPUT)")
+    claims.add_argument("--select", metavar="TEXT", action="append", default=[],
+                        help="with --markdown: only the claims whose name contains TEXT "
+                             "(repeat for several)")
     claims.set_defaults(func=_claims)
 
 
@@ -303,10 +306,17 @@ def _claims(args, argv) -> int:
         if not os.path.isfile(args.markdown):
             raise CLIError(f"argument --markdown: no such file: {args.markdown}")
         try:
-            print(claims.to_markdown(claims.read_csv(args.markdown)), end="")
+            rows = claims.read_csv(args.markdown)
         except ValueError as err:
             raise CLIError(f"argument --markdown: {err}") from None
+        if args.select:
+            rows = [r for r in rows if any(text in r["claim"] for text in args.select)]
+            if not rows:
+                raise CLIError(f"argument --select: no claim contains {' or '.join(args.select)}")
+        print(claims.to_markdown(rows), end="")
         return 0
+    if args.select:
+        raise CLIError("argument --select: only with --markdown")
     if not args.inputs:
         raise CLIError("argument INPUT: give aggregate files (or --markdown CSV)")
     if args.output is None:
