@@ -560,11 +560,11 @@ def _mode_claims(study: Study) -> list[Claim]:
                                  at(ga(), "low_participation_t", mu))))
     from .analysis.modes import Q_READINGS
 
-    for reading, text in Q_READINGS.items():
+    for reading in Q_READINGS:  # the readings are defined in analysis.modes
         for weight, how in (("", "mean"), ("_rweighted", "R-weighted mean")):
             for b, target in (("low", -0.5), ("high", 0.5)):
                 add(Claim(f"{reading}{weight}_{b}_frequency", high,
-                          f"GA at mu_eff = {mu:g}: {how} of {reading} ({text}) over the "
+                          f"GA at mu_eff = {mu:g}: {how} of {reading} over the "
                           f"{b}est {band} of the modes is {target:+g} +- 0.05", "value",
                           target, lambda r=reading, w=weight, b=b:
                           at(ga(), f"{b}_{r}{w}", mu), 0.05))
