@@ -239,6 +239,10 @@ def test_csv_roundtrip_markdown_and_html(tmp_path):
     text = claims.to_markdown(back)
     assert text.startswith("Study: constructed. ")
     assert f"| `{rows[0]['claim']}` |" in text
+    # every table line has the six columns: no '|' or HTML tag of a statement breaks it
+    table = [line for line in text.splitlines() if line.startswith("| `")]
+    assert all(line.replace("\\|", "").count("|") == 7 for line in table)
+    assert "&lt;nu&gt;" in text and "<nu>" not in text
     assert "<table>" in claims.to_html(back)
     bad = tmp_path / "bad.csv"
     bad.write_text("a,b\n1,2\n")

@@ -131,8 +131,8 @@ class Claim:
         result = verdict(self.kind, m.value, m.sem, self.target, self.tolerance, resolution)
         if not note and result == "not resolved":
             note = ("no standard error (fewer than two packings)"
-                    if not math.isfinite(m.sem) else "error bars wider than the paper's "
-                    "precision" if self.kind == "value" else "bound inside the error bars")
+                    if not math.isfinite(m.sem) else "2 standard errors exceed the "
+                    "resolution" if self.kind == "value" else "bound inside the error bars")
         return {"claim": self.claim, "paper": self.paper, "statement": self.statement,
                 "target": self.target, "tolerance": self.tolerance, "measured": m.value,
                 "sem": m.sem, "n_packings": m.n_packings, "points": "; ".join(m.points),
@@ -644,9 +644,14 @@ def to_markdown(rows: Sequence[dict]) -> str:
              "| claim | statement tested | measured | packings | verdict | note |",
              "|---|---|---|---|---|---|"]
     for r in rows:
-        lines.append(f"| `{r['claim']}` | {r['statement']} | {_measured(r)} | "
-                     f"{r['n_packings']} | {r['verdict']} | {r['note']} |")
+        lines.append(f"| `{r['claim']}` | {_cell(r['statement'])} | {_measured(r)} | "
+                     f"{r['n_packings']} | {r['verdict']} | {_cell(r['note'])} |")
     return "\n".join(lines) + "\n"
+
+
+def _cell(text: str) -> str:
+    """``text`` safe in a Markdown table cell: no column breaks, no HTML tags."""
+    return text.replace("|", "\\|").replace("<", "&lt;").replace(">", "&gt;")
 
 
 def to_html(rows: Sequence[dict]) -> str:
