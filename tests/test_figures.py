@@ -23,8 +23,17 @@ def aggregate_ds(model, n, na, mus=MUS, xi_bins=10, seed=0):
         "p_single": 0.5 * (1 - t), "p_double": 0.5 + 0.5 * t, "p_triple": np.zeros(m),
         "p_low": 0.1 + 0.8 * t, "p_high": 0.9 - 0.8 * t,
     }
+    values.update({
+        "z_pp_constraints": values["z_pp"], "z_pp_paper": values["z_pp"] + 0.2 * t,
+        "rattler_fraction_constraints": values["rattler_fraction"],
+        "rattler_fraction_paper": values["rattler_fraction"] + 0.1 * t,
+        "single_per_particle": 4 * values["p_single"], "double_per_particle":
+        4 * values["p_double"], "p_low_measured": 0.1 + 0.5 * t,
+        "p_high_measured": 0.9 - 0.5 * t, "p_xi_top": 0.4 * (1 - t),
+        "p_xi_top_measured": 0.4 * (1 - t), "p_xi_next": np.full(m, 0.02),
+        "p_xi_next_measured": np.full(m, 0.02)})
     if model == "frictionless":
-        for q in ("p_low", "p_high"):
+        for q in ("p_low", "p_high", "p_low_measured", "p_high_measured"):
             values[q] = np.full(m, np.nan)
     data = {}
     for q in QUANTITIES:
@@ -38,9 +47,11 @@ def aggregate_ds(model, n, na, mus=MUS, xi_bins=10, seed=0):
                       for ti in t])
         a[:, -1] = 1.0
     data["A_xi"] = (("mu", "xi"), a)
+    data["A_xi_measured"] = (("mu", "xi"), a ** 1.5)
     data["n_packings"] = ("mu", np.full(m, 10))
     data["n_included"] = ("mu", np.full(m, 9))
     data["n_xi_contacts"] = ("mu", np.full(m, 150))
+    data["n_xi_measured_contacts"] = ("mu", np.full(m, 150))
     return xr.Dataset(data, coords={"mu": mus, "xi": edges},
                       attrs={"model": model, "N": n, "Na": na, "xi_split": 0.5})
 
@@ -53,7 +64,7 @@ def datasets():
     return out
 
 
-@pytest.mark.parametrize("name", ["fig2", "fig3", "fig4"])
+@pytest.mark.parametrize("name", ["fig2", "fig3", "fig4", "fig3_measured"])
 def test_figure_renders_pdf(tmp_path, datasets, name):
     path = tmp_path / f"{name}.pdf"
     make_figure(name, datasets, path)
@@ -62,7 +73,7 @@ def test_figure_renders_pdf(tmp_path, datasets, name):
     assert [p.name for p in tmp_path.iterdir()] == [f"{name}.pdf"]  # no temporary left
 
 
-@pytest.mark.parametrize("name", ["fig2", "fig3", "fig4"])
+@pytest.mark.parametrize("name", ["fig2", "fig3", "fig4", "fig3_measured"])
 def test_figure_minimal_inputs(tmp_path, name):
     """One GA and one CS aggregate, no frictionless, mu values not among Fig. 3's."""
     ds = [aggregate_ds("ga", 6, 16, mus=[0.05, 0.5]), aggregate_ds("cs", 6, 0, mus=[0.05, 0.5])]
@@ -117,3 +128,28 @@ def test_figure_from_aggregate_stage(tmp_path):
     for name in ("fig2", "fig3", "fig4"):
         make_figure(name, loaded, tmp_path / f"{name}.pdf")
         assert (tmp_path / f"{name}.pdf").stat().st_size > 1000
+
+
+def test_fig2_draws_the_other_rattler_rule_where_the_aggregates_carry_it(tmp_path, datasets):
+    from fricjam.plots import Selection, fig2
+    from fricjam.plots.style import style_context
+
+    main = {m: Selection(datasets).main(m) for m in ("cs", "ga")}
+    assert fig2.other_rule(main["ga"]) == "paper"
+    with style_context():
+        fig = fig2.draw(Selection(datasets))
+    labels = [t.get_text() for ax in fig.axes if ax.get_legend() for t in
+              ax.get_legend().get_texts()]
+    assert sum("paper rattler rule" in text for text in labels) == 2  # GA and CS
+    without = [ds.drop_vars([v for v in ds.data_vars if "_paper" in v]) for ds in datasets]
+    with style_context():
+        fig = fig2.draw(Selection(without))
+    labels = [t.get_text() for ax in fig.axes if ax.get_legend() for t in
+              ax.get_legend().get_texts()]
+    assert not any("rattler rule" in text for text in labels)
+
+
+def test_fig3_measured_needs_the_measured_distribution(tmp_path, datasets):
+    old = [ds.drop_vars("A_xi_measured") for ds in datasets]
+    with pytest.raises(ValueError, match="A_xi_measured"):
+        make_figure("fig3_measured", old, tmp_path / "x.pdf")
