@@ -13,7 +13,11 @@ stable shares within 1%. Packings run in a process pool, one thread each. Append
 (machine, date, commit) to benchmarks/results/equivalence.md.
 
     python benchmarks/equivalence.py --packings 256 --workers 2
+    python benchmarks/equivalence.py --points ga:0.1 --first 256 --packings 256  # replicate
     python benchmarks/equivalence.py --points ga:0.1 --packings 16 --no-record
+
+Per-packing rows also go to benchmarks/results/equivalence_rows.csv (with the commit), so
+that replicates can be pooled later.
 """
 
 import argparse
@@ -27,6 +31,7 @@ import numpy as np
 from pack_speed import machine  # noqa: E402  (same folder)
 
 RESULTS = Path(__file__).parent / "results" / "equivalence.md"
+ROWS = Path(__file__).parent / "results" / "equivalence_rows.csv"
 # the engine before the asperity-level neighbour list, and the current default
 ARMS = {"windowed (previous)": {"asperity_skin": 0.0}, "listed (default)": {}}
 POINTS = ("ga:0.1", "ga:1", "frictionless:0")
@@ -41,9 +46,9 @@ def one(job):
     from fricjam.protocol import QuenchParameters, quench
     from fricjam.stability import validate_packings
 
-    arm, overrides, model, n, mu, na, count, k = job
+    arm, overrides, model, n, mu, na, k = job
     set_threads(1)
-    stream = np.random.SeedSequence(0).spawn(count)[k]
+    stream = np.random.SeedSequence(0).spawn(k + 1)[k]  # packing k of seed 0, any count
     params = QuenchParameters(**overrides)
     start = time.process_time()
     packing = quench(model, n, mu, na, np.random.default_rng(stream), params)
@@ -52,7 +57,7 @@ def one(job):
                                params=params)
     stable = validate_packings(dataset)["mechanically_stable"].values[0]
     summary = ContactSummary().compute(model, io.packing_state(dataset, 0))
-    return {"arm": arm, "k": k, "status": packing.status, "phi": packing.phi,
+    return {"arm": arm, "model": model, "mu": mu, "k": k, "status": packing.status, "phi": packing.phi,
             "z_pp": summary.z_pp, "nu": summary.nu,
             "rattler_share": summary.n_rattlers / summary.n_particles,
             "stable": bool(stable), "cpu": cpu}
@@ -88,6 +93,21 @@ def compare(rows_a, rows_b):
     return out, ks, (stable_a, stable_b), passed
 
 
+def _append_rows(results):
+    import csv
+
+    from pack_speed import commit
+
+    fields = ["commit"] + list(results[0])
+    new = not ROWS.exists()
+    with ROWS.open("a", newline="") as out:
+        writer = csv.DictWriter(out, fields)
+        if new:
+            writer.writeheader()
+        for row in results:
+            writer.writerow({"commit": commit(), **row})
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--points", nargs="+", default=list(POINTS),
@@ -95,6 +115,8 @@ def main():
     parser.add_argument("--N", type=int, default=48)
     parser.add_argument("--Na", type=int, default=16)
     parser.add_argument("--packings", type=int, default=256, help="packings per arm")
+    parser.add_argument("--first", type=int, default=0,
+                        help="first packing index (an independent replicate: --first 256)")
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--no-record", action="store_true")
     args = parser.parse_args()
@@ -104,8 +126,9 @@ def main():
         model, mu = point.split(":")
         mu = float(mu) if model != "frictionless" else 1.0
         na = args.Na if model == "ga" else 0
-        jobs = [(arm, overrides, model, args.N, mu, na, args.packings, k)
-                for k in range(args.packings) for arm, overrides in ARMS.items()]
+        packings = range(args.first, args.first + args.packings)
+        jobs = [(arm, overrides, model, args.N, mu, na, k)
+                for k in packings for arm, overrides in ARMS.items()]
         wall = time.perf_counter()
         with ProcessPoolExecutor(args.workers) as pool:
             results = list(pool.map(one, jobs, chunksize=4))
@@ -115,8 +138,10 @@ def main():
         out, ks, stable, passed = compare(rows[names[0]], rows[names[1]])
         same = sum(1 for a, b in zip(rows[names[0]], rows[names[1]]) if a["phi"] == b["phi"])
         label = f"{model} N = {args.N}" + (f", Na = {na}, mu_eff = {mu:g}" if na else "")
-        lines += [f"### {label}: {args.packings} packings per arm, {wall:.0f} s wall on "
-                  f"{args.workers} workers", "",
+        if not args.no_record:
+            _append_rows(results)
+        lines += [f"### {label}: packings {packings.start}..{packings.stop - 1} per arm, "
+                  f"{wall:.0f} s wall on {args.workers} workers", "",
                   "| quantity | " + " | ".join(names) + " | difference / combined sem |",
                   "|---|---|---|---|"]
         for name in METRICS:

@@ -7,6 +7,10 @@ commit, to benchmarks/results/pack_speed.md.
 
     python benchmarks/pack_speed.py                 # the full table (tens of minutes)
     python benchmarks/pack_speed.py --packings 1 --sizes 6 24 --mus 0.1 1
+    python benchmarks/pack_speed.py --models ga --sizes 48 --asperity-skins 0.1 0.3 0
+
+GA runs once per engine (``--asperity-skins``): the asperity-level neighbour list and the
+window search it replaced, in the same run, so that their ratio is measured.
 """
 
 import argparse
@@ -29,78 +33,116 @@ from fricjam.protocol import QuenchParameters, initial_state, make_particles, qu
 RESULTS = Path(__file__).parent / "results" / "pack_speed.md"
 
 
-def time_packings(model, n, mu, count):
-    """Median wall time, force evaluations and statuses over ``count`` packings."""
-    walls, evals, statuses = [], [], []
+def time_packings(model, n, mu, count, params):
+    """Medians over ``count`` packings: CPU and wall seconds, force evaluations, CPU
+    microseconds per evaluation; and the statuses."""
+    cpus, walls, evals, statuses = [], [], [], []
     for seed in range(count):
-        packing = quench(model, n, mu, 16, np.random.default_rng(seed), QuenchParameters())
+        packing = quench(model, n, mu, 16, np.random.default_rng(seed), params)
+        cpus.append(packing.extra["cpu_time_s"])
         walls.append(packing.wall_time_s)
         evals.append(packing.n_force_evaluations)
         statuses.append(packing.status)
-    return float(np.median(walls)), float(np.median(evals)), statuses
+    per_eval = 1e6 * np.array(cpus) / np.maximum(evals, 1)
+    return (float(np.median(cpus)), float(np.median(walls)), float(np.median(evals)),
+            float(np.median(per_eval)), statuses)
 
 
-def time_evaluation(model, n, mu, repeats=200):
-    """Microseconds per force evaluation at phi = 0.8 on random positions."""
+def time_evaluation(model, n, mu, asperity_skin, repeats=200):
+    """Microseconds per force evaluation at phi = 0.8 on random positions; for GA with
+    ``asperity_skin > 0`` over the asperity-level list (its build not counted)."""
     unit = make_particles(model, n, mu, 16)
     x, y, theta = initial_state(n, np.random.default_rng(0))
     scale = math.sqrt(0.8 / np.sum(unit.area))
     p = unit.scaled(scale)
-    pi, pj = candidate_pairs(x, y, p.outer_radius, 1.0, 0.0, 0.1 * p.outer_radius.min())
+    skin = 0.1 * p.outer_radius.min()
+    pi, pj = candidate_pairs(x, y, p.outer_radius, 1.0, 0.0, skin)
     buf = ga.scratch_buffer(p.n_asperities)
     arrays = [np.zeros(n) for _ in range(6)]
-    ut = np.zeros((n, n)) if model == "cs" else np.zeros((1, 1))
-    args = (MODEL_ID[model], x, y, theta, p.outer_radius, p.rim_radius, p.asperity_radius,
-            p.n_asperities, 1.0, 0.0, pi, pj, ut, 1.0 / 3.0, mu, *arrays, False, buf)
-    evaluate(*args)
+    if model == "ga" and asperity_skin > 0:
+        lists = ga.interaction_list(x, y, theta, p.outer_radius, p.rim_radius,
+                                    p.asperity_radius, p.n_asperities, 1.0, 0.0, pi, pj,
+                                    min(asperity_skin * p.rim_radius.min(), skin), buf)
+        kernel = ga.energy_forces_listed
+        args = (x, y, theta, p.outer_radius, p.rim_radius, p.asperity_radius, 1.0, 0.0, pi,
+                pj, *lists, *arrays[:5])
+    else:
+        ut = np.zeros((n, n)) if model == "cs" else np.zeros((1, 1))
+        kernel = evaluate
+        args = (MODEL_ID[model], x, y, theta, p.outer_radius, p.rim_radius,
+                p.asperity_radius, p.n_asperities, 1.0, 0.0, pi, pj, ut, 1.0 / 3.0, mu,
+                *arrays, False, buf)
+    kernel(*args)
     start = time.perf_counter()
     for _ in range(repeats):
-        evaluate(*args)
+        kernel(*args)
     return 1e6 * (time.perf_counter() - start) / repeats
 
 
-def machine():
+def commit():
+    """Short hash of the checked-out commit, or 'unknown'."""
     try:
-        commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
-                                text=True, check=True).stdout.strip()
+        return subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
+                              text=True, check=True).stdout.strip()
     except (OSError, subprocess.CalledProcessError):
-        commit = "unknown"
+        return "unknown"
+
+
+def machine():
     cpu = platform.processor() or platform.machine()
     return (f"{datetime.datetime.now().isoformat(timespec='seconds')}, fricjam {__version__}, "
-            f"commit {commit}, {platform.node()} ({cpu}, Python {platform.python_version()})")
+            f"commit {commit()}, {platform.node()} ({cpu}, Python {platform.python_version()})")
+
+
+def _engine(model, asperity_skin):
+    if model != "ga":
+        return "-"
+    return f"listed {asperity_skin:g}" if asperity_skin > 0 else "windowed"
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--packings", type=int, default=3, help="packings per point")
+    parser.add_argument("--packings", type=int, default=8, help="packings per point")
     parser.add_argument("--sizes", type=int, nargs="+", default=[6, 24, 48, 96])
     parser.add_argument("--mus", type=float, nargs="+", default=[1e-3, 0.1, 1.0, 10.0])
     parser.add_argument("--models", nargs="+", default=["ga", "cs", "frictionless"])
     parser.add_argument("--eval-sizes", type=int, nargs="+", default=[48, 96, 256, 1024])
+    parser.add_argument("--asperity-skins", type=float, nargs="+", default=[0.1, 0.0],
+                        help="GA engines to compare (QuenchParameters.asperity_skin; 0 is "
+                             "the window search of the previous engine)")
     parser.add_argument("--no-record", action="store_true", help="do not append results")
     args = parser.parse_args()
     set_threads(1)
 
-    lines = ["| model | N | mu | packings | median s/packing | median force evals | "
-             "us/eval | statuses |", "|---|---|---|---|---|---|---|---|"]
+    lines = ["| model | engine | N | mu | packings | median CPU s/packing | median wall s | "
+             "median force evals | median us/eval | statuses |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     for model in args.models:
         mus = [0.0] if model == "frictionless" else args.mus
+        skins = args.asperity_skins if model == "ga" else [QuenchParameters().asperity_skin]
         for n in args.sizes:
             for mu in mus:
-                wall, evals, statuses = time_packings(model, n, mu or 1.0, args.packings)
-                counts = {s: statuses.count(s) for s in sorted(set(statuses))}
-                row = (f"| {model} | {n} | {mu:g} | {args.packings} | {wall:.3f} | "
-                       f"{evals:.0f} | {1e6 * wall / max(evals, 1):.2f} | {counts} |")
+                for skin in skins:
+                    params = QuenchParameters(asperity_skin=skin)
+                    cpu, wall, evals, per_eval, statuses = time_packings(
+                        model, n, mu or 1.0, args.packings, params)
+                    counts = {s: statuses.count(s) for s in sorted(set(statuses))}
+                    row = (f"| {model} | {_engine(model, skin)} | {n} | {mu:g} | "
+                           f"{args.packings} | {cpu:.3f} | {wall:.3f} | {evals:.0f} | "
+                           f"{per_eval:.2f} | {counts} |")
+                    lines.append(row)
+                    print(row, flush=True)
+    lines += ["", "Force evaluation cost on random configurations at phi = 0.8:", "",
+              "| model | engine | N | mu | us/eval | us/eval/particle |",
+              "|---|---|---|---|---|---|"]
+    for model, mu, skins in (("ga", 0.1, args.asperity_skins), ("frictionless", 1.0, [0.0])):
+        for skin in skins:
+            for n in args.eval_sizes:
+                cost = time_evaluation(model, n, mu, skin)
+                row = (f"| {model} | {_engine(model, skin)} | {n} | {mu:g} | {cost:.2f} | "
+                       f"{cost / n:.4f} |")
                 lines.append(row)
                 print(row, flush=True)
-    lines += ["", "Force evaluation cost on random configurations at phi = 0.8:", "",
-              "| model | N | mu | us/eval | us/eval/particle |", "|---|---|---|---|---|"]
-    for model, mu in (("ga", 0.1), ("frictionless", 1.0)):
-        for n in args.eval_sizes:
-            cost = time_evaluation(model, n, mu)
-            row = f"| {model} | {n} | {mu:g} | {cost:.2f} | {cost / n:.4f} |"
-            lines.append(row)
-            print(row, flush=True)
     if not args.no_record:
         RESULTS.parent.mkdir(parents=True, exist_ok=True)
         with RESULTS.open("a") as out:

@@ -1,5 +1,6 @@
-# Default study: the paper's parameter points for Figs. 1-5 at workstation statistics,
-# about 13.5 minutes on 2 idle cores (measured; config/README.md: Cost of the default study).
+# Default study: the paper's parameter points for Figs. 1-5 at workstation statistics:
+# 32 packings per point for GA and frictionless disks at N = 48, 8 elsewhere
+# (config/README.md: Cost of the default study).
 packings_per_seed: 8
 seeds: 1
 protocol: {}
@@ -16,6 +17,7 @@ studies:
     N: [48]
     Na: [16]
     mu: [0.001, 0.01, 0.1, 1, 3.16228, 10]
+    packings_per_seed: 32
   - model: cs
     N: [48]
     mu: [0.001, 0.01, 0.1, 1, 10]
@@ -25,6 +27,7 @@ studies:
     N: [48]
     Na: [32]
     mu: [0.001, 0.01, 0.1, 1, 3.16228]
+    packings_per_seed: 32
   # size and Na dependence (insets, Fig. 4)
   - model: ga
     N: [6, 12, 24]
@@ -35,4 +38,7 @@ studies:
     mu: [0.01, 0.1, 1]
   # mu = 0 reference
   - model: frictionless
-    N: [6, 12, 24, 48]
+    N: [6, 12, 24]
+  - model: frictionless
+    N: [48]
+    packings_per_seed: 32

@@ -27,7 +27,7 @@ import math
 import numpy as np
 
 from ._numeric import jit
-from .geometry import candidate_pairs, minimum_image, wrap_positions
+from .geometry import candidate_pairs, wrap_positions
 from .models import cs, disks, ga
 
 FIRE, DAMPED = 0, 1
@@ -36,8 +36,9 @@ METHODS = {"fire": FIRE, "damped": DAMPED}
 ZERO_ENERGY, CONVERGED, MAX_STEPS, NON_FINITE = 0, 1, 2, 3
 
 # Indices of the float parameter vector passed to ``relax``. ``P_ASPERITY_SKIN`` > 0 makes
-# GA use the asperity-level neighbour list with that skin (in units of the smallest core
-# radius R, capped at the pair skin); 0 searches asperity windows at every evaluation.
+# GA use the asperity-level neighbour list with that skin (in units of
+# ``_asperity_skin_unit``, capped at the pair skin); 0 searches asperity windows at every
+# evaluation.
 (P_VTOL, P_FTOL, P_MAX_STEPS, P_DT_MAX, P_DT_START, P_DAMPING, P_DT_DAMPED,
  P_SKIN, P_KT_RATIO, P_MU, P_ASPERITY_SKIN) = range(11)
 N_PARAMS = 11
@@ -64,6 +65,20 @@ def relax(method, model, x, y, th, s, rim, asp, nasp, box, offset, ut, mass_t, m
         method, model, x, y, th, s, rim, asp, nasp, box, offset, ut, mass_t, mass_r, params,
         buf, empty_neighbours(), empty_reference(x.shape[0]))
     return energy, outcome, evaluations
+
+
+@jit
+def _asperity_skin_unit(rim, asp):
+    """Length unit of the asperity skin: ``R max(1, a/R)**0.4`` of the smallest disk.
+
+    A wider skin lists more interactions, a narrower one rebuilds more often: points move by
+    up to ``R dtheta`` under rotation, and for ``a >> R`` (small ``mu_eff``) the interactions
+    within a skin grow slowly with it. This unit, times ``asperity_skin = 0.05``, was the
+    fastest at every ``mu_eff`` from 1e-3 to 10 (benchmarks/pack_speed.py); results do not
+    depend on it.
+    """
+    r = np.min(rim)
+    return r * max(1.0, np.min(asp) / r) ** 0.4
 
 
 @jit
@@ -101,25 +116,26 @@ def _rebuild(x, y, th, s, rim, asp, nasp, box, offset, skin, asperity_skin, list
 
 
 @jit
-def _stale(x, y, th, s, rim, box, offset, skin, asperity_skin, listed, ref):
-    """Whether a list built at ``ref`` may miss an interaction: a pair list while twice the
-    largest displacement plus twice the largest radius growth stays below ``skin``; the
-    asperity list while twice the largest point displacement ``|dr| + R |dtheta|`` plus
-    twice the growth stays below ``asperity_skin`` (growth moves a point by ``dR`` and
-    widens ``d0`` by ``da`` on each side, and ``dR + da = ds``)."""
-    xref, yref, thref, sref = ref
-    growth = 0.0
-    moved = 0.0
-    points = 0.0
+def _stale(x, y, th, rim, growth, skin, asperity_skin, listed, ref):
+    """Whether a list built at ``ref`` may miss an interaction, given the largest growth
+    of an outer radius since then: a pair list once twice the largest displacement plus
+    twice the growth exceeds ``skin``; the asperity list once twice the largest point
+    displacement (bounded by ``|dr| + R |dtheta|``) plus twice the growth exceeds
+    ``asperity_skin`` (growth moves a point by ``dR`` and widens ``d0`` by ``da`` on each
+    side, and ``dR + da = ds``). Displacements are raw differences: a particle wrapped
+    across the box since the build counts as moved by about ``L`` and forces a rebuild."""
+    xref, yref, thref, _ = ref
+    moved2 = 0.0
+    arc = 0.0
     for i in range(x.shape[0]):
-        growth = max(growth, s[i] - sref[i])
-        dx, dy = minimum_image(x[i] - xref[i], y[i] - yref[i], box, offset)
-        d = math.sqrt(dx * dx + dy * dy)
-        moved = max(moved, d)
-        points = max(points, d + rim[i] * abs(th[i] - thref[i]))
+        dx = x[i] - xref[i]
+        dy = y[i] - yref[i]
+        moved2 = max(moved2, dx * dx + dy * dy)
+        arc = max(arc, rim[i] * abs(th[i] - thref[i]))
+    moved = math.sqrt(moved2)
     if 2.0 * (moved + growth) > skin:
         return True
-    return listed and 2.0 * (points + growth) > asperity_skin
+    return listed and 2.0 * (moved + arc + growth) > asperity_skin
 
 
 @jit
@@ -156,7 +172,7 @@ def relax_with_pairs(method, model, x, y, th, s, rim, asp, nasp, box, offset, ut
     ddy = np.zeros(n)
     ddu = np.zeros(n)
     listed = model == 1 and params[P_ASPERITY_SKIN] > 0.0
-    asperity_skin = min(params[P_ASPERITY_SKIN] * np.min(rim), skin)
+    asperity_skin = min(params[P_ASPERITY_SKIN] * _asperity_skin_unit(rim, asp), skin)
     # a non-finite coordinate would never enter a pair and pass for an empty state
     for i in range(n):
         if not (math.isfinite(x[i]) and math.isfinite(y[i]) and math.isfinite(th[i])):
@@ -168,9 +184,10 @@ def relax_with_pairs(method, model, x, y, th, s, rim, asp, nasp, box, offset, ut
     for i in range(n):
         growth = max(growth, s[i] - sref[i])
     if listed:
-        if _stale(x, y, th, s, rim, box, offset, skin, asperity_skin, listed, ref):
+        if _stale(x, y, th, rim, growth, skin, asperity_skin, listed, ref):
             pi, pj, first, kind, lever = _rebuild(x, y, th, s, rim, asp, nasp, box, offset,
                                                   skin, asperity_skin, listed, buf, ref)
+            growth = 0.0
     elif 2.0 * growth > skin:
         xref[:] = x
         yref[:] = y
@@ -184,9 +201,11 @@ def relax_with_pairs(method, model, x, y, th, s, rim, asp, nasp, box, offset, ut
     alpha = 0.1
     n_positive = 0
 
+    cth = np.empty(n)
+    sth = np.empty(n)
     if listed:
         energy = ga.energy_forces_listed(x, y, th, s, rim, asp, box, offset, pi, pj, first,
-                                         kind, lever, fx, fy, fu)
+                                         kind, lever, fx, fy, fu, cth, sth)
     else:
         energy = evaluate(model, x, y, th, s, rim, asp, nasp, box, offset, pi, pj, ut,
                           kt_ratio, mu, fx, fy, fu, ddx, ddy, ddu, False, buf)
@@ -197,8 +216,10 @@ def relax_with_pairs(method, model, x, y, th, s, rim, asp, nasp, box, offset, ut
         if energy / n < vtol:
             return energy, ZERO_ENERGY, evaluations, (pi, pj, first, kind, lever)
         fmax = 0.0
+        power = 0.0  # for FIRE
         for i in range(n):
             fmax = max(fmax, abs(fx[i]), abs(fy[i]), abs(fu[i]))
+            power += fx[i] * vx[i] + fy[i] * vy[i] + fu[i] * vu[i]
         if not math.isfinite(fmax):
             return energy, NON_FINITE, evaluations, (pi, pj, first, kind, lever)
         if fmax < ftol * math.sqrt(2.0 * energy / n) / sigma_mean:
@@ -207,9 +228,6 @@ def relax_with_pairs(method, model, x, y, th, s, rim, asp, nasp, box, offset, ut
             return energy, MAX_STEPS, evaluations, (pi, pj, first, kind, lever)
 
         if method == FIRE:
-            power = 0.0
-            for i in range(n):
-                power += fx[i] * vx[i] + fy[i] * vy[i] + fu[i] * vu[i]
             if power > 0.0:
                 n_positive += 1
                 if n_positive > 5:
@@ -259,12 +277,13 @@ def relax_with_pairs(method, model, x, y, th, s, rim, asp, nasp, box, offset, ut
             ey = y[i] - yref[i]
             moved2 = max(moved2, ex * ex + ey * ey)
         if listed:
-            if _stale(x, y, th, s, rim, box, offset, skin, asperity_skin, listed, ref):
+            if _stale(x, y, th, rim, growth, skin, asperity_skin, listed, ref):
                 pi, pj, first, kind, lever = _rebuild(x, y, th, s, rim, asp, nasp, box,
                                                       offset, skin, asperity_skin, listed,
                                                       buf, ref)
+                growth = 0.0
             energy = ga.energy_forces_listed(x, y, th, s, rim, asp, box, offset, pi, pj,
-                                             first, kind, lever, fx, fy, fu)
+                                             first, kind, lever, fx, fy, fu, cth, sth)
         else:
             if 2.0 * (math.sqrt(moved2) + growth) > skin:
                 xref[:] = x

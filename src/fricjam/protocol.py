@@ -82,7 +82,7 @@ class QuenchParameters:
     skin: float = 0.1
     kt_ratio: float = 1.0 / 3.0
     large_asperities: str = "similar"
-    asperity_skin: float = 0.1  # GA asperity-level neighbour list; 0: windows (previous)
+    asperity_skin: float = 0.05  # GA asperity-level neighbour list; 0: windows (previous)
 
     def resolved_minimizer(self, model: str) -> str:
         return self.minimizer or ("damped" if model == "cs" else "fire")

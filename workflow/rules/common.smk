@@ -70,6 +70,22 @@ def expand_studies(studies):
 
 
 POINTS = expand_studies(config["studies"])
+
+
+def packings_per_point(studies, default):
+    """Packings per pack job of every point: the entry's packings_per_seed, else default."""
+    counts = {}
+    for entry in studies:
+        count = entry.get("packings_per_seed", default)
+        for point in expand_studies([entry]):
+            if counts.setdefault(point, count) != count:
+                raise WorkflowError(
+                    f"config: studies: point {point_key(*point)} gets packings_per_seed "
+                    f"{counts[point]} and {count} from two entries; give it one value"
+                )
+    return counts
+
+
 SEEDS = list(range(config["seeds"]))
 # (model, N, Na) groups, one aggregate file each, with their mu values
 GROUPS = {}
@@ -79,6 +95,9 @@ for _model, _N, _Na, _mu in POINTS:
 
 def point_key(model, N, Na, mu):
     return f"{model}/N{N}_Na{Na}_mu{mu}"
+
+
+PACKINGS = packings_per_point(config["studies"], config["packings_per_seed"])
 
 
 def stage_file(stage, model, N, Na, mu, seed):
@@ -210,8 +229,16 @@ def claims_inputs(wildcards):
 def study_label():
     """The study as the claims table names it: config file names, points and statistics."""
     files = ", ".join(os.path.basename(f) for f in workflow.configfiles) or "config"
+    counts = sorted(set(PACKINGS.values()))
+    packings = " or ".join(str(c) for c in counts)
     return (f"{files}: {len(POINTS)} points, {config['seeds']} seed(s) x "
-            f"{config['packings_per_seed']} packings per point")
+            f"{packings} packings per point")
+
+
+def pack_count(wildcards):
+    """packings_per_seed of the point a pack job makes (any point: also side studies)."""
+    point = (wildcards.model, int(wildcards.N), int(wildcards.Na), wildcards.mu)
+    return PACKINGS.get(point, config["packings_per_seed"])
 
 
 def protocol_options():

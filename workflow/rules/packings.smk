@@ -1,4 +1,5 @@
 # generate-packing: one job per (model, N, Na, mu, seed), a batch of packings_per_seed
+# (the study entry's, else the top-level one)
 # packings whose random streams are SeedSequence(seed).spawn(count).
 
 
@@ -8,7 +9,7 @@ rule pack:
     log:
         "logs/pack/{model}/N{N}_Na{Na}_mu{mu}/seed{seed}.log",
     params:
-        packings=config["packings_per_seed"],
+        packings=pack_count,
         protocol=protocol_options(),
     threads: 1
     conda:

@@ -225,6 +225,12 @@ properties:
           type: array
           minItems: 1
           items: {type: number, exclusiveMinimum: 0}
+        packings_per_seed:
+          description: >
+            packings per pack job for this entry's points, in place of the top-level
+            packings_per_seed (a point listed by two entries must get one value)
+          type: integer
+          minimum: 1
       allOf:
         - if: {properties: {model: {const: ga}}}
           then: {required: [Na, mu]}

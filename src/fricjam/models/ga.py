@@ -286,14 +286,17 @@ def interaction_list(x, y, th, s, rim, asp, nasp, box, offset, pi, pj, skin, buf
 
 @jit
 def energy_forces_listed(x, y, th, s, rim, asp, box, offset, pi, pj, first, kind, lever, fx,
-                         fy, fu):
+                         fy, fu, cth, sth):
     """``energy_forces`` over an ``interaction_list``: the same energy and forces (to
-    rounding) while the list is complete, without searching asperity windows."""
+    rounding) while the list is complete, without searching asperity windows. ``cth, sth``
+    (shape ``(N,)``) receive ``cos, sin(theta)``."""
     fx[:] = 0.0
     fy[:] = 0.0
     fu[:] = 0.0
     energy = 0.0
-    cth, sth = orientations(th)
+    for i in range(th.shape[0]):
+        cth[i] = math.cos(th[i])
+        sth[i] = math.sin(th[i])
     for p in range(pi.shape[0]):
         if first[p] == first[p + 1]:
             continue
