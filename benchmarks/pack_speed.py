@@ -107,7 +107,8 @@ def main():
     parser.add_argument("--mus", type=float, nargs="+", default=[1e-3, 0.1, 1.0, 10.0])
     parser.add_argument("--models", nargs="+", default=["ga", "cs", "frictionless"])
     parser.add_argument("--eval-sizes", type=int, nargs="+", default=[48, 96, 256, 1024])
-    parser.add_argument("--asperity-skins", type=float, nargs="+", default=[0.1, 0.0],
+    parser.add_argument("--asperity-skins", type=float, nargs="+",
+                        default=[QuenchParameters().asperity_skin, 0.0],
                         help="GA engines to compare (QuenchParameters.asperity_skin; 0 is "
                              "the window search of the previous engine)")
     parser.add_argument("--no-record", action="store_true", help="do not append results")

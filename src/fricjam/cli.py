@@ -81,10 +81,10 @@ PROTOCOL_HELP = {
     "kt_ratio": "CS tangential to normal stiffness ratio k_t/k_n",
     "large_asperities": "GA asperities on large disks: 'similar' = round(1.4 Na), "
                         "'same_count' = Na",
-    "asperity_skin": "GA asperity-level neighbour-list skin in units of the smallest core "
-                     "radius (capped at the pair skin); 0 searches asperity windows at every "
-                     "force evaluation (the engine before the list; identical physics to "
-                     "rounding)",
+    "asperity_skin": "GA asperity-level neighbour-list skin in units of R max(1, a/R)**0.4 "
+                     "of the smallest disk (capped at the pair skin); 0 searches asperity "
+                     "windows at every force evaluation (the engine before the list; the "
+                     "same forces to rounding)",
 }
 
 
