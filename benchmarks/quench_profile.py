@@ -59,11 +59,17 @@ def main():
 
     set_threads(1)
     params = QuenchParameters(minimizer=args.minimizer)
+    from fricjam.protocol import quench
+
+    # compile (or load) the kernels first, so that the times below are the engine's
+    quench(args.model, 6, args.mu[0], args.Na, np.random.default_rng(0), params)
     lines = []
     for mu in args.mu:
         for seed in args.seeds:
             rows, packing = profile(args.model, args.N, mu, args.Na, seed, params)
-            head = (f"{args.model} N = {args.N}, Na = {args.Na}, mu = {mu:g}, seed {seed}, "
+            point = (f", Na = {args.Na}, mu = {mu:g}" if args.model == "ga" else
+                     f", mu = {mu:g}" if args.model == "cs" else "")
+            head = (f"{args.model} N = {args.N}{point}, seed {seed}, "
                     f"minimizer {params.resolved_minimizer(args.model)}: status "
                     f"{packing.status}, phi_J = {packing.phi:.5f}, "
                     f"{packing.n_minimizations} relaxations, "
