@@ -67,7 +67,8 @@ def test_smallest_boxes_stop_at_the_minimum_image_limit():
 @pytest.mark.parametrize("bad,message", [
     ({"dphi": 0}, "dphi"), ({"vtol": -1}, "vtol"), ({"window": 1.0}, "window"),
     ({"start": "middle"}, "start"), ({"minimizer": "newton"}, "minimizer"),
-    ({"max_steps": 0}, "max_steps"),
+    ({"max_steps": 0}, "max_steps"), ({"asperity_skin": -0.1}, "asperity_skin"),
+    ({"asperity_skin": float("nan")}, "asperity_skin"),
 ])
 def test_bad_parameters_name_the_key(bad, message):
     """Bad protocol parameters fail before any work, naming the parameter."""
@@ -120,3 +121,19 @@ def test_capped_packing_reports_the_fraction_it_was_relaxed_at():
                                     parameter_vector(QuenchParameters(), 0.0),
                                     ga.scratch_buffer(s.n_asperities))
     assert outcome == ZERO_ENERGY and evaluations == 1
+
+
+@pytest.mark.slow
+def test_listed_and_windowed_ga_engines_give_equivalent_packings():
+    """The asperity-level list (default) and the window search make packings of the same
+    quality: both jammed, isostatic within the rattler count, same status. (Their phi_J
+    differ seed by seed through rounding; the ensembles are compared in
+    benchmarks/equivalence.py.)"""
+    from fricjam.analysis import ContactSummary
+
+    for skin in (QuenchParameters().asperity_skin, 0.0):
+        packing = quench("ga", 12, 0.1, 16, np.random.default_rng(3),
+                         QuenchParameters(asperity_skin=skin))
+        assert packing.status == "ok"
+        summary = ContactSummary().compute("ga", packing, mu=0.1)
+        assert summary.n_caa >= summary.n_isostatic

@@ -102,6 +102,35 @@ def test_default_study_job_counts(tmp_path):
     assert stats["aggregate"] == len(groups)
 
 
+def test_study_entry_sets_its_own_packings_per_seed(tmp_path):
+    """An entry's packings_per_seed reaches its pack jobs only; the others keep the
+    top-level value."""
+    config = smoke_config()
+    config["studies"][1]["packings_per_seed"] = 5
+    configfile = write_config(tmp_path / "own.yaml", config)
+    result = run_snakemake(tmp_path, configfile, "-n", "-p")
+    assert result.returncode == 0, result.stdout + result.stderr
+    counts = {}
+    for line in result.stdout.splitlines():
+        if "fricjam pack --model" in line:
+            words = line.split()
+            counts.setdefault(words[words.index("--model") + 1], set()).add(
+                int(words[words.index("--count") + 1]))
+    assert counts["ga"] == {5}
+    assert counts["cs"] == counts["frictionless"] == {config["packings_per_seed"]}
+
+
+def test_point_with_two_packings_per_seed_is_refused(tmp_path):
+    config = smoke_config()
+    twin = dict(config["studies"][1], packings_per_seed=config["packings_per_seed"] + 1)
+    config["studies"].append(twin)
+    configfile = write_config(tmp_path / "twice.yaml", config)
+    result = run_snakemake(tmp_path, configfile, "-n")
+    output = result.stdout + result.stderr
+    assert result.returncode != 0
+    assert "gets packings_per_seed" in output and "give it one value" in output, output
+
+
 def _mutate(config, path, value):
     target = config
     for key in path[:-1]:
@@ -137,6 +166,8 @@ BAD_CONFIGS = [
     ("cs-with-Na", ("studies", 2, "Na"), [16], ["['studies'][2]['Na']"]),
     ("frictionless-with-mu", ("studies", 0, "mu"), [0.1], ["['studies'][0]['mu']"]),
     ("zero-packings-per-seed", ("packings_per_seed",), 0, ["['packings_per_seed']"]),
+    ("zero-entry-packings-per-seed", ("studies", 1, "packings_per_seed"), 0,
+     ["['studies'][1]['packings_per_seed']"]),
     ("odd-main-N", ("figures", "main_N"), 13, ["['main_N']", "multiple of 2"]),
 ]
 
