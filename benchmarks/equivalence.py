@@ -15,6 +15,7 @@ stable shares within 1%. Packings run in a process pool, one thread each. Append
     python benchmarks/equivalence.py --packings 256 --workers 2
     python benchmarks/equivalence.py --points ga:0.1 --first 256 --packings 256  # replicate
     python benchmarks/equivalence.py --points ga:0.1 --packings 16 --no-record
+    python benchmarks/equivalence.py --points cs:1 --previous --candidate damping=0.5
 
 Per-packing rows also go to benchmarks/results/equivalence_rows.csv (with the commit), so
 that replicates can be pooled later.
@@ -32,8 +33,8 @@ from pack_speed import machine  # noqa: E402  (same folder)
 
 RESULTS = Path(__file__).parent / "results" / "equivalence.md"
 ROWS = Path(__file__).parent / "results" / "equivalence_rows.csv"
-# the engine before the asperity-level neighbour list, and the current default
-ARMS = {"windowed (previous)": {"asperity_skin": 0.0}, "listed (default)": {}}
+# default arms: the engine before the asperity-level neighbour list, and today's default
+PREVIOUS = {"asperity_skin": 0.0}
 POINTS = ("ga:0.1", "ga:1", "frictionless:0")
 METRICS = ("phi", "z_pp", "nu", "rattler_share")
 
@@ -46,10 +47,10 @@ def one(job):
     from fricjam.protocol import QuenchParameters, quench
     from fricjam.stability import validate_packings
 
-    arm, overrides, model, n, mu, na, k = job
+    arm, changes, model, n, mu, na, k = job
     set_threads(1)
     stream = np.random.SeedSequence(0).spawn(k + 1)[k]  # packing k of seed 0, any count
-    params = QuenchParameters(**overrides)
+    params = QuenchParameters(**changes)
     start = time.process_time()
     packing = quench(model, n, mu, na, np.random.default_rng(stream), params)
     cpu = time.process_time() - start
@@ -61,6 +62,24 @@ def one(job):
             "z_pp": summary.z_pp, "nu": summary.nu,
             "rattler_share": summary.n_rattlers / summary.n_particles,
             "stable": bool(stable), "cpu": cpu}
+
+
+def overrides(items):
+    """``QuenchParameters`` overrides from ``KEY=VALUE`` words, typed like the fields."""
+    import dataclasses
+
+    from fricjam.protocol import QuenchParameters
+
+    types = {f.name: type(f.default) for f in dataclasses.fields(QuenchParameters)}
+    out = {}
+    for item in items:
+        key, sep, value = item.partition("=")
+        if not sep or key not in types:
+            raise SystemExit(f"equivalence.py: error: {item!r} is not KEY=VALUE with KEY a "
+                             f"QuenchParameters field ({', '.join(types)})")
+        out[key] = types[key](value)
+    QuenchParameters(**out).validate()
+    return out
 
 
 def mean_sem(values):
@@ -117,9 +136,17 @@ def main():
     parser.add_argument("--packings", type=int, default=256, help="packings per arm")
     parser.add_argument("--first", type=int, default=0,
                         help="first packing index (an independent replicate: --first 256)")
+    parser.add_argument("--previous", nargs="*", metavar="KEY=VALUE",
+                        default=[f"{k}={v}" for k, v in PREVIOUS.items()],
+                        help="QuenchParameters overrides of the previous engine (default: "
+                             "%(default)s)")
+    parser.add_argument("--candidate", nargs="*", metavar="KEY=VALUE", default=[],
+                        help="overrides of the candidate (default: none, today's defaults)")
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--no-record", action="store_true")
     args = parser.parse_args()
+    arms = {f"previous {' '.join(args.previous) or '(defaults)'}": overrides(args.previous),
+            f"candidate {' '.join(args.candidate) or '(defaults)'}": overrides(args.candidate)}
 
     lines = []
     for point in args.points:
@@ -127,13 +154,13 @@ def main():
         mu = float(mu) if model != "frictionless" else 1.0
         na = args.Na if model == "ga" else 0
         packings = range(args.first, args.first + args.packings)
-        jobs = [(arm, overrides, model, args.N, mu, na, k)
-                for k in packings for arm, overrides in ARMS.items()]
+        jobs = [(arm, changes, model, args.N, mu, na, k)
+                for k in packings for arm, changes in arms.items()]
         wall = time.perf_counter()
         with ProcessPoolExecutor(args.workers) as pool:
             results = list(pool.map(one, jobs, chunksize=4))
         wall = time.perf_counter() - wall
-        names = list(ARMS)
+        names = list(arms)
         rows = {arm: [r for r in results if r["arm"] == arm] for arm in names}
         out, ks, stable, passed = compare(rows[names[0]], rows[names[1]])
         same = sum(1 for a, b in zip(rows[names[0]], rows[names[1]]) if a["phi"] == b["phi"])
@@ -161,9 +188,8 @@ def main():
                   f"{same} of {args.packings}; gate: {'PASS' if passed else 'FAIL'}", ""]
         print("\n".join(lines[-(len(METRICS) + 10):]), flush=True)
     if not args.no_record:
-        arms = "; ".join(f"{arm}: {overrides or 'defaults'}" for arm, overrides in ARMS.items())
         with RESULTS.open("a") as out:
-            out.write(f"\n## {machine()}\n\nArms: {arms}\n\n" + "\n".join(lines))
+            out.write(f"\n## {machine()}\n\nArms: {'; '.join(arms)}\n\n" + "\n".join(lines))
         print(f"recorded in {RESULTS}")
 
 

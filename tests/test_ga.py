@@ -342,7 +342,7 @@ def test_interaction_list_stays_complete_within_its_skin(mu_eff, na):
         th = c.th + g.choice([-1, 1], c.n) * (budget - growth - step) / rim
         ref_state = (c.x, c.y, c.th, c.s)
         grown = float(np.max(s - c.s))
-        assert not _stale(x, y, th, rim, grown, 0.1 * c.s.min(), skin, True, ref_state)
+        assert not _stale(x, y, th, rim, grown, 0.1 * c.s.min(), skin, ref_state)
         fx, fy, fu = np.zeros(c.n), np.zeros(c.n), np.zeros(c.n)
         e = ga.energy_forces(x, y, th, s, rim, asp, c.nasp, BOX, c.offset, c.pi, c.pj,
                              fx, fy, fu, c.buf)
@@ -352,6 +352,5 @@ def test_interaction_list_stays_complete_within_its_skin(mu_eff, na):
         assert _max_abs(gx - fx, gy - fy, gu - fu) <= 1e-12 * scale
         bare = _listed(c, 0.0, x, y, th, s, rim, asp)[0]
         missed += bare != pytest.approx(e, rel=1e-12, abs=1e-300)
-        assert _stale(x + 2 * budget, y, th, rim, grown, 0.1 * c.s.min(), skin, True,
-                      ref_state)
+        assert _stale(x + 2 * budget, y, th, rim, grown, 0.1 * c.s.min(), skin, ref_state)
     assert missed > 0, "the moves never changed the overlapping set: the test proves nothing"

@@ -98,27 +98,23 @@ def empty_reference(n):
 
 
 @jit
-def _rebuild(x, y, th, s, rim, asp, nasp, box, offset, skin, asperity_skin, listed, buf,
-             ref):
+def _rebuild(x, y, th, s, rim, asp, nasp, box, offset, skin, asperity_skin, buf, ref):
+    """Pair list and asperity-level list at the current state, which becomes ``ref``."""
     xref, yref, thref, sref = ref
     xref[:] = x
     yref[:] = y
     thref[:] = th
     sref[:] = s
     pi, pj = candidate_pairs(x, y, s, box, offset, skin)
-    if listed:
-        first, kind, lever = ga.interaction_list(x, y, th, s, rim, asp, nasp, box, offset,
-                                                 pi, pj, asperity_skin, buf)
-    else:
-        first, kind, lever = np.zeros(pi.shape[0] + 1, np.int64), np.empty(0, np.int64), \
-            np.empty((0, 4))
+    first, kind, lever = ga.interaction_list(x, y, th, s, rim, asp, nasp, box, offset, pi, pj,
+                                             asperity_skin, buf)
     return pi, pj, first, kind, lever
 
 
 @jit
-def _stale(x, y, th, rim, growth, skin, asperity_skin, listed, ref):
-    """Whether a list built at ``ref`` may miss an interaction, given the largest growth
-    of an outer radius since then: a pair list once twice the largest displacement plus
+def _stale(x, y, th, rim, growth, skin, asperity_skin, ref):
+    """Whether lists built at ``ref`` may miss an interaction, given the largest growth
+    of an outer radius since then: the pair list once twice the largest displacement plus
     twice the growth exceeds ``skin``; the asperity list once twice the largest point
     displacement (bounded by ``|dr| + R |dtheta|``) plus twice the growth exceeds
     ``asperity_skin`` (growth moves a point by ``dR`` and widens ``d0`` by ``da`` on each
@@ -135,7 +131,7 @@ def _stale(x, y, th, rim, growth, skin, asperity_skin, listed, ref):
     moved = math.sqrt(moved2)
     if 2.0 * (moved + growth) > skin:
         return True
-    return listed and 2.0 * (moved + arc + growth) > asperity_skin
+    return 2.0 * (moved + arc + growth) > asperity_skin
 
 
 @jit
@@ -184,9 +180,9 @@ def relax_with_pairs(method, model, x, y, th, s, rim, asp, nasp, box, offset, ut
     for i in range(n):
         growth = max(growth, s[i] - sref[i])
     if listed:
-        if _stale(x, y, th, rim, growth, skin, asperity_skin, listed, ref):
+        if _stale(x, y, th, rim, growth, skin, asperity_skin, ref):
             pi, pj, first, kind, lever = _rebuild(x, y, th, s, rim, asp, nasp, box, offset,
-                                                  skin, asperity_skin, listed, buf, ref)
+                                                  skin, asperity_skin, buf, ref)
             growth = 0.0
     elif 2.0 * growth > skin:
         xref[:] = x
@@ -277,10 +273,9 @@ def relax_with_pairs(method, model, x, y, th, s, rim, asp, nasp, box, offset, ut
             ey = y[i] - yref[i]
             moved2 = max(moved2, ex * ex + ey * ey)
         if listed:
-            if _stale(x, y, th, rim, growth, skin, asperity_skin, listed, ref):
+            if _stale(x, y, th, rim, growth, skin, asperity_skin, ref):
                 pi, pj, first, kind, lever = _rebuild(x, y, th, s, rim, asp, nasp, box,
-                                                      offset, skin, asperity_skin, listed,
-                                                      buf, ref)
+                                                      offset, skin, asperity_skin, buf, ref)
                 growth = 0.0
             energy = ga.energy_forces_listed(x, y, th, s, rim, asp, box, offset, pi, pj,
                                              first, kind, lever, fx, fy, fu, cth, sth)

@@ -16,6 +16,10 @@ can touch ``j``; they lie in the angular window ``|phi - alpha| < acos(c)`` with
 line of centres. Only those are visited: the window is scanned outwards from the asperity
 nearest to ``alpha``, with asperity positions from a cos/sin table and the disks'
 orientations computed once per evaluation (no trigonometry per asperity).
+
+Relaxations use an asperity-level neighbour list instead (``interaction_list``: the same
+windows widened by a skin, searched once per rebuild; ``energy_forces_listed``: only the
+listed points at each evaluation), with the same energy and forces to rounding.
 """
 
 import math
