@@ -29,7 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
-from pack_speed import machine  # noqa: E402  (same folder)
+from pack_speed import record  # noqa: E402  (same folder)
 
 RESULTS = Path(__file__).parent / "results" / "equivalence.md"
 ROWS = Path(__file__).parent / "results" / "equivalence_rows.csv"
@@ -188,9 +188,7 @@ def main():
                   f"{same} of {args.packings}; gate: {'PASS' if passed else 'FAIL'}", ""]
         print("\n".join(lines[-(len(METRICS) + 10):]), flush=True)
     if not args.no_record:
-        with RESULTS.open("a") as out:
-            out.write(f"\n## {machine()}\n\nArms: {'; '.join(arms)}\n\n" + "\n".join(lines))
-        print(f"recorded in {RESULTS}")
+        record(RESULTS, f"Arms: {'; '.join(arms)}\n\n" + "\n".join(lines))
 
 
 if __name__ == "__main__":

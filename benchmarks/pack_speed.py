@@ -88,6 +88,14 @@ def commit():
         return "unknown"
 
 
+def record(path, text):
+    """Append ``text`` under a heading naming the machine, date and commit."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with path.open("a") as out:
+        out.write(f"\n## {machine()}\n\n{text}")
+    print(f"recorded in {path}")
+
+
 def machine():
     cpu = platform.processor() or platform.machine()
     return (f"{datetime.datetime.now().isoformat(timespec='seconds')}, fricjam {__version__}, "
@@ -145,10 +153,7 @@ def main():
                 lines.append(row)
                 print(row, flush=True)
     if not args.no_record:
-        RESULTS.parent.mkdir(parents=True, exist_ok=True)
-        with RESULTS.open("a") as out:
-            out.write(f"\n## {machine()}\n\n" + "\n".join(lines) + "\n")
-        print(f"recorded in {RESULTS}")
+        record(RESULTS, "\n".join(lines) + "\n")
 
 
 if __name__ == "__main__":

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from pack_speed import machine  # noqa: E402  (same folder)
+from pack_speed import record  # noqa: E402  (same folder)
 
 RESULTS = Path(__file__).parent / "results" / "quench_profile.md"
 EDGES = (0.0, 0.5, 0.8, 0.95, 0.99, 1.0 + 1e-12)
@@ -81,9 +81,7 @@ def main():
             print("\n".join(table) + "\n", flush=True)
             lines += table + [""]
     if not args.no_record:
-        with RESULTS.open("a") as out:
-            out.write(f"\n## {machine()}\n\n" + "\n".join(lines))
-        print(f"recorded in {RESULTS}")
+        record(RESULTS, "\n".join(lines))
 
 
 if __name__ == "__main__":

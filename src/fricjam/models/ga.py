@@ -277,12 +277,10 @@ def interaction_list(x, y, th, s, rim, asp, nasp, box, offset, pi, pj, skin, buf
             kind[c] = int(buf[row, KIND])
             for side, column, count in ((0, KI, nasp[i]), (2, KJ, nasp[j])):
                 k = int(buf[row, column])
-                if k >= 0:
-                    lever[c, side] = buf[count * (count - 1) // 2 + k, TAB_COS]
-                    lever[c, side + 1] = buf[count * (count - 1) // 2 + k, TAB_SIN]
-                else:
-                    lever[c, side] = 0.0
-                    lever[c, side + 1] = 0.0
+                if k >= 0:  # a core keeps its zero direction
+                    table_row = count * (count - 1) // 2 + k
+                    lever[c, side] = buf[table_row, TAB_COS]
+                    lever[c, side + 1] = buf[table_row, TAB_SIN]
             c += 1
         first[p + 1] = c
     return first, kind[:c].copy(), lever[:c].copy()
