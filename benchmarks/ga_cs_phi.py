@@ -17,7 +17,8 @@ reports phi_J under each area definition, all from the same jammed configuration
 
 Beside them CS packings at the same mu and at the measured GA friction cap (the largest
 small-small ``|f_t/f_n|`` of the two-disk sliding test of each GA point, about 1.45 for
-Na = 16 and 1.58 for Na = 32 at mu_eff >= 3). Packing k of every point starts from the
+Na = 16 and 1.58 for Na = 32 at mu_eff >= 3; caps within 2% of each other share one CS
+point at their mean). Packing k of every point starts from the
 same random configuration (stream ``SeedSequence(seed).spawn(packings)[k]``); only status
 ``ok`` packings count. The comparison is ``GA / CS - 1`` with first-order errors and the
 verdict of ``fricjam.claims`` against the paper's +1% (precision 0.5%). Appends the tables
@@ -88,6 +89,20 @@ def friction_caps(mus, nas, conventions):
             for na in nas for mu in mus for conv in conventions}
 
 
+def cs_frictions(caps: dict, tolerance: float = 0.02) -> dict:
+    """The CS friction run for each GA point's cap: caps within ``tolerance`` (relative) of
+    their neighbour share one CS point at their mean, to 3 significant digits."""
+    ordered = sorted(set(caps.values()))
+    groups = [[ordered[0]]] if ordered else []
+    for cap in ordered[1:]:
+        if cap <= groups[-1][-1] * (1 + tolerance):
+            groups[-1].append(cap)
+        else:
+            groups.append([cap])
+    shared = {cap: float(f"{np.mean(group):.3g}") for group in groups for cap in group}
+    return {key: shared[cap] for key, cap in caps.items()}
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--N", type=int, default=48)
@@ -109,7 +124,8 @@ def main():
     from fricjam.claims import Measure, relative_excess, verdict
 
     caps = friction_caps(args.mus, args.Na, args.conventions)
-    cs_mus = sorted(set(args.mus) | {float(f"{c:.3g}") for c in caps.values()})
+    cs_at_cap = cs_frictions(caps)
+    cs_mus = sorted(set(args.mus) | set(cs_at_cap.values()))
     points = [("ga", mu, na, conv) for conv in args.conventions for na in args.Na
               for mu in args.mus] + [("cs", mu, 0, "similar") for mu in cs_mus]
     jobs = [(model, args.N, mu, na, conv, args.seed, args.packings, k)
@@ -148,7 +164,7 @@ def main():
         for na in args.Na:
             for mu in args.mus:
                 ga = table[("ga", mu, na, conv)]
-                cap = float(f"{caps[(na, mu, conv)]:.3g}")
+                cap = cs_at_cap[(na, mu, conv)]
                 for label, cs_mu in [("same mu", mu)] + ([("cap", cap)] if cap != mu else []):
                     cs = table[("cs", cs_mu, 0, "similar")]["union"]
                     cells = []

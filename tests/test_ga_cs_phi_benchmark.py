@@ -46,3 +46,11 @@ def test_bad_arguments_name_the_option():
                             cwd=BENCHMARKS, capture_output=True, text=True)
     assert result.returncode == 2
     assert "argument --N: must be >= 6, got 4" in result.stderr
+
+
+def test_near_equal_caps_share_one_cs_point():
+    caps = {"a": 1.44, "b": 1.452, "c": 1.575, "d": 1.58, "e": 0.99}
+    shared = ga_cs_phi.cs_frictions(caps)
+    assert shared["a"] == shared["b"] == 1.45
+    assert shared["c"] == shared["d"] == 1.58
+    assert shared["e"] == 0.99
