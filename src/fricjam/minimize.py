@@ -26,7 +26,7 @@ import math
 
 import numpy as np
 
-from ._numeric import jit
+from ._numeric import jit, jit_inline
 from .geometry import candidate_pairs, wrap_positions
 from .models import cs, disks, ga
 
@@ -132,6 +132,21 @@ def _stale(x, y, th, rim, growth, skin, asperity_skin, ref):
     if 2.0 * (moved + growth) > skin:
         return True
     return 2.0 * (moved + arc + growth) > asperity_skin
+
+
+@jit_inline
+def _advance(i, dt, vx, vy, vu, ddx, ddy, ddu, x, y, th, s, xref, yref):
+    """Move particle ``i`` by ``dt`` times its velocity (the step is kept in ``dd*`` for
+    the CS history); returns its squared displacement since the pair list was built."""
+    ddx[i] = dt * vx[i]
+    ddy[i] = dt * vy[i]
+    ddu[i] = dt * vu[i]
+    x[i] += ddx[i]
+    y[i] += ddy[i]
+    th[i] += ddu[i] / s[i]
+    ex = x[i] - xref[i]
+    ey = y[i] - yref[i]
+    return ex * ex + ey * ey
 
 
 @jit
@@ -254,24 +269,19 @@ def relax_with_pairs(method, model, x, y, th, s, rim, asp, nasp, box, offset, ut
                     vy[i] = (1.0 - alpha) * vy[i] + mix * fy[i] / mass_t[i]
                     if rotates:
                         vu[i] = (1.0 - alpha) * vu[i] + mix * fu[i] / mass_r[i]
-        else:
+            moved2 = 0.0
+            for i in range(n):
+                moved2 = max(moved2, _advance(i, dt, vx, vy, vu, ddx, ddy, ddu, x, y, th, s,
+                                              xref, yref))
+        else:  # one pass: velocities and positions of a particle depend on it alone
+            moved2 = 0.0
             for i in range(n):
                 vx[i] = decay * vx[i] + dt * fx[i] / mass_t[i]
                 vy[i] = decay * vy[i] + dt * fy[i] / mass_t[i]
                 if rotates:
                     vu[i] = decay * vu[i] + dt * fu[i] / mass_r[i]
-
-        moved2 = 0.0
-        for i in range(n):
-            ddx[i] = dt * vx[i]
-            ddy[i] = dt * vy[i]
-            ddu[i] = dt * vu[i]
-            x[i] += ddx[i]
-            y[i] += ddy[i]
-            th[i] += ddu[i] / s[i]
-            ex = x[i] - xref[i]
-            ey = y[i] - yref[i]
-            moved2 = max(moved2, ex * ex + ey * ey)
+                moved2 = max(moved2, _advance(i, dt, vx, vy, vu, ddx, ddy, ddu, x, y, th, s,
+                                              xref, yref))
         if listed:
             if _stale(x, y, th, rim, growth, skin, asperity_skin, ref):
                 pi, pj, first, kind, lever = _rebuild(x, y, th, s, rim, asp, nasp, box,
