@@ -10,7 +10,9 @@ commit, to benchmarks/results/pack_speed.md.
     python benchmarks/pack_speed.py --models ga --sizes 48 --asperity-skins 0.1 0.3 0
 
 GA runs once per engine (``--asperity-skins``): the asperity-level neighbour list and the
-window search it replaced, in the same run, so that their ratio is measured.
+window search it replaced, in the same run, so that their ratio is measured. CS runs once
+per damped-dynamics engine (``--cs-engines``): today's defaults and the previous engine
+(time step ``0.2 sigma_min``, relaxations capped at 1e6 steps).
 """
 
 import argparse
@@ -31,6 +33,8 @@ from fricjam.models import MODEL_ID, ga
 from fricjam.protocol import QuenchParameters, initial_state, make_particles, quench
 
 RESULTS = Path(__file__).parent / "results" / "pack_speed.md"
+# the CS engine before the longer damped time step (QuenchParameters overrides)
+PREVIOUS_CS = {"dt_damped": 0.2, "max_steps": 1_000_000}
 
 
 def time_packings(model, n, mu, count, params):
@@ -102,10 +106,25 @@ def machine():
             f"commit {commit()}, {platform.node()} ({cpu}, Python {platform.python_version()})")
 
 
-def _engine(model, asperity_skin):
+def _engine(model, asperity_skin, cs_engine="default"):
+    if model == "cs":
+        return cs_engine
     if model != "ga":
         return "-"
     return f"listed {asperity_skin:g}" if asperity_skin > 0 else "windowed"
+
+
+def _variants(model, args):
+    """``(asperity_skin, cs engine, QuenchParameters)`` of each engine run for ``model``."""
+    default_skin = QuenchParameters().asperity_skin
+    if model == "ga":
+        return [(skin, "default", QuenchParameters(asperity_skin=skin))
+                for skin in args.asperity_skins]
+    if model == "cs":
+        return [(default_skin, engine, QuenchParameters(
+                    **(PREVIOUS_CS if engine == "previous" else {})))
+                for engine in args.cs_engines]
+    return [(default_skin, "default", QuenchParameters())]
 
 
 def main():
@@ -119,6 +138,9 @@ def main():
                         default=[QuenchParameters().asperity_skin, 0.0],
                         help="GA engines to compare (QuenchParameters.asperity_skin; 0 is "
                              "the window search of the previous engine)")
+    parser.add_argument("--cs-engines", nargs="+", choices=("default", "previous"),
+                        default=["default", "previous"],
+                        help=f"CS engines to compare (previous: {PREVIOUS_CS})")
     parser.add_argument("--no-record", action="store_true", help="do not append results")
     args = parser.parse_args()
     set_threads(1)
@@ -128,15 +150,13 @@ def main():
              "|---|---|---|---|---|---|---|---|---|---|"]
     for model in args.models:
         mus = [0.0] if model == "frictionless" else args.mus
-        skins = args.asperity_skins if model == "ga" else [QuenchParameters().asperity_skin]
         for n in args.sizes:
             for mu in mus:
-                for skin in skins:
-                    params = QuenchParameters(asperity_skin=skin)
+                for skin, cs_engine, params in _variants(model, args):
                     cpu, wall, evals, per_eval, statuses = time_packings(
                         model, n, mu or 1.0, args.packings, params)
                     counts = {s: statuses.count(s) for s in sorted(set(statuses))}
-                    row = (f"| {model} | {_engine(model, skin)} | {n} | {mu:g} | "
+                    row = (f"| {model} | {_engine(model, skin, cs_engine)} | {n} | {mu:g} | "
                            f"{args.packings} | {cpu:.3f} | {wall:.3f} | {evals:.0f} | "
                            f"{per_eval:.2f} | {counts} |")
                     lines.append(row)
