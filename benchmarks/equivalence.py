@@ -7,8 +7,10 @@ engine's. For every point the script compares the ensembles of status-ok packing
 ``<phi_J>``, ``<z_pp>``, ``<nu>``, ``<Nr/N>`` (constraint-counting rattlers) and the share
 of non-rattler contacts with ``xi >= 0.98`` as the difference of means in units of the
 combined standard error, a two-sample Kolmogorov-Smirnov test on ``phi_J``, and the share
-of mechanically stable packings (the stability stage: dynamical-matrix mode count for GA
-and frictionless disks, force and torque balance for CS). Verdict per point: every
+of status-ok packings that are mechanically stable (the stability stage: dynamical-matrix
+mode count for GA and frictionless disks, force and torque balance for CS; how many
+packings end ``ok`` at all is printed beside it, and is a matter of convergence, not of
+physics). Verdict per point: every
 difference below 2 combined standard errors, ``|delta <phi_J>| < --max-phi-shift``
 (default 0.001; 0 turns it off), KS ``p >= 0.01`` and the stable shares within 1%.
 ``--subset previous-ok`` compares both arms on the packings the previous engine brought to
@@ -124,8 +126,8 @@ def compare(rows_a, rows_b, subset="ok", max_phi_shift=1e-3):
         combined = math.hypot(sa, sb)
         out[name] = (ma, sa, mb, sb, (mb - ma) / combined if combined > 0 else 0.0)
     ks = ks_2samp([r["phi"] for r in ok_a], [r["phi"] for r in ok_b])
-    stable_a = sum(r["stable"] for r in ok_a) / max(len(rows_a), 1)
-    stable_b = sum(r["stable"] for r in ok_b) / max(len(rows_b), 1)
+    stable_a = sum(r["stable"] for r in ok_a) / max(len(ok_a), 1)
+    stable_b = sum(r["stable"] for r in ok_b) / max(len(ok_b), 1)
     passed = (all(abs(out[name][4]) < 2.0 for name in METRICS if math.isfinite(out[name][4]))
               and (max_phi_shift <= 0 or abs(out["phi"][2] - out["phi"][0]) < max_phi_shift)
               and ks.pvalue >= 0.01

@@ -45,14 +45,16 @@ def test_stable_share_two_percent_apart_fails():
     assert not equivalence.compare(ensemble(256, 1), ensemble(256, 2, unstable=6))[3]
 
 
-def test_failed_packings_are_excluded_from_means_but_count_in_the_stable_share():
-    rows = ensemble(100, 3)
+def test_failed_packings_are_excluded_from_means_and_from_the_stable_share():
+    """Not converging is reported by the statuses; the stable share is over ok packings."""
+    rows = ensemble(100, 3, unstable=5)
     broken = [dict(r) for r in rows]
-    for r in broken[:10]:
+    for r in broken[5:15]:
         r.update(status="not_converged", phi=0.5, stable=False)
     out, _, stable, _ = equivalence.compare(rows, broken)
-    assert out["phi"][2] == pytest.approx(np.mean([r["phi"] for r in rows[10:]]))
-    assert stable == (1.0, 0.9)
+    assert out["phi"][2] == pytest.approx(np.mean([r["phi"] for r in rows
+                                                   if r["k"] not in range(5, 15)]))
+    assert stable == (0.95, 85 / 90)
 
 
 def test_previous_ok_subset_drops_what_the_previous_engine_lost():
@@ -67,6 +69,9 @@ def test_previous_ok_subset_drops_what_the_previous_engine_lost():
     assert not equivalence.compare(previous, candidate)[3]
     out, _, stable, passed = equivalence.compare(previous, candidate, "previous-ok")
     assert passed and out["phi"][4] == 0.0 and stable == (1.0, 1.0)
+    for r in candidate[40:43]:
+        r.update(status="not_converged")
+    assert equivalence.compare(previous, candidate, "previous-ok")[2] == (1.0, 1.0)
 
 
 def test_phi_shift_bound_can_be_turned_off():

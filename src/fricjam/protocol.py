@@ -72,13 +72,13 @@ class QuenchParameters:
     search: str = "bisection"
     minimizer: str = ""  # "" = model default: FIRE for GA/frictionless, damped for CS
     ftol: float = 1e-6
-    max_steps: int = 1_000_000
+    max_steps: int = 3_000_000
     max_minimizations: int = 100_000
     max_force_evaluations: int = 50_000_000
     dt_max: float = 0.5
     dt_start: float = 0.5
     damping: float = 0.3
-    dt_damped: float = 0.2
+    dt_damped: float = 0.5  # previous engine: 0.2 with max_steps 1e6 (README: Speed)
     skin: float = 0.1
     kt_ratio: float = 1.0 / 3.0
     large_asperities: str = "similar"
