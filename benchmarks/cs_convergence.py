@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from equivalence import mean_sem, one, overrides  # noqa: E402  (same folder)
+from equivalence import one, overrides  # noqa: E402  (same folder)
 from pack_speed import record  # noqa: E402
 
 RESULTS = Path(__file__).parent / "results" / "cs_convergence.md"
@@ -34,8 +34,7 @@ def table_row(n, mu, rows):
     ok = [r for r in rows if r["status"] == "ok"]
     lost = [r["phi"] for r in rows if r["status"] == "not_converged"]
     others = {s: statuses.count(s) for s in sorted(set(statuses) - {"ok", "not_converged"})}
-    phi_lost = (f"{mean_sem(lost)[0]:.4f}" if len(lost) > 1 else
-                f"{lost[0]:.4f}" if lost else "-")
+    phi_lost = f"{np.mean(lost):.4f}" if lost else "-"
     largest = max((r["max_xi"] for r in ok), default=float("nan"))
     return (f"| {n} | {mu:g} | {len(rows)} | {len(ok)} | {statuses.count('not_converged')} | "
             f"{others or '-'} | {sum(not r['stable'] for r in ok)} | {largest:.9f} | "

@@ -2,7 +2,7 @@
 sliding contacts against the step.
 
 Quenches CS packings ``default_rng(seed)`` for the given seeds until one ends
-``not_converged`` (or uses ``--seed``), replays the quench up to the relaxation that hit
+``not_converged``, replays the quench up to the relaxation that hit
 the cap, and integrates that relaxation again step by step with the engine's damped
 dynamics (same kernel, same masses, same damping and time step), printing a row every
 ``--every`` steps.
@@ -47,10 +47,7 @@ def replay(n, mu, seed, params, trace):
 
 def integrate(before, phi, params, steps, every):
     """Damped dynamics of ``fricjam.minimize`` for ``steps`` steps from rest, printing."""
-    p = before.particles
-    scale = math.sqrt(phi * before.box_length**2 / float(np.sum(p.area)))
-    s = p.outer_radius * scale / math.sqrt(before.phi * before.box_length**2
-                                           / float(np.sum(p.area)))
+    s = before.particles.outer_radius * math.sqrt(phi / before.phi)  # radii grow as sqrt(phi)
     x, y, ut = before.x.copy(), before.y.copy(), before.ut.copy()
     box, n = before.box_length, x.shape[0]
     pi, pj = candidate_pairs(x, y, s, box, 0.0, 1e9)  # every pair: no list rebuilds

@@ -113,8 +113,8 @@ def compare(rows_a, rows_b, subset="ok", max_phi_shift=1e-3):
 
     if subset not in SUBSETS:
         raise ValueError(f"subset must be one of {SUBSETS}, got {subset!r}")
-    kept = {r["k"] for r in rows_a if r["status"] == "ok"}
     if subset == "previous-ok":
+        kept = {r["k"] for r in rows_a if r["status"] == "ok"}
         rows_b = [r for r in rows_b if r["k"] in kept]
         rows_a = [r for r in rows_a if r["k"] in kept]
     ok_a = [r for r in rows_a if r["status"] == "ok"]
