@@ -10,6 +10,15 @@ masses ``mass_r``. Minima do not depend on the masses, so for GA they preconditi
 - ``DAMPED``: the paper's dissipative dynamics, damping proportional to translational and
   angular velocities, ``gamma_q = damping * m_q / sigma_min``; integrated with the exact
   decay factor ``exp(-damping dt / sigma_min)`` each step.
+- Projective steps of the damped dynamics (``P_PROJECTIVE`` > 0; the projective forward
+  Euler of Gear and Kevrekidis, SIAM J. Sci. Comput. 24, 1091 (2003)): in a creep only slow,
+  overdamped directions still move, far below the explicit step's stability limit. After
+  every ``SETTLE`` ordinary steps the mean displacement per step of the window's second half
+  is extrapolated over as many further steps as its change between the two halves allows
+  (``_drift_steps``), inside the next step; the next window lets the fast modes settle
+  again. The CS history takes the extrapolated displacement like any step, so a sliding
+  contact stays at the Coulomb cap. A jump after which the energy rose halves the next
+  one's limit.
 
 Stopping rules (checked after every force evaluation):
 
@@ -40,8 +49,16 @@ ZERO_ENERGY, CONVERGED, MAX_STEPS, NON_FINITE = 0, 1, 2, 3
 # ``_asperity_skin_unit``, capped at the pair skin); 0 searches asperity windows at every
 # evaluation.
 (P_VTOL, P_FTOL, P_MAX_STEPS, P_DT_MAX, P_DT_START, P_DAMPING, P_DT_DAMPED,
- P_SKIN, P_KT_RATIO, P_MU, P_ASPERITY_SKIN) = range(11)
-N_PARAMS = 11
+ P_SKIN, P_KT_RATIO, P_MU, P_ASPERITY_SKIN, P_PROJECTIVE) = range(12)
+N_PARAMS = 12
+
+# Projective steps of the damped dynamics (``P_PROJECTIVE`` > 0): every ``SETTLE`` steps,
+# when the velocities have become steady, the step is stretched along them by up to
+# ``P_PROJECTIVE`` steps, so that their relative change over the stretch stays below
+# ``DRIFT_BUDGET`` and no particle moves more than ``JUMP_LENGTH * sigma_min``.
+SETTLE = 128
+DRIFT_BUDGET = 0.2
+JUMP_LENGTH = 1e-3
 
 
 @jit
@@ -150,6 +167,51 @@ def _advance(i, dt, vx, vy, vu, ddx, ddy, ddu, x, y, th, s, xref, yref):
 
 
 @jit
+def _drift_jump(i, steps, d1x, d1y, d1u, d2x, d2y, d2u, ddx, ddy, ddu, x, y, th, s,
+                xref, yref):
+    """Move particle ``i`` on by ``steps`` times its mean step of the second half window
+    ``d2* / (SETTLE / 2)``, adding to the step in ``dd*``; clears both half windows;
+    returns its squared displacement since the pair list was built."""
+    f = steps / (SETTLE // 2)
+    ex = f * d2x[i]
+    ey = f * d2y[i]
+    eu = f * d2u[i]
+    ddx[i] += ex
+    ddy[i] += ey
+    ddu[i] += eu
+    x[i] += ex
+    y[i] += ey
+    th[i] += eu / s[i]
+    d1x[i] = d1y[i] = d1u[i] = d2x[i] = d2y[i] = d2u[i] = 0.0
+    ex = x[i] - xref[i]
+    ey = y[i] - yref[i]
+    return ex * ex + ey * ey
+
+
+@jit
+def _drift_steps(d1x, d1y, d1u, d2x, d2y, d2u, sigma_min, most):
+    """Steps to extrapolate along the mean drift of the second half window ``d2*`` (the
+    displacements summed over ``SETTLE / 2`` steps; ``d1*`` the first half): at most
+    ``most``, few enough that the drift changes by ``DRIFT_BUDGET`` of itself at its rate
+    between the halves, and no particle moves more than ``JUMP_LENGTH * sigma_min``."""
+    w2 = 0.0
+    change2 = 0.0
+    wmax = 0.0
+    for i in range(d2x.shape[0]):
+        w2 += d2x[i] * d2x[i] + d2y[i] * d2y[i] + d2u[i] * d2u[i]
+        change2 += (d2x[i] - d1x[i]) ** 2 + (d2y[i] - d1y[i]) ** 2 + (d2u[i] - d1u[i]) ** 2
+        wmax = max(wmax, abs(d2x[i]), abs(d2y[i]), abs(d2u[i]))
+    if not w2 > 0.0:
+        return 0.0
+    half = SETTLE // 2
+    rate = math.sqrt(change2 / w2) / half  # relative change of the drift per step
+    steps = most
+    if rate > 0.0:
+        steps = min(steps, DRIFT_BUDGET / rate)
+    return min(steps, JUMP_LENGTH * sigma_min * half / wmax)
+
+
+@jit
 def relax_with_pairs(method, model, x, y, th, s, rim, asp, nasp, box, offset, ut, mass_t,
                      mass_r, params, buf, neighbours, ref):
     """``relax`` reusing ``neighbours`` (see ``empty_neighbours``) built at the state
@@ -211,6 +273,16 @@ def relax_with_pairs(method, model, x, y, th, s, rim, asp, nasp, box, offset, ut
     decay = math.exp(-params[P_DAMPING] * dt / sigma_min)
     alpha = 0.1
     n_positive = 0
+    projective = params[P_PROJECTIVE] if method == DAMPED else 0.0
+    since_jump = 0
+    jump_scale = 1.0
+    energy_before_jump = math.inf
+    d1x = np.zeros(n)  # displacements summed over the two halves of a projective window
+    d1y = np.zeros(n)
+    d1u = np.zeros(n)
+    d2x = np.zeros(n)
+    d2y = np.zeros(n)
+    d2u = np.zeros(n)
 
     cth = np.empty(n)
     sth = np.empty(n)
@@ -282,6 +354,34 @@ def relax_with_pairs(method, model, x, y, th, s, rim, asp, nasp, box, offset, ut
                     vu[i] = decay * vu[i] + dt * fu[i] / mass_r[i]
                 moved2 = max(moved2, _advance(i, dt, vx, vy, vu, ddx, ddy, ddu, x, y, th, s,
                                               xref, yref))
+            if projective > 0.0:
+                if energy_before_jump < math.inf:  # judge the previous jump
+                    if energy > energy_before_jump:
+                        jump_scale *= 0.5
+                    else:
+                        jump_scale = min(1.0, 2.0 * jump_scale)
+                    energy_before_jump = math.inf
+                since_jump += 1
+                if since_jump <= SETTLE // 2:
+                    d1x += ddx
+                    d1y += ddy
+                    d1u += ddu
+                else:
+                    d2x += ddx
+                    d2y += ddy
+                    d2u += ddu
+                if since_jump == SETTLE:
+                    since_jump = 0
+                    steps = _drift_steps(d1x, d1y, d1u, d2x, d2y, d2u, sigma_min,
+                                         projective * jump_scale)
+                    if steps >= 1.0:
+                        energy_before_jump = energy
+                    else:
+                        steps = 0.0
+                    for i in range(n):
+                        moved2 = max(moved2, _drift_jump(i, steps, d1x, d1y, d1u, d2x, d2y,
+                                                         d2u, ddx, ddy, ddu, x, y, th, s,
+                                                         xref, yref))
         if listed:
             if _stale(x, y, th, rim, growth, skin, asperity_skin, ref):
                 pi, pj, first, kind, lever = _rebuild(x, y, th, s, rim, asp, nasp, box,

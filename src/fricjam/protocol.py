@@ -37,9 +37,9 @@ import numpy as np
 from ._numeric import jit
 from .geometry import candidate_pairs, minimum_image, wrap_positions
 from .minimize import (
-    MAX_STEPS, METHODS, N_PARAMS, NON_FINITE, P_DAMPING, P_DT_DAMPED, P_DT_MAX, P_DT_START,
-    P_ASPERITY_SKIN, P_FTOL, P_KT_RATIO, P_MAX_STEPS, P_MU, P_SKIN, P_VTOL, empty_neighbours,
-    empty_reference, relax_with_pairs, rotational_masses,
+    MAX_STEPS, METHODS, N_PARAMS, NON_FINITE, P_ASPERITY_SKIN, P_DAMPING, P_DT_DAMPED,
+    P_DT_MAX, P_DT_START, P_FTOL, P_KT_RATIO, P_MAX_STEPS, P_MU, P_PROJECTIVE, P_SKIN, P_VTOL,
+    empty_neighbours, empty_reference, relax_with_pairs, rotational_masses,
 )
 from .models import MODEL_ID, MODELS, cs, disks, ga
 from .particles import Particles, ga_disks, smooth_disks, validate_size
@@ -83,6 +83,7 @@ class QuenchParameters:
     kt_ratio: float = 1.0 / 3.0
     large_asperities: str = "similar"
     asperity_skin: float = 0.05  # GA asperity-level neighbour list; 0: windows (previous)
+    projective: float = 0.0  # damped dynamics: longest projective step, in steps; 0: off
 
     def resolved_minimizer(self, model: str) -> str:
         return self.minimizer or ("damped" if model == "cs" else "fire")
@@ -382,6 +383,7 @@ def parameter_vector(params: QuenchParameters, mu: float) -> np.ndarray:
     vec[P_KT_RATIO] = params.kt_ratio
     vec[P_MU] = mu
     vec[P_ASPERITY_SKIN] = params.asperity_skin
+    vec[P_PROJECTIVE] = params.projective
     return vec
 
 
