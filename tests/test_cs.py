@@ -258,6 +258,15 @@ def test_sliding_dissipates():
     assert e1 - e0 < work * (1 - 1e-3)
 
 
+def test_forget_unlisted_keeps_only_listed_history():
+    ut = np.arange(16.0).reshape(4, 4)
+    pi, pj = np.array([0, 1]), np.array([2, 3])
+    cs.forget_unlisted(ut, pi, pj)
+    expected = np.zeros((4, 4))
+    expected[0, 2], expected[1, 3] = 2.0, 7.0
+    np.testing.assert_array_equal(ut, expected)
+
+
 def _cs_params(max_steps, mu):
     vec = np.zeros(minimize.N_PARAMS)
     vec[minimize.P_VTOL] = 1e-14

@@ -267,6 +267,8 @@ def relax_with_pairs(method, model, x, y, th, s, rim, asp, nasp, box, offset, ut
         sref[:] = s
         growth = 0.0
         pi, pj = candidate_pairs(x, y, s, box, offset, skin)
+        if model == 2:
+            cs.forget_unlisted(ut, pi, pj)
 
     dt_max = params[P_DT_MAX] * sigma_min
     dt = params[P_DT_START] * sigma_min if method == FIRE else params[P_DT_DAMPED] * sigma_min
@@ -396,6 +398,8 @@ def relax_with_pairs(method, model, x, y, th, s, rim, asp, nasp, box, offset, ut
                 sref[:] = s
                 growth = 0.0
                 pi, pj = candidate_pairs(x, y, s, box, offset, skin)
+                if model == 2:
+                    cs.forget_unlisted(ut, pi, pj)
             energy = evaluate(model, x, y, th, s, rim, asp, nasp, box, offset, pi, pj, ut,
                               kt_ratio, mu, fx, fy, fu, ddx, ddy, ddu, True, buf)
         evaluations += 1

@@ -96,9 +96,10 @@ class QuenchParameters:
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
                 raise ValueError(f"{name} must be a positive number, got {value!r}")
-        skin = self.asperity_skin
-        if not (isinstance(skin, (int, float)) and math.isfinite(skin) and skin >= 0):
-            raise ValueError(f"asperity_skin must be a number >= 0, got {self.asperity_skin!r}")
+        for name in ("asperity_skin", "projective"):
+            value = getattr(self, name)
+            if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
+                raise ValueError(f"{name} must be a number >= 0, got {value!r}")
         if not self.window > 1:
             raise ValueError(f"window must be > 1, got {self.window!r}")
         for name in ("max_steps", "max_minimizations", "max_force_evaluations"):

@@ -45,6 +45,7 @@ properties:
       kt_ratio: {type: number, exclusiveMinimum: 0}
       large_asperities: {type: string, enum: [similar, same_count]}
       asperity_skin: {type: number, minimum: 0}
+      projective: {type: number, minimum: 0}
   analysis:
     description: options of the validate, contacts and aggregate stages
     type: object

@@ -74,6 +74,18 @@ def energy_forces(x, y, s, box, offset, pi, pj, ut, kt_ratio, mu, fx, fy, fu,
 
 
 @jit
+def forget_unlisted(ut, pi, pj):
+    """Zero the history of every pair outside the new pair list ``pi, pj``: a pair that left
+    the list without being seen open (a step longer than the skin) has opened."""
+    kept = np.empty(pi.shape[0])
+    for p in range(pi.shape[0]):
+        kept[p] = ut[pi[p], pj[p]]
+    ut[:, :] = 0.0
+    for p in range(pi.shape[0]):
+        ut[pi[p], pj[p]] = kept[p]
+
+
+@jit
 def contact_table(x, y, s, box, offset, pi, pj, ut, kt_ratio, mu):
     """Per overlapping pair: ``i, j``, ``f_n``, ``f_t`` (force on ``j`` along ``n``, ``t``),
     ``u_t``, a sliding flag (``k_t |u_t| = mu f_n`` to 1e-9) and the relative overlap."""
