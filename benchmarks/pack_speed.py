@@ -11,8 +11,9 @@ commit, to benchmarks/results/pack_speed.md.
 
 GA runs once per engine (``--asperity-skins``): the asperity-level neighbour list and the
 window search it replaced, in the same run, so that their ratio is measured. CS runs once
-per damped-dynamics engine (``--cs-engines``): today's defaults and the previous engine
-(time step ``0.2 sigma_min``, relaxations capped at 1e6 steps).
+per damped-dynamics engine (``--cs-engines``, ``CS_ENGINES``): today's defaults, the
+explicit steps without projective steps, and the original engine (time step
+``0.2 sigma_min``, relaxations capped at 1e6 steps).
 """
 
 import argparse
@@ -33,8 +34,9 @@ from fricjam.models import MODEL_ID, ga
 from fricjam.protocol import QuenchParameters, initial_state, make_particles, quench
 
 RESULTS = Path(__file__).parent / "results" / "pack_speed.md"
-# the CS engine before the longer damped time step (QuenchParameters overrides)
-PREVIOUS_CS = {"dt_damped": 0.2, "max_steps": 1_000_000}
+# CS damped-dynamics engines (QuenchParameters overrides)
+CS_ENGINES = {"default": {}, "explicit": {"projective": 0.0},
+              "original": {"dt_damped": 0.2, "max_steps": 1_000_000, "projective": 0.0}}
 
 
 def time_packings(model, n, mu, count, params):
@@ -121,8 +123,7 @@ def _variants(model, args):
         return [(skin, "default", QuenchParameters(asperity_skin=skin))
                 for skin in args.asperity_skins]
     if model == "cs":
-        return [(default_skin, engine, QuenchParameters(
-                    **(PREVIOUS_CS if engine == "previous" else {})))
+        return [(default_skin, engine, QuenchParameters(**CS_ENGINES[engine]))
                 for engine in args.cs_engines]
     return [(default_skin, "default", QuenchParameters())]
 
@@ -138,9 +139,9 @@ def main():
                         default=[QuenchParameters().asperity_skin, 0.0],
                         help="GA engines to compare (QuenchParameters.asperity_skin; 0 is "
                              "the window search of the previous engine)")
-    parser.add_argument("--cs-engines", nargs="+", choices=("default", "previous"),
-                        default=["default", "previous"],
-                        help=f"CS engines to compare (previous: {PREVIOUS_CS})")
+    parser.add_argument("--cs-engines", nargs="+", choices=tuple(CS_ENGINES),
+                        default=list(CS_ENGINES),
+                        help=f"CS engines to compare ({CS_ENGINES})")
     parser.add_argument("--no-record", action="store_true", help="do not append results")
     args = parser.parse_args()
     set_threads(1)

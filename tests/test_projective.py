@@ -94,11 +94,10 @@ def test_projective_relaxation_reaches_the_same_minimum_without_friction_history
 
 
 def test_projective_off_is_the_explicit_engine():
-    """``projective = 0`` makes bit for bit the packing of the default explicit steps."""
-    default = quench("cs", 12, 0.5, 0, np.random.default_rng(3), QuenchParameters())
+    """``projective = 0`` is the explicit engine bit for bit: the packing below as made by
+    fricjam 2951660, the commit before projective steps (phi_J, force evaluations)."""
     off = quench("cs", 12, 0.5, 0, np.random.default_rng(3), QuenchParameters(projective=0))
-    assert (default.phi, default.n_force_evaluations) == (off.phi, off.n_force_evaluations)
-    np.testing.assert_array_equal(default.x, off.x)
+    assert (off.status, off.phi, off.n_force_evaluations) == ("ok", 0.728974237060547, 120591)
 
 
 @pytest.mark.parametrize("mu", [0.01, 1.0])

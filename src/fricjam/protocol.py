@@ -78,12 +78,12 @@ class QuenchParameters:
     dt_max: float = 0.5
     dt_start: float = 0.5
     damping: float = 0.3
-    dt_damped: float = 0.5  # previous engine: 0.2 with max_steps 1e6 (README: Speed)
+    dt_damped: float = 0.5  # original engine: 0.2 with max_steps 1e6, projective 0 (README)
     skin: float = 0.1
     kt_ratio: float = 1.0 / 3.0
     large_asperities: str = "similar"
     asperity_skin: float = 0.05  # GA asperity-level neighbour list; 0: windows (previous)
-    projective: float = 0.0  # damped dynamics: longest projective step, in steps; 0: off
+    projective: float = 1e5  # damped dynamics: longest projective step, in steps; 0: off
 
     def resolved_minimizer(self, model: str) -> str:
         return self.minimizer or ("damped" if model == "cs" else "fire")
