@@ -1,6 +1,6 @@
 # Default study: the paper's parameter points for Figs. 1-5 at workstation statistics:
-# 32 packings per point at N = 48 (GA, CS and frictionless disks), 8 elsewhere
-# (config/README.md: Cost of the default study).
+# 32 packings per point at N = 48 (GA and frictionless disks; 36 for CS, which loses up to
+# 5 of 64 at mu = 10), 8 elsewhere (config/README.md: Cost of the default study).
 packings_per_seed: 8
 seeds: 1
 protocol: {}
@@ -21,7 +21,7 @@ studies:
   - model: cs
     N: [48]
     mu: [0.001, 0.01, 0.1, 1, 10]
-    packings_per_seed: 32
+    packings_per_seed: 36
   # Na dependence at the main size; Fig. 5 (mu_eff = 10**0.5 written 3.16228) and the
   # omega_max, D(omega_max) scaling at Na = 32
   - model: ga
