@@ -52,10 +52,9 @@ ZERO_ENERGY, CONVERGED, MAX_STEPS, NON_FINITE = 0, 1, 2, 3
  P_SKIN, P_KT_RATIO, P_MU, P_ASPERITY_SKIN, P_PROJECTIVE) = range(12)
 N_PARAMS = 12
 
-# Projective steps of the damped dynamics (``P_PROJECTIVE`` > 0): every ``SETTLE`` steps,
-# when the velocities have become steady, the step is stretched along them by up to
-# ``P_PROJECTIVE`` steps, so that their relative change over the stretch stays below
-# ``DRIFT_BUDGET`` and no particle moves more than ``JUMP_LENGTH * sigma_min``.
+# Projective steps of the damped dynamics (``P_PROJECTIVE`` > 0): the window of ordinary
+# steps between jumps, the largest relative change of the drift over one jump, and the
+# longest jump of one particle in units of sigma_min (``_drift_steps``).
 SETTLE = 128
 DRIFT_BUDGET = 0.2
 JUMP_LENGTH = 1e-3
