@@ -1,6 +1,6 @@
 # fricjam workflow: packings -> stability -> contacts -> aggregate -> figures, claims.
 # Paths and CLI verbs: workflow/INTERFACES.md; configuration: config/README.md.
-from snakemake.utils import min_version, validate
+from snakemake.utils import min_version
 
 min_version("8.0")
 
@@ -8,12 +8,10 @@ min_version("8.0")
 configfile: "config/config.yaml"
 
 
-validate(config, "workflow/schemas/config.schema.yaml")
-
-
 report: "workflow/report/workflow.rst"
 
 
+include: "workflow/rules/configuration.smk"
 include: "workflow/rules/common.smk"
 include: "workflow/rules/packings.smk"
 include: "workflow/rules/analysis.smk"

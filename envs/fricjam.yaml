@@ -13,4 +13,5 @@ dependencies:
   - pandas>=2.1
   - matplotlib-base>=3.8
   - snakemake-minimal>=8.20
+  - jsonschema>=4.18
   - pip

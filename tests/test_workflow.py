@@ -80,7 +80,7 @@ def test_shipped_configs_validate(tmp_path, configfile):
         # the full grid has ~5e4 jobs: only check that the config validates
         result = run_snakemake(tmp_path, configfile, "--lint", "text")
         output = result.stdout + result.stderr
-        assert "Error validating config" not in output, output
+        assert "Invalid config" not in output, output
         return
     stats = dry_run(tmp_path, configfile)
     assert set(stats) == (STAGE_RULES | FIGURE_RULES | MODE_RULES | FIG1_RULES
@@ -144,31 +144,43 @@ def _mutate(config, path, value):
 
 _DELETE = object()
 
-# (id, path into the smoke config, new value, strings the error must contain)
+# (id, path into the smoke config, new value, strings the error must contain: the place
+# and value, then what the rule allows)
 BAD_CONFIGS = [
-    ("unknown-top-level-key", ("bogus",), 1, ["'bogus' was unexpected"]),
-    ("unknown-analysis-key", ("analysis", "xi_bin"), 10, ["'xi_bin' was unexpected"]),
-    ("unknown-protocol-key", ("protocol", "dphii"), 1e-4, ["'dphii' was unexpected"]),
-    ("unknown-study-key", ("studies", 1, "Nz"), [16], ["'Nz' was unexpected"]),
-    ("unknown-figures-key", ("figures", "main"), 12, ["'main' was unexpected"]),
-    ("wrong-type-seeds", ("seeds",), "two", ["'two' is not of type 'integer'", "['seeds']"]),
-    ("wrong-type-dphi", ("protocol", "dphi"), "small", ["['dphi']", "'small'"]),
-    ("wrong-type-N", ("studies", 1, "N"), 12, ["['N']", "not of type 'array'"]),
-    ("bad-rattler-rule", ("analysis", "rattler_rule"), "iterated", ["['rattler_rule']"]),
-    ("odd-N", ("studies", 1, "N"), [6, 7], ["7 is not a multiple of 2", "['N'][1]"]),
-    ("zero-N", ("studies", 0, "N"), [0], ["['N'][0]", "minimum of 2"]),
-    ("negative-N", ("studies", 0, "N"), [-4], ["['N'][0]", "minimum of 2"]),
-    ("Na-below-3", ("studies", 1, "Na"), [2], ["['Na'][0]", "minimum of 3"]),
-    ("mu-zero", ("studies", 1, "mu"), [0], ["['mu'][0]", "less than or equal to the minimum of 0"]),
-    ("mu-negative", ("studies", 2, "mu"), [-0.1], ["['mu'][0]"]),
-    ("mu-as-yaml-string", ("studies", 2, "mu"), ["1e-3"], ["['mu'][0]", "not of type 'number'"]),
-    ("ga-without-Na", ("studies", 1, "Na"), _DELETE, ["'Na' is a required property"]),
-    ("cs-with-Na", ("studies", 2, "Na"), [16], ["['studies'][2]['Na']"]),
-    ("frictionless-with-mu", ("studies", 0, "mu"), [0.1], ["['studies'][0]['mu']"]),
-    ("zero-packings-per-seed", ("packings_per_seed",), 0, ["['packings_per_seed']"]),
+    ("unknown-top-level-key", ("bogus",), 1,
+     ["bogus = 1", "unknown key; allowed keys: packings_per_seed, seeds,"]),
+    ("unknown-analysis-key", ("analysis", "xi_bin"), 10,
+     ["analysis.xi_bin = 10", "did you mean 'xi_bins'?"]),
+    ("unknown-protocol-key", ("protocol", "dphii"), 1e-4,
+     ["protocol.dphii = 0.0001", "did you mean 'dphi'?"]),
+    ("unknown-study-key", ("studies", 1, "Nz"), [16], ["studies[1].Nz = [16]", "unknown key"]),
+    ("unknown-figures-key", ("figures", "main"), 12,
+     ["figures.main = 12", "did you mean 'main_N'?"]),
+    ("wrong-type-seeds", ("seeds",), "two", ["seeds = 'two'", "expected an integer"]),
+    ("wrong-type-dphi", ("protocol", "dphi"), "small",
+     ["protocol.dphi = 'small'", "expected a number"]),
+    ("wrong-type-N", ("studies", 1, "N"), 12, ["studies[1].N = 12", "expected a list"]),
+    ("bad-rattler-rule", ("analysis", "rattler_rule"), "iterated",
+     ["analysis.rattler_rule = 'iterated'", "expected one of: 'constraints', 'paper'"]),
+    ("odd-N", ("studies", 1, "N"), [6, 7], ["studies[1].N[1] = 7", "expected a multiple of 2"]),
+    ("zero-N", ("studies", 0, "N"), [0], ["studies[0].N[0] = 0", "expected a value >= 2"]),
+    ("negative-N", ("studies", 0, "N"), [-4], ["studies[0].N[0] = -4", "expected a value >= 2"]),
+    ("Na-below-3", ("studies", 1, "Na"), [2], ["studies[1].Na[0] = 2", "expected a value >= 3"]),
+    ("mu-zero", ("studies", 1, "mu"), [0], ["studies[1].mu[0] = 0", "expected a value > 0"]),
+    ("mu-negative", ("studies", 2, "mu"), [-0.1],
+     ["studies[2].mu[0] = -0.1", "expected a value > 0"]),
+    ("empty-studies", ("studies",), [], ["studies = []", "expected at least 1 entry"]),
+    ("ga-without-Na", ("studies", 1, "Na"), _DELETE,
+     ["studies[1].Na is missing", "required when model is 'ga'"]),
+    ("cs-with-Na", ("studies", 2, "Na"), [16],
+     ["studies[2].Na = [16]", "cs has no asperities: omit Na"]),
+    ("frictionless-with-mu", ("studies", 0, "mu"), [0.1],
+     ["studies[0].mu = [0.1]", "frictionless disks have mu = 0: omit mu"]),
+    ("zero-packings-per-seed", ("packings_per_seed",), 0,
+     ["packings_per_seed = 0", "expected a value >= 1"]),
     ("zero-entry-packings-per-seed", ("studies", 1, "packings_per_seed"), 0,
-     ["['studies'][1]['packings_per_seed']"]),
-    ("odd-main-N", ("figures", "main_N"), 13, ["['main_N']", "multiple of 2"]),
+     ["studies[1].packings_per_seed = 0", "expected a value >= 1"]),
+    ("odd-main-N", ("figures", "main_N"), 13, ["figures.main_N = 13", "expected a multiple of 2"]),
 ]
 
 
@@ -181,10 +193,26 @@ def test_bad_config_stops_dry_run_naming_the_key(tmp_path, path, value, expected
     result = run_snakemake(tmp_path, configfile, "-n")
     output = result.stdout + result.stderr
     assert result.returncode != 0, output
-    assert "Error validating config file" in output, output
+    lines = output.splitlines()
+    # the whole output is the error (fricjam.configuration: at most five lines)
+    assert lines[0].startswith("Invalid config: ") and len(lines) <= 5, output
     for text in expected:
         assert text in output, f"{text!r} missing from:\n{output}"
     assert not (tmp_path / "results").exists()
+
+
+def test_mu_written_1e_minus_3_is_a_number(tmp_path):
+    """YAML 1.1 reads an unquoted 1e-3 as a string; at a number place it counts as 0.001."""
+    config = smoke_config()
+    config["studies"][2]["mu"] = ["1e-3"]
+    configfile = tmp_path / "c.yaml"
+    configfile.write_text(yaml.safe_dump(config, sort_keys=False).replace("'1e-3'", "1e-3"))
+    assert yaml.safe_load(configfile.read_text())["studies"][2]["mu"] == ["1e-3"]
+    result = run_snakemake(tmp_path, configfile, "-n", "-p",
+                           "results/packings/cs/N6_Na0_mu0.001/seed0.nc")
+    output = result.stdout + result.stderr
+    assert result.returncode == 0, output
+    assert "--mu 0.001 " in output
 
 
 def test_mu_that_percent_g_would_round_is_an_error(tmp_path):

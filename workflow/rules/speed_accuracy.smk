@@ -17,8 +17,7 @@ SA_CONFIG_FILE = next(
     if os.path.exists(path)
 )
 with open(SA_CONFIG_FILE) as _handle:
-    SA = yaml.safe_load(_handle)
-validate(SA, "../schemas/speed_accuracy.schema.yaml")
+    SA = checked_config(yaml.safe_load(_handle), "speed_accuracy.schema.yaml", SA_CONFIG_FILE)
 for _name in (SA["reference"], SA["default"]):
     if _name not in SA["settings"]:
         raise WorkflowError(

@@ -13,8 +13,9 @@
 import yaml
 
 with open(os.path.join(workflow.basedir, "config", "stability.yaml")) as _handle:
-    STABILITY_STUDY = yaml.safe_load(_handle)
-validate(STABILITY_STUDY, "../schemas/stability.schema.yaml")
+    STABILITY_STUDY = checked_config(
+        yaml.safe_load(_handle), "stability.schema.yaml", "config/stability.yaml"
+    )
 
 STABILITY_POINTS = expand_studies(STABILITY_STUDY["points"])
 STABILITY_SEEDS = list(range(STABILITY_STUDY["seeds"]))
