@@ -7,7 +7,7 @@ makes GA packings at N = 48, mu_eff 1, 3.16 and 10, Na 16 and 32, under both con
 for the large disks' asperities (``similar``: round(1.4 Na), ``same_count``: Na), and
 reports phi_J under each area definition, all from the same jammed configurations:
 
-- ``union``: the exact union of core and asperity disks (fricjam's phi, MODEL.md);
+- ``union``: the exact union of core and asperity disks (fricjam's phi, docs/model.md#packing-fraction);
 - ``outer``: the outer disk ``pi s**2`` (``phi_outer``, also stored);
 - ``core``: the core disk ``pi R**2``;
 - ``core_half``: ``pi R**2 + n pi a**2 / 2``, the core plus half of every asperity (the

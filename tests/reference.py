@@ -1,12 +1,12 @@
-"""Slow, plain reference implementations of the physics in MODEL.md, for the tests.
+"""Slow, plain reference implementations of the physics in docs/model.md, for the tests.
 
-Nothing here imports from ``fricjam``: every formula is written out again from MODEL.md, as
-literally as possible and without the shortcuts of the kernels (no angular windows, no
-cell lists, images found by brute force).
+Nothing here imports from ``fricjam``: every formula is written out again from
+docs/model.md, as literally as possible and without the shortcuts of the kernels (no
+angular windows, no cell lists, images found by brute force).
 
-Lees-Edwards convention (MODEL.md, geometry.py): the periodic image of a point ``(x, y)``
-labelled ``(m, n)`` sits at ``(x + n L + m delta, y + m L)``; images above the box (``m = 1``)
-are shifted by ``+delta`` in x.
+Lees-Edwards convention (docs/model.md#units-and-symbols, geometry.py): the periodic image
+of a point ``(x, y)`` labelled ``(m, n)`` sits at ``(x + n L + m delta, y + m L)``; images
+above the box (``m = 1``) are shifted by ``+delta`` in x.
 """
 
 import itertools
@@ -199,7 +199,8 @@ def _simple_min_image(dx, dy, box, offset):
 
 
 def ga_energy_loops(x, y, th, s, rim, asp, nasp, box, offset):
-    """Literal GA energy of MODEL.md with explicit loops over every asperity of every pair.
+    """Literal GA energy (docs/model.md#ga-energy) with explicit loops over every asperity
+    of every pair.
 
     Returns ``(V, counts)`` where ``counts[(i, j)] = [n_asp_asp, n_asp(i)_core(j),
     n_core(i)_asp(j)]`` for pairs with at least one overlapping interaction.

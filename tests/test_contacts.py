@@ -61,7 +61,8 @@ def test_single_and_double_asperity_contacts(mu_eff):
 
 
 def test_triple_asperity_contact():
-    # mu_eff = 3 > sqrt(3): the asperity in the groove also touches the core (MODEL.md)
+    # mu_eff = 3 > sqrt(3): the asperity in the groove also touches the core
+    # (docs/model.md#effective-friction)
     b = contact_bonds("ga", ga_pair(3.0, "triple"))
     assert (b.n_aa[0], b.n_ac[0], b.n_ca[0], b.n_asperity_contacts[0]) == (2, 0, 1, 3)
 

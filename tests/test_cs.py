@@ -1,9 +1,9 @@
 """Cundall-Strack kernel (models/cs.py): tangential spring, Coulomb cap, history rules.
 
-Conventions (cs.py docstring, MODEL.md): for a pair i < j, ``n`` points from i to j and
-``t = (-n_y, n_x)``; ``u_t`` grows by ``(dr_i - dr_j) . t + du_i + du_j`` (``du = s dtheta``);
-the force on j is ``f_n n + k_t u_t t``, on i its opposite; both disks get the generalized
-rotational force ``-k_t u_t``; ``k_n = 1/sigma^2``, ``k_t = k_n/3``.
+Conventions (cs.py docstring, docs/model.md#cs-model): for a pair i < j, ``n`` points
+from i to j and ``t = (-n_y, n_x)``; ``u_t`` grows by ``(dr_i - dr_j) . t + du_i + du_j``
+(``du = s dtheta``); the force on j is ``f_n n + k_t u_t t``, on i its opposite; both disks
+get the generalized rotational force ``-k_t u_t``; ``k_n = 1/sigma^2``, ``k_t = k_n/3``.
 """
 
 import numpy as np

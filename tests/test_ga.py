@@ -1,4 +1,4 @@
-"""GA kernel (models/ga.py) against a literal, windowless reference of MODEL.md.
+"""GA kernel (models/ga.py) against a literal, windowless reference of docs/model.md#ga-energy.
 
 Configurations are dense on purpose: N = 10 random disks in a unit box at an outer packing
 fraction of 1.1 (many deep overlaps, every interaction kind present), random orientations in

@@ -1,4 +1,5 @@
-"""Isostaticity at jamming onset after rattler removal (MODEL.md; the paper's central claim).
+"""Isostaticity at jamming onset after rattler removal (docs/model.md#isostaticity; the
+paper's central claim).
 
 - Frictionless disks: exactly ``Npp = 2N' - 1`` (iterated 3-contact rattler rule).
 - GA disks: ``Ncaa = 3N' - 1`` within 2% for every ``mu_eff`` (iterated 3-asperity-contact

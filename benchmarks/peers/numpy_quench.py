@@ -6,7 +6,7 @@ only the particle shapes, ``fricjam.particles.ga_disks``, and the seeded initial
 - energy and generalized forces vectorized over the asperity-asperity, asperity-core and
   core-asperity interactions of every pair closer than ``s_i + s_j`` (all pairs tested at
   each evaluation; of each pair, the asperities that can reach the other disk), with
-  ``V = 1/(2 sigma_ij**2) (d0 - r)**2`` for ``r < d0`` (MODEL.md, GA model);
+  ``V = 1/(2 sigma_ij**2) (d0 - r)**2`` for ``r < d0`` (docs/model.md#ga-energy);
 - damped dynamics, damping proportional to translational and angular velocities,
   ``v <- exp(-g dt) v + dt F/m`` with ``g = 0.3 / sigma_min``, ``dt = 0.2 sigma_min``, unit
   translational masses and rotational masses ``(R/s)**2 min(1, 100 mu_eff)`` on
@@ -58,7 +58,7 @@ class NumpyGA:
     ``R (cos, sin)(theta + 2 pi k / n)``) and its core (radius ``R``, lever arm 0). Two
     disks interact through every point pair but core-core, with contact distance the sum of
     the point radii. A point of ``i`` can only touch ``j`` if it lies within its radius plus
-    ``s_j`` of ``r_j``, so only pairs of such points are formed (exact, MODEL.md).
+    ``s_j`` of ``r_j``, so only pairs of such points are formed (exact, docs/model.md#ga-energy).
     """
 
     def __init__(self, n_asperities):

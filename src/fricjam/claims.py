@@ -1,4 +1,4 @@
-"""The paper's headline claims (MODEL.md, 'Headline results to reproduce') measured on the
+"""The paper's headline claims (docs/model.md#headline-claims) measured on the
 aggregate files of a study (``fricjam claims``; ``results/claims.csv``).
 
 Every claim is split into checkable statements, one row each: the paper's words, the
@@ -394,7 +394,8 @@ def fig1_value(study: Study, model: str, name: str) -> Measure:
 
 
 def claims(study: Study) -> list[Claim]:
-    """Every checkable statement of MODEL.md's headline results, in its order."""
+    """Every checkable statement of the headline results (docs/model.md#headline-claims),
+    in their order."""
     out: list[Claim] = []
     add = out.append
     main = study.group

@@ -281,7 +281,7 @@ def _add_claims_parser(verbs) -> None:
     claims = verbs.add_parser(
         "claims", help="the paper's claims measured on aggregate files",
         description="One row per checkable statement of the paper's headline results "
-                    "(MODEL.md): the measured value, its standard error, the packings and "
+                    "(docs/model.md#headline-claims): the measured value, its standard error, the packings and "
                     "points used and a verdict (agrees, disagrees, not resolved; "
                     "fricjam.claims). Or, with --markdown, print a claims CSV as a Markdown "
                     "table.")

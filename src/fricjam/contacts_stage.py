@@ -1,4 +1,4 @@
-"""Contact statistics of packings (MODEL.md, 'Rattlers, contacts, mobilization';
+"""Contact statistics of packings (docs/model.md#contacts-and-mobilization;
 ``fricjam contacts``).
 
 ``contact_dataset(packing_ds, stability_ds)`` analyses every packing with
@@ -26,9 +26,10 @@ only can be 1).
 ``xi_measured = |f_t| / (mu_pair f_n)`` divides by the friction the pair type really has:
 for GA the two-disk sliding test's largest ``|f_t/f_n|`` of that pair type (small-small,
 small-large, large-large; the packing file's ``measured_mu_eff_*`` attributes), which the
-core caps near 1.45 however large the nominal ``mu_eff`` (MODEL.md); for CS the Coulomb
-``mu`` itself (so ``xi_measured = xi``); NaN for frictionless disks and for GA files without
-the measured attributes.
+core caps near 1.45 however large the nominal ``mu_eff``
+(docs/model.md#effective-friction); for CS the Coulomb ``mu`` itself (so
+``xi_measured = xi``); NaN for frictionless disks and for GA files without the measured
+attributes.
 """
 
 from __future__ import annotations

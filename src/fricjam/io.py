@@ -1,4 +1,4 @@
-"""Packing datasets: netCDF schema v1 (DESIGN.md, dataset schema).
+"""Packing datasets: netCDF schema v1 (docs/design.md#packing-dataset).
 
 One file holds a batch of packings of one ``(model, N, Na, mu, seed)`` point and is enough,
 alone, to rebuild every particle and re-evaluate its energy (``packing_state``).

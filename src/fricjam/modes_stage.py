@@ -1,4 +1,4 @@
-"""Vibrational modes of packings (``fricjam modes``; MODEL.md, 'vibrational modes').
+"""Vibrational modes of packings (``fricjam modes``; docs/model.md#vibrational-modes).
 
 ``mode_dataset(packing_ds, stability_ds)`` runs ``analysis.modes.ModeAnalysis`` on every
 packing that has status ``ok`` and is mechanically stable (the stability file's verdict),

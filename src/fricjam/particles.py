@@ -23,7 +23,7 @@ def validate_size(n_particles: int) -> None:
 def rho_from_mu_eff(mu_eff: float, n_asperities: int) -> float:
     """Asperity-to-rim radius ratio ``a/R`` giving effective friction ``mu_eff``.
 
-    ``rho = sin(pi/Na) * sqrt(1 + 1/mu_eff**2) / 2`` (MODEL.md, GA model).
+    ``rho = sin(pi/Na) * sqrt(1 + 1/mu_eff**2) / 2`` (docs/model.md#effective-friction).
     """
     return 0.5 * np.sin(np.pi / n_asperities) * np.sqrt(1.0 + 1.0 / mu_eff**2)
 

@@ -1,4 +1,4 @@
-"""Compressive quench from zero density to jamming onset (MODEL.md, packing generation).
+"""Compressive quench from zero density to jamming onset (docs/model.md#quench-protocol).
 
 Point particles are placed uniformly at random with random orientations; all sizes grow by
 one common factor in steps of ``dphi``; after each step the packing relaxes. If then
@@ -15,17 +15,17 @@ sequence of relaxations; they agree to rounding (most seeds give the same ``phi_
 last digit; rarely, rounding-level differences tip a packing into a neighbouring minimum).
 
 Search (after the first overshoot, the first relaxed state with ``V/N >= vtol``):
-``"bisection"`` halves ``dphi`` at each change of direction (MODEL.md). ``"secant"`` is the
-same loop, except that a decompression from a jammed state uses that ``g = sqrt(V/N)`` is
-linear in ``phi`` just above onset, ``g = c (phi - phi_J)``: it steps to the root
-``phi*`` of the line through the two latest jammed states at the middle of the window in
-``g``, ``g* = sqrt(vtol) (1 + sqrt(window)) / 2``, and that step becomes ``dphi``. Empty
-states (``V/N < vtol``) are not fitted: their relaxation stops as soon as ``V/N < vtol``.
-Safeguard: the secant step is taken only when the line rises and ``phi*`` lies between the
-latest empty state and the current one; otherwise it is a bisection step. A compression
-from an empty state is always the bisection's, so a state whose history moved its onset
-(CS creep, rearrangements) is searched as robustly as by bisection. Both searches stop on
-the same criterion and end with the same statuses.
+``"bisection"`` halves ``dphi`` at each change of direction (docs/model.md#search).
+``"secant"`` is the same loop, except that a decompression from a jammed state uses that
+``g = sqrt(V/N)`` is linear in ``phi`` just above onset, ``g = c (phi - phi_J)``: it steps
+to the root ``phi*`` of the line through the two latest jammed states at the middle of the
+window in ``g``, ``g* = sqrt(vtol) (1 + sqrt(window)) / 2``, and that step becomes
+``dphi``. Empty states (``V/N < vtol``) are not fitted: their relaxation stops as soon as
+``V/N < vtol``. Safeguard: the secant step is taken only when the line rises and ``phi*``
+lies between the latest empty state and the current one; otherwise it is a bisection step.
+A compression from an empty state is always the bisection's, so a state whose history
+moved its onset (CS creep, rearrangements) is searched as robustly as by bisection. Both
+searches stop on the same criterion and end with the same statuses.
 """
 
 import math
@@ -62,7 +62,8 @@ SEARCHES = ("bisection", "secant")
 
 @dataclass(frozen=True)
 class QuenchParameters:
-    """Every knob of the protocol and of the relaxation, with the defaults of MODEL.md."""
+    """Every knob of the protocol and of the relaxation, with the defaults of
+    docs/model.md#quench-protocol."""
 
     dphi: float = 1e-4
     vtol: float = 1e-14

@@ -1,5 +1,5 @@
-"""Quasistatic response to compression and shear (MODEL.md, 'Response to compression and
-shear'; ``fricjam response``).
+"""Quasistatic response to compression and shear
+(docs/model.md#response-to-compression-and-shear; ``fricjam response``).
 
 For each packing (status ``ok``, mechanically stable):
 
@@ -16,8 +16,8 @@ For each packing (status ``ok``, mechanically stable):
    ``O_j = (m_j . dD)**2 / |dD|**2`` with the reference modes.
 
 The box is fixed and the disks grow, so the compression ``dD`` is the non-affine motion
-alone, while the shear ``dD`` holds the affine field ``d_gamma * y`` too (MODEL.md: ``D - D0``
-of the positions).
+alone, while the shear ``dD`` holds the affine field ``d_gamma * y`` too
+(docs/model.md#response-to-compression-and-shear: ``D - D0`` of the positions).
 
 Relaxations use the model's default minimizer of the quench (FIRE for GA and
 frictionless) with ``ftol`` (default 1e-8: the largest generalized force below ``ftol``

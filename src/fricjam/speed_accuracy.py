@@ -14,10 +14,11 @@ pairs them up and measures, per packing:
   (``stability.validate_packings``: GA and frictionless ``3N' - 2`` / ``2N' - 2`` positive
   modes, CS force and torque balance), else 0;
 - ``isostaticity_error``: GA and frictionless ``|nu - 1|`` (``nu = 1`` is isostatic in
-  asperity contacts, MODEL.md); CS ``|z_pp - z_pp^ref|``. CS packings are hyperstatic at
-  any finite ``mu`` (``z_pp`` between 3 and 4: sliding contacts carry one constraint, the
-  others two), so no count is exact and ``z_pp - 3`` measures friction, not error: the
-  meaningful error is the change of ``z_pp`` against the reference.
+  asperity contacts, docs/model.md#isostaticity); CS ``|z_pp - z_pp^ref|``. CS packings
+  are hyperstatic at any finite ``mu`` (``z_pp`` between 3 and 4: sliding contacts carry
+  one constraint, the others two), so no count is exact and ``z_pp - 3`` measures
+  friction, not error: the meaningful error is the change of ``z_pp`` against the
+  reference.
 
 ``phi_error``, ``network_changed`` and ``isostaticity_error`` are NaN when the packing or
 its reference packing is not ``ok``; ``unstable`` and the time count every packing.

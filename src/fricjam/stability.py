@@ -1,4 +1,4 @@
-"""Mechanical stability of packings (MODEL.md, 'Mechanical stability'; ``fricjam validate``).
+"""Mechanical stability of packings (docs/model.md#mechanical-stability; ``fricjam validate``).
 
 ``validate_packings(packing_ds)`` rebuilds every packing of a schema-v1 packing dataset
 (``io.packing_state``), finds its rattlers (``analysis.ContactSummary``: the chosen rule and

@@ -33,9 +33,10 @@ if shutil.which("fricjam") is None and os.path.exists(os.path.join(_BINDIR, "fri
     shell.prefix(f'export PATH={shlex.quote(_BINDIR)}:"$PATH"; ')
 
 
-# Software stack for --sdm conda (DESIGN.md: envs/fricjam.yaml, same pins as pyproject),
-# named relative to the rule files. Snakemake hashes the file into every job's metadata
-# even without --sdm conda, so the directive is set only once the file exists.
+# Software stack for --sdm conda (docs/design.md#workflow-layout: envs/fricjam.yaml, same
+# pins as pyproject), named relative to the rule files. Snakemake hashes the file into
+# every job's metadata even without --sdm conda, so the directive is set only once the
+# file exists.
 CONDA_ENV = (
     "../../envs/fricjam.yaml"
     if os.path.exists(os.path.join(workflow.basedir, "envs", "fricjam.yaml"))

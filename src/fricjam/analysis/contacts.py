@@ -1,5 +1,5 @@
-"""Contact tables, contact classes and mobilization of one packing (MODEL.md, 'Rattlers,
-contacts, mobilization').
+"""Contact tables, contact classes and mobilization of one packing
+(docs/model.md#contacts-and-mobilization).
 
 ``contact_bonds(model, packing)`` returns a flat bond table, one row per contacting pair
 ``i < j`` (two disks are in contact when any of their asperity-level interactions (GA) or

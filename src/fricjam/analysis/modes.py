@@ -1,4 +1,4 @@
-"""Vibrational modes of one packing (MODEL.md, 'Mechanical stability and vibrational modes').
+"""Vibrational modes of one packing (docs/model.md#vibrational-modes).
 
 ``ModeAnalysis().compute(model, packing, rattler)`` diagonalizes the dynamical matrix of the
 non-rattlers (unit masses) and characterizes every mode:
@@ -25,8 +25,9 @@ the rotational components (the paper's coordinate ``(R + R^a) theta = s theta``)
 over contacting non-rattler pairs ``<ik>`` counted once, ``N'`` non-rattlers and ``Npp``
 such pairs:
 
-- ``q_opt`` (MODEL.md): ``sum u_i u_k / sum (u_i**2 + u_k**2)``; +1/2 for uniform
-  co-rotation, -1/2 when every contact counter-rotates (gears);
+- ``q_opt`` (docs/model.md#optical-order-parameter-readings):
+  ``sum u_i u_k / sum (u_i**2 + u_k**2)``; +1/2 for uniform co-rotation, -1/2 when every
+  contact counter-rotates (gears);
 - ``q_opt_theta``: the same with the angles ``theta_i = u_i / s_i``;
 - ``q_opt_asperity``: the same with every pair weighted by its asperity-level contacts;
 - ``q_opt_mean_field``: ``N' sum u_i u_k / (2 Npp sum_i u_i**2)``, the mean contact number

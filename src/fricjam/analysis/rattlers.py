@@ -1,4 +1,4 @@
-"""Rattlers: disks that the contact network does not hold (MODEL.md, 'Rattlers, contacts').
+"""Rattlers: disks that the contact network does not hold (docs/model.md#rattlers).
 
 A contact network is a flat bond table ``(bond_i, bond_j, weight)``: one row per contacting
 pair, with ``weight`` the number of constraints that pair puts on each of its two disks.
