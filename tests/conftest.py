@@ -1,12 +1,7 @@
 """Shared fixtures for the physics tests (reference implementations live in reference.py)."""
 
-import os
-import sys
-
 import numpy as np
 import pytest
-
-sys.path.insert(0, os.path.dirname(__file__))
 
 
 @pytest.fixture

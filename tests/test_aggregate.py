@@ -6,68 +6,7 @@ import xarray as xr
 
 from fricjam.aggregate import aggregate, cumulative_xi, write_aggregate
 
-STATUSES = "ok not_converged max_minimizations max_force_evaluations dphi_underflow"
-
-
-def contacts_ds(model="ga", n=12, na=16, mu=0.1, seed=0, count=5, rng=None,
-                status=None, stable=None, xi_split=0.5, frictionless=False):
-    """A contacts-stage dataset (INTERFACES.md layout) with random but consistent counts."""
-    rng = rng if rng is not None else np.random.default_rng(seed)
-    status = np.zeros(count, np.int8) if status is None else np.asarray(status, np.int8)
-    stable = np.ones(count, np.int8) if stable is None else np.asarray(stable, np.int8)
-    n_r = rng.integers(0, 3, count)
-    n_nr = n - n_r
-    n_pp = rng.integers(14, 20, count)
-    n_single = rng.integers(0, 6, count)
-    n_triple = rng.integers(0, 2, count)
-    n_double = n_pp - n_single - n_triple
-    cp, xi, nasp = [], [], []
-    n_low = np.zeros(count, np.int64)
-    n_high = np.zeros(count, np.int64)
-    for k in range(count):
-        cp.append(np.full(n_pp[k], k))
-        x = np.nan * np.ones(n_pp[k]) if frictionless else rng.uniform(0, 1.2, n_pp[k])
-        x[:2] = [0.5, 1.0] if not frictionless else np.nan  # edge values
-        xi.append(x)
-        n_low[k] = np.sum(x < xi_split)
-        n_high[k] = np.sum(x >= xi_split)
-        nasp.append(np.concatenate([np.ones(n_single[k]), 2 * np.ones(n_double[k]),
-                                    3 * np.ones(n_triple[k])]))
-    cp = np.concatenate(cp)
-    m = len(cp)
-    n_caa = n_single + 2 * n_double + 3 * n_triple
-    ds = xr.Dataset(
-        {
-            "status": ("packing", status, {"flag_values": np.arange(5, dtype=np.int8),
-                                           "flag_meanings": STATUSES}),
-            "mechanically_stable": ("packing", stable),
-            "phi": ("packing", rng.uniform(0.75, 0.84, count)),
-            "n_pp": ("packing", n_pp),
-            "z_pp": ("packing", 2.0 * n_pp / n_nr),
-            "n_rattlers": ("packing", n_r),
-            "n_nonrattlers": ("packing", n_nr),
-            "n_caa": ("packing", n_caa),
-            "nu": ("packing", ((n_caa + 1) / 3 + n_r) / n),
-            "n_single": ("packing", n_single),
-            "n_double": ("packing", n_double),
-            "n_triple": ("packing", n_triple),
-            "n_low": ("packing", n_low),
-            "n_high": ("packing", n_high),
-            "n_sliding": ("packing", np.zeros(count, np.int64)),
-            "contact_packing": ("contact", cp),
-            "contact_i": ("contact", np.zeros(m, np.int64)),
-            "contact_j": ("contact", np.ones(m, np.int64)),
-            "f_n": ("contact", np.ones(m)),
-            "f_t": ("contact", np.concatenate(xi) * mu),
-            "xi": ("contact", np.concatenate(xi)),
-            "n_asperity_contacts": ("contact", np.concatenate(nasp)),
-            "sliding": ("contact", np.zeros(m, np.int8)),
-        },
-        coords={"packing": np.arange(count)},
-        attrs={"model": model, "N": n, "Na": na, "mu": mu, "seed": seed, "xi_split": xi_split,
-               "config_hash": f"hash-{mu:g}-{seed}"},
-    )
-    return ds
+from helpers import contacts_ds
 
 
 @pytest.fixture

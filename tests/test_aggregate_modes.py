@@ -1,8 +1,6 @@
 """Vibrations aggregate: D(omega) normalization, the low-frequency peak, Otilde; Fig. 5."""
 
 import math
-import os
-import sys
 
 import numpy as np
 import pytest
@@ -15,8 +13,7 @@ from fricjam.plots import make_figure
 from fricjam.plots.fig5 import power_law_slope
 from fricjam.response import ResponseParameters, response_dataset
 
-sys.path.insert(0, os.path.dirname(__file__))
-from test_stability import write_file  # noqa: E402
+from helpers import write_file
 
 EDGES = frequency_edges(1e-4, 1e2, 60)
 

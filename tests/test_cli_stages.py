@@ -11,8 +11,7 @@ import pytest
 from fricjam import contacts_stage, io, stability
 from fricjam.cli import main
 
-sys.path.insert(0, os.path.dirname(__file__))
-from test_stability import write_file  # noqa: E402
+from helpers import write_file
 
 
 def run(*args):

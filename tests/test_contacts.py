@@ -9,39 +9,8 @@ from fricjam.analysis import ContactSummary, contact_bonds, packing_mu
 from fricjam.geometry import candidate_pairs
 from fricjam.models import cs
 from fricjam.particles import ga_disks, smooth_disks
-from fricjam.protocol import Packing
 
-SCALE = 0.1  # small outer radius 0.1 in a unit box: sigma = 0.24 < L/2
-
-
-def packing(particles, x, y, theta, ut=None):
-    return Packing(particles=particles, x=np.array(x, float), y=np.array(y, float),
-                   theta=np.array(theta, float), phi=0.0, energy=0.0, status="ok",
-                   n_minimizations=0, n_force_evaluations=0, wall_time_s=0.0,
-                   mean_overlap=0.0, ut=ut)
-
-
-def ga_pair(mu_eff, contact, x0=0.3, y0=0.5, angle=0.0):
-    """Two GA disks (small 0, large 1) placed for a single, double or triple contact.
-
-    The line of centres points along ``angle``. ``single``: asperity tips face each other
-    (relative overlap 1e-4). ``double``: an asperity of 1 sits in the groove between two
-    asperities of 0 (overlap 1e-4 with each). ``triple``: the same at mu_eff > sqrt(3), where
-    the seated asperity also reaches the core of 0.
-    """
-    p = ga_disks(2, mu_eff, 16).scaled(SCALE)
-    R, a = p.rim_radius, p.asperity_radius
-    target = (a[0] + a[1]) * (1.0 - 1e-4)
-    if contact == "single":
-        dist = R[0] + R[1] + target
-        th0 = 0.0
-    else:
-        c = math.pi / p.n_asperities[0]
-        dist = R[0] * math.cos(c) + math.sqrt(target**2 - (R[0] * math.sin(c)) ** 2) + R[1]
-        th0 = c
-    x = [x0, x0 + dist * math.cos(angle)]
-    y = [y0, y0 + dist * math.sin(angle)]
-    return packing(p, x, y, [th0 + angle, math.pi + angle])
+from helpers import SCALE, ga_pair, packing
 
 
 @pytest.mark.parametrize("mu_eff", [0.1, 0.5, 1.0])

@@ -1,16 +1,12 @@
 """Contacts stage: per-packing counts and the flat contact table agree with ContactSummary."""
 
-import os
-import sys
-
 import numpy as np
 import pytest
 
 from fricjam import contacts_stage, io, stability
 from fricjam.analysis import ContactSummary
 
-sys.path.insert(0, os.path.dirname(__file__))
-from test_stability import write_file  # noqa: E402
+from helpers import write_file
 
 CASES = {"ga": ("ga", 10, 0.3, 16), "cs": ("cs", 10, 0.1, 0),
          "frictionless": ("frictionless", 8, 0.0, 0)}

@@ -111,7 +111,7 @@ def test_main_selection_prefers_largest_n_na16(datasets):
 
 def test_figure_from_aggregate_stage(tmp_path):
     """End to end: contacts-layout inputs -> aggregate() -> written file -> figure."""
-    from test_aggregate import contacts_ds
+    from helpers import contacts_ds
 
     from fricjam.aggregate import aggregate, write_aggregate
 

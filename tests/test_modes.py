@@ -1,8 +1,6 @@
 """Vibrational modes: mode character, D(omega) normalization, the modes stage."""
 
 import math
-import os
-import sys
 
 import numpy as np
 import pytest
@@ -12,8 +10,7 @@ from fricjam.analysis import modes as md
 from fricjam.modes_stage import mode_dataset
 from fricjam.models import cs
 
-sys.path.insert(0, os.path.dirname(__file__))
-from test_stability import write_file  # noqa: E402
+from helpers import write_file
 
 CASES = {"ga": ("ga", 10, 0.01, 16), "frictionless": ("frictionless", 10, 0.0, 0),
          "cs": ("cs", 10, 0.1, 0)}

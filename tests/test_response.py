@@ -1,8 +1,6 @@
 """Response stage: quasistatic compression and shear against linear response."""
 
 import math
-import os
-import sys
 
 import numpy as np
 import pytest
@@ -14,8 +12,7 @@ from fricjam.models import ga
 from fricjam.response import (KINDS, ResponseParameters, deformation_vector, mode_overlaps,
                               perturb, reference_state, response_dataset)
 
-sys.path.insert(0, os.path.dirname(__file__))
-from test_stability import write_file  # noqa: E402
+from helpers import write_file
 
 PARAMS = ResponseParameters(steps=4)
 

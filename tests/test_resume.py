@@ -22,7 +22,7 @@ import xarray as xr
 import yaml
 
 from fricjam import io
-from test_workflow import ROOT, SMOKE, SNAKEFILE, SNAKEMAKE
+from helpers import ROOT, SMOKE, SNAKEFILE, SNAKEMAKE
 
 PROFILE = ROOT / "workflow" / "profiles" / "default"
 SMOKE_CONFIG = yaml.safe_load(SMOKE.read_text())

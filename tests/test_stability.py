@@ -1,8 +1,6 @@
 """Mechanical stability stage: eigenvalue counting, rattler removal, CS force balance."""
 
 import math
-import sys
-import os
 
 import numpy as np
 import pytest
@@ -12,27 +10,12 @@ from fricjam.analysis import ContactSummary
 from fricjam.geometry import candidate_pairs
 from fricjam.models import disks
 
-sys.path.insert(0, os.path.dirname(__file__))
-from test_contacts import ga_pair  # noqa: E402  (hand-placed GA pairs)
+from helpers import ga_pair, write_file  # hand-placed GA pairs, packing files
 
 # (model, N, mu, Na) of the small test batches
 CASES = {"frictionless": ("frictionless", 10, 0.0, 0), "ga_low": ("ga", 10, 0.1, 16),
          "ga_high": ("ga", 8, 1.0, 16), "cs_low": ("cs", 10, 0.1, 0),
          "cs_high": ("cs", 8, 1.0, 0)}
-SEEDS = (0, 1, 2)
-
-
-def make_packings(model, n, mu, na, seeds=SEEDS):
-    return [protocol.quench(model, n, mu, na, np.random.default_rng(seed)) for seed in seeds]
-
-
-def write_file(path, model, n, mu, na, seeds=SEEDS, seed_attr=0, packings=None):
-    """Write a packing file of ``packings`` (made here when None); return (dataset, packings)."""
-    if packings is None:
-        packings = make_packings(model, n, mu, na, seeds)
-    io.write_packings(path, packings, {"model": model, "Na": na, "mu": mu, "seed": seed_attr},
-                      params=protocol.QuenchParameters())
-    return io.read_packings(path), packings
 
 
 @pytest.fixture(scope="module")

@@ -1,16 +1,12 @@
 """figs/stability.pdf: the per-packing table, its summary and the figure from real packings."""
 
-import os
-import sys
-
 import numpy as np
 import pytest
 
 from fricjam import stability
 from fricjam.plots import stability as sfig
 
-sys.path.insert(0, os.path.dirname(__file__))
-from test_stability import write_file  # noqa: E402
+from helpers import write_file
 
 
 @pytest.fixture(scope="module")

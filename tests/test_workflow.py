@@ -7,22 +7,15 @@ directory and an explicit `--configfile`, so nothing is written into the reposit
 import copy
 import os
 import re
-import shutil
 import subprocess
-import sys
-from pathlib import Path
 
 import pytest
 import yaml
 
-ROOT = Path(__file__).resolve().parents[1]
-SNAKEFILE = ROOT / "Snakefile"
-SMOKE = ROOT / "config" / "smoke.yaml"
+from helpers import ROOT, SMOKE, SNAKEFILE, SNAKEMAKE
+
 DEFAULT = ROOT / "config" / "config.yaml"
 PAPER = ROOT / "config" / "paper.yaml"
-
-_exe = Path(sys.executable).with_name("snakemake")
-SNAKEMAKE = str(_exe) if _exe.exists() else shutil.which("snakemake")
 
 pytestmark = pytest.mark.skipif(SNAKEMAKE is None, reason="snakemake is not installed")
 
