@@ -96,34 +96,32 @@ def _rule(error: jsonschema.ValidationError, schema: dict) -> str:
     return _allowed(error) + _condition(error, schema)
 
 
+def _count(value: int, one: str, many: str) -> str:
+    return f"{value} {one if value == 1 else many}"
+
+
+# What a failing keyword allows, in words, from the keyword's value in the schema
+_WORDING = {
+    "type": lambda v: "expected " + " or ".join(_TYPE_NAMES[name] for name in _as_list(v)),
+    "enum": lambda v: "expected one of: " + ", ".join(repr(choice) for choice in v),
+    "const": lambda v: f"expected {v!r}",
+    "minimum": lambda v: f"expected a value >= {v}",
+    "exclusiveMinimum": lambda v: f"expected a value > {v}",
+    "multipleOf": lambda v: f"expected a multiple of {v}",
+    "minItems": lambda v: "expected at least " + _count(v, "entry", "entries"),
+    "minProperties": lambda v: "expected at least " + _count(v, "key", "keys"),
+    "pattern": lambda v: f"expected text matching {v}",
+    "required": lambda v: "required",
+    "not": lambda v: "not allowed",
+}
+
+
 def _allowed(error: jsonschema.ValidationError) -> str:
     """What the failing keyword of ``error`` allows, in words."""
-    kind, value = error.validator, error.validator_value
-    if kind == "type":
-        return "expected " + " or ".join(_TYPE_NAMES[name] for name in _as_list(value))
-    if kind == "enum":
-        return "expected one of: " + ", ".join(repr(choice) for choice in value)
-    if kind == "const":
-        return f"expected {value!r}"
-    if kind == "minimum":
-        return f"expected a value >= {value}"
-    if kind == "exclusiveMinimum":
-        return f"expected a value > {value}"
-    if kind == "multipleOf":
-        return f"expected a multiple of {value}"
-    if kind == "minItems":
-        return f"expected at least {value} {'entry' if value == 1 else 'entries'}"
-    if kind == "minProperties":
-        return f"expected at least {value} {'key' if value == 1 else 'keys'}"
-    if kind == "pattern":
-        return f"expected text matching {value}"
-    if kind == "required":
-        return "required"
-    if kind == "additionalProperties":
+    if error.validator == "additionalProperties":
         return _unknown_key_hint(error.instance, error.schema)
-    if kind == "not":
-        return "not allowed"
-    return error.message
+    wording = _WORDING.get(error.validator)
+    return wording(error.validator_value) if wording else error.message
 
 
 def _unknown_key_hint(instance: dict, schema: dict) -> str:
