@@ -128,6 +128,20 @@ def _rebuild(x, y, th, s, rim, asp, nasp, box, offset, skin, asperity_skin, buf,
 
 
 @jit
+def _rebuild_pairs(model, x, y, s, box, offset, skin, ut, ref):
+    """Candidate pairs of the present state, which becomes the reference ``ref``; CS history
+    of pairs that left the list is cleared (``cs.forget_unlisted``)."""
+    xref, yref, _, sref = ref
+    xref[:] = x
+    yref[:] = y
+    sref[:] = s
+    pi, pj = candidate_pairs(x, y, s, box, offset, skin)
+    if model == 2:
+        cs.forget_unlisted(ut, pi, pj)
+    return pi, pj
+
+
+@jit
 def _stale(x, y, th, rim, growth, skin, asperity_skin, ref):
     """Whether lists built at ``ref`` may miss an interaction, given the largest growth
     of an outer radius since then: the pair list once twice the largest displacement plus
@@ -261,13 +275,8 @@ def relax_with_pairs(method, model, x, y, th, s, rim, asp, nasp, box, offset, ut
                                                   skin, asperity_skin, buf, ref)
             growth = 0.0
     elif 2.0 * growth > skin:
-        xref[:] = x
-        yref[:] = y
-        sref[:] = s
         growth = 0.0
-        pi, pj = candidate_pairs(x, y, s, box, offset, skin)
-        if model == 2:
-            cs.forget_unlisted(ut, pi, pj)
+        pi, pj = _rebuild_pairs(model, x, y, s, box, offset, skin, ut, ref)
 
     dt_max = params[P_DT_MAX] * sigma_min
     dt = params[P_DT_START] * sigma_min if method == FIRE else params[P_DT_DAMPED] * sigma_min
@@ -392,13 +401,8 @@ def relax_with_pairs(method, model, x, y, th, s, rim, asp, nasp, box, offset, ut
                                              first, kind, lever, fx, fy, fu, cth, sth)
         else:
             if 2.0 * (math.sqrt(moved2) + growth) > skin:
-                xref[:] = x
-                yref[:] = y
-                sref[:] = s
                 growth = 0.0
-                pi, pj = candidate_pairs(x, y, s, box, offset, skin)
-                if model == 2:
-                    cs.forget_unlisted(ut, pi, pj)
+                pi, pj = _rebuild_pairs(model, x, y, s, box, offset, skin, ut, ref)
             energy = evaluate(model, x, y, th, s, rim, asp, nasp, box, offset, pi, pj, ut,
                               kt_ratio, mu, fx, fy, fu, ddx, ddy, ddu, True, buf)
         evaluations += 1
