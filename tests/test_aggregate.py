@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from fricjam.aggregate import aggregate, cumulative_xi, write_aggregate
+from fricjam.stages.aggregate import aggregate, cumulative_xi, write_aggregate
 
 from helpers import contacts_ds
 
@@ -133,7 +133,7 @@ def test_aggregate_does_not_import_matplotlib():
     import subprocess
     import sys
 
-    code = ("import sys, fricjam.aggregate; "
+    code = ("import sys, fricjam.stages.aggregate; "
             "sys.exit(1 if any(m.startswith('matplotlib') for m in sys.modules) else 0)")
     assert subprocess.run([sys.executable, "-c", code]).returncode == 0
 

@@ -5,13 +5,13 @@ import math
 import numpy as np
 import pytest
 
-from fricjam import stability
-from fricjam.aggregate_modes import aggregate_modes, frequency_edges, low_frequency_peak
+from fricjam.stages import validate
+from fricjam.stages.aggregate_modes import aggregate_modes, frequency_edges, low_frequency_peak
 from fricjam.analysis.modes import density_of_states
-from fricjam.modes_stage import mode_dataset
+from fricjam.stages.modes import mode_dataset
 from fricjam.plots import make_figure
 from fricjam.plots.fig5 import power_law_slope
-from fricjam.response import ResponseParameters, response_dataset
+from fricjam.stages.response import ResponseParameters, response_dataset
 
 from helpers import write_file
 
@@ -60,7 +60,7 @@ def vibrations(tmp_path_factory):
     for model, mu, na in (("ga", 0.001, 16), ("ga", 1.0, 16), ("frictionless", 0.0, 0),
                           ("cs", 0.1, 0)):
         ds, _ = write_file(d / f"{model}{mu}.nc", model, 10, mu, na, seeds=(0, 1, 2))
-        stab = stability.validate_packings(ds)
+        stab = validate.validate_packings(ds)
         response = (response_dataset(ds, stab, ResponseParameters(steps=2))
                     if model == "ga" else None)
         out.setdefault(model, []).append((mode_dataset(ds, stab), response))
@@ -88,7 +88,7 @@ def test_aggregate_area_counts_and_overlaps(vibrations):
 def test_aggregate_rejects_mixed_keys(vibrations, tmp_path):
     ds, _ = write_file(tmp_path / "a.nc", "ga", 8, 0.1, 16, seeds=(0,))
     other, _ = write_file(tmp_path / "b.nc", "ga", 10, 0.1, 16, seeds=(0,))
-    modes = [mode_dataset(x, stability.validate_packings(x)) for x in (ds, other)]
+    modes = [mode_dataset(x, validate.validate_packings(x)) for x in (ds, other)]
     with pytest.raises(ValueError, match="one \\(model, N, Na\\)"):
         aggregate_modes(modes, [], EDGES)
     with pytest.raises(ValueError, match="at least one modes dataset"):
@@ -112,7 +112,7 @@ def test_fig5_figures_render(vibrations, tmp_path, name):
 def test_band_and_peak_summaries_of_a_hand_built_packing():
     import xarray as xr
 
-    from fricjam.aggregate_modes import BAND_FRACTION, packing_summaries
+    from fricjam.stages.aggregate_modes import BAND_FRACTION, packing_summaries
 
     omega = np.array([0.0, 0.01, 0.02, 0.5, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0,
                       9.0, 10.0, 11.0, 12.0, 13.0, 14.0, 15.0, 16.0, 17.0])

@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from fricjam import claims
-from fricjam.aggregate import QUANTITIES
+from fricjam.stages import claims
+from fricjam.stages.aggregate import QUANTITIES
 
 MUS = np.array([1e-3, 1e-2, 1e-1, 1.0, 10.0])
 
@@ -278,6 +278,6 @@ def test_cli_writes_the_table_and_prints_markdown(tmp_path):
 
 
 def test_claims_do_not_import_matplotlib():
-    code = ("import sys, fricjam.claims as c; c.Study; "
+    code = ("import sys, fricjam.stages.claims as c; c.Study; "
             "assert 'matplotlib' not in sys.modules")
     subprocess.run([sys.executable, "-c", code], check=True)

@@ -8,7 +8,8 @@ import sys
 import numpy as np
 import pytest
 
-from fricjam import contacts_stage, io, stability
+from fricjam import io
+from fricjam.stages import contacts, validate
 from fricjam.cli import main
 
 from helpers import write_file
@@ -58,7 +59,7 @@ def test_validate_and_contacts_round_trip(tree, pipeline):
     assert counted.returncode == 0, counted.stderr
     packings = io.read_packings(files["ga"])
     st = io.read_packings(st_path)
-    expected = stability.validate_packings(packings)
+    expected = validate.validate_packings(packings)
     for name in expected.data_vars:
         np.testing.assert_array_equal(st[name].values, expected[name].values)
     assert st.attrs["stage"] == "stability" and st.attrs["rattler_rule"] == "constraints"
@@ -66,7 +67,7 @@ def test_validate_and_contacts_round_trip(tree, pipeline):
         f"fricjam validate {files['ga']} -o {st_path}")
     assert st.attrs["config_hash"] == packings.attrs["config_hash"]
     ct = io.read_packings(ct_path)
-    expected = contacts_stage.contact_dataset(packings, expected, xi_split=0.4)
+    expected = contacts.contact_dataset(packings, expected, xi_split=0.4)
     assert ct.attrs["xi_split"] == 0.4 and ct.attrs["stage"] == "contacts"
     for name in expected.data_vars:
         np.testing.assert_array_equal(ct[name].values, expected[name].values)
@@ -157,10 +158,10 @@ def test_help_of_every_new_verb():
         assert result.returncode == 0 and f"fricjam {verb}" in result.stdout, verb
 
 
-@pytest.mark.skipif(importlib.util.find_spec("fricjam.aggregate") is None,
-                    reason="fricjam.aggregate not installed yet")
+@pytest.mark.skipif(importlib.util.find_spec("fricjam.stages.aggregate") is None,
+                    reason="fricjam.stages.aggregate not installed yet")
 def test_aggregate_verb_calls_the_aggregate_module(pipeline, tmp_path, capsys):
-    from fricjam.aggregate import aggregate
+    from fricjam.stages.aggregate import aggregate
 
     st, ct, _, _ = pipeline
     out = tmp_path / "agg" / "ga.nc"
@@ -176,9 +177,9 @@ def test_aggregate_verb_calls_the_aggregate_module(pipeline, tmp_path, capsys):
 
 
 def test_modes_response_and_their_aggregate_round_trip(tree, pipeline, tmp_path, capsys):
-    from fricjam.aggregate_modes import aggregate_modes, frequency_edges
-    from fricjam.modes_stage import mode_dataset
-    from fricjam.response import ResponseParameters, response_dataset
+    from fricjam.stages.aggregate_modes import aggregate_modes, frequency_edges
+    from fricjam.stages.modes import mode_dataset
+    from fricjam.stages.response import ResponseParameters, response_dataset
 
     _, files = tree
     st = pipeline[0]

@@ -3,7 +3,8 @@
 import numpy as np
 import pytest
 
-from fricjam import contacts_stage, io, stability
+from fricjam import io
+from fricjam.stages import _common, contacts, validate
 from fricjam.analysis import ContactSummary
 
 from helpers import write_file
@@ -18,8 +19,8 @@ def stages(tmp_path_factory):
     out = {}
     for key, case in CASES.items():
         ds, packings = write_file(directory / f"{key}.nc", *case)
-        st = stability.validate_packings(ds)
-        out[key] = (ds, packings, st, contacts_stage.contact_dataset(ds, st))
+        st = validate.validate_packings(ds)
+        out[key] = (ds, packings, st, contacts.contact_dataset(ds, st))
     return out
 
 
@@ -76,7 +77,7 @@ def test_ga_packings_are_nearly_isostatic(stages):
 
 def test_xi_split_moves_contacts_between_classes(stages):
     ds, _, st, c = stages["cs"]
-    high = contacts_stage.contact_dataset(ds, st, xi_split=0.9)
+    high = contacts.contact_dataset(ds, st, xi_split=0.9)
     assert high.attrs["xi_split"] == 0.9
     xi = c["xi"].values
     cp = c["contact_packing"].values
@@ -85,27 +86,27 @@ def test_xi_split_moves_contacts_between_classes(stages):
     assert high["n_high"].values.sum() <= c["n_high"].values.sum()
     np.testing.assert_array_equal(high["n_pp"].values, c["n_pp"].values)
     with pytest.raises(ValueError, match="xi_split"):
-        contacts_stage.contact_dataset(ds, st, xi_split=0.0)
+        contacts.contact_dataset(ds, st, xi_split=0.0)
 
 
 def test_a_foreign_stability_file_is_refused(stages):
     ga_ds, _, ga_st, _ = stages["ga"]
     cs_ds, _, cs_st, _ = stages["cs"]
     with pytest.raises(ValueError, match="model differs"):
-        contacts_stage.contact_dataset(cs_ds, ga_st)
-    assert "model differs" in contacts_stage.stability_mismatch(cs_ds, ga_st)
-    assert contacts_stage.stability_mismatch(ga_ds, ga_st) is None
+        contacts.contact_dataset(cs_ds, ga_st)
+    assert "model differs" in _common.stability_mismatch(cs_ds, ga_st)
+    assert _common.stability_mismatch(ga_ds, ga_st) is None
     other = ga_st.copy()
     other.attrs = dict(ga_st.attrs, seed=5)
-    assert contacts_stage.stability_mismatch(ga_ds, other).startswith("seed differs")
+    assert _common.stability_mismatch(ga_ds, other).startswith("seed differs")
     other.attrs = dict(ga_st.attrs, mu=0.5)
-    assert contacts_stage.stability_mismatch(ga_ds, other).startswith("mu differs")
+    assert _common.stability_mismatch(ga_ds, other).startswith("mu differs")
     fewer = ga_st.isel(packing=slice(0, 2))
     fewer.attrs = dict(ga_st.attrs)
-    assert contacts_stage.stability_mismatch(ga_ds, fewer).startswith("packings differs")
-    assert "not a stability file" in contacts_stage.stability_mismatch(ga_ds, ga_ds)
+    assert _common.stability_mismatch(ga_ds, fewer).startswith("packings differs")
+    assert "not a stability file" in _common.stability_mismatch(ga_ds, ga_ds)
     with pytest.raises(ValueError, match="not a packing file"):
-        contacts_stage.contact_dataset(ga_st, ga_st)
+        contacts.contact_dataset(ga_st, ga_st)
 
 
 def test_rattler_masks_must_agree(stages):
@@ -115,13 +116,13 @@ def test_rattler_masks_must_agree(stages):
     mask[0, :] = 1 - mask[0, :]
     tampered["rattler"].values = mask
     with pytest.raises(ValueError, match="rattlers"):
-        contacts_stage.contact_dataset(ds, tampered)
+        contacts.contact_dataset(ds, tampered)
 
 
 def test_paper_rule_stability_file_is_followed(stages):
     ds, packings, _, _ = stages["ga"]
-    st = stability.validate_packings(ds, rattler_rule="paper")
-    c = contacts_stage.contact_dataset(ds, st)
+    st = validate.validate_packings(ds, rattler_rule="paper")
+    c = contacts.contact_dataset(ds, st)
     assert c.attrs["rattler_rule"] == "paper"
     for k, packing in enumerate(packings):
         summary = ContactSummary().compute("ga", packing, rule="paper")
@@ -162,7 +163,7 @@ def test_measured_mobilization_divides_by_the_pair_types_friction(stages):
     ds, packings, st, _ = stages["ga"]
     friction = {"small_small": 0.25, "small_large": 0.2, "large_large": 0.15}
     ds = ds.assign_attrs({f"measured_mu_eff_{p}": v for p, v in friction.items()})
-    c = contacts_stage.contact_dataset(ds, st)
+    c = contacts.contact_dataset(ds, st)
     mu = float(ds.attrs["mu"])
     s = ds["outer_radius"].values[c["contact_packing"].values]
     rows = np.arange(c.sizes["contact"])

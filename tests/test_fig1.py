@@ -1,4 +1,4 @@
-"""Fig. 1: twin CS and GA packings (fricjam.twins), the figure and its CLI wiring."""
+"""Fig. 1: twin CS and GA packings (fricjam.stages.twins), the figure and its CLI wiring."""
 
 import math
 import os
@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from fricjam import io, twins
+from fricjam import io
+from fricjam.stages import twins
 from fricjam.analysis.rattlers import rattlers_by_rule
 from fricjam.cli import main
 from fricjam.plots import fig1

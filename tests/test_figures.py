@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from fricjam.aggregate import QUANTITIES
+from fricjam.stages.aggregate import QUANTITIES
 from fricjam.plots import make_figure
 
 MUS = [1e-3, 1e-2, 1e-1, 1.0, 10.0]
@@ -113,7 +113,7 @@ def test_figure_from_aggregate_stage(tmp_path):
     """End to end: contacts-layout inputs -> aggregate() -> written file -> figure."""
     from helpers import contacts_ds
 
-    from fricjam.aggregate import aggregate, write_aggregate
+    from fricjam.stages.aggregate import aggregate, write_aggregate
 
     paths = []
     for model, na in (("ga", 16), ("cs", 0)):

@@ -8,7 +8,8 @@ import xarray as xr
 
 from fricjam import io
 from fricjam.particles import ga_disks, smooth_disks
-from fricjam.protocol import STATUSES, Packing, QuenchParameters, quench
+from fricjam.protocol import STATUSES, Packing, QuenchParameters, potential_energy, quench
+from fricjam.stages._common import state_particles
 
 N = 8
 
@@ -69,7 +70,7 @@ def test_round_trip_is_exact(tmp_path, model):
             np.testing.assert_array_equal(ds["asperity_radius"].values[k],
                                           p.particles.asperity_radius)
             np.testing.assert_array_equal(state.n_asperities, p.particles.n_asperities)
-            np.testing.assert_allclose(state.particles().area, p.particles.area, rtol=1e-12)
+            np.testing.assert_allclose(state_particles(state).area, p.particles.area, rtol=1e-12)
         else:
             assert "rim_radius" not in ds and "n_asperities" not in ds
         if model == "cs":
@@ -213,6 +214,8 @@ def test_file_alone_rebuilds_the_energy(tmp_path, model, mu, na):
     state = io.packing_state(io.read_packings(path), 0)
     assert np.all((state.x >= 0) & (state.x < 1) & (state.y >= 0) & (state.y < 1))
     # positions are wrapped into the box after the last relaxation: equal up to rounding
-    assert state.energy() == pytest.approx(packing.energy, rel=1e-6)
-    assert np.sum(state.particles().area) / state.box_length**2 == pytest.approx(packing.phi,
-                                                                                  rel=1e-12)
+    particles = state_particles(state)
+    energy = potential_energy(model, particles, state.x, state.y, state.theta,
+                              state.box_length, state.ut, state.mu, state.kt_ratio)
+    assert energy == pytest.approx(packing.energy, rel=1e-6)
+    assert np.sum(particles.area) / state.box_length**2 == pytest.approx(packing.phi, rel=1e-12)

@@ -5,9 +5,10 @@ import math
 import numpy as np
 import pytest
 
-from fricjam import geometry, io, protocol, stability
+from fricjam import geometry, io, protocol
+from fricjam.stages import validate
 from fricjam.analysis import modes as md
-from fricjam.modes_stage import mode_dataset
+from fricjam.stages.modes import mode_dataset
 from fricjam.models import cs
 
 from helpers import write_file
@@ -22,7 +23,7 @@ def stages(tmp_path_factory):
     out = {}
     for key, case in CASES.items():
         ds, _ = write_file(directory / f"{key}.nc", *case, seeds=(0, 1, 2, 3))
-        stab = stability.validate_packings(ds)
+        stab = validate.validate_packings(ds)
         out[key] = (ds, stab, mode_dataset(ds, stab))
     return out
 
@@ -143,7 +144,7 @@ def test_modes_stage_layout(stages):
         vec = modes.eigenvector.values[sel]
         rattler = stab.rattler.values[k] == 1
         assert np.all(vec.reshape(-1, n, 3)[:, rattler] == 0)
-        hess = stability.dynamical_matrix("ga", io.packing_state(ds, k), rattler)
+        hess = validate.dynamical_matrix("ga", io.packing_state(ds, k), rattler)
         kept = vec.reshape(-1, n, 3)[:, ~rattler].reshape(sel.sum(), -1)
         lam = modes.eigenvalue.values[sel]
         assert np.allclose(kept @ hess @ kept.T, np.diag(lam), atol=1e-8 * lam.max())

@@ -6,7 +6,7 @@ import pytest
 from fricjam import geometry, minimize, particles
 from fricjam.models import ga
 from fricjam.protocol import QuenchParameters, parameter_vector, quench
-from fricjam.stability import validate_packings
+from fricjam.stages.validate import validate_packings
 
 BOX = 1.0
 

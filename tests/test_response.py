@@ -5,11 +5,12 @@ import math
 import numpy as np
 import pytest
 
-from fricjam import geometry, io, stability
+from fricjam import geometry, io
+from fricjam.stages import validate
 from fricjam.analysis import ContactSummary
 from fricjam.analysis import modes as md
 from fricjam.models import ga
-from fricjam.response import (KINDS, ResponseParameters, deformation_vector, mode_overlaps,
+from fricjam.stages.response import (KINDS, ResponseParameters, deformation_vector, mode_overlaps,
                               perturb, reference_state, response_dataset)
 
 from helpers import write_file
@@ -21,7 +22,7 @@ PARAMS = ResponseParameters(steps=4)
 def packing(tmp_path_factory):
     directory = tmp_path_factory.mktemp("response")
     ds, _ = write_file(directory / "ga.nc", "ga", 10, 0.1, 16, seeds=(0, 1, 2))
-    return ds, stability.validate_packings(ds)
+    return ds, validate.validate_packings(ds)
 
 
 def _forces(state, offset, scale=1.0):
@@ -45,7 +46,7 @@ def _linear_response(reference, rattler, kind, amount, phi):
     else:  # sizes scale by sqrt(1 + dphi/phi)
         ds = 0.5 * amount / phi
         df = (_forces(reference, 0.0, 1 + h) - _forces(reference, 0.0, 1 - h)) / (2 * h) * ds
-    hess = stability.dynamical_matrix("ga", reference, rattler)
+    hess = validate.dynamical_matrix("ga", reference, rattler)
     kept = np.flatnonzero(~rattler)
     rhs = df[:, kept].T.ravel()
     disp = np.zeros((3, reference.n))

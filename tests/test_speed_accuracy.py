@@ -1,4 +1,4 @@
-"""Speed-accuracy comparison of protocol settings (fricjam.speed_accuracy) on small real
+"""Speed-accuracy comparison of protocol settings (fricjam.stages.speed_accuracy) on small real
 packings and on hand-made tables."""
 
 import math
@@ -9,7 +9,7 @@ import xarray as xr
 
 from fricjam import io
 from fricjam.protocol import QuenchParameters, quench
-from fricjam.speed_accuracy import (
+from fricjam.stages.speed_accuracy import (
     ERRORS, RECORD_VARIABLES, compare_settings, pareto_front, summarize,
 )
 

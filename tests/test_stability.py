@@ -5,7 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from fricjam import io, protocol, stability
+from fricjam import io, protocol
+from fricjam.stages import validate
 from fricjam.analysis import ContactSummary
 from fricjam.geometry import candidate_pairs
 from fricjam.models import disks
@@ -26,7 +27,7 @@ def files(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def results(files):
-    return {key: stability.validate_packings(ds) for key, (ds, _) in files.items()}
+    return {key: validate.validate_packings(ds) for key, (ds, _) in files.items()}
 
 
 # ------------------------------------------------------------------ eigenvalue counting
@@ -39,10 +40,10 @@ def test_two_touching_ga_disks_have_known_mode_counts():
                                       (0.1, "double", 2), (1.0, "double", 2)]:
         p = ga_pair(mu_eff, kind)
         state = _state_of(p, "ga")
-        hess = stability.dynamical_matrix("ga", state, np.zeros(2, bool))
+        hess = validate.dynamical_matrix("ga", state, np.zeros(2, bool))
         assert hess.shape == (6, 6)
         np.testing.assert_allclose(hess, hess.T, atol=1e-12 * np.abs(hess).max())
-        counts = stability.count_modes(hess, 1e-12)
+        counts = validate.count_modes(hess, 1e-12)
         assert counts["n_modes"] == 6
         assert counts["n_positive_modes"] == constraints, (mu_eff, kind)
         eig = np.linalg.eigvalsh(hess)
@@ -55,7 +56,7 @@ def test_frictionless_packing_has_exactly_two_zero_modes(files, results):
     for k in range(ds.sizes["packing"]):
         state = io.packing_state(ds, k)
         mask = st["rattler"].values[k].astype(bool)
-        hess = stability.dynamical_matrix("frictionless", state, mask)
+        hess = validate.dynamical_matrix("frictionless", state, mask)
         n_kept = int((~mask).sum())
         assert hess.shape == (2 * n_kept, 2 * n_kept)
         eig = np.linalg.eigvalsh(hess)
@@ -93,7 +94,7 @@ def test_removing_contacts_adds_a_zero_mode(files, results):
                 drop |= hit
             hess = disks.hessian(state.x, state.y, state.outer_radius, 1.0, 0.0,
                                  pi[~drop], pj[~drop], index)
-            return stability.count_modes(hess, tol)["n_positive_modes"]
+            return validate.count_modes(hess, tol)["n_positive_modes"]
 
         assert positive([]) == 2 * n_kept - 2
         assert positive([0]) == 2 * n_kept - 2
@@ -105,11 +106,11 @@ def test_removing_contacts_adds_a_zero_mode(files, results):
 
 def test_count_modes_threshold_is_relative():
     hess = np.diag([10.0, 1e-10, 0.0, -1e-11, 2.0])
-    counts = stability.count_modes(hess, 1e-12)
+    counts = validate.count_modes(hess, 1e-12)
     assert counts == {"n_modes": 5, "n_positive_modes": 3, "min_positive_eigenvalue": 1e-10,
                       "max_eigenvalue": 10.0}
-    assert stability.count_modes(hess, 1e-9)["n_positive_modes"] == 2
-    empty = stability.count_modes(np.zeros((0, 0)))
+    assert validate.count_modes(hess, 1e-9)["n_positive_modes"] == 2
+    empty = validate.count_modes(np.zeros((0, 0)))
     assert empty["n_modes"] == 0 and empty["n_positive_modes"] == 0
 
 
@@ -145,12 +146,12 @@ def test_cs_ok_packings_balance_forces(files, results, key):
     assert np.all(st["mechanically_stable"].values[ok] == 1)
     assert np.all(st["n_modes"].values[ok] == 0)
     assert np.all(np.isnan(st["n_positive_modes"].values))
-    assert st.attrs["balance_tolerance"] == stability.BALANCE_TOLERANCE == 1e-3
+    assert st.attrs["balance_tolerance"] == validate.BALANCE_TOLERANCE == 1e-3
 
 
 def test_cs_perturbed_packing_is_out_of_balance(files):
     ds, _ = files["cs_low"]
-    st0 = stability.validate_packings(ds)
+    st0 = validate.validate_packings(ds)
     moved = ds.copy(deep=True)
     mask = st0["rattler"].values[0].astype(bool)
     i = int(np.flatnonzero(~mask)[0])
@@ -158,7 +159,7 @@ def test_cs_perturbed_packing_is_out_of_balance(files):
     x = moved["x"].values
     x[0, i] += 1e-5 * s
     moved["x"].values = x
-    st = stability.validate_packings(moved)
+    st = validate.validate_packings(moved)
     assert st["force_residual"].values[0] > 1.0
     assert st["mechanically_stable"].values[0] == 0
     np.testing.assert_array_equal(st["mechanically_stable"].values[1:],
@@ -183,7 +184,7 @@ def test_rattlers_match_contact_summary(files, results):
 
 def test_paper_rule_and_attributes(files):
     ds, _ = files["ga_high"]
-    st = stability.validate_packings(ds, rattler_rule="paper", eigen_tolerance=1e-10)
+    st = validate.validate_packings(ds, rattler_rule="paper", eigen_tolerance=1e-10)
     np.testing.assert_array_equal(st["rattler"].values, st["rattler_paper"].values)
     assert st.attrs["rattler_rule"] == "paper" and st.attrs["eigen_tolerance"] == 1e-10
     assert st.attrs["stage"] == "stability"
@@ -195,11 +196,11 @@ def test_paper_rule_and_attributes(files):
     np.testing.assert_array_equal(st["status"].values, ds["status"].values)
     assert st["status"].attrs["flag_meanings"] == ds["status"].attrs["flag_meanings"]
     with pytest.raises(ValueError, match="rattler_rule"):
-        stability.validate_packings(ds, rattler_rule="core")
+        validate.validate_packings(ds, rattler_rule="core")
     with pytest.raises(ValueError, match="eigen_tolerance"):
-        stability.validate_packings(ds, eigen_tolerance=0.0)
+        validate.validate_packings(ds, eigen_tolerance=0.0)
     with pytest.raises(ValueError, match="stability file"):
-        stability.validate_packings(st)
+        validate.validate_packings(st)
 
 
 def test_non_ok_packings_are_not_stable(files):
@@ -213,7 +214,7 @@ def test_non_ok_packings_are_not_stable(files):
     bad["x"].values = x
     status[2] = protocol.STATUSES.index("non_finite")
     bad["status"].values = status
-    st = stability.validate_packings(bad)
+    st = validate.validate_packings(bad)
     assert list(st["mechanically_stable"].values) == [1, 0, 0]
     for name in ("n_modes", "n_positive_modes", "n_expected_positive",
                  "min_positive_eigenvalue", "max_eigenvalue"):

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from fricjam import stability
+from fricjam.stages import validate
 from fricjam.plots import stability as sfig
 
 from helpers import write_file
@@ -17,7 +17,7 @@ def table(tmp_path_factory):
                              ("cs", 6, 1.0, 0)):
         ds, _ = write_file(d / f"{model}{n}.nc", model, n, mu, na, seeds=(0, 1))
         packings.append(ds)
-        stab.append(stability.validate_packings(ds))
+        stab.append(validate.validate_packings(ds))
     return packings, stab, sfig.packing_table(packings, stab)
 
 

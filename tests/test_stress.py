@@ -10,7 +10,8 @@ import math
 import numpy as np
 import pytest
 
-from fricjam import io, minimize, protocol, slide, stability
+from fricjam import io, minimize, protocol, slide
+from fricjam.stages import validate
 from fricjam.models import MODEL_ID, ga
 
 P = protocol.QuenchParameters
@@ -84,7 +85,7 @@ def test_capped_packings_are_not_validated():
     """Packings with a cap status keep it through the validate stage, never stable, with
     NaN mode numbers and condition number."""
     packings = [quench("ga", 12, 0.1, 16, seed, max_minimizations=3) for seed in (0, 1)]
-    st = stability.validate_packings(dataset(packings, "ga", 0.1, 16))
+    st = validate.validate_packings(dataset(packings, "ga", 0.1, 16))
     assert list(io.status_names(st)) == ["max_minimizations"] * 2
     assert np.all(st["mechanically_stable"].values == 0)
     assert np.all(np.isnan(st["condition_number"].values))
@@ -105,7 +106,7 @@ def ga_with_rattlers():
     """GA N = 12, mu_eff = 0.1: seeds whose packings have rattlers (seed 1: 2 rattlers)."""
     packings = [quench("ga", 12, 0.1, 16, seed) for seed in (1, 2)]
     ds = dataset(packings, "ga", 0.1, 16)
-    return ds, stability.validate_packings(ds)
+    return ds, validate.validate_packings(ds)
 
 
 def test_rattlers_kept_in_make_the_dynamical_matrix_singular(ga_with_rattlers):
@@ -118,11 +119,11 @@ def test_rattlers_kept_in_make_the_dynamical_matrix_singular(ga_with_rattlers):
         if st["n_rattlers"].values[k] == 0 or io.status_names(ds)[k] != "ok":
             continue
         state = io.packing_state(ds, k)
-        hess = stability.dynamical_matrix("ga", state, np.zeros(state.n, bool))
+        hess = validate.dynamical_matrix("ga", state, np.zeros(state.n, bool))
         eig = np.linalg.eigvalsh(hess)
-        counts = stability.count_modes(hess)
+        counts = validate.count_modes(hess)
         assert counts["n_positive_modes"] < 3 * state.n - 2
-        assert stability.condition_number(eig) > 1e10
+        assert validate.condition_number(eig) > 1e10
         assert st["mechanically_stable"].values[k] == 1
         assert 1 < st["condition_number"].values[k] < 1e6
         checked += 1
@@ -131,11 +132,11 @@ def test_rattlers_kept_in_make_the_dynamical_matrix_singular(ga_with_rattlers):
 
 def test_condition_number_definition():
     """Largest over smallest after dropping the 2 eigenvalues of smallest magnitude."""
-    assert stability.condition_number(np.array([-1e-17, 1e-16, 2.0, 8.0])) == 4.0
-    assert stability.condition_number(np.array([1e-17, 0.0, 1e-15, 8.0])) == 8.0 / 1e-15
-    assert stability.condition_number(np.array([0.0, 0.0, 0.0, 8.0])) == math.inf
-    assert stability.condition_number(np.array([1e-17, 1e-17, -1e-3, 8.0])) == math.inf
-    assert math.isnan(stability.condition_number(np.array([0.0, 1.0])))
+    assert validate.condition_number(np.array([-1e-17, 1e-16, 2.0, 8.0])) == 4.0
+    assert validate.condition_number(np.array([1e-17, 0.0, 1e-15, 8.0])) == 8.0 / 1e-15
+    assert validate.condition_number(np.array([0.0, 0.0, 0.0, 8.0])) == math.inf
+    assert validate.condition_number(np.array([1e-17, 1e-17, -1e-3, 8.0])) == math.inf
+    assert math.isnan(validate.condition_number(np.array([0.0, 1.0])))
 
 
 def test_opened_contacts_leave_no_matrix_and_no_crash(ga_with_rattlers):
@@ -145,7 +146,7 @@ def test_opened_contacts_leave_no_matrix_and_no_crash(ga_with_rattlers):
     spread = ds.copy(deep=True)
     for name in ("outer_radius", "rim_radius", "asperity_radius"):
         spread[name].values = spread[name].values * (1 - 1e-4)
-    st = stability.validate_packings(spread)
+    st = validate.validate_packings(spread)
     ok = io.status_names(ds) == "ok"
     assert ok.any()
     np.testing.assert_array_equal(st["n_nonrattlers"].values[ok], 0)
@@ -163,7 +164,7 @@ def test_ga_huge_mu_eff_is_capped_by_the_core_and_stable():
     assert 1.3 < measured < 1.6
     packing = quench("ga", 6, 1e3, 16, 0)
     assert packing.status == "ok"
-    st = stability.validate_packings(dataset([packing], "ga", 1e3, 16))
+    st = validate.validate_packings(dataset([packing], "ga", 1e3, 16))
     assert st["mechanically_stable"].values[0] == 1
     assert 10 < st["condition_number"].values[0] < 1e5
 
@@ -184,9 +185,9 @@ def test_ga_tiny_mu_eff_modes_fall_below_the_eigen_tolerance():
     expected, condition number 3.4e12) is counted not stable rather than stable."""
     packing = quench("ga", 6, 1e-6, 16, 2)
     assert packing.status == "ok"
-    st = stability.validate_packings(dataset([packing], "ga", 1e-6, 16))
+    st = validate.validate_packings(dataset([packing], "ga", 1e-6, 16))
     cond = st["condition_number"].values[0]
-    assert cond > 0.1 / stability.EIGEN_TOLERANCE
+    assert cond > 0.1 / validate.EIGEN_TOLERANCE
     assert st["n_positive_modes"].values[0] < st["n_expected_positive"].values[0]
     assert st["mechanically_stable"].values[0] == 0
 
@@ -196,7 +197,7 @@ def test_cs_extreme_mu_is_ok_and_balanced(mu, seed):
     """CS at mu = 1e-6 and 1e3 (N = 6): ok packings in force and torque balance."""
     packing = quench("cs", 6, mu, 0, seed)
     assert packing.status == "ok"
-    st = stability.validate_packings(dataset([packing], "cs", mu, 0))
+    st = validate.validate_packings(dataset([packing], "cs", mu, 0))
     assert st["mechanically_stable"].values[0] == 1
     assert st["force_residual"].values[0] < 1e-4
 
@@ -229,7 +230,7 @@ def test_six_disks_jam_within_the_minimum_image_limit(model):
     packing = quench(model, 6, mu, na, 0)
     assert packing.status == "ok"
     assert 2 * packing.particles.outer_radius.max() < 0.5 * packing.box_length
-    st = stability.validate_packings(dataset([packing], model, mu, na))
+    st = validate.validate_packings(dataset([packing], model, mu, na))
     assert st["mechanically_stable"].values[0] == 1
 
 
@@ -266,7 +267,7 @@ def test_trapped_ga_disk_relaxes_into_the_core_and_is_not_stable():
                                energy=energy, status="ok", n_minimizations=1,
                                n_force_evaluations=1, wall_time_s=0.0, mean_overlap=0.0,
                                model="ga", mu=1.0)
-    st = stability.validate_packings(dataset([packing], "ga", 1.0, 16))
+    st = validate.validate_packings(dataset([packing], "ga", 1.0, 16))
     assert st["mechanically_stable"].values[0] == 0
 
 
@@ -305,7 +306,7 @@ def test_validate_flags_non_finite_coordinates(model, bad):
     packing = quench(model, 6, mu, na, 0)
     ds = dataset([packing, packing], model, mu, na)
     ds["x"].values[0, 3] = bad
-    st = stability.validate_packings(ds)
+    st = validate.validate_packings(ds)
     assert list(st["mechanically_stable"].values) == [0, 1]
     assert st["n_rattlers"].values[0] == -1 and st["n_nonrattlers"].values[0] == -1
     assert math.isnan(st["condition_number"].values[0])

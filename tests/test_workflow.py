@@ -393,7 +393,7 @@ def test_smoke_study_end_to_end(tmp_path):
         assert figure.exists() and figure.stat().st_size > 0, name
         assert figure.read_bytes().startswith(b"%PDF")
     # the claims table of the smoke study: missing points are named, not guessed
-    from fricjam.claims import read_csv
+    from fricjam.stages.claims import read_csv
 
     rows = {r["claim"]: r for r in read_csv(tmp_path / "results" / "claims.csv")}
     assert rows["phi_low_friction_ga"]["verdict"] == "not resolved"

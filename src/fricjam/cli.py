@@ -8,23 +8,23 @@ Verbs:
   depend on ``count``: ``--count 1`` reproduces the first packing of ``--count 3``.
 - ``info``: print a summary of a dataset.
 - ``slide``: the two-disk sliding test (``fricjam.slide``).
-- ``validate``: rattlers and mechanical stability of a packing file (``fricjam.stability``).
+- ``validate``: rattlers and mechanical stability of a packing file (``fricjam.stages.validate``).
 - ``contacts``: contact statistics of a packing file and its stability file
-  (``fricjam.contacts_stage``); the stability file must belong to the packing file.
+  (``fricjam.stages.contacts``); the stability file must belong to the packing file.
 - ``modes``: vibrational modes of a packing file's stable packings
-  (``fricjam.modes_stage``).
-- ``response``: quasistatic response to compression and shear (``fricjam.response``).
-- ``aggregate``: per-(model, N, Na) averages over contacts files (``fricjam.aggregate``), or
-  over modes and response files (``fricjam.aggregate_modes``).
+  (``fricjam.stages.modes``).
+- ``response``: quasistatic response to compression and shear (``fricjam.stages.response``).
+- ``aggregate``: per-(model, N, Na) averages over contacts files (``fricjam.stages.aggregate``), or
+  over modes and response files (``fricjam.stages.aggregate_modes``).
 - ``twins``: the first seed whose CS and GA packings share one contact network
-  (``fricjam.twins``, Fig. 1).
+  (``fricjam.stages.twins``, Fig. 1).
 - ``figure``: one of the paper's figures (``fricjam.plots``): fig2-4 from aggregate files,
   fig5 and fig5_cs from vibrations aggregates, fig1 from packing and contacts files of cs
   and ga and the CSV curves of ``slide``.
 - ``speed-accuracy``: errors of protocol settings against a reference setting, and their
-  chart (``fricjam.speed_accuracy``).
+  chart (``fricjam.stages.speed_accuracy``).
 - ``claims``: the paper's headline claims measured on a study's aggregate files, as a CSV
-  table (and an HTML one for the report), or a claims CSV as Markdown (``fricjam.claims``).
+  table (and an HTML one for the report), or a claims CSV as Markdown (``fricjam.stages.claims``).
 
 Bad input (an invalid argument, an output directory that cannot be written, a file that is
 not a fricjam dataset) prints one line ``fricjam: error: <reason>`` to stderr and exits with
@@ -224,7 +224,7 @@ def build_parser(verb: str | None = None) -> argparse.ArgumentParser:
     _add_packings_and_stability(response)
     for name, kind, text in RESPONSE_OPTIONS:
         response.add_argument(_option(name), type=kind, default=None,
-                              help=f"{text} (default: fricjam.response.ResponseParameters)")
+                              help=f"{text} (default: fricjam.stages.response.ResponseParameters)")
     response.add_argument("-o", "--output", required=True, metavar="FILE",
                           help="response netCDF file to write (parent directories are "
                                "created)")
@@ -256,7 +256,7 @@ def build_parser(verb: str | None = None) -> argparse.ArgumentParser:
                               description="Draw one of the paper's figures: fig2, fig3, fig4 "
                                           "from aggregate files; fig1 from the packing and "
                                           "contacts files of cs and ga made from the same "
-                                          "seeds (it draws the first twin, fricjam.twins).")
+                                          "seeds (it draws the first twin, fricjam.stages.twins).")
     figure.add_argument("name", metavar="FIGURE", choices=FIGURES,
                         help="one of " + ", ".join(FIGURES))
     figure.add_argument("aggregates", metavar="INPUT", nargs="+",
@@ -283,7 +283,7 @@ def _add_claims_parser(verbs) -> None:
         description="One row per checkable statement of the paper's headline results "
                     "(docs/model.md#headline-claims): the measured value, its standard error, the packings and "
                     "points used and a verdict (agrees, disagrees, not resolved; "
-                    "fricjam.claims). Or, with --markdown, print a claims CSV as a Markdown "
+                    "fricjam.stages.claims). Or, with --markdown, print a claims CSV as a Markdown "
                     "table.")
     claims.add_argument("inputs", metavar="INPUT", nargs="*",
                         help="aggregate files (fricjam aggregate, contacts and modes) and "
@@ -304,7 +304,7 @@ def _add_claims_parser(verbs) -> None:
 
 
 def _claims(args, argv) -> int:
-    from . import claims
+    from .stages import claims
 
     if args.markdown is not None:
         if args.inputs or args.output or args.html_output:
@@ -494,39 +494,26 @@ def _pack(args, argv) -> int:
         raise CLIError(_named(str(err), names)) from None
     output = _check_output(args.output, "-o/--output")
 
-    import numpy as np
-
     from . import io
     from ._numeric import set_threads
     from .progress import Progress
-    from .protocol import quench
+    from .stages.pack import pack_batch
 
     try:
         set_threads(args.threads)
     except ValueError as err:  # also a bad $FRICJAM_THREADS
         source = "--threads" if args.threads is not None else "$FRICJAM_THREADS"
         raise CLIError(f"argument {source}: {err}") from None
-    attrs = {"model": args.model, "N": args.N, "Na": na, "mu": mu, "seed": args.seed}
-    if args.model == "ga":
-        attrs.update(_measured_friction(mu, na, params.large_asperities))
-    attrs["config_hash"] = io.config_hash({
-        "model": args.model, "N": args.N, "Na": na, "mu": mu, "seed": args.seed,
-        "count": args.count, "protocol": dataclasses.asdict(params)})
-
-    streams = np.random.SeedSequence(args.seed).spawn(args.count)
-    packings = []
     start = time.perf_counter()
     with Progress(args.count, "fricjam pack") as progress:
-        for stream in streams:
-            t0 = time.perf_counter()
-            packing = quench(args.model, args.N, mu, na, np.random.default_rng(stream), params)
-            packings.append(packing)
-            progress.update(note=f"{packing.status} phi={packing.phi:.6f} "
-                                 f"time={_duration(time.perf_counter() - t0)}")
-    command = "fricjam " + shlex.join(argv)
-    io.write_packings(output, packings, attrs, params=params, command=command)
-    ok = sum(p.status == "ok" for p in packings)
-    _log(f"fricjam pack: wrote {output}: {len(packings)} packings, {ok} ok, "
+        ds = pack_batch(args.model, args.N, mu, na, args.seed, args.count, params,
+                        command="fricjam " + shlex.join(argv),
+                        progress=lambda packing, seconds: progress.update(
+                            note=f"{packing.status} phi={packing.phi:.6f} "
+                                 f"time={_duration(seconds)}"))
+    io.write_dataset(output, ds)
+    ok = int((io.status_names(ds) == "ok").sum())
+    _log(f"fricjam pack: wrote {output}: {ds.sizes['packing']} packings, {ok} ok, "
          f"{_duration(time.perf_counter() - start)}")
     return 0
 
@@ -535,23 +522,6 @@ def _import_slide():
     import importlib
 
     return importlib.import_module("fricjam.slide")
-
-
-def _measured_friction(mu: float, na: int, large_asperities: str) -> dict:
-    """Per-pair-type effective friction from the two-disk sliding test, as attributes."""
-    overlap = 1e-6
-    try:
-        slide = _import_slide()
-    except ModuleNotFoundError as err:
-        if err.name != "fricjam.slide":
-            raise
-        _log("fricjam pack: fricjam.slide is not available: measured effective friction "
-             "not stored")
-        return {}
-    measured = slide.measured_effective_friction(mu, na, overlap=overlap,
-                                                 large_asperities=large_asperities)
-    return {"measured_mu_eff": {pair: float(value) for pair, value in measured.items()},
-            "measured_mu_eff_overlap": overlap}
 
 
 def _read_dataset(path: str, label: str):
@@ -698,7 +668,7 @@ def _validate(args, argv) -> int:
     output = _check_output(args.output, "-o/--output")
 
     from . import io
-    from .stability import validate_packings
+    from .stages.validate import validate_packings
 
     start = time.perf_counter()
     ds = validate_packings(packings, rattler_rule=args.rattler_rule, eigen_tolerance=tol,
@@ -716,7 +686,7 @@ def _read_packings_and_stability(args):
     """The PACKINGS and STABILITY datasets of ``args``, checked to belong together."""
     packings = _read_stage_file(args.packings, "PACKINGS", "packing")
     stability = _read_stage_file(args.stability, "STABILITY", "stability")
-    from .contacts_stage import stability_mismatch
+    from .stages._common import stability_mismatch
 
     why = stability_mismatch(packings, stability)
     if why is not None:
@@ -733,7 +703,7 @@ def _contacts(args, argv) -> int:
     packings, stability = _read_packings_and_stability(args)
 
     from . import io
-    from .contacts_stage import contact_dataset
+    from .stages.contacts import contact_dataset
 
     output = _check_output(args.output, "-o/--output")
     start = time.perf_counter()
@@ -763,7 +733,7 @@ def _import_stage(module: str, verb: str):
 def _modes(args, argv) -> int:
     packings, stability = _read_packings_and_stability(args)
     output = _check_output(args.output, "-o/--output")
-    module = _import_stage("fricjam.modes_stage", "modes")
+    module = _import_stage("fricjam.stages.modes", "modes")
     from . import io
     from .progress import Progress
 
@@ -785,7 +755,7 @@ def _response(args, argv) -> int:
 
     packings, stability = _read_packings_and_stability(args)
     output = _check_output(args.output, "-o/--output")
-    module = _import_stage("fricjam.response", "response")
+    module = _import_stage("fricjam.stages.response", "response")
     from . import io
     from .progress import Progress
 
@@ -824,7 +794,7 @@ def _aggregate(args, argv) -> int:
         return _aggregate_modes(args, datasets)
     datasets = [_read_stage_file(path, "INPUT", "contacts") for path in args.contacts]
     output = _check_output(args.output, "-o/--output")
-    module = _import_stage("fricjam.aggregate", "aggregate")
+    module = _import_stage("fricjam.stages.aggregate", "aggregate")
     from . import io
 
     try:
@@ -838,7 +808,7 @@ def _aggregate(args, argv) -> int:
 
 def _aggregate_modes(args, datasets) -> int:
     output = _check_output(args.output, "-o/--output")
-    module = _import_stage("fricjam.aggregate_modes", "aggregate")
+    module = _import_stage("fricjam.stages.aggregate_modes", "aggregate")
     from . import io
 
     try:
@@ -920,7 +890,7 @@ def _add_speed_accuracy_parser(verbs) -> None:
     sa = verbs.add_parser(
         "speed-accuracy", help="speed against accuracy of protocol settings",
         description="compare: errors of packings made with several protocol settings "
-                    "against a reference setting of the same seeds (fricjam.speed_accuracy); "
+                    "against a reference setting of the same seeds (fricjam.stages.speed_accuracy); "
                     "figure: CPU time against each error, Pareto front and defaults marked.")
     actions = sa.add_subparsers(dest="action", metavar="ACTION", required=True,
                                 parser_class=_Parser)
@@ -975,7 +945,7 @@ def _speed_accuracy(args, argv) -> int:
             _read_stage_file(path, "SETTING=FILE", "packing"))
     output = _check_output(args.output, "-o/--output")
     from . import io
-    from .speed_accuracy import compare_settings, format_summary, summarize
+    from .stages.speed_accuracy import compare_settings, format_summary, summarize
 
     try:
         table = compare_settings(by_setting, reference=args.reference,
@@ -1000,7 +970,7 @@ def _add_twins_parser(verbs, verb) -> None:
                     "(as fricjam pack --seed S --count 1: the same initial configuration), "
                     "validate them and compare their contacts; stop at the first twin: both "
                     "ok, mechanically stable, with the same contacting pairs among "
-                    "non-rattlers (fricjam.twins). Writes the two packing files of that "
+                    "non-rattlers (fricjam.stages.twins). Writes the two packing files of that "
                     "seed; exit status 1 when no seed holds a twin.")
     twins.add_argument("--N", type=_int, default=6, help="number of disks (default: 6)")
     twins.add_argument("--Na", type=_int, default=16,
@@ -1054,7 +1024,7 @@ def _twins(args, argv) -> int:
     if os.path.abspath(outputs["cs"]) == os.path.abspath(outputs["ga"]):
         raise CLIError("argument --ga-output: must differ from --cs-output")
 
-    from . import twins
+    from .stages import twins
 
     start = time.perf_counter()
 

@@ -63,7 +63,6 @@ import numpy as np
 if TYPE_CHECKING:  # pragma: no cover
     import xarray
 
-    from .particles import Particles
     from .protocol import Packing, QuenchParameters
 
 SCHEMA_VERSION = 1
@@ -157,7 +156,7 @@ def build_dataset(packings: Sequence["Packing"], attrs: Mapping[str, Any], *,
     import xarray as xr
 
     from . import __version__
-    from .protocol import STATUSES
+    from .status import STATUSES
 
     if len(packings) == 0:
         raise ValueError("write_packings needs at least one packing")
@@ -473,7 +472,9 @@ def status_names(ds) -> np.ndarray:
 
 @dataclass
 class PackingState:
-    """Everything needed to rebuild packing ``k`` of a dataset and evaluate its energy."""
+    """The stored arrays of packing ``k`` of a dataset: enough to rebuild its particles
+    (``particles.Particles.from_radii``) and evaluate its energy
+    (``protocol.potential_energy``)."""
 
     model: str
     mu: float
@@ -491,41 +492,6 @@ class PackingState:
     @property
     def n(self) -> int:
         return len(self.x)
-
-    def particles(self) -> "Particles":
-        """The ``Particles`` (with exact areas) of this packing."""
-        from .particles import Particles, ga_particle_area
-
-        if self.model == "ga":
-            cache = {}
-            area = np.empty(self.n)
-            for i in range(self.n):
-                key = (self.rim_radius[i], self.asperity_radius[i], int(self.n_asperities[i]))
-                if key not in cache:
-                    cache[key] = ga_particle_area(*key)
-                area[i] = cache[key]
-        else:
-            area = np.pi * self.outer_radius**2
-        return Particles(self.outer_radius.copy(), self.rim_radius.copy(),
-                         self.asperity_radius.copy(), self.n_asperities.copy(), area)
-
-    def energy(self) -> float:
-        """Total potential energy of the stored state (no relaxation, history not advanced)."""
-        from .geometry import candidate_pairs
-        from .minimize import evaluate
-        from .models import MODEL_ID, ga
-
-        n = self.n
-        x, y, th = self.x.copy(), self.y.copy(), self.theta.copy()
-        s = self.outer_radius
-        pi, pj = candidate_pairs(x, y, s, self.box_length, 0.0, 0.0)
-        ut = self.ut.copy() if self.ut is not None else np.zeros((1, 1))
-        buf = ga.scratch_buffer(self.n_asperities)
-        zeros = [np.zeros(n) for _ in range(6)]
-        return float(evaluate(MODEL_ID[self.model], x, y, th, s, self.rim_radius,
-                              self.asperity_radius, self.n_asperities, self.box_length, 0.0,
-                              pi, pj, ut, self.kt_ratio, self.mu if self.model == "cs" else 0.0,
-                              *zeros, False, buf))
 
 
 def packing_state(ds, k: int) -> PackingState:

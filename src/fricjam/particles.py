@@ -130,6 +130,24 @@ class Particles:
     def n(self) -> int:
         return len(self.outer_radius)
 
+    @classmethod
+    def from_radii(cls, outer_radius, rim_radius, asperity_radius, n_asperities
+                   ) -> "Particles":
+        """The particles of stored radii, with exact areas: ``ga_particle_area`` for disks
+        with asperities (computed once per distinct shape), ``pi s**2`` for smooth ones."""
+        outer = np.array(outer_radius, dtype=np.float64)
+        rim = np.array(rim_radius, dtype=np.float64)
+        asp = np.array(asperity_radius, dtype=np.float64)
+        nasp = np.array(n_asperities)
+        area = np.pi * outer**2
+        shapes = {}
+        for i in np.flatnonzero(nasp > 0):
+            key = (rim[i], asp[i], int(nasp[i]))
+            if key not in shapes:
+                shapes[key] = ga_particle_area(*key)
+            area[i] = shapes[key]
+        return cls(outer, rim, asp, nasp, area)
+
     def scaled(self, factor: float) -> "Particles":
         """The same shapes with every length multiplied by ``factor``."""
         return replace(

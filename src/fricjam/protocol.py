@@ -39,21 +39,12 @@ from .geometry import candidate_pairs, minimum_image, wrap_positions
 from .minimize import (
     MAX_STEPS, METHODS, N_PARAMS, NON_FINITE, P_ASPERITY_SKIN, P_DAMPING, P_DT_DAMPED,
     P_DT_MAX, P_DT_START, P_FTOL, P_KT_RATIO, P_MAX_STEPS, P_MU, P_PROJECTIVE, P_SKIN, P_VTOL,
-    empty_neighbours, empty_reference, relax_with_pairs, rotational_masses,
+    empty_neighbours, empty_reference, evaluate, relax_with_pairs, rotational_masses,
 )
 from .models import MODEL_ID, MODELS, cs, disks, ga
 from .particles import Particles, ga_disks, smooth_disks, validate_size
+from .status import STATUSES
 
-STATUSES = (
-    "ok",
-    "not_converged",
-    "max_minimizations",
-    "max_force_evaluations",
-    "dphi_underflow",
-    "non_finite",
-    "minimum_image",
-    "interpenetrated",
-)
 (OK, NOT_CONVERGED, MAX_MINIMIZATIONS, MAX_FORCE_EVALUATIONS, DPHI_UNDERFLOW, NON_FINITE_STATE,
  MINIMUM_IMAGE, INTERPENETRATED) = range(len(STATUSES))
 STARTS = ("contact", "zero")
@@ -351,6 +342,23 @@ def contact_forces(model: str, particles: Particles, x, y, theta, box: float, ut
     r = np.hypot(dx, dy)
     nx, ny = dx / r, dy / r
     return ci, cj, f_n * nx - f_t * ny, f_n * ny + f_t * nx
+
+
+def potential_energy(model: str, particles: Particles, x, y, theta, box: float, ut=None,
+                     mu: float = 0.0, kt_ratio: float = 1.0 / 3.0, offset: float = 0.0
+                     ) -> float:
+    """Total potential energy ``V`` of a state as stored: no relaxation, and the CS history
+    ``ut`` is read, not advanced."""
+    p = particles
+    n = len(x)
+    pi, pj = candidate_pairs(x, y, p.outer_radius, box, offset, 0.0)
+    history = np.array(ut, dtype=np.float64) if ut is not None else np.zeros((1, 1))
+    scratch = [np.zeros(n) for _ in range(6)]
+    return float(evaluate(MODEL_ID[model], np.array(x, dtype=np.float64),
+                          np.array(y, dtype=np.float64), np.array(theta, dtype=np.float64),
+                          p.outer_radius, p.rim_radius, p.asperity_radius, p.n_asperities,
+                          box, offset, pi, pj, history, kt_ratio, mu if model == "cs" else 0.0,
+                          *scratch, False, ga.scratch_buffer(p.n_asperities)))
 
 
 def _separations(x, y, ci, cj, box, offset):

@@ -1,6 +1,6 @@
 """Figures of the paper: 2, 3, 4 (and ``fig3_measured``, GA mobilization against the measured
-friction) from aggregate datasets (``fricjam.aggregate``), 5 and
-``fig5_cs`` from vibrations aggregates (``fricjam.aggregate_modes``), 1 from packing and
+friction) from aggregate datasets (``fricjam.stages.aggregate``), 5 and
+``fig5_cs`` from vibrations aggregates (``fricjam.stages.aggregate_modes``), 1 from packing and
 contacts datasets (``fig1``, see ``INPUT_STAGES``).
 
 ``make_figure(name, aggregate_datasets, output_path)`` picks the datasets it needs by their

@@ -4,7 +4,7 @@ Inputs: the packing and contacts datasets of both models (``fricjam pack``, ``va
 ``contacts``), made from the same root seeds, and optionally the two sliding curves of
 ``fricjam slide -o CSV``.
 
-- Top: the first twin (``fricjam.twins.find_twin``): CS (left) and GA (right) packings
+- Top: the first twin (``fricjam.stages.twins.find_twin``): CS (left) and GA (right) packings
   from one initial condition with the same contacting pairs among non-rattlers, drawn to
   scale in the periodic unit box (particles crossing a side are drawn on both sides). GA
   disks are drawn with their core and asperities; each contact is a segment between the
@@ -56,14 +56,15 @@ def read_curve(path) -> dict:
 class Selection:
     """The twin of packing and contacts datasets, and everything drawn about it.
 
-    ``twin``: ``fricjam.twins.Twin``; ``states[model]``: ``io.PackingState``;
+    ``twin``: ``fricjam.stages.twins.Twin``; ``states[model]``: ``io.PackingState``;
     ``summaries[model]``: ``analysis.ContactSummary`` under the contacts file's rattler
     rule; ``numbers[model]``: ``twins.packing_numbers``; ``attrs[model]``: the packing
     file's attributes.
     """
 
     def __init__(self, datasets, max_rattlers=None):
-        from .. import io, twins
+        from .. import io
+        from ..stages import twins
         from ..analysis import ContactSummary
 
         files = {(stage, model): [] for stage in ("packing", "contacts") for model in MODELS}

@@ -3,7 +3,7 @@
 Left: ``A(xi)`` of GA at the largest N (``Na = 16`` when present) with ``xi = |f_t| / (mu_eff
 f_n)``, as in Fig. 3. Right: the same contacts with ``xi_measured = |f_t| / (mu_pair f_n)``,
 ``mu_pair`` the largest ``|f_t/f_n|`` the two-disk sliding test measures for the pair type
-(``fricjam.contacts_stage``), which the core caps near 1.45 at large ``mu_eff``. The legend of
+(``fricjam.stages.contacts``), which the core caps near 1.45 at large ``mu_eff``. The legend of
 each panel gives ``p_low`` (share of contacts with ``xi`` below ``xi_split``).
 """
 

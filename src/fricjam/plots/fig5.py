@@ -1,5 +1,5 @@
 """Fig. 5: vibrational density of states of GA packings, from vibrations aggregates
-(``fricjam.aggregate_modes``), as four panels where the paper has a main panel and insets:
+(``fricjam.stages.aggregate_modes``), as four panels where the paper has a main panel and insets:
 
 (a) ``D(omega)`` at the largest GA ``N`` for ``Na`` 16 (solid) and 32 (dashed) and
     ``mu_eff`` in ``TARGET_MU`` (those present), with the frictionless ``D(omega)`` at that

@@ -1,5 +1,5 @@
 """Speed against accuracy of protocol settings: CPU time per packing against each error
-(``fricjam.speed_accuracy``), one row per model, one point per setting (averaged over the
+(``fricjam.stages.speed_accuracy``), one row per model, one point per setting (averaged over the
 model's parameter points), the Pareto front joined by a line, the defaults and the
 reference marked.
 """
@@ -10,7 +10,7 @@ import os
 
 import numpy as np
 
-from ..speed_accuracy import ERRORS, pareto_front, summarize
+from ..stages.speed_accuracy import ERRORS, pareto_front, summarize
 from .style import MODEL_COLORS, MODEL_LABELS, new_figure, style_context
 
 ERROR_LABELS = {

@@ -34,6 +34,9 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
+from ._common import (check_inputs, flat_variables, stage_attributes, state_particles,
+                      status_variable)
+
 STAGE = "response"
 RESPONSE_STATUSES = ("ok", "not_analysed", "not_converged", "non_finite")
 KINDS = ("compression", "shear")
@@ -63,9 +66,9 @@ class _Relaxer:
     """Relaxation of one packing state in place, tracking unwrapped displacements."""
 
     def __init__(self, model: str, state, params: ResponseParameters):
-        from .minimize import METHODS, rotational_masses
-        from .models import MODEL_ID, ga
-        from .protocol import QuenchParameters, parameter_vector
+        from ..minimize import METHODS, rotational_masses
+        from ..models import MODEL_ID, ga
+        from ..protocol import QuenchParameters, parameter_vector
 
         if model == "cs":
             raise ValueError("the response stage supports ga and frictionless packings, not cs")
@@ -86,7 +89,7 @@ class _Relaxer:
         self.vec = parameter_vector(QuenchParameters(ftol=params.ftol, vtol=1e-300,
                                                      max_steps=params.max_steps), mu)
         self.mass_t = np.ones(self.x.size)
-        self.mass_r = rotational_masses(state.particles(), model, mu)
+        self.mass_r = rotational_masses(state_particles(state), model, mu)
         self.ut = np.zeros((1, 1))
         n = self.x.size
         self.disp = np.zeros((3, n))  # unwrapped dx, dy, s dtheta since the start
@@ -106,8 +109,8 @@ class _Relaxer:
 
     def relax(self) -> bool:
         """Relax in place; False when the relaxation hit its cap or left non-finite values."""
-        from .geometry import minimum_image_array
-        from .minimize import CONVERGED, ZERO_ENERGY, relax
+        from ..geometry import minimum_image_array
+        from ..minimize import CONVERGED, ZERO_ENERGY, relax
 
         x0, y0, th0 = self.x.copy(), self.y.copy(), self.th.copy()
         _, outcome, _ = relax(self.method, self.model_id, self.x, self.y, self.th, self.s,
@@ -198,10 +201,9 @@ def response_dataset(packing_ds, stability_ds, params: ResponseParameters = Resp
     """
     import xarray as xr
 
-    from . import io
-    from .analysis import ContactSummary
-    from .analysis.modes import ModeAnalysis, dofs_of
-    from .contacts_stage import check_inputs, stage_attributes
+    from .. import io
+    from ..analysis import ContactSummary
+    from ..analysis.modes import ModeAnalysis, dofs_of
 
     params.validate()
     model = check_inputs(packing_ds, stability_ds)
@@ -232,8 +234,7 @@ def response_dataset(packing_ds, stability_ds, params: ResponseParameters = Resp
 
     dtypes = {"mode_packing": np.int32, "positive": np.int8}
     data_vars = {
-        "status": (("packing",), np.asarray(packing_ds["status"].values),
-                   dict(packing_ds["status"].attrs)),
+        **status_variable(packing_ds),
         "response_status": (("packing",), status, {
             "long_name": "outcome of the response stage", "units": "1",
             "flag_values": np.arange(len(RESPONSE_STATUSES), dtype=np.int8),
@@ -245,12 +246,9 @@ def response_dataset(packing_ds, stability_ds, params: ResponseParameters = Resp
         data_vars[f"norm_{kind}"] = (("packing",), norms[kind], {
             "long_name": f"|dD| after {kind} (mean translation removed)", "units": "1",
             "reduced_units": "L"})
-    for name, parts in columns.items():
-        dtype = dtypes.get(name, np.float64)
-        values = np.concatenate(parts).astype(dtype) if parts else np.zeros(0, dtype)
-        data_vars[name] = (("mode",), values, PER_MODE[name])
+    data_vars.update(flat_variables(columns, PER_MODE, "mode", dtypes))
     ds = xr.Dataset(data_vars, coords={"packing": packing_ds["packing"]})
-    line = io._history_line(command or f"fricjam.response.response_dataset({params!r})")
+    line = io._history_line(command or f"fricjam.stages.response.response_dataset({params!r})")
     ds.attrs.update(stage_attributes(
         packing_ds, stability_ds, line,
         title=f"fricjam {model} packings: response to compression and shear", stage=STAGE,

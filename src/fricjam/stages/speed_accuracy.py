@@ -75,9 +75,9 @@ def packing_measures(ds, rattler_rule: str = "constraints") -> list[dict]:
     """Per packing of one packing dataset: ``status``, ``phi``, ``cpu_time_s``,
     ``n_force_evaluations``, ``stable`` (bool), ``pairs`` (frozenset of contacting
     ``(i, j)``, None unless ok), ``nu`` and ``z_pp`` (NaN unless ok)."""
-    from . import io
-    from .analysis import ContactSummary
-    from .stability import validate_packings
+    from .. import io
+    from ..analysis import ContactSummary
+    from .validate import validate_packings
 
     model = str(ds.attrs["model"])
     statuses = io.status_names(ds)
@@ -176,7 +176,7 @@ def compare_settings(packings: Mapping[str, Sequence], reference: str = "referen
         "reference": reference,
         "rattler_rule": rattler_rule,
         "comment": "errors of each packing against the reference packing of the same seed "
-                   "and index; see fricjam.speed_accuracy",
+                   "and index; see fricjam.stages.speed_accuracy",
     })
     return ds
 

@@ -559,7 +559,7 @@ def _mode_claims(study: Study) -> list[Claim]:
               f"{band} minus that of the lowest {band} is below 0", "below", 0.0,
               lambda: difference(at(ga(), "high_participation_t", mu),
                                  at(ga(), "low_participation_t", mu))))
-    from .analysis.modes import Q_READINGS
+    from ..analysis.modes import Q_READINGS
 
     for reading in Q_READINGS:  # the readings are defined in analysis.modes
         for weight, how in (("", "mean"), ("_rweighted", "R-weighted mean")):

@@ -32,7 +32,7 @@ predates them):
 - ``single_per_particle``, ``double_per_particle = 2 n_single / N'``, ``2 n_double / N'``
   (a contact touches two disks);
 - ``p_low_measured``, ``p_high_measured``: ``p_low``, ``p_high`` of ``xi_measured``
-  (``fricjam.contacts_stage``: ``xi`` against the pair type's measured friction);
+  (``fricjam.stages.contacts``: ``xi`` against the pair type's measured friction);
 - ``p_xi_top``, ``p_xi_top_measured``: the per-packing share of contacts in the last
   ``A(xi)`` bin, ``xi >= 1 - 1/xi_bins`` (the weight of the peak at ``xi = 1``), and
   ``p_xi_next``, ``p_xi_next_measured``: the share in the bin below it.
@@ -217,7 +217,7 @@ def aggregate(contact_datasets: Sequence["xarray.Dataset"], xi_bins: int = 50
     Na)``, a repeated ``(mu, seed)``, inconsistent ``xi_split`` or missing variables."""
     import xarray as xr
 
-    from . import __version__
+    from .. import __version__
 
     datasets = list(contact_datasets)
     if not datasets:
@@ -365,7 +365,7 @@ def aggregate(contact_datasets: Sequence["xarray.Dataset"], xi_bins: int = 50
         "xi_bins": xi_bins,
         "xi_split": split_values.pop() if split_values else 0.5,
         "inclusion": "status ok (flag 0) and mechanically_stable == 1",
-        "history": f"{stamp}: fricjam.aggregate.aggregate ({len(datasets)} inputs)",
+        "history": f"{stamp}: fricjam.stages.aggregate.aggregate ({len(datasets)} inputs)",
     }
     for name in ("rattler_rule", "eigen_tolerance"):
         values = {str(ds.attrs[name]) for ds in datasets if name in ds.attrs}
@@ -377,6 +377,6 @@ def aggregate(contact_datasets: Sequence["xarray.Dataset"], xi_bins: int = 50
 
 def write_aggregate(path, ds) -> None:
     """Write an aggregate dataset to ``path`` atomically (``fricjam.io.write_dataset``)."""
-    from .io import write_dataset
+    from ..io import write_dataset
 
     write_dataset(path, ds)

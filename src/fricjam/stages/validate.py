@@ -39,6 +39,8 @@ import math
 
 import numpy as np
 
+from ._common import packing_states, status_variable
+
 #: CS force and torque balance threshold (relative to the mean contact normal force).
 BALANCE_TOLERANCE = 1e-3
 #: Default relative eigenvalue tolerance: positive means ``> tol * max eigenvalue``.
@@ -80,20 +82,6 @@ VARIABLES = {
 }
 
 
-def packing_offset(packing_ds, k: int) -> float:
-    """Lees-Edwards offset of packing ``k``: ``shear_strain * box_length`` (0 for quenches)."""
-    if "shear_strain" not in packing_ds:
-        return 0.0
-    return float(packing_ds["shear_strain"].values[k]) * float(packing_ds.attrs["box_length"])
-
-
-def _finite_state(state) -> bool:
-    arrays = [state.x, state.y, state.theta, state.outer_radius]
-    if state.ut is not None:
-        arrays.append(state.ut)
-    return all(np.all(np.isfinite(a)) for a in arrays)
-
-
 def dynamical_matrix(model: str, state, rattler, offset: float = 0.0) -> np.ndarray:
     """Dense dynamical matrix over the non-rattlers (``rattler`` False) of a packing state.
 
@@ -103,7 +91,7 @@ def dynamical_matrix(model: str, state, rattler, offset: float = 0.0) -> np.ndar
     """
     if model not in ("ga", "frictionless"):
         raise ValueError(f"no dynamical matrix for model {model!r}")
-    from .analysis.modes import dynamical_matrix as matrix
+    from ..analysis.modes import dynamical_matrix as matrix
 
     return matrix(model, state, rattler, offset)
 
@@ -146,8 +134,8 @@ def balance_residuals(state, rattler, bonds=None, offset: float = 0.0) -> tuple[
     The history ``state.ut`` is held fixed (a copy is passed with ``update=False``).
     ``bonds``: the packing's ``BondTable`` (computed when None), for the mean ``f_n``.
     """
-    from .analysis import contact_bonds
-    from .models import cs
+    from ..analysis import contact_bonds
+    from ..models import cs
 
     rattler = np.asarray(rattler, dtype=bool)
     if bonds is None:
@@ -157,7 +145,7 @@ def balance_residuals(state, rattler, bonds=None, offset: float = 0.0) -> tuple[
         return math.nan, math.nan
     scale = float(np.mean(np.abs(bonds.f_n[kept])))
     n = state.n
-    from .analysis.modes import positions_and_pairs
+    from ..analysis.modes import positions_and_pairs
 
     x, y, s, box, pi, pj = positions_and_pairs(state, offset)
     ut = np.array(state.ut, dtype=float)
@@ -196,9 +184,9 @@ def validate_packings(packing_ds, rattler_rule: str = "constraints",
     """
     import xarray as xr
 
-    from . import io
-    from .analysis import ContactSummary
-    from .analysis.rattlers import RULES
+    from .. import io
+    from ..analysis import ContactSummary
+    from ..analysis.rattlers import RULES
 
     if rattler_rule not in RULES:
         raise ValueError(f"rattler_rule must be one of {RULES}, got {rattler_rule!r}")
@@ -220,11 +208,7 @@ def validate_packings(packing_ds, rattler_rule: str = "constraints",
                            "force_residual", "torque_residual")}
     stable = np.zeros(count, np.int8)
 
-    for k in range(count):
-        state = io.packing_state(packing_ds, k)
-        if not _finite_state(state):
-            continue
-        offset = packing_offset(packing_ds, k)
+    for k, state, offset in packing_states(packing_ds):
         summary = ContactSummary().compute(model, state, rule=rattler_rule, offset=offset)
         mask = summary.rattlers
         rattler[k] = mask
@@ -254,8 +238,7 @@ def validate_packings(packing_ds, rattler_rule: str = "constraints",
         floats["n_expected_positive"][k] = expected
         stable[k] = int(kept > 0 and counts["n_positive_modes"] == expected)
 
-    status = packing_ds["status"]
-    data_vars = {"status": (("packing",), np.asarray(status.values), dict(status.attrs))}
+    data_vars = status_variable(packing_ds)
     pp = ("packing", "particle")
     data_vars["rattler"] = (pp, rattler, VARIABLES["rattler"])
     data_vars["rattler_paper"] = (pp, rattler_paper, VARIABLES["rattler_paper"])
@@ -271,7 +254,7 @@ def validate_packings(packing_ds, rattler_rule: str = "constraints",
     ds = xr.Dataset(data_vars, coords=coords)
     attrs = dict(packing_ds.attrs)
     previous = str(attrs.get("history", "") or "")
-    line = io._history_line(command or "fricjam.stability.validate_packings("
+    line = io._history_line(command or "fricjam.stages.validate.validate_packings("
                             f"rattler_rule={rattler_rule!r}, eigen_tolerance={eigen_tolerance!r})")
     attrs.update({
         "title": f"fricjam {model} packings: rattlers and mechanical stability",

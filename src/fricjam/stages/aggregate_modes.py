@@ -192,8 +192,8 @@ def aggregate_modes(mode_datasets: Sequence, response_datasets: Sequence = (),
     """The vibrations aggregate dataset (module docstring)."""
     import xarray as xr
 
-    from . import __version__
-    from .analysis.modes import Q_READINGS, cumulative_overlap, density_of_states
+    from .. import __version__
+    from ..analysis.modes import Q_READINGS, cumulative_overlap, density_of_states
 
     character_names = CONTENT + tuple(Q_READINGS)
 
@@ -379,7 +379,7 @@ def aggregate_modes(mode_datasets: Sequence, response_datasets: Sequence = (),
         "peak_dip": PEAK_DIP,
         "peak_min_fraction": PEAK_MIN_FRACTION,
         "band_fraction": BAND_FRACTION,
-        "history": f"{stamp}: fricjam.aggregate_modes.aggregate_modes "
+        "history": f"{stamp}: fricjam.stages.aggregate_modes.aggregate_modes "
                    f"({len(modes)} modes, {len(responses)} response inputs)",
     })
     return out

@@ -20,7 +20,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from .analysis.modes import Q_READINGS
+from ..analysis.modes import Q_READINGS
+from ._common import (check_inputs, flat_variables, packing_offset, stage_attributes,
+                      status_variable)
 
 STAGE = "modes"
 
@@ -61,10 +63,8 @@ def mode_dataset(packing_ds, stability_ds, *, command: str | None = None, progre
     """
     import xarray as xr
 
-    from . import io
-    from .analysis.modes import ModeAnalysis, dofs_of
-    from .contacts_stage import check_inputs, stage_attributes
-    from .stability import packing_offset
+    from .. import io
+    from ..analysis.modes import ModeAnalysis, dofs_of
 
     model = check_inputs(packing_ds, stability_ds)
     dofs = dofs_of(model)
@@ -102,26 +102,22 @@ def mode_dataset(packing_ds, stability_ds, *, command: str | None = None, progre
             progress(k)
 
     dtypes = {"mode_packing": np.int32, "positive": np.int8}
-    status = packing_ds["status"]
     data_vars = {
-        "status": (("packing",), np.asarray(status.values), dict(status.attrs)),
+        **status_variable(packing_ds),
         "mechanically_stable": (("packing",), stable.astype(np.int8),
                                 dict(stability_ds["mechanically_stable"].attrs)),
         "asymmetry": (("packing",), asymmetry, PER_PACKING["asymmetry"]),
     }
     for name, values in per_packing.items():
         data_vars[name] = (("packing",), values, PER_PACKING[name])
-    for name, parts in columns.items():
-        dtype = dtypes.get(name, np.float64)
-        values = np.concatenate(parts).astype(dtype) if parts else np.zeros(0, dtype)
-        data_vars[name] = (("mode",), values, PER_MODE[name])
+    data_vars.update(flat_variables(columns, PER_MODE, "mode", dtypes))
     data_vars["eigenvector"] = (
         ("mode", "coordinate"),
         np.concatenate(vectors) if vectors else np.zeros((0, dofs * n)),
         {"long_name": "unit eigenvector; coordinate = dofs * particle + (x, y[, u = s "
                       "theta]), zero on rattlers", "units": "1"})
     ds = xr.Dataset(data_vars, coords={"packing": packing_ds["packing"]})
-    line = io._history_line(command or "fricjam.modes_stage.mode_dataset()")
+    line = io._history_line(command or "fricjam.stages.modes.mode_dataset()")
     ds.attrs.update(stage_attributes(
         packing_ds, stability_ds, line,
         title=f"fricjam {model} packings: vibrational modes", stage=STAGE,

@@ -38,10 +38,10 @@ import math
 
 import numpy as np
 
-STAGE = "contacts"
-#: Attributes that must agree between a packing file and its stability file.
-MATCH_KEYS = ("model", "N", "Na", "mu", "seed", "packings", "config_hash")
+from ._common import (check_inputs, flat_variables, packing_states, stage_attributes,
+                      status_variable)
 
+STAGE = "contacts"
 COUNTS = ("n_pp", "n_rattlers", "n_nonrattlers", "n_caa", "n_single", "n_double", "n_triple",
           "n_low", "n_high", "n_sliding")
 #: Rattler rules whose counts every contacts file carries (``analysis.rattlers.RULES``).
@@ -96,53 +96,6 @@ PER_CONTACT = {
 }
 
 
-def stability_mismatch(packing_ds, stability_ds) -> str | None:
-    """Why ``stability_ds`` does not belong to ``packing_ds`` (None when it does)."""
-    stage = str(stability_ds.attrs.get("stage", "packing"))
-    if stage != "stability":
-        return f"it is a {stage} file, not a stability file"
-    if "rattler" not in stability_ds:
-        return "it has no rattler variable"
-    for key in MATCH_KEYS:
-        if key == "packings":
-            a, b = packing_ds.sizes["packing"], stability_ds.sizes["packing"]
-        else:
-            a, b = packing_ds.attrs.get(key), stability_ds.attrs.get(key)
-            if a is None and b is None:
-                continue
-        if _differ(a, b):
-            return f"{key} differs: {b} in the stability file, {a} in the packing file"
-    if stability_ds.sizes.get("particle") != packing_ds.sizes["particle"]:
-        return "particle count differs"
-    if not np.array_equal(np.asarray(stability_ds["status"].values),
-                          np.asarray(packing_ds["status"].values)):
-        return "status differs"
-    return None
-
-
-def check_inputs(packing_ds, stability_ds) -> str:
-    """The model of a packing dataset and the stability dataset that belongs to it;
-    ``ValueError`` naming what does not fit."""
-    stage = str(packing_ds.attrs.get("stage", "packing"))
-    if stage != "packing":
-        raise ValueError(f"the packing dataset is a {stage} file, not a packing file")
-    why = stability_mismatch(packing_ds, stability_ds)
-    if why is not None:
-        raise ValueError(f"the stability dataset does not belong to the packing dataset: {why}")
-    return str(packing_ds.attrs["model"])
-
-
-def stage_attributes(packing_ds, stability_ds, line: str, **attrs) -> dict:
-    """Attributes of a stage computed from a packing file and its stability file: the
-    packing file's, then ``attrs``, and ``history``: ``line`` above the stability file's
-    history (which ends with the packing file's)."""
-    out = dict(packing_ds.attrs)
-    previous = str(stability_ds.attrs.get("history", "") or out.get("history", "") or "")
-    out.update(attrs)
-    out["history"] = line + ("\n" + previous if previous else "")
-    return out
-
-
 def pair_friction(packing_ds) -> dict[str, float] | None:
     """The measured friction of each GA pair type (``measured_mu_eff_<pair>`` attributes of
     the packing file), or None when the file lacks one."""
@@ -169,23 +122,13 @@ def measured_mobilization(model: str, bonds, outer_radius, friction) -> np.ndarr
     return np.abs(bonds.f_t) / (mu_pair * bonds.f_n)
 
 
-def _differ(a, b) -> bool:
-    if a is None or b is None:
-        return True
-    try:
-        return not float(a) == float(b)
-    except (TypeError, ValueError):
-        return str(a) != str(b)
-
-
 def contact_dataset(packing_ds, stability_ds, xi_split: float = 0.5, *,
                     command: str | None = None):
     """The contacts dataset of a packing file and its stability file (module docstring)."""
     import xarray as xr
 
-    from . import io
-    from .analysis import ContactSummary
-    from .stability import _finite_state, packing_offset
+    from .. import io
+    from ..analysis import ContactSummary
 
     xi_split = float(xi_split)
     if not (math.isfinite(xi_split) and xi_split > 0):
@@ -202,12 +145,8 @@ def contact_dataset(packing_ds, stability_ds, xi_split: float = 0.5, *,
               ["z_pp", "nu"] + [f"z_pp_{r}" for r in RULE_COUNTS]}
     friction = pair_friction(packing_ds)
     columns = {name: [] for name in PER_CONTACT}
-    for k in range(count):
-        state = io.packing_state(packing_ds, k)
-        if not _finite_state(state):
-            continue
-        summary = ContactSummary().compute(model, state, rule=rule,
-                                           offset=packing_offset(packing_ds, k))
+    for k, state, offset in packing_states(packing_ds):
+        summary = ContactSummary().compute(model, state, rule=rule, offset=offset)
         if not np.array_equal(summary.rattlers, stored[k]):
             raise ValueError(f"packing {k}: the rattlers of the stability dataset differ from "
                              f"those found now under rule {rule!r}")
@@ -240,10 +179,9 @@ def contact_dataset(packing_ds, stability_ds, xi_split: float = 0.5, *,
 
     dtypes = {"contact_packing": np.int32, "contact_i": np.int32, "contact_j": np.int32,
               "n_asperity_contacts": np.int32, "sliding": np.int8}
-    status = packing_ds["status"]
     stable = stability_ds["mechanically_stable"]
     data_vars = {
-        "status": (("packing",), np.asarray(status.values), dict(status.attrs)),
+        **status_variable(packing_ds),
         "mechanically_stable": (("packing",), np.asarray(stable.values, np.int8),
                                 dict(stable.attrs)),
         "phi": (("packing",), np.asarray(packing_ds["phi"].values, float), PER_PACKING["phi"]),
@@ -252,12 +190,9 @@ def contact_dataset(packing_ds, stability_ds, xi_split: float = 0.5, *,
         if name != "phi":
             values = floats[name] if name in floats else counts[name]
             data_vars[name] = (("packing",), values, PER_PACKING[name])
-    for name, parts in columns.items():
-        dtype = dtypes.get(name, np.float64)
-        values = np.concatenate(parts).astype(dtype) if parts else np.zeros(0, dtype)
-        data_vars[name] = (("contact",), values, PER_CONTACT[name])
+    data_vars.update(flat_variables(columns, PER_CONTACT, "contact", dtypes))
     ds = xr.Dataset(data_vars, coords={"packing": packing_ds["packing"]})
-    line = io._history_line(command or f"fricjam.contacts_stage.contact_dataset("
+    line = io._history_line(command or f"fricjam.stages.contacts.contact_dataset("
                                        f"xi_split={xi_split!r})")
     ds.attrs.update(stage_attributes(
         packing_ds, stability_ds, line,

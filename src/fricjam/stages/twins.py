@@ -8,10 +8,10 @@ stream of packing ``k`` does not depend on ``count``, so the CS and the GA packi
 grow from the same configuration. They are *twins* when
 
 1. both have status ``ok``;
-2. both are mechanically stable (``fricjam.stability``: the GA dynamical matrix has
+2. both are mechanically stable (``fricjam.stages.validate``: the GA dynamical matrix has
    ``3N' - 2`` positive modes, the CS forces and torques balance);
 3. the sets of contacting pairs ``(i, j)`` between non-rattlers are equal and not empty (the
-   flat contact tables of ``fricjam.contacts_stage``); under the iterated constraint rule
+   flat contact tables of ``fricjam.stages.contacts``); under the iterated constraint rule
    every non-rattler has contacts among non-rattlers, so the non-rattlers agree too;
 4. optionally, each has at most ``max_rattlers`` rattlers (the paper's Fig. 1 packing has
    none: ``Ncaa = 3N - 1 = 17``).
@@ -98,7 +98,7 @@ def candidates(cs_contacts: Sequence, ga_contacts: Sequence,
                          f"{sorted(cs)}, ga {sorted(ga)}")
     if max_rattlers is not None and max_rattlers < 0:
         raise ValueError(f"max_rattlers must be >= 0 or None, got {max_rattlers}")
-    from .io import status_names
+    from ..io import status_names
 
     for seed in sorted(cs):
         pair = {"cs": cs[seed], "ga": ga[seed]}
@@ -176,10 +176,10 @@ def search(seeds: Sequence[int], n_particles: int = 6, n_asperities: int = 16,
            command: str | None = None):
     """Make CS and GA packings seed by seed and stop at the first twin.
 
-    For each root seed in ``seeds`` (in the given order) and each model, ``count`` packings
-    as ``fricjam pack --seed S --count count`` makes them (``protocol.quench`` on the streams
-    ``SeedSequence(S).spawn(count)``; GA at ``mu_eff = mu``, CS at ``mu_cs``, default
-    ``mu``), then ``stability.validate_packings`` and ``contacts_stage.contact_dataset``.
+    For each root seed in ``seeds`` (in the given order) and each model, the batch of
+    ``count`` packings ``fricjam pack --seed S --count count`` makes (``pack.pack_batch``;
+    GA at ``mu_eff = mu``, CS at ``mu_cs``, default ``mu``), then
+    ``validate.validate_packings`` and ``contacts.contact_dataset``.
     ``output`` maps ``"cs"``/``"ga"`` to netCDF paths: the packing datasets of the seed
     holding the twin are written there (schema v1, ``fricjam.io.write_dataset``, atomic),
     with the attributes ``twin_packing``, ``twin_candidates`` (examined, the twin included),
@@ -190,12 +190,11 @@ def search(seeds: Sequence[int], n_particles: int = 6, n_asperities: int = 16,
     count the candidates of all seeds up to it) and the packing and contacts datasets of its
     seed by model. Raises ``LookupError`` when no seed holds a twin.
     """
-    import dataclasses
-
-    from . import io
-    from .contacts_stage import contact_dataset
-    from .protocol import QuenchParameters, quench
-    from .stability import validate_packings
+    from .. import io
+    from ..protocol import QuenchParameters
+    from .contacts import contact_dataset
+    from .pack import pack_batch
+    from .validate import validate_packings
 
     if count < 1:
         raise ValueError(f"count must be >= 1, got {count}")
@@ -206,15 +205,9 @@ def search(seeds: Sequence[int], n_particles: int = 6, n_asperities: int = 16,
     for seed in seeds:
         packings, contacts = {}, {}
         for model in ("cs", "ga"):
-            streams = np.random.SeedSequence(int(seed)).spawn(count)
-            made = [quench(model, n_particles, mus[model], nas[model],
-                           np.random.default_rng(s), params) for s in streams]
-            attrs = {"model": model, "N": n_particles, "Na": nas[model], "mu": mus[model],
-                     "seed": int(seed)}
-            attrs["config_hash"] = io.config_hash(
-                {**attrs, "count": count, "protocol": dataclasses.asdict(params)})
-            packings[model] = io.build_dataset(made, attrs, params=params,
-                                               command=command or "fricjam.twins.search")
+            packings[model] = pack_batch(model, n_particles, mus[model], nas[model], int(seed),
+                                         count, params,
+                                         command=command or "fricjam.stages.twins.search")
             stability = validate_packings(packings[model], rattler_rule, eigen_tolerance)
             contacts[model] = contact_dataset(packings[model], stability)
         for cand in candidates([contacts["cs"]], [contacts["ga"]], max_rattlers):

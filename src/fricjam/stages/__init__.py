@@ -1,0 +1,18 @@
+"""The workflow's stages, one module per ``fricjam`` verb and Snakemake rule.
+
+Each stage reads datasets (or parameters), computes with the physics and analysis layers,
+and returns a new dataset that ``fricjam.io`` writes; none of them parses arguments or
+prints. ``_common`` holds what the per-packing stages share.
+
+- ``pack``: a batch of packings of one parameter point and seed (``results/packings``).
+- ``validate``: rattlers and mechanical stability (``results/stability``).
+- ``contacts``: contact numbers, mobilization and the flat bond table (``results/contacts``).
+- ``modes``: vibrational modes of stable packings (``results/modes``).
+- ``response``: quasistatic response to compression and shear (``results/response``).
+- ``aggregate``: per-(model, N, Na) averages of contacts files over seeds and ``mu``.
+- ``aggregate_modes``: the same for modes and response files (densities of states,
+  overlaps).
+- ``twins``: the first CS and GA packings of one seed with one contact network (Fig. 1).
+- ``speed_accuracy``: errors of protocol settings against a reference setting.
+- ``claims``: the paper's headline claims measured on a study's aggregates.
+"""
