@@ -56,7 +56,7 @@ def one(job):
     from fricjam._numeric import set_threads
     from fricjam.analysis import ContactSummary
     from fricjam.protocol import QuenchParameters, quench
-    from fricjam.stability import validate_packings
+    from fricjam.stages.validate import validate_packings
 
     arm, changes, model, n, mu, na, k = job
     set_threads(1)

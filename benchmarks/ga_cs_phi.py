@@ -21,7 +21,7 @@ Na = 16 and 1.58 for Na = 32 at mu_eff >= 3; caps within 2% of each other share 
 point at their mean). Packing k of every point starts from the
 same random configuration (stream ``SeedSequence(seed).spawn(packings)[k]``); only status
 ``ok`` packings count. The comparison is ``GA / CS - 1`` with first-order errors and the
-verdict of ``fricjam.claims`` against the paper's +1% (precision 0.5%). Appends the tables
+verdict of ``fricjam.stages.claims`` against the paper's +1% (precision 0.5%). Appends the tables
 (machine, date, commit) to benchmarks/results/ga_cs_phi.md.
 
     python benchmarks/ga_cs_phi.py --packings 64 --workers 2            # the full run
@@ -121,7 +121,7 @@ def main():
             parser.error(f"argument {name}: must be >= {least}, got {value}")
     if min(args.Na) < 3 or min(args.mus) <= 0:
         parser.error("argument --Na/--mus: Na must be >= 3 and mu > 0")
-    from fricjam.claims import Measure, relative_excess, verdict
+    from fricjam.stages.claims import Measure, relative_excess, verdict
 
     caps = friction_caps(args.mus, args.Na, args.conventions)
     cs_at_cap = cs_frictions(caps)
@@ -156,7 +156,7 @@ def main():
         lines.append(f"| {model} | {conv if model == 'ga' else '-'} | {na or '-'} | {mu:g} | "
                      f"{cap} | {row['ok']}/{args.packings} | " + " | ".join(cells)
                      + f" | {row['cpu']:.1f} |")
-    lines += ["", "GA / CS - 1 (paper: +0.01, precision 0.005; verdict as fricjam.claims):",
+    lines += ["", "GA / CS - 1 (paper: +0.01, precision 0.005; verdict as fricjam.stages.claims):",
               "", "| convention | Na | mu_eff | CS at | " + " | ".join(AREAS) + " |",
               "|---|---|---|---|" + "---|" * len(AREAS)]
     agreeing = []
