@@ -92,7 +92,7 @@ def test_validate_options(tree, tmp_path, capsys):
     (["validate", "{st}", "-o", "{out}"], "argument PACKINGS: {st} is a stability file, "
                                          "not a packing file"),
     (["validate", "{ga}", "--eigen-tolerance", "0", "-o", "{out}"],
-     "argument --eigen-tolerance: must lie in (0, 1), got 0"),
+     "argument --eigen-tolerance: eigen_tolerance must lie in (0, 1), got 0"),
     (["validate", "{ga}", "--rattler-rule", "core", "-o", "{out}"], "argument --rattler-rule"),
     (["validate", "{ga}"], "-o/--output"),
     (["contacts", "{missing}", "{st}", "-o", "{out}"], "argument PACKINGS: no such file: "),
@@ -105,7 +105,7 @@ def test_validate_options(tree, tmp_path, capsys):
     (["contacts", "{cs}", "{st}", "-o", "{out}"],
      "argument STABILITY: {st} does not belong to {cs}: model differs"),
     (["contacts", "{ga}", "{st}", "--xi-split", "nan", "-o", "{out}"],
-     "argument --xi-split: must be a positive finite number"),
+     "argument --xi-split: xi_split must be a positive finite number"),
     (["aggregate", "{missing}", "-o", "{out}"], "argument INPUT: no such file: "),
     (["aggregate", "{st}", "-o", "{out}"],
      "argument INPUT: {st} is a stability file, not a contacts file"),

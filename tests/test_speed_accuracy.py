@@ -175,7 +175,7 @@ def test_cli_compare_and_figure(ga_sets, tmp_path, capsys):
                  "-o", str(pdf)]) == 0
     assert pdf.read_bytes()[:4] == b"%PDF"
     assert main(["speed-accuracy", "figure", str(paths["coarse"]), "-o", str(pdf)]) == 2
-    assert "not a speed-accuracy" in capsys.readouterr().err
+    assert "is a packing file, not a speed_accuracy file" in capsys.readouterr().err
 
 
 def dry_run(workdir, study):

@@ -407,6 +407,22 @@ def write_text(path, text: str) -> None:
     atomic_write(path, write)
 
 
+def write_rows(path, rows: Sequence[Mapping[str, Any]], columns: Sequence[str]) -> None:
+    """Write ``rows`` (mappings of ``columns``) as CSV atomically; floats as ``repr``, so
+    they read back exactly."""
+    import csv
+
+    def write(tmp):
+        with open(tmp, "w", newline="") as handle:
+            writer = csv.DictWriter(handle, fieldnames=list(columns))
+            writer.writeheader()
+            for row in rows:
+                writer.writerow({c: (repr(v) if isinstance(v, float) else v)
+                                 for c, v in row.items()})
+
+    atomic_write(path, write)
+
+
 def write_dataset(path, ds) -> None:
     """Write ``ds`` to ``path`` as netCDF-4, atomically (see ``atomic_write``)."""
     atomic_write(path, lambda tmp: ds.to_netcdf(tmp, engine=ENGINE, format="NETCDF4",

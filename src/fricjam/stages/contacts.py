@@ -122,6 +122,14 @@ def measured_mobilization(model: str, bonds, outer_radius, friction) -> np.ndarr
     return np.abs(bonds.f_t) / (mu_pair * bonds.f_n)
 
 
+def check_xi_split(xi_split) -> float:
+    """``xi_split`` as a float; ``ValueError`` unless it is positive and finite."""
+    value = float(xi_split)
+    if not (math.isfinite(value) and value > 0):
+        raise ValueError(f"xi_split must be a positive finite number, got {xi_split!r}")
+    return value
+
+
 def contact_dataset(packing_ds, stability_ds, xi_split: float = 0.5, *,
                     command: str | None = None):
     """The contacts dataset of a packing file and its stability file (module docstring)."""
@@ -130,9 +138,7 @@ def contact_dataset(packing_ds, stability_ds, xi_split: float = 0.5, *,
     from .. import io
     from ..analysis import ContactSummary
 
-    xi_split = float(xi_split)
-    if not (math.isfinite(xi_split) and xi_split > 0):
-        raise ValueError(f"xi_split must be a positive finite number, got {xi_split!r}")
+    xi_split = check_xi_split(xi_split)
     model = check_inputs(packing_ds, stability_ds)
     rule = str(stability_ds.attrs.get("rattler_rule", "constraints"))
     count = packing_ds.sizes["packing"]

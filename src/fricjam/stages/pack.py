@@ -16,10 +16,60 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import math
 import time
+from dataclasses import dataclass
 
 #: Overlap of the two-disk sliding test behind the ``measured_mu_eff_*`` attributes.
 SLIDING_OVERLAP = 1e-6
+
+
+@dataclass(frozen=True)
+class Point:
+    """One parameter point: ``model``, ``N`` disks, friction ``mu`` (``mu_eff`` for GA) and
+    ``Na`` asperities on a small disk. The smooth models have ``Na = 0`` and frictionless
+    disks ``mu = 0``; for them ``None`` means the same. ``resolved`` checks the point."""
+
+    model: str
+    N: int
+    mu: float | None = None
+    Na: int | None = None
+
+    def resolved(self, large_asperities: str = "similar") -> "Point":
+        """The point with ``mu`` a float and ``Na`` an int; ``ValueError`` whose message
+        starts with the bad parameter's name otherwise. ``large_asperities`` is the GA
+        convention its particles are built with (``protocol.make_particles``)."""
+        from ..protocol import make_particles
+
+        mu, na = friction_arguments(self.model, self.mu, self.Na)
+        make_particles(self.model, self.N, mu, na, large_asperities)
+        return Point(self.model, int(self.N), mu, na)
+
+
+def friction_arguments(model: str, mu, na) -> tuple[float, int]:
+    """``(mu, Na)`` of a model, checked: ``mu > 0`` and finite unless frictionless (then 0
+    or None), ``Na >= 3`` for GA, 0 or None for the smooth models."""
+    from ..models import get_model
+
+    descriptor = get_model(model)
+    if not descriptor.asperities and na not in (None, 0):
+        raise ValueError(f"Na must be 0 or omitted: model {model} has no asperities, got {na}")
+    if descriptor.friction is None:
+        if mu not in (None, 0.0):
+            raise ValueError(f"mu must be 0 or omitted: model {model} has no friction, "
+                             f"got {mu:g}")
+        return 0.0, 0
+    if mu is None:
+        raise ValueError(f"mu is required for model {model}")
+    if not (math.isfinite(mu) and mu > 0):
+        raise ValueError(f"mu must be a positive finite number, got {mu:g}")
+    if not descriptor.asperities:
+        return float(mu), 0
+    if na is None:
+        raise ValueError(f"Na is required for model {model}")
+    if na < 3:
+        raise ValueError(f"Na must be an integer >= 3, got {na}")
+    return float(mu), int(na)
 
 
 def measured_friction(mu: float, na: int, large_asperities: str) -> dict:
@@ -44,9 +94,10 @@ def batch_attributes(model: str, n_particles: int, mu: float, na: int, seed: int
                      params) -> dict:
     """Key attributes of a batch, the GA measured friction, and its ``config_hash``."""
     from .. import io
+    from ..models import get_model
 
     attrs = {"model": model, "N": n_particles, "Na": na, "mu": mu, "seed": seed}
-    if model == "ga":
+    if get_model(model).asperities:
         attrs.update(measured_friction(mu, na, params.large_asperities))
     attrs["config_hash"] = io.config_hash({
         "model": model, "N": n_particles, "Na": na, "mu": mu, "seed": seed,

@@ -70,8 +70,6 @@ class _Relaxer:
         from ..models import MODEL_ID, ga
         from ..protocol import QuenchParameters, parameter_vector
 
-        if model == "cs":
-            raise ValueError("the response stage supports ga and frictionless packings, not cs")
         self.model_id = MODEL_ID[model]
         self.box = float(state.box_length)
         self.x = np.array(state.x, dtype=float)
@@ -191,6 +189,19 @@ PER_MODE = {
 }
 
 
+def check_model(packing_ds) -> None:
+    """``ValueError`` unless the packing file holds quench packings of a model whose response
+    is path independent (not CS, whose springs carry history)."""
+    from ..models import get_model
+
+    model = get_model(packing_ds.attrs.get("model"))
+    if model.history:
+        raise ValueError(f"the response stage supports ga and frictionless packings, not "
+                         f"{model.name}")
+    if "shear_strain" in packing_ds and np.any(packing_ds["shear_strain"].values != 0):
+        raise ValueError("the response stage starts from quench packings (shear_strain 0)")
+
+
 def response_dataset(packing_ds, stability_ds, params: ResponseParameters = ResponseParameters(),
                      *, command: str | None = None, progress=None):
     """The response dataset of a packing file and its stability file.
@@ -207,10 +218,7 @@ def response_dataset(packing_ds, stability_ds, params: ResponseParameters = Resp
 
     params.validate()
     model = check_inputs(packing_ds, stability_ds)
-    if model == "cs":
-        raise ValueError("the response stage supports ga and frictionless packings, not cs")
-    if "shear_strain" in packing_ds and np.any(packing_ds["shear_strain"].values != 0):
-        raise ValueError("the response stage starts from quench packings (shear_strain 0)")
+    check_model(packing_ds)
     dofs = dofs_of(model)
     tolerance = float(stability_ds.attrs.get("eigen_tolerance", 1e-12))
     rule = str(stability_ds.attrs.get("rattler_rule", "constraints"))

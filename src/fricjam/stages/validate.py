@@ -36,9 +36,11 @@ new ``history`` line (first, as ``fricjam.io`` writes it). Variables: see ``VARI
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
+from ..models import get_model
 from ._common import packing_states, status_variable
 
 #: CS force and torque balance threshold (relative to the mean contact normal force).
@@ -46,6 +48,23 @@ BALANCE_TOLERANCE = 1e-3
 #: Default relative eigenvalue tolerance: positive means ``> tol * max eigenvalue``.
 EIGEN_TOLERANCE = 1e-12
 STAGE = "stability"
+
+
+@dataclass(frozen=True)
+class StabilityParameters:
+    """The rattler rule (``analysis.rattlers.RULES``) and the relative eigenvalue tolerance
+    of a positive mode, in (0, 1)."""
+
+    rattler_rule: str = "constraints"
+    eigen_tolerance: float = EIGEN_TOLERANCE
+
+    def validate(self) -> None:
+        from ..analysis.rattlers import RULES
+
+        if self.rattler_rule not in RULES:
+            raise ValueError(f"rattler_rule must be one of {RULES}, got {self.rattler_rule!r}")
+        if not (math.isfinite(self.eigen_tolerance) and 0 < self.eigen_tolerance < 1):
+            raise ValueError(f"eigen_tolerance must lie in (0, 1), got {self.eigen_tolerance!r}")
 
 VARIABLES = {
     "rattler": {"long_name": "rattler under the rattler_rule attribute (1 rattler, 0 not)",
@@ -168,10 +187,7 @@ def _check_packing_ds(packing_ds) -> str:
     stage = str(packing_ds.attrs.get("stage", "packing"))
     if stage != "packing":
         raise ValueError(f"the dataset is a {stage} file, not a packing file")
-    model = str(packing_ds.attrs["model"])
-    if model not in ("ga", "frictionless", "cs"):
-        raise ValueError(f"unknown model {model!r}")
-    return model
+    return str(get_model(packing_ds.attrs["model"]).name)
 
 
 def validate_packings(packing_ds, rattler_rule: str = "constraints",
@@ -186,14 +202,11 @@ def validate_packings(packing_ds, rattler_rule: str = "constraints",
 
     from .. import io
     from ..analysis import ContactSummary
-    from ..analysis.rattlers import RULES
 
-    if rattler_rule not in RULES:
-        raise ValueError(f"rattler_rule must be one of {RULES}, got {rattler_rule!r}")
+    StabilityParameters(rattler_rule, eigen_tolerance).validate()
     eigen_tolerance = float(eigen_tolerance)
-    if not (0 < eigen_tolerance < 1):
-        raise ValueError(f"eigen_tolerance must lie in (0, 1), got {eigen_tolerance!r}")
     model = _check_packing_ds(packing_ds)
+    descriptor = get_model(model)
     count = packing_ds.sizes["packing"]
     n = packing_ds.sizes["particle"]
     statuses = io.status_names(packing_ds)
@@ -219,7 +232,7 @@ def validate_packings(packing_ds, rattler_rule: str = "constraints",
         if statuses[k] != "ok":
             continue
         kept = summary.n_nonrattlers
-        if model == "cs":
+        if not descriptor.hessian:
             floats["n_modes"][k] = 0
             force, torque = balance_residuals(state, mask, summary.bonds, offset)
             floats["force_residual"][k] = force
@@ -227,8 +240,7 @@ def validate_packings(packing_ds, rattler_rule: str = "constraints",
             stable[k] = int(kept > 0 and force < BALANCE_TOLERANCE
                             and torque < BALANCE_TOLERANCE)
             continue
-        dofs = 3 if model == "ga" else 2
-        expected = dofs * kept - 2
+        expected = descriptor.dofs * kept - 2
         hess = dynamical_matrix(model, state, mask, offset)
         eig = np.linalg.eigvalsh(hess) if hess.shape[0] else np.zeros(0)
         counts = _counts(eig, eigen_tolerance)

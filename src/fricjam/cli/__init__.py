@@ -1,0 +1,88 @@
+"""The ``fricjam`` command line (also ``python -m fricjam``).
+
+Verbs, each a thin layer over one module of ``fricjam.stages``:
+
+- ``pack``: make a batch of packings by the compressive quench and write them to one
+  schema-v1 netCDF file (``stages.pack``). Packing ``k`` of seed ``s`` uses the random
+  stream ``numpy.random.default_rng(numpy.random.SeedSequence(s).spawn(count)[k])``, which
+  does not depend on ``count``: ``--count 1`` reproduces the first packing of ``--count 3``.
+- ``info``: print a summary of a dataset (``stages.info``).
+- ``slide``: the two-disk sliding test (``fricjam.slide``).
+- ``validate``: rattlers and mechanical stability of a packing file (``stages.validate``).
+- ``contacts``: contact statistics of a packing file and its stability file
+  (``stages.contacts``); the stability file must belong to the packing file.
+- ``modes``: vibrational modes of a packing file's stable packings (``stages.modes``).
+- ``response``: quasistatic response to compression and shear (``stages.response``).
+- ``aggregate``: per-(model, N, Na) averages over contacts files (``stages.aggregate``), or
+  over modes and response files (``stages.aggregate_modes``).
+- ``twins``: the first seed whose CS and GA packings share one contact network
+  (``stages.twins``, Fig. 1).
+- ``figure``: one of the paper's figures (``fricjam.plots``): fig2-4 from aggregate files,
+  fig5 and fig5_cs from vibrations aggregates, fig1 from packing and contacts files of cs
+  and ga and the CSV curves of ``slide``.
+- ``speed-accuracy``: errors of protocol settings against a reference setting, and their
+  chart (``stages.speed_accuracy``).
+- ``stability-study``: the sliding-test friction tables and the figure of where the
+  methods fail (``stages.stability_study``).
+- ``claims``: the paper's headline claims measured on a study's aggregate files, as a CSV
+  table (and an HTML one for the report), or a claims CSV as Markdown (``stages.claims``).
+
+This package only parses arguments, checks them (through the parameters' own checks),
+calls the stage and reports. Bad input (an invalid argument, an output directory that
+cannot be written, a file that is not a fricjam dataset) prints one line
+``fricjam: error: <reason>`` to stderr and exits with status 2, before anything is computed
+or written. Heavy modules (numba kernels, xarray) are imported only inside the verb that
+needs them, so ``fricjam --help`` is fast; the options of ``pack`` and ``twins`` mirror
+``protocol.QuenchParameters``, so those verbs import the protocol to build their parsers.
+"""
+
+from __future__ import annotations
+
+import sys
+
+from . import analysis, claims, figures, packing, twins
+from ._common import CLIError, Parser
+
+VERBS = ("pack", "info", "slide", "validate", "contacts", "modes", "response", "aggregate",
+         "twins", "figure", "speed-accuracy", "stability-study", "claims")
+
+
+def _version() -> str:
+    from .. import __version__
+
+    return __version__
+
+
+def build_parser(verb: str | None = None) -> Parser:
+    """The argument parser. The protocol options of ``pack`` and ``twins`` are built only
+    when ``verb`` is that verb (they need the protocol module, which loads numba)."""
+    parser = Parser(prog="fricjam",
+                    description="Static packings of frictional disks (GA asperity model, "
+                                "Cundall-Strack, frictionless) at jamming onset.")
+    parser.add_argument("--version", action="version", version=f"fricjam {_version()}")
+    verbs = parser.add_subparsers(dest="verb", metavar="VERB", required=True,
+                                  parser_class=Parser)
+    for module in (packing, analysis, twins, figures, claims):
+        module.add_parsers(verbs, verb)
+    return parser
+
+
+def _verb(argv) -> str | None:
+    for arg in argv:
+        if not arg.startswith("-"):
+            return arg
+    return None
+
+
+def main(argv=None) -> int:
+    """Run the command line; returns the exit status."""
+    argv = sys.argv[1:] if argv is None else [str(a) for a in argv]
+    try:
+        args = build_parser(_verb(argv)).parse_args(argv)
+        return int(args.func(args, argv) or 0)
+    except CLIError as err:
+        print(f"fricjam: error: {' '.join(str(err).split())}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("fricjam: error: interrupted", file=sys.stderr)
+        return 130

@@ -1,0 +1,251 @@
+"""What the verbs share: the one-line error, the parser class, option builders, checks of
+output paths and readers of input datasets.
+
+Checks of parameter values live with the parameters (``QuenchParameters.validate``,
+``stages.pack.Point``, ``stages.validate.StabilityParameters``, ...); a verb calls them
+before it reads or computes anything and reports a ``ValueError`` as one line naming the
+option (``named``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import shlex
+import sys
+import tempfile
+
+
+class CLIError(Exception):
+    """Bad input: reported as one line ``fricjam: error: ...`` with exit status 2."""
+
+
+class Parser(argparse.ArgumentParser):
+    def error(self, message):  # one line, no usage block, no SystemExit from argparse
+        raise CLIError(message)
+
+
+def integer(text: str) -> int:
+    """An integer, also written as an integral float (``1e6``)."""
+    try:
+        return int(text)
+    except ValueError:
+        pass
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"invalid int value: {text!r}") from None
+    if not value.is_integer():
+        raise argparse.ArgumentTypeError(f"invalid int value: {text!r}")
+    return int(value)
+
+
+def option(name: str) -> str:
+    """The option of a parameter name: ``eigen_tolerance`` -> ``--eigen-tolerance``."""
+    return "--" + name.replace("_", "-")
+
+
+def named(err: ValueError, names) -> CLIError:
+    """A parameter check's ``ValueError`` as the ``CLIError`` ``argument --option: ...``
+    when its message starts with one of ``names`` (parameter names, whose option is
+    ``option(name)``, or a mapping of names to options); the bare message otherwise."""
+    message = str(err)
+    first = message.split(" ", 1)[0]
+    options = names if isinstance(names, dict) else {name: option(name) for name in names}
+    if first in options:
+        return CLIError(f"argument {options[first]}: {message}")
+    return CLIError(message)
+
+
+def log(message: str) -> None:
+    print(message, file=sys.stderr, flush=True)
+
+
+def duration(seconds: float) -> str:
+    from ..progress import format_duration  # light: no numpy
+
+    return format_duration(seconds)
+
+
+def command_line(argv) -> str:
+    """The command as the ``history`` attribute records it."""
+    return "fricjam " + shlex.join(argv)
+
+
+# --------------------------------------------------------------------------- options
+
+
+def add_output(parser, metavar: str = "FILE", what: str = "netCDF file to write") -> None:
+    parser.add_argument("-o", "--output", required=True, metavar=metavar,
+                        help=f"{what} (parent directories are created)")
+
+
+def add_packings_and_stability(parser) -> None:
+    parser.add_argument("packings", metavar="PACKINGS", help="a packing file (fricjam pack)")
+    parser.add_argument("stability", metavar="STABILITY",
+                        help="its stability file (fricjam validate PACKINGS)")
+
+
+def add_rattler_rule(parser, help_text: str = "rattler rule: iterated constraint counting "
+                     "or the paper's literal rule") -> None:
+    # the choices of analysis.rattlers.RULES, spelt out so --help loads no numpy
+    parser.add_argument("--rattler-rule", choices=("constraints", "paper"),
+                        default="constraints", help=f"{help_text} (default: %(default)s)")
+
+
+def add_eigen_tolerance(parser, help_text: str = "a mode is positive when its eigenvalue "
+                        "exceeds this times the largest eigenvalue, in (0, 1)") -> None:
+    parser.add_argument("--eigen-tolerance", type=float, default=1e-12,
+                        help=f"{help_text} (default: %(default)g)")
+
+
+# Help for the QuenchParameters fields; a field missing here still gets an option.
+PROTOCOL_HELP = {
+    "dphi": "initial step in packing fraction",
+    "vtol": "energy-per-particle threshold V/N separating empty from jammed states",
+    "window": "stop when vtol < V/N < window * vtol",
+    "max_overlap": "and the mean overlap (box units) is below this",
+    "start": "'contact': jump to just below the first touching density; 'zero': step from "
+             "phi = dphi (identical packings)",
+    "search": "after the first overshoot: 'bisection' (halve dphi at each change of "
+              "direction) or 'secant' (root of sqrt(V/N) linear in phi, bisection safeguard)",
+    "minimizer": "relaxation method; '' = model default (FIRE for ga/frictionless, damped "
+                 "dynamics for cs)",
+    "ftol": "relaxation converges when max |F| < ftol times the mean-energy force scale",
+    "max_steps": "cap on the steps of one relaxation",
+    "max_minimizations": "cap on the relaxations of one packing",
+    "max_force_evaluations": "cap on the force evaluations of one packing",
+    "dt_max": "FIRE largest time step (in units of the smallest contact distance)",
+    "dt_start": "FIRE initial time step (same units)",
+    "damping": "damped-dynamics damping coefficient",
+    "dt_damped": "damped-dynamics time step (same units)",
+    "skin": "neighbour-list skin in units of the smallest outer radius",
+    "kt_ratio": "CS tangential to normal stiffness ratio k_t/k_n",
+    "large_asperities": "GA asperities on large disks: 'similar' = round(1.4 Na), "
+                        "'same_count' = Na",
+    "asperity_skin": "GA asperity-level neighbour-list skin in units of R max(1, a/R)**0.4 "
+                     "of the smallest disk (capped at the pair skin); 0 searches asperity "
+                     "windows at every force evaluation (the engine before the list; the "
+                     "same forces to rounding)",
+    "projective": "damped dynamics: longest projective step along a steady drift, in time "
+                  "steps; 0 integrates every step explicitly",
+}
+
+
+def add_protocol_arguments(parser) -> None:
+    """One option per ``protocol.QuenchParameters`` field (``pack``, ``twins``); this
+    imports the protocol, so only the verbs that need it build these options."""
+    import dataclasses
+
+    from ..minimize import METHODS
+    from ..particles import LARGE_ASPERITY_CONVENTIONS
+    from ..protocol import SEARCHES, STARTS, QuenchParameters
+
+    group = parser.add_argument_group("protocol parameters "
+                                      "(fricjam.protocol.QuenchParameters)")
+    choices = {"start": STARTS, "search": SEARCHES, "minimizer": ("",) + tuple(METHODS),
+               "large_asperities": LARGE_ASPERITY_CONVENTIONS}
+    for field in dataclasses.fields(QuenchParameters):
+        default = field.default
+        text = PROTOCOL_HELP.get(field.name, f"QuenchParameters.{field.name}")
+        kwargs = {"dest": field.name, "default": default,
+                  "help": f"{text} (default: {default!r})".replace("%", "%%")}
+        if isinstance(default, bool):
+            kwargs["action"] = argparse.BooleanOptionalAction
+        else:
+            kwargs["type"] = {int: integer, float: float, str: str}.get(type(default), str)
+            if field.name in choices:
+                kwargs["choices"] = choices[field.name]
+        group.add_argument(option(field.name), **kwargs)
+
+
+def protocol_parameters(args):
+    """The checked ``QuenchParameters`` of the protocol options of ``args``."""
+    import dataclasses
+
+    from ..protocol import QuenchParameters
+
+    fields = [f.name for f in dataclasses.fields(QuenchParameters)]
+    params = QuenchParameters(**{name: getattr(args, name) for name in fields})
+    try:
+        params.validate()
+    except ValueError as err:
+        raise named(err, fields) from None
+    return params
+
+
+# --------------------------------------------------------------------------- files
+
+
+def check_output(path: str, flag: str = "-o/--output") -> str:
+    """Fail unless ``path`` can be written; create its parent directories."""
+    if os.path.isdir(path):
+        raise CLIError(f"argument {flag}: {path} is a directory")
+    directory = os.path.dirname(os.path.abspath(path))
+    probe = directory
+    while not os.path.exists(probe):
+        probe = os.path.dirname(probe)
+    if not os.path.isdir(probe):
+        raise CLIError(f"argument {flag}: cannot create directory {directory}: {probe} is "
+                       "not a directory")
+    try:
+        os.makedirs(directory, exist_ok=True)
+    except OSError as err:
+        raise CLIError(f"argument {flag}: cannot create directory {directory}: "
+                       f"{err.strerror or err}") from None
+    try:
+        with tempfile.NamedTemporaryFile(dir=directory, prefix=".fricjam-probe-"):
+            pass
+    except OSError as err:
+        raise CLIError(f"argument {flag}: cannot write to directory {directory}: "
+                       f"{err.strerror or err}") from None
+    return path
+
+
+def read_dataset(path: str, label: str):
+    """Read a fricjam dataset or fail with a one-line reason naming the argument ``label``."""
+    if not os.path.isfile(path):
+        raise CLIError(f"argument {label}: no such file: {path}")
+    from .. import io
+
+    try:
+        return io.read_packings(path)
+    except io.SchemaError as err:
+        raise CLIError(f"argument {label}: {err}") from None
+
+
+def stage_of(ds) -> str:
+    return str(ds.attrs.get("stage", "packing") or "packing")
+
+
+def read_stage_file(path: str, label: str, stage: str):
+    """Read a fricjam dataset of a given ``stage`` or fail naming the argument ``label``."""
+    ds = read_dataset(path, label)
+    found = stage_of(ds)
+    if found != stage:
+        raise CLIError(f"argument {label}: {path} is a {found} file, not a {stage} file")
+    return ds
+
+
+def read_packings_and_stability(args):
+    """The PACKINGS and STABILITY datasets of ``args``, checked to belong together."""
+    packings = read_stage_file(args.packings, "PACKINGS", "packing")
+    stability = read_stage_file(args.stability, "STABILITY", "stability")
+    from ..stages._common import stability_mismatch
+
+    why = stability_mismatch(packings, stability)
+    if why is not None:
+        raise CLIError(f"argument STABILITY: {args.stability} does not belong to "
+                       f"{args.packings}: {why}")
+    return packings, stability
+
+
+def pairs(items, label: str) -> list[tuple[str, str]]:
+    """``NAME=VALUE`` arguments as pairs; ``CLIError`` naming ``label`` for a bad one."""
+    out = []
+    for item in items:
+        name, sep, value = item.partition("=")
+        if not sep or not name or not value:
+            raise CLIError(f"argument {label}: expected {label}, got {item!r}")
+        out.append((name, value))
+    return out

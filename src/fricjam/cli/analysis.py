@@ -1,0 +1,232 @@
+"""``fricjam validate``, ``contacts``, ``modes``, ``response`` and ``aggregate``: the
+per-packing stages and their averages (``fricjam.stages``)."""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+
+from ._common import (CLIError, add_eigen_tolerance, add_output, add_packings_and_stability,
+                      add_rattler_rule, check_output, command_line, duration, integer, log,
+                      named, option, read_dataset, read_packings_and_stability,
+                      read_stage_file, stage_of)
+
+RESPONSE_OPTIONS = (
+    ("dphi0", float, "compression of the reference state"),
+    ("total", float, "total compression (in phi) and shear strain"),
+    ("steps", integer, "relaxed increments of each perturbation"),
+    ("ftol", float, "relaxation tolerance, relative to the mean-energy force scale"),
+    ("max_steps", integer, "cap on the steps of one relaxation"),
+)
+
+
+def add_parsers(verbs, verb) -> None:
+    validate = verbs.add_parser(
+        "validate", help="rattlers and mechanical stability of packings",
+        description="Find the rattlers of every packing and test mechanical stability: "
+                    "dynamical-matrix eigenvalues (ga, frictionless; stable with exactly "
+                    "3N'-2 or 2N'-2 positive modes) or force and torque balance (cs).")
+    validate.add_argument("packings", metavar="PACKINGS", help="a packing file (fricjam pack)")
+    add_rattler_rule(validate)
+    add_eigen_tolerance(validate)
+    add_output(validate, what="stability netCDF file to write")
+    validate.set_defaults(func=validate_verb)
+
+    contacts = verbs.add_parser(
+        "contacts", help="contact statistics and mobilization of packings",
+        description="Per-packing contact numbers, contact classes and mobilization, and the "
+                    "flat table of contacts between non-rattlers.")
+    add_packings_and_stability(contacts)
+    contacts.add_argument("--xi-split", type=float, default=0.5,
+                          help="mobilization separating low (xi < split) from high contacts "
+                               "(default: %(default)g)")
+    add_output(contacts, what="contacts netCDF file to write")
+    contacts.set_defaults(func=contacts_verb)
+
+    modes = verbs.add_parser(
+        "modes", help="vibrational modes of packings",
+        description="Eigenmodes of the dynamical matrix (ga, frictionless) or of the "
+                    "symmetric stiffness matrix (cs) of every stable packing's non-rattlers: "
+                    "frequencies, eigenvectors, translational and rotational content, "
+                    "participation ratios, Q_opt.")
+    add_packings_and_stability(modes)
+    add_output(modes, what="modes netCDF file to write")
+    modes.set_defaults(func=modes_verb)
+
+    response = verbs.add_parser(
+        "response", help="quasistatic response to compression and shear",
+        description="From each stable packing compressed by DPHI0 and relaxed, compress "
+                    "isotropically and shear (Lees-Edwards) by TOTAL in STEPS relaxed "
+                    "increments; overlaps of the deformation with the reference modes "
+                    "(ga, frictionless).")
+    add_packings_and_stability(response)
+    for name, kind, text in RESPONSE_OPTIONS:
+        response.add_argument(option(name), type=kind, default=None,
+                              help=f"{text} (default: fricjam.stages.response."
+                                   "ResponseParameters)")
+    add_output(response, what="response netCDF file to write")
+    response.set_defaults(func=response_verb)
+
+    aggregate = verbs.add_parser(
+        "aggregate", help="averages over the files of one (model, N, Na)",
+        description="Average the contacts files of one (model, N, Na) over packings, by mu; "
+                    "or its modes files, with response files where there are some "
+                    "(D(omega), mode character, Otilde, the low-frequency peak).")
+    aggregate.add_argument("contacts", metavar="INPUT", nargs="+",
+                           help="contacts files (fricjam contacts), or modes files (fricjam "
+                                "modes) and response files (fricjam response)")
+    aggregate.add_argument("--xi-bins", type=integer, default=50,
+                           help="contacts: bins of the mobilization distribution A(xi) in "
+                                "(0, 1], >= 1 (default: %(default)s)")
+    aggregate.add_argument("--omega-min", type=float, default=1e-4,
+                           help="modes: lowest frequency bin edge (default: %(default)g)")
+    aggregate.add_argument("--omega-max", type=float, default=1e2,
+                           help="modes: highest frequency bin edge (default: %(default)g)")
+    aggregate.add_argument("--omega-bins", type=integer, default=60,
+                           help="modes: logarithmic frequency bins (default: %(default)s)")
+    add_output(aggregate, what="aggregate netCDF file to write")
+    aggregate.set_defaults(func=aggregate_verb)
+
+
+def validate_verb(args, argv) -> int:
+    from ..stages.validate import StabilityParameters
+
+    try:
+        StabilityParameters(args.rattler_rule, args.eigen_tolerance).validate()
+    except ValueError as err:
+        raise named(err, ("rattler_rule", "eigen_tolerance")) from None
+    packings = read_stage_file(args.packings, "PACKINGS", "packing")
+    output = check_output(args.output)
+
+    from .. import io
+    from ..stages.validate import validate_packings
+
+    start = time.perf_counter()
+    ds = validate_packings(packings, rattler_rule=args.rattler_rule,
+                           eigen_tolerance=args.eigen_tolerance, command=command_line(argv))
+    io.write_dataset(output, ds)
+    ok = int((io.status_names(ds) == "ok").sum())
+    stable = int(ds["mechanically_stable"].values.sum())
+    log(f"fricjam validate: wrote {output}: {ds.sizes['packing']} packings, {ok} ok, "
+        f"{stable} mechanically stable, {duration(time.perf_counter() - start)}")
+    return 0
+
+
+def contacts_verb(args, argv) -> int:
+    from ..stages.contacts import check_xi_split
+
+    try:
+        check_xi_split(args.xi_split)
+    except ValueError as err:
+        raise named(err, ("xi_split",)) from None
+    packings, stability = read_packings_and_stability(args)
+    output = check_output(args.output)
+
+    from .. import io
+    from ..stages.contacts import contact_dataset
+
+    start = time.perf_counter()
+    try:
+        ds = contact_dataset(packings, stability, xi_split=args.xi_split,
+                             command=command_line(argv))
+    except ValueError as err:  # rattlers disagree: a stale or foreign stability file
+        raise CLIError(f"argument STABILITY: {err}") from None
+    io.write_dataset(output, ds)
+    log(f"fricjam contacts: wrote {output}: {ds.sizes['packing']} packings, "
+        f"{ds.sizes['contact']} contacts, {duration(time.perf_counter() - start)}")
+    return 0
+
+
+def _per_packing(verb: str, packings, make):
+    """``make(progress)`` with a progress bar over the packings of ``verb``; a
+    ``ValueError`` of the stage (inputs that do not fit) names STABILITY."""
+    from ..progress import Progress
+
+    try:
+        with Progress(packings.sizes["packing"], f"fricjam {verb}") as progress:
+            return make(lambda k: progress.update())
+    except ValueError as err:
+        raise CLIError(f"argument STABILITY: {err}") from None
+
+
+def modes_verb(args, argv) -> int:
+    packings, stability = read_packings_and_stability(args)
+    output = check_output(args.output)
+    from .. import io
+    from ..stages.modes import mode_dataset
+
+    ds = _per_packing("modes", packings, lambda progress: mode_dataset(
+        packings, stability, command=command_line(argv), progress=progress))
+    io.write_dataset(output, ds)
+    log(f"fricjam modes: wrote {output}: {int(ds['analysed'].sum())} of "
+        f"{packings.sizes['packing']} packings analysed, {ds.sizes['mode']} modes")
+    return 0
+
+
+def response_verb(args, argv) -> int:
+    from ..stages.response import RESPONSE_STATUSES, ResponseParameters, check_model
+
+    given = {name: getattr(args, name) for name, _, _ in RESPONSE_OPTIONS
+             if getattr(args, name) is not None}
+    params = dataclasses.replace(ResponseParameters(), **given)
+    try:
+        params.validate()
+    except ValueError as err:
+        raise named(err, [name for name, _, _ in RESPONSE_OPTIONS]) from None
+    packings, stability = read_packings_and_stability(args)
+    try:
+        check_model(packings)
+    except ValueError as err:
+        raise CLIError(f"argument PACKINGS: {err}") from None
+    output = check_output(args.output)
+    from .. import io
+    from ..stages.response import response_dataset
+
+    ds = _per_packing("response", packings, lambda progress: response_dataset(
+        packings, stability, params, command=command_line(argv), progress=progress))
+    io.write_dataset(output, ds)
+    counts = ", ".join(f"{int((ds['response_status'].values == v).sum())} {name}"
+                       for v, name in enumerate(RESPONSE_STATUSES))
+    log(f"fricjam response: wrote {output}: {counts}")
+    return 0
+
+
+def aggregate_verb(args, argv) -> int:
+    if args.xi_bins < 1:
+        raise CLIError(f"argument --xi-bins: must be >= 1, got {args.xi_bins}")
+    datasets = [read_dataset(path, "INPUT") for path in args.contacts]
+    if {stage_of(ds) for ds in datasets} <= {"modes", "response"}:
+        return _aggregate_modes(args, datasets)
+    datasets = [read_stage_file(path, "INPUT", "contacts") for path in args.contacts]
+    output = check_output(args.output)
+    from .. import io
+    from ..stages.aggregate import aggregate
+
+    try:
+        ds = aggregate(datasets, xi_bins=args.xi_bins)
+    except ValueError as err:  # inputs that do not go together (model, N, Na, ...)
+        raise CLIError(f"argument INPUT: {err}") from None
+    io.write_dataset(output, ds)
+    log(f"fricjam aggregate: wrote {output} from {len(datasets)} contacts files")
+    return 0
+
+
+def _aggregate_modes(args, datasets) -> int:
+    output = check_output(args.output)
+    from .. import io
+    from ..stages.aggregate_modes import aggregate_modes, frequency_edges
+
+    try:
+        edges = frequency_edges(args.omega_min, args.omega_max, args.omega_bins)
+    except ValueError as err:
+        raise CLIError(f"argument --omega-min/--omega-max/--omega-bins: {err}") from None
+    modes = [ds for ds in datasets if stage_of(ds) == "modes"]
+    responses = [ds for ds in datasets if stage_of(ds) == "response"]
+    try:
+        ds = aggregate_modes(modes, responses, edges)
+    except ValueError as err:
+        raise CLIError(f"argument INPUT: {err}") from None
+    io.write_dataset(output, ds)
+    log(f"fricjam aggregate: wrote {output} from {len(modes)} modes and {len(responses)} "
+        "response files")
+    return 0

@@ -1,0 +1,81 @@
+"""``fricjam claims``: the paper's headline claims measured on a study's aggregates."""
+
+from __future__ import annotations
+
+import os
+
+from ._common import CLIError, check_output, integer, log, read_dataset
+
+
+def add_parsers(verbs, verb) -> None:
+    claims = verbs.add_parser(
+        "claims", help="the paper's claims measured on aggregate files",
+        description="One row per checkable statement of the paper's headline results "
+                    "(docs/model.md#headline-claims): the measured value, its standard "
+                    "error, the packings and points used and a verdict (agrees, disagrees, "
+                    "not resolved; fricjam.stages.claims). Or, with --markdown, print a "
+                    "claims CSV as a Markdown table.")
+    claims.add_argument("inputs", metavar="INPUT", nargs="*",
+                        help="aggregate files (fricjam aggregate, contacts and modes) and "
+                             "optionally the two Fig. 1 twin contacts files")
+    claims.add_argument("--main-N", type=integer, default=None,
+                        help="size of the main curves (figures.main_N; default: the largest "
+                             "N of the inputs)")
+    claims.add_argument("--study", default="",
+                        help="description of the study, written in every row")
+    claims.add_argument("-o", "--output", metavar="CSV", help="claims CSV file to write")
+    claims.add_argument("--html-output", metavar="HTML", help="also write the table as HTML")
+    claims.add_argument("--markdown", metavar="CSV",
+                        help="print this claims CSV as a Markdown table (no INPUT)")
+    claims.add_argument("--select", metavar="TEXT", action="append", default=[],
+                        help="with --markdown: only the claims whose name contains TEXT "
+                             "(repeat for several)")
+    claims.set_defaults(func=claims_verb)
+
+
+def _markdown(args) -> int:
+    from ..stages import claims
+
+    if args.inputs or args.output or args.html_output:
+        raise CLIError("argument --markdown: takes no INPUT, -o or --html-output")
+    if not os.path.isfile(args.markdown):
+        raise CLIError(f"argument --markdown: no such file: {args.markdown}")
+    try:
+        rows = claims.read_csv(args.markdown)
+    except ValueError as err:
+        raise CLIError(f"argument --markdown: {err}") from None
+    if args.select:
+        rows = [r for r in rows if any(text in r["claim"] for text in args.select)]
+        if not rows:
+            raise CLIError(f"argument --select: no claim contains {' or '.join(args.select)}")
+    print(claims.to_markdown(rows), end="")
+    return 0
+
+
+def claims_verb(args, argv) -> int:
+    if args.markdown is not None:
+        return _markdown(args)
+    if args.select:
+        raise CLIError("argument --select: only with --markdown")
+    if not args.inputs:
+        raise CLIError("argument INPUT: give aggregate files (or --markdown CSV)")
+    if args.output is None:
+        raise CLIError("argument -o/--output: required with INPUT")
+    if args.main_N is not None and args.main_N < 2:
+        raise CLIError(f"argument --main-N: must be >= 2, got {args.main_N}")
+    datasets = [read_dataset(path, "INPUT") for path in args.inputs]
+    outputs = [check_output(args.output)]
+    if args.html_output:
+        outputs.append(check_output(args.html_output, "--html-output"))
+    from ..io import write_text
+    from ..stages import claims
+
+    try:
+        rows = claims.claim_rows(datasets, main_n=args.main_N, study=args.study)
+    except ValueError as err:
+        raise CLIError(f"argument INPUT: {err}") from None
+    for path, text in zip(outputs, (claims.to_csv(rows), claims.to_html(rows))):
+        write_text(path, text)
+    counts = ", ".join(f"{sum(r['verdict'] == v for r in rows)} {v}" for v in claims.VERDICTS)
+    log(f"fricjam claims: wrote {' and '.join(outputs)}: {len(rows)} claims, {counts}")
+    return 0
