@@ -74,6 +74,28 @@ def write_file(path, model, n, mu, na, seeds=SEEDS, seed_attr=0, packings=None):
     return io.read_packings(path), packings
 
 
+def validated_files(directory, cases, seeds=SEEDS):
+    """For each ``key: (model, n, mu, na)`` of ``cases``, a packing file written under
+    ``directory`` and its stability dataset: ``key -> (dataset, packings, stability)``."""
+    from fricjam.stages.validate import validate_packings
+
+    out = {}
+    for key, case in cases.items():
+        ds, packings = write_file(directory / f"{key}.nc", *case, seeds=seeds)
+        out[key] = (ds, packings, validate_packings(ds))
+    return out
+
+
+def assert_round_trips(ds, directory):
+    """A stage dataset written and read back has its stage and every variable unchanged."""
+    path = directory / "round_trip.nc"
+    io.write_dataset(path, ds)
+    back = io.read_packings(path)
+    assert back.attrs["stage"] == ds.attrs["stage"]
+    for name in ds.data_vars:
+        np.testing.assert_array_equal(back[name].values, ds[name].values)
+
+
 # ------------------------------------------------------------------ contacts datasets
 
 STATUSES = "ok not_converged max_minimizations max_force_evaluations dphi_underflow"

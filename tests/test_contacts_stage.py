@@ -7,7 +7,7 @@ from fricjam import io
 from fricjam.stages import _common, contacts, validate
 from fricjam.analysis import ContactSummary
 
-from helpers import write_file
+from helpers import assert_round_trips, validated_files
 
 CASES = {"ga": ("ga", 10, 0.3, 16), "cs": ("cs", 10, 0.1, 0),
          "frictionless": ("frictionless", 8, 0.0, 0)}
@@ -15,13 +15,9 @@ CASES = {"ga": ("ga", 10, 0.3, 16), "cs": ("cs", 10, 0.1, 0),
 
 @pytest.fixture(scope="module")
 def stages(tmp_path_factory):
-    directory = tmp_path_factory.mktemp("contacts")
-    out = {}
-    for key, case in CASES.items():
-        ds, packings = write_file(directory / f"{key}.nc", *case)
-        st = validate.validate_packings(ds)
-        out[key] = (ds, packings, st, contacts.contact_dataset(ds, st))
-    return out
+    files = validated_files(tmp_path_factory.mktemp("contacts"), CASES)
+    return {key: (ds, packings, st, contacts.contact_dataset(ds, st))
+            for key, (ds, packings, st) in files.items()}
 
 
 @pytest.mark.parametrize("key", list(CASES))
@@ -132,12 +128,8 @@ def test_paper_rule_stability_file_is_followed(stages):
 
 def test_contacts_file_round_trips(stages, tmp_path):
     _, _, _, c = stages["frictionless"]
-    path = tmp_path / "c.nc"
-    io.write_dataset(path, c)
-    back = io.read_packings(path)
-    assert back.attrs["stage"] == "contacts"
-    for name in c.data_vars:
-        np.testing.assert_array_equal(back[name].values, c[name].values)
+    assert c.attrs["stage"] == "contacts"
+    assert_round_trips(c, tmp_path)
 
 
 @pytest.mark.parametrize("key", list(CASES))

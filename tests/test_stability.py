@@ -11,7 +11,7 @@ from fricjam.analysis import ContactSummary
 from fricjam.geometry import candidate_pairs
 from fricjam.models import disks
 
-from helpers import ga_pair, write_file  # hand-placed GA pairs, packing files
+from helpers import assert_round_trips, ga_pair, write_file  # GA pairs, packing files
 
 # (model, N, mu, Na) of the small test batches
 CASES = {"frictionless": ("frictionless", 10, 0.0, 0), "ga_low": ("ga", 10, 0.1, 16),
@@ -225,12 +225,8 @@ def test_non_ok_packings_are_not_stable(files):
 
 def test_written_stability_file_round_trips(files, results, tmp_path):
     st = results["cs_high"]
-    path = tmp_path / "st.nc"
-    io.write_dataset(path, st)
-    back = io.read_packings(path)
-    assert back.attrs["stage"] == "stability"
-    for name in st.data_vars:
-        np.testing.assert_array_equal(back[name].values, st[name].values)
+    assert st.attrs["stage"] == "stability"
+    assert_round_trips(st, tmp_path)
 
 
 def _state_of(packing, model):

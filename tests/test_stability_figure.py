@@ -77,7 +77,7 @@ def test_stability_study_verbs_write_the_table_and_the_figure(table, tmp_path):
 
 
 @pytest.mark.parametrize("args,message", [
-    (["friction", "--Na", "2", "--mu", "1"], "argument --Na: must be an integer >= 3"),
+    (["friction", "--Na", "2", "--mu", "1"], "argument --Na: must be >= 3, got 2"),
     (["friction", "--Na", "16", "--mu", "1", "-1"], "argument --mu: must be positive"),
     (["figure", "--packings", "a.nc", "b.nc", "--stability", "a.nc"],
      "argument --stability: 1 files for 2 packing files"),

@@ -128,7 +128,8 @@ def _flatten(prefix: str, value, out: dict) -> None:
         out[prefix] = _attr_value(value)
 
 
-def _history_line(command: str | None) -> str:
+def history_line(command: str | None) -> str:
+    """A ``history`` line: the UTC time and the command that wrote the dataset."""
     stamp = datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
     if command is None:
         command = "fricjam.io.write_packings (" + " ".join(sys.argv) + ")"
@@ -138,6 +139,176 @@ def _history_line(command: str | None) -> str:
 def _protocol_attrs(params) -> dict:
     return {f"protocol_{f.name}": _attr_value(getattr(params, f.name))
             for f in dataclasses.fields(params)}
+
+
+#: Per-particle variables ``(packing, particle)``: name -> (``Particles`` field or None for
+#: the coordinates of ``Packing``, which models carry it, attributes).
+PARTICLE_VARIABLES = {
+    "x": (None, "all", {"long_name": "x coordinate of the disk centre", **LENGTH}),
+    "y": (None, "all", {"long_name": "y coordinate of the disk centre", **LENGTH}),
+    "theta": (None, "all", {"long_name": "orientation of the disk", "units": "rad"}),
+    "outer_radius": ("outer_radius", "all", {"long_name": "outer radius s of the disk",
+                                             **LENGTH}),
+    "rim_radius": ("rim_radius", "asperities", {
+        "long_name": "rim radius R of the disk (core radius; asperity centres sit on it)",
+        **LENGTH}),
+    "asperity_radius": ("asperity_radius", "asperities", {
+        "long_name": "radius a of the asperities of the disk", **LENGTH}),
+}
+
+#: Per-packing variables ``(packing,)``: name -> (value of a ``Packing`` and ``N``, dtype,
+#: attributes). ``status`` is added from ``status.STATUSES``.
+PACKING_VARIABLES = {
+    "phi": (lambda p, n: p.phi, np.float64, {
+        "long_name": "packing fraction (exact particle areas)", "units": "1"}),
+    "phi_outer": (lambda p, n: p.phi_outer, np.float64, {
+        "long_name": "packing fraction of the outer disks, sum pi s**2 / L**2", "units": "1"}),
+    "energy_per_particle": (lambda p, n: p.energy / n, np.float64, {
+        "long_name": "potential energy per particle V/N", **ENERGY}),
+    "pressure": (lambda p, n: p.extra.get("pressure", math.nan), np.float64, {
+        "long_name": "pressure", "units": "1", "reduced_units": "eps L-2",
+        "comment": "from the protocol when it provides it, NaN otherwise"}),
+    "status": (None, np.int8, {"long_name": "outcome of the quench"}),
+    "n_minimizations": (lambda p, n: p.n_minimizations, np.int64, {
+        "long_name": "number of relaxations to a local energy minimum", **COUNT}),
+    "n_force_evaluations": (lambda p, n: p.n_force_evaluations, np.int64, {
+        "long_name": "number of force evaluations", **COUNT}),
+    "wall_time_s": (lambda p, n: p.wall_time_s, np.float64, {
+        "long_name": "wall-clock time of the quench", "units": "s"}),
+    "mean_overlap": (lambda p, n: p.mean_overlap, np.float64, {
+        "long_name": "mean overlap d0 - r of the overlapping interactions (asperity level "
+                     "for GA)", "units": "1", "reduced_units": "L"}),
+    "shear_strain": (lambda p, n: p.extra.get("shear_strain", 0.0), np.float64, {
+        "long_name": "Lees-Edwards shear strain (offset / L)", "units": "1"}),
+}
+
+#: The CS history ``(contact,)``: the non-zero upper-triangle entries of each ``ut``.
+HISTORY_VARIABLES = {
+    "contact_packing": {"long_name": "packing index of the contact", **COUNT},
+    "contact_i": {"long_name": "first particle index of the contact (i < j)", **COUNT},
+    "contact_j": {"long_name": "second particle index of the contact (j > i)", **COUNT},
+    "ut": {"long_name": "accumulated tangential displacement u_t of the Cundall-Strack "
+                        "spring, along t = (-n_y, n_x) with n the unit vector from i to j",
+           **LENGTH},
+}
+
+
+def _check_batch(packings, attrs) -> tuple[int, float]:
+    """``(N, box_length)`` of a batch whose packings agree with each other and ``attrs``."""
+    from .status import STATUSES
+
+    if len(packings) == 0:
+        raise ValueError("write_packings needs at least one packing")
+    missing = [key for key in ("model", "Na", "mu", "seed") if key not in attrs]
+    if missing:
+        raise ValueError(f"attrs lack {', '.join(missing)}")
+    if str(attrs["model"]) not in MODELS:
+        raise ValueError(f"model must be one of {MODELS}, got {str(attrs['model'])!r}")
+    n = len(packings[0].x)
+    box = float(packings[0].box_length)
+    for k, p in enumerate(packings):
+        if len(p.x) != n or len(p.y) != n or len(p.theta) != n:
+            raise ValueError(f"packing {k} has {len(p.x)} particles, packing 0 has {n}")
+        if float(p.box_length) != box:
+            raise ValueError(f"packing {k} has box_length {p.box_length}, packing 0 has {box}")
+        if p.status not in STATUSES:
+            raise ValueError(f"packing {k} has unknown status {p.status!r}")
+    if "N" in attrs and int(attrs["N"]) != n:
+        raise ValueError(f"attrs N = {attrs['N']} but the packings have {n} particles")
+    if "box_length" in attrs and float(attrs["box_length"]) != box:
+        raise ValueError(f"attrs box_length = {attrs['box_length']} but the packings have {box}")
+    return n, box
+
+
+def _particle_variables(packings, asperities: bool) -> dict:
+    pp = ("packing", "particle")
+    out = {}
+    for name, (field, models, meta) in PARTICLE_VARIABLES.items():
+        if models == "asperities" and not asperities:
+            continue
+        get = ((lambda p, name=name: getattr(p, name)) if field is None
+               else (lambda p, field=field: getattr(p.particles, field)))
+        out[name] = (pp, np.stack([np.asarray(get(p), dtype=np.float64) for p in packings]),
+                     meta)
+        if name == "outer_radius":  # species right after the sizes it is read from
+            outer0 = np.asarray(packings[0].particles.outer_radius)
+            species = (outer0 > np.min(outer0) * (1 + 1e-9)).astype(np.int8)
+            out["species"] = (("particle",), species, {
+                "long_name": "species of the disk", "units": "1",
+                "flag_values": np.array([0, 1], np.int8), "flag_meanings": "small large"})
+    if asperities:
+        nasp = np.asarray(packings[0].particles.n_asperities, dtype=np.int32)
+        for k, p in enumerate(packings):
+            if not np.array_equal(np.asarray(p.particles.n_asperities), nasp):
+                raise ValueError(f"packing {k} has other asperity counts than packing 0")
+        out["n_asperities"] = (("particle",), nasp, {
+            "long_name": "number of asperities of the disk", **COUNT})
+    return out
+
+
+def _packing_variables(packings, n: int) -> dict:
+    from .status import STATUSES
+
+    index = {name: i for i, name in enumerate(STATUSES)}
+    out = {}
+    for name, (get, dtype, meta) in PACKING_VARIABLES.items():
+        if name == "status":
+            values = np.array([index[p.status] for p in packings], dtype=dtype)
+            meta = {**meta, "flag_values": np.arange(len(STATUSES), dtype=np.int8),
+                    "flag_meanings": " ".join(STATUSES), "units": "1"}
+        else:
+            values = np.array([get(p, n) for p in packings], dtype=dtype)
+        out[name] = (("packing",), values, meta)
+    return out
+
+
+def _extra_variables(packings, taken) -> dict:
+    """Numeric scalars of ``Packing.extra`` not already written, as ``(packing,)``."""
+    keys = []
+    for p in packings:
+        for key, value in p.extra.items():
+            if key in ("pressure", "shear_strain") or key in keys:
+                continue
+            if isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(
+                    value, (bool, np.bool_)):
+                keys.append(key)
+            else:
+                warnings.warn(f"Packing.extra[{key!r}] is not a numeric scalar: not written",
+                              stacklevel=4)
+    out = {}
+    for key in keys:
+        if key in taken:
+            raise ValueError(f"Packing.extra[{key!r}] collides with a schema variable")
+        values = [p.extra.get(key) for p in packings]
+        if all(isinstance(v, (int, np.integer)) for v in values):
+            array = np.array(values, dtype=np.int64)
+        else:
+            array = np.array([math.nan if v is None else float(v) for v in values])
+        meta = dict(EXTRA_VARIABLES.get(key) or {
+            "long_name": key.replace("_", " "), "units": "1",
+            "comment": "units not declared in fricjam.io.EXTRA_VARIABLES"})
+        out[key] = (("packing",), array, meta)
+    return out
+
+
+def _history_variables(packings, n: int) -> dict:
+    """The CS spring history as the flat ``contact`` table (``HISTORY_VARIABLES``)."""
+    columns = {name: [] for name in HISTORY_VARIABLES}
+    for k, p in enumerate(packings):
+        if p.ut is None:
+            raise ValueError(f"CS packing {k} has no ut history")
+        ut = np.asarray(p.ut, dtype=np.float64)
+        if ut.shape != (n, n):
+            raise ValueError(f"CS packing {k} has ut of shape {ut.shape}, expected {(n, n)}")
+        if np.any(np.tril(ut) != 0):
+            raise ValueError(f"CS packing {k} has non-zero ut on or below the diagonal")
+        i, j = np.nonzero(ut)
+        columns["contact_packing"].append(np.full(len(i), k, np.int32))
+        columns["contact_i"].append(i.astype(np.int32))
+        columns["contact_j"].append(j.astype(np.int32))
+        columns["ut"].append(ut[i, j])
+    return {name: (("contact",), np.concatenate(parts), HISTORY_VARIABLES[name])
+            for name, parts in columns.items()}
 
 
 def build_dataset(packings: Sequence["Packing"], attrs: Mapping[str, Any], *,
@@ -156,164 +327,29 @@ def build_dataset(packings: Sequence["Packing"], attrs: Mapping[str, Any], *,
     import xarray as xr
 
     from . import __version__
-    from .status import STATUSES
+    from .models import get_model
 
-    if len(packings) == 0:
-        raise ValueError("write_packings needs at least one packing")
     attrs = dict(attrs)
-    missing = [key for key in ("model", "Na", "mu", "seed") if key not in attrs]
-    if missing:
-        raise ValueError(f"attrs lack {', '.join(missing)}")
-    model = str(attrs["model"])
-    if model not in MODELS:
-        raise ValueError(f"model must be one of {MODELS}, got {model!r}")
-    n = len(packings[0].x)
-    box = float(packings[0].box_length)
-    for k, p in enumerate(packings):
-        if len(p.x) != n or len(p.y) != n or len(p.theta) != n:
-            raise ValueError(f"packing {k} has {len(p.x)} particles, packing 0 has {n}")
-        if float(p.box_length) != box:
-            raise ValueError(f"packing {k} has box_length {p.box_length}, packing 0 has {box}")
-        if p.status not in STATUSES:
-            raise ValueError(f"packing {k} has unknown status {p.status!r}")
-    if "N" in attrs and int(attrs["N"]) != n:
-        raise ValueError(f"attrs N = {attrs['N']} but the packings have {n} particles")
-    if "box_length" in attrs and float(attrs["box_length"]) != box:
-        raise ValueError(f"attrs box_length = {attrs['box_length']} but the packings have {box}")
-
-    ga = model == "ga"
+    n, box = _check_batch(packings, attrs)
+    model = get_model(attrs["model"])
     count = len(packings)
-
-    def stack(get):
-        return np.stack([np.asarray(get(p), dtype=np.float64) for p in packings])
-
-    def per_packing(get, dtype=np.float64):
-        return np.array([get(p) for p in packings], dtype=dtype)
-
-    pp = ("packing", "particle")
-    data_vars = {
-        "x": (pp, stack(lambda p: p.x), {"long_name": "x coordinate of the disk centre",
-                                         **LENGTH}),
-        "y": (pp, stack(lambda p: p.y), {"long_name": "y coordinate of the disk centre",
-                                         **LENGTH}),
-        "theta": (pp, stack(lambda p: p.theta),
-                  {"long_name": "orientation of the disk", "units": "rad"}),
-        "outer_radius": (pp, stack(lambda p: p.particles.outer_radius),
-                         {"long_name": "outer radius s of the disk", **LENGTH}),
-    }
-    outer0 = np.asarray(packings[0].particles.outer_radius)
-    species = (outer0 > np.min(outer0) * (1 + 1e-9)).astype(np.int8)
-    data_vars["species"] = (("particle",), species, {
-        "long_name": "species of the disk", "units": "1",
-        "flag_values": np.array([0, 1], np.int8), "flag_meanings": "small large"})
-    if ga:
-        data_vars["rim_radius"] = (pp, stack(lambda p: p.particles.rim_radius), {
-            "long_name": "rim radius R of the disk (core radius; asperity centres sit on it)",
-            **LENGTH})
-        data_vars["asperity_radius"] = (pp, stack(lambda p: p.particles.asperity_radius), {
-            "long_name": "radius a of the asperities of the disk", **LENGTH})
-        nasp = np.asarray(packings[0].particles.n_asperities, dtype=np.int32)
-        for k, p in enumerate(packings):
-            if not np.array_equal(np.asarray(p.particles.n_asperities), nasp):
-                raise ValueError(f"packing {k} has other asperity counts than packing 0")
-        data_vars["n_asperities"] = (("particle",), nasp, {
-            "long_name": "number of asperities of the disk", **COUNT})
-
-    status_index = {name: i for i, name in enumerate(STATUSES)}
-    data_vars.update({
-        "phi": (("packing",), per_packing(lambda p: p.phi), {
-            "long_name": "packing fraction (exact particle areas)", "units": "1"}),
-        "phi_outer": (("packing",), per_packing(lambda p: p.phi_outer), {
-            "long_name": "packing fraction of the outer disks, sum pi s**2 / L**2",
-            "units": "1"}),
-        "energy_per_particle": (("packing",), per_packing(lambda p: p.energy / n), {
-            "long_name": "potential energy per particle V/N", **ENERGY}),
-        "pressure": (("packing",),
-                     per_packing(lambda p: p.extra.get("pressure", math.nan)), {
-            "long_name": "pressure", "units": "1", "reduced_units": "eps L-2",
-            "comment": "from the protocol when it provides it, NaN otherwise"}),
-        "status": (("packing",), per_packing(lambda p: status_index[p.status], np.int8), {
-            "long_name": "outcome of the quench",
-            "flag_values": np.arange(len(STATUSES), dtype=np.int8),
-            "flag_meanings": " ".join(STATUSES), "units": "1"}),
-        "n_minimizations": (("packing",), per_packing(lambda p: p.n_minimizations, np.int64), {
-            "long_name": "number of relaxations to a local energy minimum", **COUNT}),
-        "n_force_evaluations": (("packing",),
-                                per_packing(lambda p: p.n_force_evaluations, np.int64), {
-            "long_name": "number of force evaluations", **COUNT}),
-        "wall_time_s": (("packing",), per_packing(lambda p: p.wall_time_s), {
-            "long_name": "wall-clock time of the quench", "units": "s"}),
-        "mean_overlap": (("packing",), per_packing(lambda p: p.mean_overlap), {
-            "long_name": "mean overlap d0 - r of the overlapping interactions "
-                         "(asperity level for GA)", "units": "1", "reduced_units": "L"}),
-        "shear_strain": (("packing",), per_packing(lambda p: p.extra.get("shear_strain", 0.0)), {
-            "long_name": "Lees-Edwards shear strain (offset / L)", "units": "1"}),
-    })
-
-    extra_keys = []
-    for p in packings:
-        for key, value in p.extra.items():
-            if key in ("pressure", "shear_strain") or key in extra_keys:
-                continue
-            if isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(
-                    value, (bool, np.bool_)):
-                extra_keys.append(key)
-            else:
-                warnings.warn(f"Packing.extra[{key!r}] is not a numeric scalar: not written",
-                              stacklevel=3)
-    for key in extra_keys:
-        if key in data_vars:
-            raise ValueError(f"Packing.extra[{key!r}] collides with a schema variable")
-        values = [p.extra.get(key) for p in packings]
-        if all(isinstance(v, (int, np.integer)) for v in values):
-            array = np.array(values, dtype=np.int64)
-        else:
-            array = np.array([math.nan if v is None else float(v) for v in values])
-        meta = dict(EXTRA_VARIABLES.get(key) or {
-            "long_name": key.replace("_", " "), "units": "1",
-            "comment": "units not declared in fricjam.io.EXTRA_VARIABLES"})
-        data_vars[key] = (("packing",), array, meta)
-
-    if model == "cs":
-        cp, ci, cj, cu = [], [], [], []
-        for k, p in enumerate(packings):
-            if p.ut is None:
-                raise ValueError(f"CS packing {k} has no ut history")
-            ut = np.asarray(p.ut, dtype=np.float64)
-            if ut.shape != (n, n):
-                raise ValueError(f"CS packing {k} has ut of shape {ut.shape}, expected {(n, n)}")
-            if np.any(np.tril(ut) != 0):
-                raise ValueError(f"CS packing {k} has non-zero ut on or below the diagonal")
-            i, j = np.nonzero(ut)
-            cp.append(np.full(len(i), k, np.int32))
-            ci.append(i.astype(np.int32))
-            cj.append(j.astype(np.int32))
-            cu.append(ut[i, j])
-        data_vars.update({
-            "contact_packing": (("contact",), np.concatenate(cp), {
-                "long_name": "packing index of the contact", **COUNT}),
-            "contact_i": (("contact",), np.concatenate(ci), {
-                "long_name": "first particle index of the contact (i < j)", **COUNT}),
-            "contact_j": (("contact",), np.concatenate(cj), {
-                "long_name": "second particle index of the contact (j > i)", **COUNT}),
-            "ut": (("contact",), np.concatenate(cu), {
-                "long_name": "accumulated tangential displacement u_t of the Cundall-Strack "
-                             "spring, along t = (-n_y, n_x) with n the unit vector from i to j",
-                **LENGTH}),
-        })
-
+    data_vars = _particle_variables(packings, model.asperities)
+    data_vars.update(_packing_variables(packings, n))
+    data_vars.update(_extra_variables(packings, data_vars))
+    if model.history:
+        data_vars.update(_history_variables(packings, n))
     ds = xr.Dataset(data_vars, coords={"packing": ("packing", np.arange(count, dtype=np.int64), {
         "long_name": "packing index k within the file (random stream: child k of "
                      "numpy.random.SeedSequence(seed).spawn)", "units": "1"})})
 
     mu = float(attrs["mu"])
     out = {
-        "title": f"fricjam {model} packings at jamming onset",
+        "title": f"fricjam {model.name} packings at jamming onset",
         "Conventions": CONVENTIONS,
         "fricjam_schema": SCHEMA_VERSION,
         "fricjam_version": __version__,
         "numpy_version": np.__version__,
-        "model": model,
+        "model": model.name,
         "N": n,
         "Na": int(attrs["Na"]),
         "mu": mu,
@@ -321,14 +357,14 @@ def build_dataset(packings: Sequence["Packing"], attrs: Mapping[str, Any], *,
         "box_length": box,
         "packings": count,
     }
-    if ga:
+    if model.friction == "mu_eff":
         out["mu_eff"] = mu
     if params is not None:
         out.update(_protocol_attrs(params))
-        out["protocol_minimizer_resolved"] = params.resolved_minimizer(model)
+        out["protocol_minimizer_resolved"] = params.resolved_minimizer(model.name)
     elif not any(key.startswith("protocol_") for key in attrs):
         raise ValueError("write_packings needs params (QuenchParameters) or protocol_* attrs")
-    if model == "cs":
+    if model.history:
         out["contact_layout"] = (
             "flat: entry c is packing contact_packing[c], pair contact_i[c] < contact_j[c], "
             "history ut[c]; pairs not listed have ut = 0")
@@ -340,12 +376,12 @@ def build_dataset(packings: Sequence["Packing"], attrs: Mapping[str, Any], *,
         if key in _ATTR_RESERVED or key in ("config_hash",):
             continue
         _flatten(str(key), value, out)
-    line = _history_line(command)
+    line = history_line(command)
     out["history"] = line + ("\n" + previous_history if previous_history else "")
     if "config_hash" in attrs:
         out["config_hash"] = str(attrs["config_hash"])
     else:
-        config = {"model": model, "N": n, "Na": out["Na"], "mu": mu, "seed": out["seed"],
+        config = {"model": model.name, "N": n, "Na": out["Na"], "mu": mu, "seed": out["seed"],
                   "count": count,
                   "protocol": {k[len("protocol_"):]: v for k, v in sorted(out.items())
                                if k.startswith("protocol_") and k != "protocol_minimizer_resolved"}}
@@ -516,7 +552,9 @@ def packing_state(ds, k: int) -> PackingState:
     Smooth disks get ``rim_radius = outer_radius``, ``asperity_radius = 0`` and
     ``n_asperities = 0``; ``ut`` is the dense ``(N, N)`` CS history (upper triangle) or None.
     """
-    model = str(ds.attrs["model"])
+    from .models import get_model
+
+    model = get_model(ds.attrs["model"])
     count = ds.sizes["packing"]
     if not -count <= k < count:
         raise IndexError(f"packing {k} out of range: the dataset has {count}")
@@ -527,19 +565,19 @@ def packing_state(ds, k: int) -> PackingState:
 
     x, y, theta, outer = row("x"), row("y"), row("theta"), row("outer_radius")
     n = len(x)
-    if model == "ga":
+    if model.asperities:
         rim, asp = row("rim_radius"), row("asperity_radius")
         nasp = np.array(ds["n_asperities"].values, dtype=np.int64)
     else:
         rim, asp, nasp = outer.copy(), np.zeros(n), np.zeros(n, np.int64)
     ut = None
-    if model == "cs":
+    if model.history:
         ut = np.zeros((n, n))
         sel = np.asarray(ds["contact_packing"].values) == k
         ut[np.asarray(ds["contact_i"].values)[sel], np.asarray(ds["contact_j"].values)[sel]] = \
             np.asarray(ds["ut"].values)[sel]
     kt_ratio = float(ds.attrs.get("protocol_kt_ratio", 1.0 / 3.0))
-    return PackingState(model=model, mu=float(ds.attrs["mu"]),
+    return PackingState(model=model.name, mu=float(ds.attrs["mu"]),
                         box_length=float(ds.attrs["box_length"]), x=x, y=y, theta=theta,
                         outer_radius=outer, rim_radius=rim, asperity_radius=asp,
                         n_asperities=nasp, ut=ut, kt_ratio=kt_ratio)

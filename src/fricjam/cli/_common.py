@@ -10,6 +10,7 @@ option (``named``).
 from __future__ import annotations
 
 import argparse
+import inspect
 import os
 import shlex
 import sys
@@ -38,6 +39,32 @@ def integer(text: str) -> int:
     if not value.is_integer():
         raise argparse.ArgumentTypeError(f"invalid int value: {text!r}")
     return int(value)
+
+
+def at_least(minimum: int):
+    """An argparse type: an ``integer`` no smaller than ``minimum``."""
+
+    def parse(text: str) -> int:
+        value = integer(text)
+        if value < minimum:
+            raise argparse.ArgumentTypeError(f"must be >= {minimum}, got {value}")
+        return value
+
+    return parse
+
+
+def add_verb(verbs, name: str, summary: str, run):
+    """The subparser of verb ``name``, which ``run(args, argv)`` carries out; its
+    description in ``--help`` is ``run``'s docstring."""
+    parser = verbs.add_parser(name, help=summary, description=inspect.cleandoc(run.__doc__))
+    parser.set_defaults(func=run)
+    return parser
+
+
+def add_actions(parser):
+    """The sub-commands (``ACTION``) of a verb with several, such as ``speed-accuracy``."""
+    return parser.add_subparsers(dest="action", metavar="ACTION", required=True,
+                                 parser_class=Parser)
 
 
 def option(name: str) -> str:

@@ -7,9 +7,9 @@ import dataclasses
 import time
 
 from ._common import (CLIError, add_eigen_tolerance, add_output, add_packings_and_stability,
-                      add_rattler_rule, check_output, command_line, duration, integer, log,
-                      named, option, read_dataset, read_packings_and_stability,
-                      read_stage_file, stage_of)
+                      add_rattler_rule, add_verb, at_least, check_output, command_line,
+                      duration, integer, log, named, option, read_dataset,
+                      read_packings_and_stability, read_stage_file, stage_of)
 
 RESPONSE_OPTIONS = (
     ("dphi0", float, "compression of the reference state"),
@@ -21,61 +21,40 @@ RESPONSE_OPTIONS = (
 
 
 def add_parsers(verbs, verb) -> None:
-    validate = verbs.add_parser(
-        "validate", help="rattlers and mechanical stability of packings",
-        description="Find the rattlers of every packing and test mechanical stability: "
-                    "dynamical-matrix eigenvalues (ga, frictionless; stable with exactly "
-                    "3N'-2 or 2N'-2 positive modes) or force and torque balance (cs).")
+    validate = add_verb(verbs, "validate", "rattlers and mechanical stability of packings",
+                        validate_verb)
     validate.add_argument("packings", metavar="PACKINGS", help="a packing file (fricjam pack)")
     add_rattler_rule(validate)
     add_eigen_tolerance(validate)
     add_output(validate, what="stability netCDF file to write")
-    validate.set_defaults(func=validate_verb)
 
-    contacts = verbs.add_parser(
-        "contacts", help="contact statistics and mobilization of packings",
-        description="Per-packing contact numbers, contact classes and mobilization, and the "
-                    "flat table of contacts between non-rattlers.")
+    contacts = add_verb(verbs, "contacts", "contact statistics and mobilization of packings",
+                        contacts_verb)
     add_packings_and_stability(contacts)
     contacts.add_argument("--xi-split", type=float, default=0.5,
                           help="mobilization separating low (xi < split) from high contacts "
                                "(default: %(default)g)")
     add_output(contacts, what="contacts netCDF file to write")
-    contacts.set_defaults(func=contacts_verb)
 
-    modes = verbs.add_parser(
-        "modes", help="vibrational modes of packings",
-        description="Eigenmodes of the dynamical matrix (ga, frictionless) or of the "
-                    "symmetric stiffness matrix (cs) of every stable packing's non-rattlers: "
-                    "frequencies, eigenvectors, translational and rotational content, "
-                    "participation ratios, Q_opt.")
+    modes = add_verb(verbs, "modes", "vibrational modes of packings", modes_verb)
     add_packings_and_stability(modes)
     add_output(modes, what="modes netCDF file to write")
-    modes.set_defaults(func=modes_verb)
 
-    response = verbs.add_parser(
-        "response", help="quasistatic response to compression and shear",
-        description="From each stable packing compressed by DPHI0 and relaxed, compress "
-                    "isotropically and shear (Lees-Edwards) by TOTAL in STEPS relaxed "
-                    "increments; overlaps of the deformation with the reference modes "
-                    "(ga, frictionless).")
+    response = add_verb(verbs, "response", "quasistatic response to compression and shear",
+                        response_verb)
     add_packings_and_stability(response)
     for name, kind, text in RESPONSE_OPTIONS:
         response.add_argument(option(name), type=kind, default=None,
                               help=f"{text} (default: fricjam.stages.response."
                                    "ResponseParameters)")
     add_output(response, what="response netCDF file to write")
-    response.set_defaults(func=response_verb)
 
-    aggregate = verbs.add_parser(
-        "aggregate", help="averages over the files of one (model, N, Na)",
-        description="Average the contacts files of one (model, N, Na) over packings, by mu; "
-                    "or its modes files, with response files where there are some "
-                    "(D(omega), mode character, Otilde, the low-frequency peak).")
+    aggregate = add_verb(verbs, "aggregate", "averages over the files of one (model, N, Na)",
+                         aggregate_verb)
     aggregate.add_argument("contacts", metavar="INPUT", nargs="+",
                            help="contacts files (fricjam contacts), or modes files (fricjam "
                                 "modes) and response files (fricjam response)")
-    aggregate.add_argument("--xi-bins", type=integer, default=50,
+    aggregate.add_argument("--xi-bins", type=at_least(1), default=50,
                            help="contacts: bins of the mobilization distribution A(xi) in "
                                 "(0, 1], >= 1 (default: %(default)s)")
     aggregate.add_argument("--omega-min", type=float, default=1e-4,
@@ -85,10 +64,12 @@ def add_parsers(verbs, verb) -> None:
     aggregate.add_argument("--omega-bins", type=integer, default=60,
                            help="modes: logarithmic frequency bins (default: %(default)s)")
     add_output(aggregate, what="aggregate netCDF file to write")
-    aggregate.set_defaults(func=aggregate_verb)
 
 
 def validate_verb(args, argv) -> int:
+    """Find the rattlers of every packing and test mechanical stability: dynamical-
+    matrix eigenvalues (ga, frictionless; stable with exactly 3N'-2 or 2N'-2 positive
+    modes) or force and torque balance (cs)."""
     from ..stages.validate import StabilityParameters
 
     try:
@@ -113,6 +94,8 @@ def validate_verb(args, argv) -> int:
 
 
 def contacts_verb(args, argv) -> int:
+    """Per-packing contact numbers, contact classes and mobilization, and the flat table
+    of contacts between non-rattlers."""
     from ..stages.contacts import check_xi_split
 
     try:
@@ -150,6 +133,9 @@ def _per_packing(verb: str, packings, make):
 
 
 def modes_verb(args, argv) -> int:
+    """Eigenmodes of the dynamical matrix (ga, frictionless) or of the symmetric
+    stiffness matrix (cs) of every stable packing's non-rattlers: frequencies,
+    eigenvectors, translational and rotational content, participation ratios, Q_opt."""
     packings, stability = read_packings_and_stability(args)
     output = check_output(args.output)
     from .. import io
@@ -164,6 +150,9 @@ def modes_verb(args, argv) -> int:
 
 
 def response_verb(args, argv) -> int:
+    """From each stable packing compressed by DPHI0 and relaxed, compress isotropically
+    and shear (Lees-Edwards) by TOTAL in STEPS relaxed increments; overlaps of the
+    deformation with the reference modes (ga, frictionless)."""
     from ..stages.response import RESPONSE_STATUSES, ResponseParameters, check_model
 
     given = {name: getattr(args, name) for name, _, _ in RESPONSE_OPTIONS
@@ -192,8 +181,9 @@ def response_verb(args, argv) -> int:
 
 
 def aggregate_verb(args, argv) -> int:
-    if args.xi_bins < 1:
-        raise CLIError(f"argument --xi-bins: must be >= 1, got {args.xi_bins}")
+    """Average the contacts files of one (model, N, Na) over packings, by mu; or its
+    modes files, with response files where there are some (D(omega), mode character,
+    Otilde, the low-frequency peak)."""
     datasets = [read_dataset(path, "INPUT") for path in args.contacts]
     if {stage_of(ds) for ds in datasets} <= {"modes", "response"}:
         return _aggregate_modes(args, datasets)

@@ -4,21 +4,16 @@ from __future__ import annotations
 
 import os
 
-from ._common import CLIError, check_output, integer, log, read_dataset
+from ._common import CLIError, add_verb, at_least, check_output, log, read_dataset
 
 
 def add_parsers(verbs, verb) -> None:
-    claims = verbs.add_parser(
-        "claims", help="the paper's claims measured on aggregate files",
-        description="One row per checkable statement of the paper's headline results "
-                    "(docs/model.md#headline-claims): the measured value, its standard "
-                    "error, the packings and points used and a verdict (agrees, disagrees, "
-                    "not resolved; fricjam.stages.claims). Or, with --markdown, print a "
-                    "claims CSV as a Markdown table.")
+    claims = add_verb(verbs, "claims", "the paper's claims measured on aggregate files",
+                      claims_verb)
     claims.add_argument("inputs", metavar="INPUT", nargs="*",
                         help="aggregate files (fricjam aggregate, contacts and modes) and "
                              "optionally the two Fig. 1 twin contacts files")
-    claims.add_argument("--main-N", type=integer, default=None,
+    claims.add_argument("--main-N", type=at_least(2), default=None,
                         help="size of the main curves (figures.main_N; default: the largest "
                              "N of the inputs)")
     claims.add_argument("--study", default="",
@@ -30,7 +25,6 @@ def add_parsers(verbs, verb) -> None:
     claims.add_argument("--select", metavar="TEXT", action="append", default=[],
                         help="with --markdown: only the claims whose name contains TEXT "
                              "(repeat for several)")
-    claims.set_defaults(func=claims_verb)
 
 
 def _markdown(args) -> int:
@@ -53,6 +47,10 @@ def _markdown(args) -> int:
 
 
 def claims_verb(args, argv) -> int:
+    """One row per checkable statement of the paper's headline results
+    (docs/model.md#headline-claims): the measured value, its standard error, the
+    packings and points used and a verdict (agrees, disagrees, not resolved;
+    fricjam.stages.claims). Or, with --markdown, print a claims CSV as a Markdown table."""
     if args.markdown is not None:
         return _markdown(args)
     if args.select:
@@ -61,8 +59,6 @@ def claims_verb(args, argv) -> int:
         raise CLIError("argument INPUT: give aggregate files (or --markdown CSV)")
     if args.output is None:
         raise CLIError("argument -o/--output: required with INPUT")
-    if args.main_N is not None and args.main_N < 2:
-        raise CLIError(f"argument --main-N: must be >= 2, got {args.main_N}")
     datasets = [read_dataset(path, "INPUT") for path in args.inputs]
     outputs = [check_output(args.output)]
     if args.html_output:

@@ -6,19 +6,15 @@ from __future__ import annotations
 import math
 import os
 
-from ._common import (CLIError, Parser, add_output, check_output, command_line, integer, log,
-                      pairs, read_dataset, read_stage_file, stage_of)
+from ._common import (CLIError, add_actions, add_output, add_rattler_rule, add_verb, at_least,
+                      check_output, command_line, log, pairs, read_dataset, read_stage_file,
+                      stage_of)
 
 FIGURES = ("fig1", "fig2", "fig3", "fig4", "fig5", "fig5_cs", "fig3_measured")
 
 
 def add_parsers(verbs, verb) -> None:
-    figure = verbs.add_parser("figure", help="draw one of the paper's figures",
-                              description="Draw one of the paper's figures: fig2, fig3, fig4 "
-                                          "from aggregate files; fig1 from the packing and "
-                                          "contacts files of cs and ga made from the same "
-                                          "seeds (it draws the first twin, "
-                                          "fricjam.stages.twins).")
+    figure = add_verb(verbs, "figure", "draw one of the paper's figures", figure_verb)
     figure.add_argument("name", metavar="FIGURE", choices=FIGURES,
                         help="one of " + ", ".join(FIGURES))
     figure.add_argument("aggregates", metavar="INPUT", nargs="+",
@@ -27,24 +23,18 @@ def add_parsers(verbs, verb) -> None:
     figure.add_argument("--slide", metavar="MODEL=CSV", action="append", default=[],
                         help="fig1: sliding curve of model cs or ga (fricjam slide -o CSV); "
                              "repeat for both")
-    figure.add_argument("--max-rattlers", type=integer, default=None,
+    figure.add_argument("--max-rattlers", type=at_least(0), default=None,
                         help="fig1: a twin has at most this many rattlers in each model, "
                              ">= 0 (default: no limit)")
     add_output(figure, metavar="PDF", what="figure file to write")
-    figure.set_defaults(func=figure_verb)
     _add_speed_accuracy_parser(verbs)
     _add_stability_study_parser(verbs)
 
 
 def _add_speed_accuracy_parser(verbs) -> None:
-    sa = verbs.add_parser(
-        "speed-accuracy", help="speed against accuracy of protocol settings",
-        description="compare: errors of packings made with several protocol settings "
-                    "against a reference setting of the same seeds "
-                    "(fricjam.stages.speed_accuracy); figure: CPU time against each error, "
-                    "Pareto front and defaults marked.")
-    actions = sa.add_subparsers(dest="action", metavar="ACTION", required=True,
-                                parser_class=Parser)
+    actions = add_actions(add_verb(verbs, "speed-accuracy",
+                                   "speed against accuracy of protocol settings",
+                                   speed_accuracy_verb))
     compare = actions.add_parser("compare", help="per-packing errors against the reference",
                                  description="Pair packings with the reference packings of "
                                              "the same (model, N, Na, mu, seed) and measure "
@@ -53,8 +43,7 @@ def _add_speed_accuracy_parser(verbs) -> None:
                          help="a packing file (fricjam pack) and the setting that made it")
     compare.add_argument("--reference", default="reference",
                          help="the reference setting (default: %(default)s)")
-    compare.add_argument("--rattler-rule", choices=("constraints", "paper"),
-                         default="constraints", help="rattler rule (default: %(default)s)")
+    add_rattler_rule(compare)
     compare.add_argument("-o", "--output", required=True, metavar="FILE",
                          help="comparison netCDF file to write")
     draw = actions.add_parser("figure", help="draw the speed-accuracy figure",
@@ -64,20 +53,14 @@ def _add_speed_accuracy_parser(verbs) -> None:
     draw.add_argument("--default", default="default",
                       help="the setting of the defaults, marked (default: %(default)s)")
     add_output(draw, metavar="PDF", what="figure file to write")
-    sa.set_defaults(func=speed_accuracy_verb)
 
 
 def _add_stability_study_parser(verbs) -> None:
-    study = verbs.add_parser(
-        "stability-study", help="where the methods fail, against friction",
-        description="friction: the two-disk sliding test's measured effective friction of "
-                    "the GA pair types at every nominal mu_eff (CSV); figure: status "
-                    "fractions, iterations and condition numbers of packing and stability "
-                    "files with those tables (fricjam.stages.stability_study).")
-    actions = study.add_subparsers(dest="action", metavar="ACTION", required=True,
-                                   parser_class=Parser)
+    actions = add_actions(add_verb(verbs, "stability-study",
+                                   "where the methods fail, against friction",
+                                   stability_study_verb))
     friction = actions.add_parser("friction", help="measured effective friction table (CSV)")
-    friction.add_argument("--Na", type=integer, required=True,
+    friction.add_argument("--Na", type=at_least(3), required=True,
                           help="asperities on a small disk, >= 3")
     friction.add_argument("--mu", type=float, nargs="+", required=True,
                           help="nominal mu_eff values, > 0")
@@ -97,7 +80,6 @@ def _add_stability_study_parser(verbs) -> None:
     draw.add_argument("--table", default=None, metavar="CSV",
                       help="also write the per-packing table it plots")
     add_output(draw, metavar="PDF", what="figure file to write")
-    study.set_defaults(func=stability_study_verb)
 
 
 def _read_aggregate(path: str):
@@ -115,8 +97,6 @@ def _figure_options(args) -> dict:
             if value not in (None, []):
                 raise CLIError(f"argument {flag}: only fig1 takes it")
         return {}
-    if args.max_rattlers is not None and args.max_rattlers < 0:
-        raise CLIError(f"argument --max-rattlers: must be >= 0, got {args.max_rattlers}")
     from ..plots.fig1 import read_curve
 
     curves = {}
@@ -136,6 +116,9 @@ def _figure_options(args) -> dict:
 
 
 def figure_verb(args, argv) -> int:
+    """Draw one of the paper's figures: fig2, fig3, fig4 from aggregate files; fig1 from
+    the packing and contacts files of cs and ga made from the same seeds (it draws the
+    first twin, fricjam.stages.twins)."""
     from .. import plots
 
     stages = plots.INPUT_STAGES[args.name]
@@ -161,6 +144,9 @@ def figure_verb(args, argv) -> int:
 
 
 def speed_accuracy_verb(args, argv) -> int:
+    """compare: errors of packings made with several protocol settings against a
+    reference setting of the same seeds (fricjam.stages.speed_accuracy); figure: CPU
+    time against each error, Pareto front and defaults marked."""
     from .. import io
 
     if args.action == "figure":
@@ -188,7 +174,7 @@ def speed_accuracy_verb(args, argv) -> int:
     except ValueError as err:
         raise CLIError(f"argument SETTING=FILE: {err}") from None
     table.attrs.update({"fricjam_schema": io.SCHEMA_VERSION, "fricjam_version": __version__,
-                        "history": io._history_line(command_line(argv))})
+                        "history": io.history_line(command_line(argv))})
     io.write_dataset(output, table)
     print(format_summary(summarize(table, by=("model", "setting")), by=("model", "setting")))
     log(f"fricjam speed-accuracy: wrote {output}: {table.sizes['record']} packings")
@@ -196,12 +182,14 @@ def speed_accuracy_verb(args, argv) -> int:
 
 
 def stability_study_verb(args, argv) -> int:
+    """friction: the two-disk sliding test's measured effective friction of the GA pair
+    types at every nominal mu_eff (CSV); figure: status fractions, iterations and
+    condition numbers of packing and stability files with those tables
+    (fricjam.stages.stability_study)."""
     from .. import io
     from ..stages import stability_study as study
 
     if args.action == "friction":
-        if args.Na < 3:
-            raise CLIError(f"argument --Na: must be an integer >= 3, got {args.Na}")
         bad = [m for m in args.mu if not (math.isfinite(m) and m > 0)]
         if bad:
             raise CLIError(f"argument --mu: must be positive finite numbers, got {bad[0]:g}")

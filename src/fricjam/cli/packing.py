@@ -5,31 +5,23 @@ from __future__ import annotations
 import math
 import time
 
-from ._common import (CLIError, add_output, add_protocol_arguments, check_output,
-                      command_line, duration, integer, log, named, protocol_parameters,
-                      read_dataset)
+from ._common import (CLIError, add_output, add_protocol_arguments, add_verb, at_least,
+                      check_output, command_line, duration, integer, log, named,
+                      protocol_parameters, read_dataset)
 
 PAIRS = ("small-small", "small-large", "large-large")
 POINT_OPTIONS = {"N": "--N", "Na": "--Na", "mu": "--mu"}
 
 
 def add_parsers(verbs, verb) -> None:
-    pack = verbs.add_parser("pack", help="make packings by a compressive quench",
-                            description="Make COUNT packings of one (model, N, Na, mu, seed) "
-                                        "point and write them to one netCDF file.")
+    pack = add_verb(verbs, "pack", "make packings by a compressive quench", pack_verb)
     if verb == "pack":  # the protocol options import the protocol (numba)
         _add_pack_arguments(pack)
-    pack.set_defaults(func=pack_verb)
 
-    info = verbs.add_parser("info", help="print a dataset summary",
-                            description="Print the attributes, status counts and packing "
-                                        "fraction statistics of a fricjam dataset.")
+    info = add_verb(verbs, "info", "print a dataset summary", info_verb)
     info.add_argument("file", metavar="FILE", help="a fricjam netCDF dataset")
-    info.set_defaults(func=info_verb)
 
-    slide = verbs.add_parser("slide", help="two-disk sliding test: largest |f_t/f_n|",
-                             description="Slide one disk over another at fixed normal "
-                                         "overlap and report the largest |f_t/f_n|.")
+    slide = add_verb(verbs, "slide", "two-disk sliding test: largest |f_t/f_n|", slide_verb)
     slide.add_argument("--model", required=True, choices=("ga", "cs"))
     slide.add_argument("--mu", required=True, type=float,
                        help="mu_eff (ga) or Coulomb coefficient (cs)")
@@ -39,13 +31,12 @@ def add_parsers(verbs, verb) -> None:
                        help="pair type (default: %(default)s)")
     slide.add_argument("--overlap", type=float, default=1e-6,
                        help="normal overlap relative to sigma_ij (default: %(default)g)")
-    slide.add_argument("--n-points", type=integer, default=400,
+    slide.add_argument("--n-points", type=at_least(2), default=400,
                        help="points on the sliding curve (default: %(default)s)")
     slide.add_argument("--large-asperities", choices=("similar", "same_count"),
                        default="similar", help="GA asperity convention (default: %(default)s)")
     slide.add_argument("-o", "--output", metavar="CSV", default=None,
                        help="also write the curve (u_t, ratio) as CSV")
-    slide.set_defaults(func=slide_verb)
 
 
 def _add_pack_arguments(pack) -> None:
@@ -58,25 +49,21 @@ def _add_pack_arguments(pack) -> None:
     pack.add_argument("--mu", type=float, default=None,
                       help="mu_eff (ga) or Coulomb coefficient (cs), > 0; 0 or omitted for "
                            "frictionless")
-    pack.add_argument("--seed", type=integer, default=0,
+    pack.add_argument("--seed", type=at_least(0), default=0,
                       help="root seed, >= 0 (default: %(default)s)")
-    pack.add_argument("--count", type=integer, default=1,
+    pack.add_argument("--count", type=at_least(1), default=1,
                       help="packings to make, >= 1 (default: %(default)s)")
     add_output(pack)
-    pack.add_argument("--threads", type=integer, default=None,
+    pack.add_argument("--threads", type=at_least(1), default=None,
                       help="numba threads (default: $FRICJAM_THREADS or numba's default)")
     add_protocol_arguments(pack)
 
 
 def pack_verb(args, argv) -> int:
+    """Make COUNT packings of one (model, N, Na, mu, seed) point and write them to one
+    netCDF file."""
     from ..stages.pack import Point
 
-    if args.count < 1:
-        raise CLIError(f"argument --count: must be >= 1, got {args.count}")
-    if args.seed < 0:
-        raise CLIError(f"argument --seed: must be >= 0, got {args.seed}")
-    if args.threads is not None and args.threads < 1:
-        raise CLIError(f"argument --threads: must be >= 1, got {args.threads}")
     params = protocol_parameters(args)
     try:
         point = Point(args.model, args.N, args.mu, args.Na).resolved(params.large_asperities)
@@ -109,6 +96,8 @@ def pack_verb(args, argv) -> int:
 
 
 def info_verb(args, argv) -> int:
+    """Print the attributes, status counts and packing fraction statistics of a fricjam
+    dataset."""
     from ..stages.info import describe
 
     print(describe(read_dataset(args.file, "FILE"), args.file))
@@ -116,6 +105,8 @@ def info_verb(args, argv) -> int:
 
 
 def slide_verb(args, argv) -> int:
+    """Slide one disk over another at fixed normal overlap and report the largest
+    |f_t/f_n|."""
     from ..stages.pack import friction_arguments
 
     try:
@@ -125,8 +116,6 @@ def slide_verb(args, argv) -> int:
     if not (math.isfinite(args.overlap) and args.overlap > 0):
         raise CLIError(f"argument --overlap: must be a positive finite number, got "
                        f"{args.overlap:g}")
-    if args.n_points < 2:
-        raise CLIError(f"argument --n-points: must be >= 2, got {args.n_points}")
     if args.output is not None:
         check_output(args.output)
 

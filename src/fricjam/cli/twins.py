@@ -7,29 +7,24 @@ import sys
 import time
 
 from ._common import (CLIError, add_eigen_tolerance, add_protocol_arguments, add_rattler_rule,
-                      check_output, command_line, duration, integer, log, named,
-                      protocol_parameters)
+                      add_verb, at_least, check_output, command_line, duration, integer, log,
+                      named, protocol_parameters)
 from .packing import POINT_OPTIONS
 
 
 def add_parsers(verbs, verb) -> None:
-    twins = verbs.add_parser(
-        "twins", help="first CS and GA packings of one seed with one contact network",
-        description="For root seeds SEED, SEED+1, ... make one CS and one GA packing each "
-                    "(as fricjam pack --seed S --count 1: the same initial configuration), "
-                    "validate them and compare their contacts; stop at the first twin: both "
-                    "ok, mechanically stable, with the same contacting pairs among "
-                    "non-rattlers (fricjam.stages.twins). Writes the two packing files of "
-                    "that seed; exit status 1 when no seed holds a twin.")
+    twins = add_verb(verbs, "twins",
+                     "first CS and GA packings of one seed with one contact network", twins_verb)
     twins.add_argument("--N", type=integer, default=6, help="number of disks (default: 6)")
     twins.add_argument("--Na", type=integer, default=16,
                        help="asperities on a small GA disk, >= 3 (default: 16)")
     twins.add_argument("--mu", type=float, default=0.3,
                        help="GA mu_eff and CS mu, > 0 (default: 0.3)")
-    twins.add_argument("--seed", type=integer, default=0, help="first root seed (default: 0)")
-    twins.add_argument("--max-seeds", type=integer, default=100,
+    twins.add_argument("--seed", type=at_least(0), default=0,
+                       help="first root seed (default: 0)")
+    twins.add_argument("--max-seeds", type=at_least(1), default=100,
                        help="root seeds to try at most, >= 1 (default: 100)")
-    twins.add_argument("--max-rattlers", type=integer, default=None,
+    twins.add_argument("--max-rattlers", type=at_least(0), default=None,
                        help="a twin has at most this many rattlers in each model, >= 0 "
                             "(default: no limit)")
     add_rattler_rule(twins, "as fricjam validate")
@@ -40,19 +35,17 @@ def add_parsers(verbs, verb) -> None:
                        help="GA packing file of the twin's seed")
     if verb == "twins":  # the protocol options import the protocol (numba)
         add_protocol_arguments(twins)
-    twins.set_defaults(func=twins_verb)
 
 
 def twins_verb(args, argv) -> int:
+    """For root seeds SEED, SEED+1, ... make one CS and one GA packing each (as fricjam
+    pack --seed S --count 1: the same initial configuration), validate them and compare
+    their contacts; stop at the first twin: both ok, mechanically stable, with the same
+    contacting pairs among non-rattlers (fricjam.stages.twins). Writes the two packing
+    files of that seed; exit status 1 when no seed holds a twin."""
     from ..stages.pack import Point
     from ..stages.validate import StabilityParameters
 
-    if args.seed < 0:
-        raise CLIError(f"argument --seed: must be >= 0, got {args.seed}")
-    if args.max_seeds < 1:
-        raise CLIError(f"argument --max-seeds: must be >= 1, got {args.max_seeds}")
-    if args.max_rattlers is not None and args.max_rattlers < 0:
-        raise CLIError(f"argument --max-rattlers: must be >= 0, got {args.max_rattlers}")
     try:
         StabilityParameters(args.rattler_rule, args.eigen_tolerance).validate()
     except ValueError as err:

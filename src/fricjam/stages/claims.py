@@ -42,6 +42,8 @@ from typing import Callable, Sequence
 
 import numpy as np
 
+from ..models import get_model
+
 VERDICTS = ("agrees", "disagrees", "not resolved")
 KINDS = ("value", "above", "below", "exact")
 COLUMNS = ("claim", "paper", "statement", "target", "tolerance", "measured", "sem",
@@ -165,7 +167,8 @@ class Study:
             store[key] = ds
         if not self.contacts and not self.modes:
             raise ValueError("claims need at least one aggregate file")
-        sizes = [k[1] for k in list(self.contacts) + list(self.modes) if k[0] != "frictionless"]
+        sizes = [k[1] for k in list(self.contacts) + list(self.modes)
+                 if get_model(k[0]).friction is not None]
         self.main_n = int(main_n) if main_n is not None else (max(sizes) if sizes else 0)
 
     def group(self, model: str, modes: bool = False, na: int = MAIN_NA):

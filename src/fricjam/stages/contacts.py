@@ -38,6 +38,7 @@ import math
 
 import numpy as np
 
+from ..models import get_model
 from ._common import (check_inputs, flat_variables, packing_states, stage_attributes,
                       status_variable)
 
@@ -111,10 +112,11 @@ def measured_mobilization(model: str, bonds, outer_radius, friction) -> np.ndarr
     ``friction``: ``pair_friction`` of the packing file (GA). A disk is large when its
     outer radius exceeds the smallest one by more than 10% (the size ratio is 1.4).
     """
-    if model == "cs":
-        return np.asarray(bonds.xi, dtype=float).copy()
-    if model != "ga" or friction is None:
+    descriptor = get_model(model)
+    if descriptor.friction is None or (descriptor.asperities and friction is None):
         return np.full(len(bonds), math.nan)
+    if not descriptor.asperities:  # Coulomb friction: mu is the friction the pair has
+        return np.asarray(bonds.xi, dtype=float).copy()
     s = np.asarray(outer_radius, dtype=float)
     large = s > 1.1 * s.min()
     n_large = large[bonds.i].astype(int) + large[bonds.j].astype(int)
@@ -198,7 +200,7 @@ def contact_dataset(packing_ds, stability_ds, xi_split: float = 0.5, *,
             data_vars[name] = (("packing",), values, PER_PACKING[name])
     data_vars.update(flat_variables(columns, PER_CONTACT, "contact", dtypes))
     ds = xr.Dataset(data_vars, coords={"packing": packing_ds["packing"]})
-    line = io._history_line(command or f"fricjam.stages.contacts.contact_dataset("
+    line = io.history_line(command or f"fricjam.stages.contacts.contact_dataset("
                                        f"xi_split={xi_split!r})")
     ds.attrs.update(stage_attributes(
         packing_ds, stability_ds, line,

@@ -117,7 +117,7 @@ def mode_dataset(packing_ds, stability_ds, *, command: str | None = None, progre
         {"long_name": "unit eigenvector; coordinate = dofs * particle + (x, y[, u = s "
                       "theta]), zero on rattlers", "units": "1"})
     ds = xr.Dataset(data_vars, coords={"packing": packing_ds["packing"]})
-    line = io._history_line(command or "fricjam.stages.modes.mode_dataset()")
+    line = io.history_line(command or "fricjam.stages.modes.mode_dataset()")
     ds.attrs.update(stage_attributes(
         packing_ds, stability_ds, line,
         title=f"fricjam {model} packings: vibrational modes", stage=STAGE,

@@ -67,7 +67,7 @@ class _Relaxer:
 
     def __init__(self, model: str, state, params: ResponseParameters):
         from ..minimize import METHODS, rotational_masses
-        from ..models import MODEL_ID, ga
+        from ..models import MODEL_ID, ga, get_model
         from ..protocol import QuenchParameters, parameter_vector
 
         self.model_id = MODEL_ID[model]
@@ -82,7 +82,7 @@ class _Relaxer:
         self.offset = 0.0
         self.buf = ga.scratch_buffer(self.nasp)
         self.method = METHODS[QuenchParameters().resolved_minimizer(model)]
-        mu = float(state.mu) if model == "ga" else 0.0
+        mu = float(state.mu) if get_model(model).asperities else 0.0
         # vtol far below any state: only the force criterion stops a relaxation
         self.vec = parameter_vector(QuenchParameters(ftol=params.ftol, vtol=1e-300,
                                                      max_steps=params.max_steps), mu)
@@ -256,7 +256,7 @@ def response_dataset(packing_ds, stability_ds, params: ResponseParameters = Resp
             "reduced_units": "L"})
     data_vars.update(flat_variables(columns, PER_MODE, "mode", dtypes))
     ds = xr.Dataset(data_vars, coords={"packing": packing_ds["packing"]})
-    line = io._history_line(command or f"fricjam.stages.response.response_dataset({params!r})")
+    line = io.history_line(command or f"fricjam.stages.response.response_dataset({params!r})")
     ds.attrs.update(stage_attributes(
         packing_ds, stability_ds, line,
         title=f"fricjam {model} packings: response to compression and shear", stage=STAGE,

@@ -36,6 +36,8 @@ from typing import Mapping, Sequence
 
 import numpy as np
 
+from ..models import get_model
+
 ERRORS = ("phi_error", "network_changed", "unstable", "isostaticity_error")
 #: ``(model, N, Na, mu, seed)`` attributes that pair a file with its reference file.
 KEY_ATTRS = ("model", "N", "Na", "mu", "seed")
@@ -141,7 +143,7 @@ def compare_settings(packings: Mapping[str, Sequence], reference: str = "referen
             if both:
                 phi_error = abs(row["phi"] - ref["phi"])
                 changed = float(row["pairs"] != ref["pairs"])
-                if model == "cs":
+                if get_model(model).constraints_per_contact is None:  # no isostatic count
                     iso = abs(row["z_pp"] - ref["z_pp"])
                 else:
                     iso = abs(row["nu"] - 1.0)

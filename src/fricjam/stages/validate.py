@@ -108,7 +108,7 @@ def dynamical_matrix(model: str, state, rattler, offset: float = 0.0) -> np.ndar
     ``index`` numbering the non-rattlers ``0..N'-1`` in particle order
     (``analysis.modes.dynamical_matrix``).
     """
-    if model not in ("ga", "frictionless"):
+    if not get_model(model).hessian:
         raise ValueError(f"no dynamical matrix for model {model!r}")
     from ..analysis.modes import dynamical_matrix as matrix
 
@@ -266,7 +266,7 @@ def validate_packings(packing_ds, rattler_rule: str = "constraints",
     ds = xr.Dataset(data_vars, coords=coords)
     attrs = dict(packing_ds.attrs)
     previous = str(attrs.get("history", "") or "")
-    line = io._history_line(command or "fricjam.stages.validate.validate_packings("
+    line = io.history_line(command or "fricjam.stages.validate.validate_packings("
                             f"rattler_rule={rattler_rule!r}, eigen_tolerance={eigen_tolerance!r})")
     attrs.update({
         "title": f"fricjam {model} packings: rattlers and mechanical stability",
