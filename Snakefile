@@ -11,6 +11,8 @@ configfile: "config/config.yaml"
 report: "workflow/report/workflow.rst"
 
 
+# order: configuration and common first; a derived rule (`use rule`) after its base rule;
+# claims after fig1 (it reads the twins' contacts)
 include: "workflow/rules/configuration.smk"
 include: "workflow/rules/common.smk"
 include: "workflow/rules/packings.smk"

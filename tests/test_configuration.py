@@ -183,6 +183,11 @@ def test_side_study_defaults():
     study = validate_config(speed_accuracy_study(), SPEED_ACCURACY)
     assert (study["seed"], study["packings"]) == (0, 4)
     assert (study["reference"], study["default"]) == ("reference", "default")
+    # every setting (a value of an additionalProperties mapping) gets its defaults; its
+    # packings stay absent: their default is the top-level packings (speed_accuracy.smk)
+    assert study["settings"] == {
+        "reference": {"models": ["ga", "cs", "frictionless"], "protocol": {"vtol": 1e-16}},
+        "default": {"models": ["ga", "cs", "frictionless"], "protocol": {}}}
 
 
 def test_defaults_are_fresh_copies():

@@ -240,6 +240,63 @@ def test_protocol_overrides_become_pack_options(tmp_path):
     assert "--threads 1" in output
 
 
+def test_derived_rules_run_the_commands_of_their_base_rules(tmp_path):
+    """fig1_validate, fig1_contacts and speed_accuracy_pack are `use rule` copies of
+    validate, contacts and pack: the same command lines on their own paths."""
+    result = run_snakemake(tmp_path, SMOKE, "-n", "-p", "figs/fig1.pdf",
+                           "figs/speed_accuracy.pdf")
+    output = result.stdout + result.stderr
+    assert result.returncode == 0, output
+    for command in (
+        "fricjam validate results/fig1/packings_ga.nc --rattler-rule constraints"
+        " --eigen-tolerance 1e-12 -o results/fig1/stability_ga.nc"
+        " > logs/fig1/validate_ga.log 2>&1",
+        "fricjam contacts results/fig1/packings_cs.nc results/fig1/stability_cs.nc"
+        " --xi-split 0.5 -o results/fig1/contacts_cs.nc > logs/fig1/contacts_cs.log 2>&1",
+        # a setting's own packings and protocol; the ga-only setting has no cs job
+        "fricjam pack --model ga --N 48 --Na 16 --mu 0.001 --seed 0 --count 2 --threads 1"
+        " --minimizer damped -o results/speed_accuracy/damped/ga/N48_Na16_mu0.001/seed0.nc"
+        " > logs/speed_accuracy/pack/damped/ga/N48_Na16_mu0.001/seed0.log 2>&1",
+        "fricjam pack --model cs --N 48 --Na 0 --mu 0.1 --seed 0 --count 4 --threads 1"
+        " --vtol 1e-16 -o results/speed_accuracy/reference/cs/N48_Na0_mu0.1/seed0.nc"
+        " > logs/speed_accuracy/pack/reference/cs/N48_Na0_mu0.1/seed0.log 2>&1",
+    ):
+        assert command in output, command
+    assert "results/speed_accuracy/damped/cs/" not in output
+
+
+def test_sliding_curves_use_the_protocol_large_asperities(tmp_path):
+    """Absent from the protocol, fricjam's default; the packings get no option for it."""
+    result = run_snakemake(tmp_path, SMOKE, "-n", "-p", "results/fig1/slide_ga.csv",
+                           "results/packings/ga/N6_Na16_mu0.01/seed0.nc")
+    output = result.stdout + result.stderr
+    assert result.returncode == 0, output
+    assert "--large-asperities similar -o results/fig1/slide_ga.csv" in output
+    assert output.count("--large-asperities") == 1
+    config = smoke_config()
+    config["protocol"] = {"large_asperities": "same_count"}
+    result = run_snakemake(tmp_path, write_config(tmp_path / "c.yaml", config), "-n", "-p",
+                           "results/fig1/slide_ga.csv")
+    assert "--large-asperities same_count" in result.stdout + result.stderr
+
+
+def test_side_studies_read_the_working_directory_copy_first(tmp_path):
+    """config/<study>.yaml of the working directory, else the workflow's (config/README.md)."""
+    targets = ("figs/stability.pdf", "figs/speed_accuracy.pdf")
+    shipped = dry_run(tmp_path, SMOKE, *targets)
+    assert shipped["speed_accuracy_pack"] == 45 and shipped["stability_friction"] == 3
+    (tmp_path / "config").mkdir()
+    write_config(tmp_path / "config" / "stability.yaml",
+                 {"points": [{"model": "cs", "N": [6], "mu": [0.1]}],
+                  "friction": {"Na": [16], "mu": [0.1]}})
+    write_config(tmp_path / "config" / "speed_accuracy.yaml",
+                 {"points": [{"model": "cs", "N": 6, "mu": [0.1]}],
+                  "settings": {"reference": {}, "default": {}, "damped": {"models": ["ga"]}}})
+    local = dry_run(tmp_path, SMOKE, *targets)
+    assert local["speed_accuracy_pack"] == 2 and local["stability_friction"] == 1, local
+    assert local["pack"] == 1 and local["validate"] == 1, local
+
+
 # ------------------------------------------------------------------- DAG shape
 
 

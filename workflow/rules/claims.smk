@@ -1,10 +1,30 @@
-# The paper's headline claims measured on the study's aggregate files (fricjam.claims):
+# The paper's headline claims measured on the study's aggregate files (fricjam.stages.claims):
 # results/claims.csv and its coloured table figs/claims.html for the report.
+
+
+# what `fricjam claims` reads: every aggregate file, the vibrations aggregates of GA at
+# figures.main_N and the Fig. 1 twins' contacts files (fig1.smk)
+CLAIMS_INPUTS = (
+    [aggregate_file(*g) for g in GROUPS]
+    + [
+        modes_aggregate_file(*g)
+        for g in GROUPS
+        if g[0] == "ga" and g[1] == config["figures"]["main_N"]
+    ]
+    + [fig1_file("contacts", model) for model in FIG1_MODELS]
+)
+# the study as the claims table names it: config file names, points and statistics
+_CONFIG_NAMES = ", ".join(os.path.basename(f) for f in workflow.configfiles) or "config"
+_PACKING_COUNTS = " or ".join(str(c) for c in sorted(set(PACKINGS.values())))
+STUDY_LABEL = (
+    f"{_CONFIG_NAMES}: {len(POINTS)} points, {config['seeds']} seed(s) x "
+    f"{_PACKING_COUNTS} packings per point"
+)
 
 
 rule claims:
     input:
-        claims_inputs,
+        CLAIMS_INPUTS,
     output:
         csv="results/claims.csv",
         html=report(
@@ -17,7 +37,7 @@ rule claims:
         "logs/claims.log",
     params:
         main_N=config["figures"]["main_N"],
-        study=study_label(),
+        study=STUDY_LABEL,
     threads: 1
     conda:
         CONDA_ENV

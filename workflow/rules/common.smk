@@ -1,5 +1,8 @@
-# Expansion of config["studies"] into job keys, the input lists of the aggregate and
-# figure rules, and the wildcard constraints that keep every path unambiguous.
+# Shared definitions: the expansion of config["studies"] into job keys, path helpers, the
+# protocol as `fricjam pack` options, the wildcard constraints that keep every path
+# unambiguous, the jobs' software environment, and every function of the rule files
+# (snakemake --lint asks for rules and functions in separate files), grouped by the rule
+# file that uses them. A stage's or study's own values live in its rule file.
 import itertools
 import os
 import shlex
@@ -8,9 +11,9 @@ import sys
 
 from snakemake.exceptions import WorkflowError
 
+from fricjam.protocol import QuenchParameters
+
 MODELS = ("ga", "cs", "frictionless")
-FIGURES = ("fig1", "fig2", "fig3", "fig4", "fig3_measured")
-MODE_FIGURES = ("fig5", "fig5_cs")
 
 
 wildcard_constraints:
@@ -21,7 +24,6 @@ wildcard_constraints:
     # %g style: 0, 0.001, 0.5, 10, 1e-05, 1.5e+06 (no trailing zeros, 2-digit exponent)
     mu=r"(0|[1-9][0-9]*)(\.[0-9]*[1-9])?(e[-+][0-9][0-9]+)?",
     seed="0|[1-9][0-9]*",
-    fig="|".join(FIGURES + MODE_FIGURES),
 
 
 # The rules call `fricjam` from PATH (an activated venv, or the conda env of --sdm conda).
@@ -44,6 +46,9 @@ CONDA_ENV = (
 )
 
 
+# ------------------------------------------------------------------ studies and paths
+
+
 def format_mu(value):
     """mu as written in paths (%g style); refuse values %g would round."""
     text = "%g" % value
@@ -58,23 +63,28 @@ def format_mu(value):
 def expand_studies(studies):
     """Cross product of every study entry: sorted unique (model, N, Na, mu) tuples.
 
-    Na is 0 for cs and frictionless, mu is "0" for frictionless (INTERFACES.md).
+    Na is 0 for cs and frictionless, mu is "0" for frictionless (INTERFACES.md): the
+    schema forbids those keys there, so the zeros are the path convention, not defaults.
     """
     points = set()
     for entry in studies:
         model = entry["model"]
-        Na = entry.get("Na", [0]) if model == "ga" else [0]
+        Na = entry["Na"] if model == "ga" else [0]
         mu = [format_mu(m) for m in entry["mu"]] if model != "frictionless" else ["0"]
         for N, na, m in itertools.product(entry["N"], Na, mu):
             points.add((model, int(N), int(na), m))
     return sorted(points, key=lambda p: (MODELS.index(p[0]), p[1], p[2], float(p[3])))
 
 
-POINTS = expand_studies(config["studies"])
+def point_key(model, N, Na, mu):
+    return f"{model}/N{N}_Na{Na}_mu{mu}"
 
 
 def packings_per_point(studies, default):
-    """Packings per pack job of every point: the entry's packings_per_seed, else default."""
+    """Packings per pack job of every point: the entry's packings_per_seed, else default.
+
+    (The fallback is another key's value, which a schema `default` cannot state.)
+    """
     counts = {}
     for entry in studies:
         count = entry.get("packings_per_seed", default)
@@ -87,17 +97,12 @@ def packings_per_point(studies, default):
     return counts
 
 
+POINTS = expand_studies(config["studies"])
 SEEDS = list(range(config["seeds"]))
 # (model, N, Na) groups, one aggregate file each, with their mu values
 GROUPS = {}
 for _model, _N, _Na, _mu in POINTS:
     GROUPS.setdefault((_model, _N, _Na), []).append(_mu)
-
-
-def point_key(model, N, Na, mu):
-    return f"{model}/N{N}_Na{Na}_mu{mu}"
-
-
 PACKINGS = packings_per_point(config["studies"], config["packings_per_seed"])
 
 
@@ -107,6 +112,57 @@ def stage_file(stage, model, N, Na, mu, seed):
 
 def aggregate_file(model, N, Na):
     return f"results/aggregate/{model}/N{N}_Na{Na}.nc"
+
+
+def modes_aggregate_file(model, N, Na):
+    return f"results/aggregate/{model}/N{N}_Na{Na}_modes.nc"
+
+
+def fig1_file(kind, model):
+    """A file of Fig. 1's twins (fig1.smk; claims.smk reads their contacts)."""
+    suffix = "csv" if kind == "slide" else "nc"
+    return f"results/fig1/{kind}_{model}.{suffix}"
+
+
+# targets of the Snakefile's default rule: the paper's figures and the claims table
+FIGURE_FILES = [
+    f"figs/{name}.pdf"
+    for name in ("fig1", "fig2", "fig3", "fig4", "fig3_measured", "fig5", "fig5_cs")
+]
+CLAIMS_FILES = ["results/claims.csv", "figs/claims.html"]
+
+
+# ------------------------------------------------------------------ protocol
+
+
+def protocol_options(protocol):
+    """A protocol section (QuenchParameters overrides) as `fricjam pack` options in a fixed
+    order, each with a leading space."""
+    return "".join(
+        f" --{field.replace('_', '-')} {shlex.quote(str(value))}"
+        for field, value in sorted(protocol.items())
+    )
+
+
+def protocol_value(field):
+    """The QuenchParameters field the packings use: config["protocol"]'s override, else
+    fricjam's own default. Not a schema default: an absent protocol key must stay absent,
+    so that `fricjam pack` gets no option for it (protocol_options) and its command line
+    and config hash stay those of fricjam's defaults."""
+    return config["protocol"].get(field, getattr(QuenchParameters(), field))
+
+
+# ------------------------------------------------------------------ packings.smk
+
+
+def pack_count(wildcards):
+    """packings_per_seed of the point a pack job makes; a point outside the studies (the
+    stability study's) gets the top-level value."""
+    point = (wildcards.model, int(wildcards.N), int(wildcards.Na), wildcards.mu)
+    return PACKINGS.get(point, config["packings_per_seed"])
+
+
+# ------------------------------------------------------------------ aggregate.smk
 
 
 def contacts_of_group(wildcards):
@@ -122,6 +178,38 @@ def contacts_of_group(wildcards):
         for mu in GROUPS[group]
         for seed in SEEDS
     ]
+
+
+# ------------------------------------------------------------------ modes.smk
+
+
+def response_points(group):
+    """mu values of a group that get the response stage: GA at figures.main_N with Na and
+    mu in config["response"]."""
+    model, N, Na = group
+    wanted = {format_mu(m) for m in config["response"]["mu"]}
+    if model != "ga" or N != config["figures"]["main_N"] or Na not in config["response"]["Na"]:
+        return []
+    return [mu for mu in GROUPS[group] if mu in wanted]
+
+
+def modes_of_group(wildcards):
+    """Every modes file of one (model, N, Na) and its response files (response_points)."""
+    group = (wildcards.model, int(wildcards.N), int(wildcards.Na))
+    if group not in GROUPS:
+        raise WorkflowError(
+            f"{modes_aggregate_file(*group)}: no study in the config has this (model, N, Na)"
+        )
+    modes = [stage_file("modes", *group, mu, seed) for mu in GROUPS[group] for seed in SEEDS]
+    response = [
+        stage_file("response", *group, mu, seed)
+        for mu in response_points(group)
+        for seed in SEEDS
+    ]
+    return modes + response
+
+
+# ------------------------------------------------------------------ figures.smk
 
 
 def figure_groups(name):
@@ -153,36 +241,6 @@ def figure_inputs(name):
     return inputs
 
 
-def modes_aggregate_file(model, N, Na):
-    return f"results/aggregate/{model}/N{N}_Na{Na}_modes.nc"
-
-
-def response_points(group):
-    """mu values of a group that get the response stage: GA at figures.main_N with Na and
-    mu in config["response"]."""
-    model, N, Na = group
-    wanted = {format_mu(m) for m in config["response"]["mu"]}
-    if model != "ga" or N != config["figures"]["main_N"] or Na not in config["response"]["Na"]:
-        return []
-    return [mu for mu in GROUPS[group] if mu in wanted]
-
-
-def modes_of_group(wildcards):
-    """Every modes file of one (model, N, Na) and its response files (response_points)."""
-    group = (wildcards.model, int(wildcards.N), int(wildcards.Na))
-    if group not in GROUPS:
-        raise WorkflowError(
-            f"{modes_aggregate_file(*group)}: no study in the config has this (model, N, Na)"
-        )
-    modes = [stage_file("modes", *group, mu, seed) for mu in GROUPS[group] for seed in SEEDS]
-    response = [
-        stage_file("response", *group, mu, seed)
-        for mu in response_points(group)
-        for seed in SEEDS
-    ]
-    return modes + response
-
-
 def mode_figure_groups(name):
     """(model, N, Na) groups of the vibrations figures: GA (every Na) and frictionless at
     figures.main_N for fig5; GA, CS and frictionless there for fig5_cs."""
@@ -204,62 +262,3 @@ def mode_figure_inputs(name):
         return [modes_aggregate_file(*g) for g in mode_figure_groups(name)]
 
     return inputs
-
-
-def response_options():
-    """config["response"] numeric options as `fricjam response` options."""
-    return "".join(
-        f" --{key.replace('_', '-')} {config['response'][key]}"
-        for key in ("dphi0", "total", "steps", "ftol")
-    )
-
-
-FIGURE_FILES = [f"figs/{name}.pdf" for name in FIGURES + MODE_FIGURES]
-CLAIMS_FILES = ["results/claims.csv", "figs/claims.html"]
-
-
-def claims_inputs(wildcards):
-    """What `fricjam claims` reads: every aggregate file, the vibrations aggregates of GA at
-    figures.main_N and the Fig. 1 twins' contacts files."""
-    main_N = config["figures"]["main_N"]
-    modes = [modes_aggregate_file(*g) for g in GROUPS if g[0] == "ga" and g[1] == main_N]
-    fig1 = [fig1_file("contacts", model) for model in FIG1_MODELS]
-    return [aggregate_file(*g) for g in GROUPS] + modes + fig1
-
-
-def study_label():
-    """The study as the claims table names it: config file names, points and statistics."""
-    files = ", ".join(os.path.basename(f) for f in workflow.configfiles) or "config"
-    counts = sorted(set(PACKINGS.values()))
-    packings = " or ".join(str(c) for c in counts)
-    return (f"{files}: {len(POINTS)} points, {config['seeds']} seed(s) x "
-            f"{packings} packings per point")
-
-
-def pack_count(wildcards):
-    """packings_per_seed of the point a pack job makes (any point: also side studies)."""
-    point = (wildcards.model, int(wildcards.N), int(wildcards.Na), wildcards.mu)
-    return PACKINGS.get(point, config["packings_per_seed"])
-
-
-def protocol_options():
-    """config["protocol"] as `fricjam pack` options in a fixed order, each with a leading space."""
-    return "".join(
-        f" --{field.replace('_', '-')} {shlex.quote(str(value))}"
-        for field, value in sorted(config["protocol"].items())
-    )
-
-
-# Fig. 1 (workflow/rules/fig1.smk): the twin packings, their analysis and the sliding curves
-FIG1 = config["fig1"]
-FIG1_MODELS = ("cs", "ga")
-FIG1_NA = {"cs": 0, "ga": FIG1["Na"]}
-FIG1_MU = format_mu(FIG1["mu"])
-FIG1_MAX_RATTLERS = (
-    "" if FIG1["max_rattlers"] is None else f" --max-rattlers {FIG1['max_rattlers']}"
-)
-
-
-def fig1_file(kind, model):
-    suffix = "csv" if kind == "slide" else "nc"
-    return f"results/fig1/{kind}_{model}.{suffix}"

@@ -1,9 +1,12 @@
 # Checks of the config files against workflow/schemas (fricjam.configuration): the
 # workflow config here, before any other rule file reads it; the side-study configs in
-# their rule files. The check completes a config with the schema's defaults and reads
-# numbers YAML 1.1 left as text (1e-3) at the places the schema types as numbers.
+# their rule files, through side_study_config. The check completes a config with the
+# schema's defaults and reads numbers YAML 1.1 left as text (1e-3) at the places the
+# schema types as numbers.
 import os
 import sys
+
+import yaml
 
 from fricjam.configuration import ConfigError, validate_config
 
@@ -19,6 +22,22 @@ def checked_config(data, schema, source="config"):
         return validate_config(data, path, source)
     except ConfigError as error:
         sys.exit(str(error))
+
+
+def side_study_config(name):
+    """(path, config) of the side study `name`: config/<name>.yaml of the working
+    directory, else the workflow's copy, completed and checked by
+    workflow/schemas/<name>.schema.yaml.
+
+    The working directory comes first so that a user who edits the file in their checkout
+    or run directory gets that edit; the workflow's copy serves runs elsewhere
+    (--directory).
+    """
+    path = os.path.join("config", f"{name}.yaml")
+    if not os.path.exists(path):
+        path = os.path.join(workflow.basedir, "config", f"{name}.yaml")
+    with open(path) as handle:
+        return path, checked_config(yaml.safe_load(handle), f"{name}.schema.yaml", path)
 
 
 checked_config(config, "config.schema.yaml")

@@ -4,12 +4,20 @@
 # One `fricjam twins` job tries root seeds fig1.seed, fig1.seed + 1, ... (at most
 # fig1.max_seeds): for each it makes the CS and the GA packing `fricjam pack --seed S
 # --count 1` would make (the same random initial configuration for both models), validates
-# them and compares their contacts, and it stops at the first twin (fricjam.twins). A rule
+# them and compares their contacts, and it stops at the first twin (fricjam.stages.twins). A rule
 # per seed could not stop early, and would pay the start-up of three jobs per model for
 # every seed tried. The usual validate and contacts verbs then analyse the two packing
 # files, and `fricjam figure fig1` checks the twin again on their output before drawing.
 # The files live under results/fig1/, apart from the per-point files of the studies,
 # because they hold one chosen seed rather than seeds 0 .. seeds-1.
+
+FIG1 = config["fig1"]
+FIG1_MODELS = ("cs", "ga")
+FIG1_NA = {"cs": 0, "ga": FIG1["Na"]}
+FIG1_MU = format_mu(FIG1["mu"])
+FIG1_MAX_RATTLERS = (
+    "" if FIG1["max_rattlers"] is None else f" --max-rattlers {FIG1['max_rattlers']}"
+)
 
 
 rule fig1_twins:
@@ -27,7 +35,7 @@ rule fig1_twins:
         max_rattlers=FIG1_MAX_RATTLERS,
         rattler_rule=config["analysis"]["rattler_rule"],
         eigen_tolerance=config["analysis"]["eigen_tolerance"],
-        protocol=protocol_options(),
+        protocol=protocol_options(config["protocol"]),
     threads: 1
     conda:
         CONDA_ENV
@@ -38,44 +46,28 @@ rule fig1_twins:
         "{params.protocol} --cs-output {output.cs} --ga-output {output.ga} > {log} 2>&1"
 
 
-rule fig1_validate:
+# the study's validate and contacts rules (analysis.smk), on the twin files
+use rule validate as fig1_validate with:
     input:
-        "results/fig1/packings_{model}.nc",
+        fig1_file("packings", "{model}"),
     output:
-        "results/fig1/stability_{model}.nc",
+        fig1_file("stability", "{model}"),
     log:
         "logs/fig1/validate_{model}.log",
     wildcard_constraints:
         model="cs|ga",
-    params:
-        rattler_rule=config["analysis"]["rattler_rule"],
-        eigen_tolerance=config["analysis"]["eigen_tolerance"],
-    threads: 1
-    conda:
-        CONDA_ENV
-    shell:
-        "fricjam validate {input} --rattler-rule {params.rattler_rule}"
-        " --eigen-tolerance {params.eigen_tolerance} -o {output} > {log} 2>&1"
 
 
-rule fig1_contacts:
+use rule contacts as fig1_contacts with:
     input:
-        packings="results/fig1/packings_{model}.nc",
-        stability="results/fig1/stability_{model}.nc",
+        packings=fig1_file("packings", "{model}"),
+        stability=fig1_file("stability", "{model}"),
     output:
-        "results/fig1/contacts_{model}.nc",
+        fig1_file("contacts", "{model}"),
     log:
         "logs/fig1/contacts_{model}.log",
     wildcard_constraints:
         model="cs|ga",
-    params:
-        xi_split=config["analysis"]["xi_split"],
-    threads: 1
-    conda:
-        CONDA_ENV
-    shell:
-        "fricjam contacts {input.packings} {input.stability}"
-        " --xi-split {params.xi_split} -o {output} > {log} 2>&1"
 
 
 rule fig1_slide:
@@ -91,7 +83,7 @@ rule fig1_slide:
         pair=FIG1["pair"],
         overlap=FIG1["overlap"],
         n_points=FIG1["n_points"],
-        large_asperities=config["protocol"].get("large_asperities", "similar"),
+        large_asperities=protocol_value("large_asperities"),
     threads: 1
     conda:
         CONDA_ENV

@@ -28,7 +28,10 @@ rule response:
     wildcard_constraints:
         model="ga|frictionless",
     params:
-        options=response_options(),
+        options="".join(
+            f" --{key.replace('_', '-')} {config['response'][key]}"
+            for key in ("dphi0", "total", "steps", "ftol")
+        ),
     threads: 1
     conda:
         CONDA_ENV

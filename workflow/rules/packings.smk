@@ -10,7 +10,7 @@ rule pack:
         "logs/pack/{model}/N{N}_Na{Na}_mu{mu}/seed{seed}.log",
     params:
         packings=pack_count,
-        protocol=protocol_options(),
+        protocol=protocol_options(config["protocol"]),
     threads: 1
     conda:
         CONDA_ENV

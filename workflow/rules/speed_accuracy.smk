@@ -1,23 +1,13 @@
 # Speed against accuracy of protocol settings: figs/speed_accuracy.pdf.
-# Its own study file, config/speed_accuracy.yaml (in the working directory, else the
-# workflow's copy), checked against workflow/schemas/speed_accuracy.schema.yaml:
+# Its own study file, config/speed_accuracy.yaml (the working directory's, else the
+# workflow's copy: side_study_config), checked against
+# workflow/schemas/speed_accuracy.schema.yaml:
 #   results/speed_accuracy/{setting}/{model}/N{N}_Na{Na}_mu{mu}/seed{seed}.nc   fricjam pack
 #   results/speed_accuracy/comparison.nc (+ summary.txt)          fricjam speed-accuracy compare
 #   figs/speed_accuracy.pdf                                       fricjam speed-accuracy figure
 import re
 
-import yaml
-
-SA_CONFIG_FILE = next(
-    path
-    for path in (
-        "config/speed_accuracy.yaml",
-        os.path.join(workflow.basedir, "config", "speed_accuracy.yaml"),
-    )
-    if os.path.exists(path)
-)
-with open(SA_CONFIG_FILE) as _handle:
-    SA = checked_config(yaml.safe_load(_handle), "speed_accuracy.schema.yaml", SA_CONFIG_FILE)
+SA_CONFIG_FILE, SA = side_study_config("speed_accuracy")
 for _name in (SA["reference"], SA["default"]):
     if _name not in SA["settings"]:
         raise WorkflowError(
@@ -25,26 +15,32 @@ for _name in (SA["reference"], SA["default"]):
             f"settings ({', '.join(SA['settings'])})"
         )
 
-# (setting, model, N, Na, mu) of every pack job; the reference covers every point
+
+# (setting, model, N, Na, mu) of every pack job; the reference covers every point. Na and
+# mu are 0 for the models without them (as in expand_studies).
 SA_JOBS = [
-    (setting, point["model"], point["N"], point.get("Na", 0), format_mu(mu))
+    (
+        setting,
+        point["model"],
+        point["N"],
+        point["Na"] if point["model"] == "ga" else 0,
+        format_mu(mu),
+    )
     for setting, options in SA["settings"].items()
     for point in SA["points"]
-    for mu in (point.get("mu") or [0])
-    if point["model"] in options.get("models", MODELS)
+    for mu in (point["mu"] if point["model"] != "frictionless" else [0])
+    if point["model"] in options["models"]
 ]
-SA_REFERENCE_COUNT = SA["settings"][SA["reference"]].get("packings", SA["packings"])
-SA_PACKINGS = {
-    name: min(options.get("packings", SA["packings"]), SA_REFERENCE_COUNT)
-    for name, options in SA["settings"].items()
+# a setting's own packings, else the study's: a fallback to another key's value, which a
+# schema `default` cannot state; at most the reference's
+SA_REQUESTED = {
+    name: options.get("packings", SA["packings"]) for name, options in SA["settings"].items()
 }
-# `fricjam pack` options of each setting, in a fixed order (as protocol_options())
+SA_PACKINGS = {
+    name: min(count, SA_REQUESTED[SA["reference"]]) for name, count in SA_REQUESTED.items()
+}
 SA_OPTIONS = {
-    name: "".join(
-        f" --{field.replace('_', '-')} {shlex.quote(str(value))}"
-        for field, value in sorted(options.get("protocol", {}).items())
-    )
-    for name, options in SA["settings"].items()
+    name: protocol_options(options["protocol"]) for name, options in SA["settings"].items()
 }
 SA_FILES = [
     f"results/speed_accuracy/{s}/{m}/N{n}_Na{na}_mu{mu}/seed{SA['seed']}.nc"
@@ -55,7 +51,8 @@ SA_PAIRS = " ".join(
 )
 
 
-rule speed_accuracy_pack:
+# the study's pack rule (packings.smk), with each setting's count and protocol
+use rule pack as speed_accuracy_pack with:
     output:
         "results/speed_accuracy/{setting}/{model}/N{N}_Na{Na}_mu{mu}/seed{seed}.nc",
     log:
@@ -65,14 +62,6 @@ rule speed_accuracy_pack:
     params:
         packings=lambda wildcards: SA_PACKINGS[wildcards.setting],
         protocol=lambda wildcards: SA_OPTIONS[wildcards.setting],
-    threads: 1
-    conda:
-        CONDA_ENV
-    shell:
-        "fricjam pack --model {wildcards.model} --N {wildcards.N}"
-        " --Na {wildcards.Na} --mu {wildcards.mu} --seed {wildcards.seed}"
-        " --count {params.packings} --threads {threads}{params.protocol}"
-        " -o {output} > {log} 2>&1"
 
 
 rule speed_accuracy_compare:

@@ -1,21 +1,17 @@
 # Stability study, figs/stability.pdf: status fractions, minimizer iterations and condition
 # numbers against friction (GA and CS), and the measured effective friction of GA pairs.
 #
-# The study has its own config, config/stability.yaml (read from the workflow's source
-# tree, checked by workflow/schemas/stability.schema.yaml), which lists only points, seeds
-# and the sliding test. Its packings and stability files are the standard per-point files
-# of the pack and validate rules, so they are made with the workflow config's protocol,
-# packings_per_seed and analysis options, exactly like the default study's, and a point
-# the two studies share is computed once. (Separate results/stability_study/... packings
-# would compute shared points twice, and two copies of one point made with different
-# settings would be easy to mistake for each other.) Only the study's own products live
-# under results/stability_study/.
-import yaml
-
-with open(os.path.join(workflow.basedir, "config", "stability.yaml")) as _handle:
-    STABILITY_STUDY = checked_config(
-        yaml.safe_load(_handle), "stability.schema.yaml", "config/stability.yaml"
-    )
+# The study has its own config, config/stability.yaml, which lists only points, seeds and
+# the sliding test (the working directory's file, else the workflow's copy:
+# side_study_config; checked by workflow/schemas/stability.schema.yaml). Its packings and
+# stability files are the standard per-point files of the pack and validate rules, so
+# they are made with the workflow config's protocol, packings_per_seed and analysis
+# options, exactly like the default study's, and a point the two studies share is
+# computed once. (Separate results/stability_study/... packings would compute shared
+# points twice, and two copies of one point made with different settings would be easy to
+# mistake for each other.) Only the study's own products live under
+# results/stability_study/.
+_, STABILITY_STUDY = side_study_config("stability")
 
 STABILITY_POINTS = expand_studies(STABILITY_STUDY["points"])
 STABILITY_SEEDS = list(range(STABILITY_STUDY["seeds"]))
@@ -39,12 +35,12 @@ rule stability_friction:
     params:
         mu=" ".join(format_mu(m) for m in STABILITY_FRICTION["mu"]),
         overlap=STABILITY_FRICTION["overlap"],
-        large_asperities=config["protocol"].get("large_asperities", "similar"),
+        large_asperities=protocol_value("large_asperities"),
     threads: 1
     conda:
         CONDA_ENV
     shell:
-        "python -m fricjam.plots.stability friction --Na {wildcards.Na} --mu {params.mu}"
+        "fricjam stability-study friction --Na {wildcards.Na} --mu {params.mu}"
         " --overlap {params.overlap} --large-asperities {params.large_asperities}"
         " -o {output} > {log} 2>&1"
 
@@ -70,6 +66,6 @@ rule figure_stability:
     conda:
         CONDA_ENV
     shell:
-        "python -m fricjam.plots.stability figure --packings {input.packings}"
+        "fricjam stability-study figure --packings {input.packings}"
         " --stability {input.stability} --friction {input.friction}"
         " --table {output.table} -o {output.figure} > {log} 2>&1"

@@ -64,14 +64,18 @@ properties:
       additionalProperties: false
       properties:
         models:
-          description: models the setting applies to (default all)
+          description: models the setting applies to
           type: array
           minItems: 1
           items: {type: string, enum: [ga, cs, frictionless]}
+          default: [ga, cs, frictionless]
         packings:
-          description: packings per point for this setting (default the top-level packings)
+          description: >
+            packings per point for this setting, at most the reference's (absent: the
+            top-level packings, a default from another key: speed_accuracy.smk)
           type: integer
           minimum: 1
         protocol:
           description: QuenchParameters overrides, as the protocol section of the main config
           $ref: "config.schema.yaml#/properties/protocol"
+          default: {}
