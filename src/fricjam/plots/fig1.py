@@ -28,6 +28,7 @@ import math
 
 import numpy as np
 
+from ..models import get_model
 from . import style
 
 MODELS = ("cs", "ga")
@@ -162,7 +163,7 @@ def interaction_points(state, i: int, j: int) -> np.ndarray:
 def _draw_disk(ax, model, state, i, cx, cy, color, edge, zorder):
     from matplotlib.patches import Circle
 
-    if model == "cs":
+    if not get_model(model).asperities:
         ax.add_patch(Circle((cx, cy), state.outer_radius[i], facecolor=color, edgecolor=edge,
                             linewidth=0.6, zorder=zorder))
         return
@@ -200,11 +201,12 @@ def draw_packing(ax, model, selection) -> None:
     for b in range(len(bonds)):
         i, j = int(bonds.i[b]), int(bonds.j[b])
         d = _minimum_image(np.array([state.x[j] - state.x[i], state.y[j] - state.y[i]]), box)
-        kind = min(int(bonds.n_asperity_contacts[b]), 3) if model == "ga" else 1
+        asperities = get_model(model).asperities
+        kind = min(int(bonds.n_asperity_contacts[b]), 3) if asperities else 1
         for sx, sy in _shifts(box):
             start = np.array([state.x[i] + sx, state.y[i] + sy])
             by_kind.setdefault(kind, []).append([start, start + d])
-            if model == "ga":
+            if asperities:
                 points.append(start + interaction_points(state, i, j))
     for kind, segments in sorted(by_kind.items()):
         ax.add_collection(LineCollection(segments, colors="0.1", linewidths=1.3,
@@ -222,11 +224,11 @@ def draw_packing(ax, model, selection) -> None:
     for spine in ax.spines.values():
         spine.set_linewidth(1.0)
     numbers = selection.numbers[model]
-    symbol = r"\mu_{\rm eff}" if model == "ga" else r"\mu"
+    symbol = style.friction_symbol(model)
     mu = float(selection.attrs[model]["mu"])
     title = (f"{style.MODEL_LABELS[model]}, ${symbol}={mu:g}$, $\\phi_J={numbers['phi']:.3f}$"
              f"\n$N_{{pp}}={numbers['n_pp']}$")
-    if model == "ga":
+    if get_model(model).asperities:
         title += (f", $N_{{caa}}={numbers['n_caa']}$ ({numbers['n_single']} single, "
                   f"{numbers['n_double']} double)")
     else:

@@ -36,7 +36,7 @@ def _panel(ax, ds, title, variable="A_xi", count="n_xi_contacts"):
         if not np.all(np.isfinite(a)):
             continue
         n = int(ds[count].sel(mu=mu)) if count in ds else None
-        symbol = r"\mu_{\rm eff}" if model == "ga" else r"\mu"
+        symbol = style.friction_symbol(model)
         label = rf"${symbol}={mu:g}$" + (f" ({n})" if n is not None else "")
         ax.plot(xi, np.concatenate([[0.0], a]), color=color,
                 linestyle=style.MODEL_LINESTYLES.get(model, "-"), label=label)

@@ -52,6 +52,8 @@ CLASS_LABELS = {"p_single": "single", "p_double": "double",
                 "p_low": r"low, $\xi<\xi_c$", "p_high": r"high, $\xi\geq\xi_c$"}
 
 MU_LABEL = r"$\mu$, $\mu_{\rm eff}$"
+#: TeX symbol of each friction parameter (``models.Model.friction``).
+FRICTION_SYMBOLS = {"mu": r"\mu", "mu_eff": r"\mu_{\rm eff}"}
 SYMBOLS = {
     "phi": r"$\langle\phi_J\rangle$",
     "z_pp": r"$\langle z_{pp}\rangle$",
@@ -64,6 +66,13 @@ SYMBOLS = {
 
 
 @contextlib.contextmanager
+def friction_symbol(model: str) -> str:
+    """The TeX symbol of a model's friction parameter: ``\\mu_{\\rm eff}`` for GA."""
+    from ..models import get_model
+
+    return FRICTION_SYMBOLS[get_model(model).friction]
+
+
 def style_context():
     """``matplotlib.rc_context`` with ``RC`` (the one style of every fricjam figure)."""
     import matplotlib
