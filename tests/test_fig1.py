@@ -9,8 +9,10 @@ import xarray as xr
 
 from fricjam import io
 from fricjam.stages import twins
+from fricjam.analysis.contacts import asperity_contact_points
 from fricjam.analysis.rattlers import rattlers_by_rule
 from fricjam.cli import main
+from fricjam.geometry import minimum_image_array
 from fricjam.plots import fig1
 from reference import _simple_min_image, ga_energy_loops
 
@@ -143,16 +145,16 @@ def test_find_twin_errors():
         twins.find_twin(other, one)
 
 
-def test_interaction_points_lie_on_both_outlines(found):
+def test_asperity_contact_points_lie_on_both_outlines(found):
     twin, packings, contacts = found
     state = io.packing_state(packings["ga"], twin.packing)
     sel = contacts["ga"]["contact_packing"].values == twin.packing
     n_contacts = contacts["ga"]["n_asperity_contacts"].values[sel]
     for (i, j), expected in zip(twin.pairs, n_contacts):
-        points = fig1.interaction_points(state, i, j)
+        points = asperity_contact_points(state, i, j)
         assert len(points) == expected
-        d = fig1._minimum_image(np.array([state.x[j] - state.x[i],
-                                          state.y[j] - state.y[i]]), state.box_length)
+        d = np.array(minimum_image_array(state.x[j] - state.x[i], state.y[j] - state.y[i],
+                                         state.box_length, 0.0))
         for p in points:
             for centre, k in ((np.zeros(2), i), (d, j)):
                 rim, a, n = state.rim_radius[k], state.asperity_radius[k], \

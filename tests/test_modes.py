@@ -11,7 +11,7 @@ from fricjam.analysis import modes as md
 from fricjam.stages.modes import mode_dataset
 from fricjam.models import cs
 
-from helpers import write_file
+from helpers import validated_files
 
 CASES = {"ga": ("ga", 10, 0.01, 16), "frictionless": ("frictionless", 10, 0.0, 0),
          "cs": ("cs", 10, 0.1, 0)}
@@ -19,13 +19,8 @@ CASES = {"ga": ("ga", 10, 0.01, 16), "frictionless": ("frictionless", 10, 0.0, 0
 
 @pytest.fixture(scope="module")
 def stages(tmp_path_factory):
-    directory = tmp_path_factory.mktemp("modes")
-    out = {}
-    for key, case in CASES.items():
-        ds, _ = write_file(directory / f"{key}.nc", *case, seeds=(0, 1, 2, 3))
-        stab = validate.validate_packings(ds)
-        out[key] = (ds, stab, mode_dataset(ds, stab))
-    return out
+    files = validated_files(tmp_path_factory.mktemp("modes"), CASES, seeds=(0, 1, 2, 3))
+    return {key: (ds, stab, mode_dataset(ds, stab)) for key, (ds, _, stab) in files.items()}
 
 
 # ------------------------------------------------------------------ mode character
@@ -177,5 +172,5 @@ def test_cumulative_overlap():
 
 
 def test_unknown_model_is_a_clear_error():
-    with pytest.raises(ValueError, match="model must be one of"):
+    with pytest.raises(ValueError, match="unknown model 'foo'"):
         md.dofs_of("foo")

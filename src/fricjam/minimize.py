@@ -37,10 +37,21 @@ import numpy as np
 
 from ._numeric import jit, jit_inline
 from .geometry import candidate_pairs, wrap_positions
-from .models import cs, disks, ga
+from .models import CS, FRICTIONLESS, GA, cs, disks, ga, get_model
 
 FIRE, DAMPED = 0, 1
 METHODS = {"fire": FIRE, "damped": DAMPED}
+
+# Kernel dispatch numbers (``Model.id``): module globals, so numba compiles them in as
+# constants, as it would literals.
+FRICTIONLESS_ID, GA_ID, CS_ID = FRICTIONLESS.id, GA.id, CS.id
+
+# FIRE parameters (Bitzek et al. 2006, their recommended values):
+FIRE_N_MIN = 5  # steps with F . v > 0 before the time step may grow
+FIRE_F_INC = 1.1  # time step growth factor, up to dt_max
+FIRE_F_DEC = 0.5  # time step shrink factor when F . v < 0
+FIRE_ALPHA_START = 0.1  # initial (and reset) velocity mixing alpha
+FIRE_F_ALPHA = 0.99  # alpha decay factor while the time step grows
 
 ZERO_ENERGY, CONVERGED, MAX_STEPS, NON_FINITE = 0, 1, 2, 3
 
@@ -63,11 +74,12 @@ JUMP_LENGTH = 1e-3
 @jit
 def evaluate(model, x, y, th, s, rim, asp, nasp, box, offset, pi, pj, ut, kt_ratio, mu,
              fx, fy, fu, ddx, ddy, ddu, update, buf):
-    """Energy and generalized forces for model 0 (frictionless), 1 (GA) or 2 (CS)."""
-    if model == 1:
+    """Energy and generalized forces for the model ``Model.id`` ``model`` (``GA_ID``,
+    ``FRICTIONLESS_ID`` or ``CS_ID``)."""
+    if model == GA_ID:
         return ga.energy_forces(x, y, th, s, rim, asp, nasp, box, offset, pi, pj, fx, fy, fu,
                                 buf)
-    if model == 0:
+    if model == FRICTIONLESS_ID:
         return disks.energy_forces(x, y, s, box, offset, pi, pj, fx, fy, fu)
     return cs.energy_forces(x, y, s, box, offset, pi, pj, ut, kt_ratio, mu, fx, fy, fu,
                             ddx, ddy, ddu, update)
@@ -136,7 +148,7 @@ def _rebuild_pairs(model, x, y, s, box, offset, skin, ut, ref):
     yref[:] = y
     sref[:] = s
     pi, pj = candidate_pairs(x, y, s, box, offset, skin)
-    if model == 2:
+    if model == CS_ID:
         cs.forget_unlisted(ut, pi, pj)
     return pi, pj
 
@@ -246,7 +258,7 @@ def relax_with_pairs(method, model, x, y, th, s, rim, asp, nasp, box, offset, ut
     mu = params[P_MU]
     sigma_min = 2.0 * np.min(s)
     sigma_mean = 2.0 * np.mean(s)
-    rotates = model != 0
+    rotates = model != FRICTIONLESS_ID
 
     fx = np.zeros(n)
     fy = np.zeros(n)
@@ -257,7 +269,7 @@ def relax_with_pairs(method, model, x, y, th, s, rim, asp, nasp, box, offset, ut
     ddx = np.zeros(n)
     ddy = np.zeros(n)
     ddu = np.zeros(n)
-    listed = model == 1 and params[P_ASPERITY_SKIN] > 0.0
+    listed = model == GA_ID and params[P_ASPERITY_SKIN] > 0.0
     asperity_skin = min(params[P_ASPERITY_SKIN] * _asperity_skin_unit(rim, asp), skin)
     # a non-finite coordinate would never enter a pair and pass for an empty state
     for i in range(n):
@@ -281,7 +293,7 @@ def relax_with_pairs(method, model, x, y, th, s, rim, asp, nasp, box, offset, ut
     dt_max = params[P_DT_MAX] * sigma_min
     dt = params[P_DT_START] * sigma_min if method == FIRE else params[P_DT_DAMPED] * sigma_min
     decay = math.exp(-params[P_DAMPING] * dt / sigma_min)
-    alpha = 0.1
+    alpha = FIRE_ALPHA_START
     n_positive = 0
     projective = params[P_PROJECTIVE] if method == DAMPED else 0.0
     since_jump = 0
@@ -323,13 +335,13 @@ def relax_with_pairs(method, model, x, y, th, s, rim, asp, nasp, box, offset, ut
         if method == FIRE:
             if power > 0.0:
                 n_positive += 1
-                if n_positive > 5:
-                    dt = min(1.1 * dt, dt_max)
-                    alpha *= 0.99
+                if n_positive > FIRE_N_MIN:
+                    dt = min(FIRE_F_INC * dt, dt_max)
+                    alpha *= FIRE_F_ALPHA
             elif power < 0.0:  # (zero only at rest, at the start: nothing to undo)
                 n_positive = 0
-                dt *= 0.5
-                alpha = 0.1
+                dt *= FIRE_F_DEC
+                alpha = FIRE_ALPHA_START
                 vx[:] = 0.0
                 vy[:] = 0.0
                 vu[:] = 0.0
@@ -408,7 +420,7 @@ def relax_with_pairs(method, model, x, y, th, s, rim, asp, nasp, box, offset, ut
         evaluations += 1
 
 
-def rotational_masses(particles, model: str, mu: float) -> np.ndarray:
+def rotational_masses(particles, model, mu: float) -> np.ndarray:
     """Rotational masses (in ``u = s theta`` units) used by the relaxation.
 
     - GA: ``(R/s)**2 * min(1, 100 mu_eff)``. Rotating a disk by ``du`` moves its asperities
@@ -420,8 +432,10 @@ def rotational_masses(particles, model: str, mu: float) -> np.ndarray:
       do not depend on masses.
     - CS: a uniform disk, ``I / s**2 = 1/2`` (the history depends on the path).
     - frictionless: unused.
+
+    ``model``: a name or a ``models.Model``.
     """
-    if model == "ga":
+    if get_model(model).asperities:
         ratio = particles.rim_radius / particles.outer_radius
         return ratio**2 * min(1.0, 100.0 * mu)
     return np.full(particles.n, 0.5)

@@ -4,7 +4,7 @@ All lengths here are at unit scale (small outer radius 1); the protocol rescales
 packing fraction it needs. Shapes never change under rescaling.
 """
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, fields, replace
 
 import numpy as np
 
@@ -147,6 +147,10 @@ class Particles:
                 shapes[key] = ga_particle_area(*key)
             area[i] = shapes[key]
         return cls(outer, rim, asp, nasp, area)
+
+    def select(self, index) -> "Particles":
+        """The particles ``index`` (indices into ``0..N-1``), in that order."""
+        return replace(self, **{f.name: getattr(self, f.name)[index] for f in fields(self)})
 
     def scaled(self, factor: float) -> "Particles":
         """The same shapes with every length multiplied by ``factor``."""

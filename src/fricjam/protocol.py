@@ -31,17 +31,19 @@ searches stop on the same criterion and end with the same statuses.
 import math
 import time
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 
 from ._numeric import jit
-from .geometry import candidate_pairs, minimum_image, wrap_positions
+from .geometry import candidate_pairs, minimum_image, minimum_image_array, wrap_positions
 from .minimize import (
-    MAX_STEPS, METHODS, N_PARAMS, NON_FINITE, P_ASPERITY_SKIN, P_DAMPING, P_DT_DAMPED,
-    P_DT_MAX, P_DT_START, P_FTOL, P_KT_RATIO, P_MAX_STEPS, P_MU, P_PROJECTIVE, P_SKIN, P_VTOL,
-    empty_neighbours, empty_reference, evaluate, relax_with_pairs, rotational_masses,
+    FRICTIONLESS_ID, GA_ID, MAX_STEPS, METHODS, N_PARAMS, NON_FINITE, P_ASPERITY_SKIN,
+    P_DAMPING, P_DT_DAMPED, P_DT_MAX, P_DT_START, P_FTOL, P_KT_RATIO, P_MAX_STEPS, P_MU,
+    P_PROJECTIVE, P_SKIN, P_VTOL, empty_neighbours, empty_reference, evaluate,
+    relax_with_pairs, rotational_masses,
 )
-from .models import MODEL_ID, MODELS, cs, disks, ga
+from .models import cs, disks, ga, get_model
 from .particles import Particles, ga_disks, smooth_disks, validate_size
 from .status import STATUSES
 
@@ -77,8 +79,10 @@ class QuenchParameters:
     asperity_skin: float = 0.05  # GA asperity-level neighbour list; 0: windows (previous)
     projective: float = 1e5  # damped dynamics: longest projective step, in steps; 0: off
 
-    def resolved_minimizer(self, model: str) -> str:
-        return self.minimizer or ("damped" if model == "cs" else "fire")
+    def resolved_minimizer(self, model) -> str:
+        """The minimizer name; by default damped dynamics for a model with history, whose
+        path matters, else FIRE."""
+        return self.minimizer or ("damped" if get_model(model).history else "fire")
 
     def validate(self) -> None:
         """One-line errors naming the bad parameter."""
@@ -103,6 +107,31 @@ class QuenchParameters:
             raise ValueError(f"search must be one of {SEARCHES}, got {self.search!r}")
         if self.minimizer not in ("",) + tuple(METHODS):
             raise ValueError(f"minimizer must be one of {tuple(METHODS)}, got {self.minimizer!r}")
+
+
+class UnitShapes(NamedTuple):
+    """The unit-scale particles as the quench loop reads them: arrays of shape ``(N,)``
+    and the total particle area."""
+
+    outer_radius: np.ndarray
+    rim_radius: np.ndarray
+    asperity_radius: np.ndarray
+    n_asperities: np.ndarray
+    area: float
+
+
+class SearchSettings(NamedTuple):
+    """The ``QuenchParameters`` that steer the quench loop (``_quench``), as numba reads
+    them: the first ``dphi``, the energy window, the overlap bound, a start from
+    ``phi = dphi`` (else at first contact), the two budgets and the secant search."""
+
+    dphi: float
+    window: float
+    max_overlap: float
+    start_zero: bool
+    max_minimizations: int
+    max_force_evaluations: int
+    secant: bool
 
 
 @dataclass
@@ -132,15 +161,15 @@ class Packing:
         return float(np.sum(np.pi * self.particles.outer_radius**2) / self.box_length**2)
 
 
-def make_particles(model: str, n_particles: int, mu: float, n_asperities: int,
+def make_particles(model, n_particles: int, mu: float, n_asperities: int,
                    large_asperities: str = "similar") -> Particles:
-    """Unit-scale particles for a model; validates ``N``, ``Na`` and ``mu``."""
-    if model not in MODELS:
-        raise ValueError(f"model must be one of {MODELS}, got {model!r}")
+    """Unit-scale particles for a model (a name or a ``models.Model``); validates ``N``,
+    ``Na`` and ``mu``."""
+    m = get_model(model)
     validate_size(n_particles)
-    if model == "ga":
+    if m.asperities:
         return ga_disks(n_particles, mu, n_asperities, large_asperities)
-    if model == "cs" and not (mu > 0 and math.isfinite(mu)):
+    if m.friction is not None and not (mu > 0 and math.isfinite(mu)):
         raise ValueError(f"mu must be a positive finite number, got {mu}")
     return smooth_disks(n_particles)
 
@@ -168,12 +197,13 @@ def _touch_scale(x, y, s_unit, box):
 @jit
 def mean_overlap(model, x, y, th, s, rim, asp, nasp, box, offset, pi, pj, ut, kt_ratio, mu,
                  buf):
-    """Mean overlap ``d0 - r`` (box units) over overlapping interactions (GA: asperity level)."""
-    if model == 1:
+    """Mean overlap ``d0 - r`` (box units) over overlapping interactions (GA: asperity level)
+    of the model ``Model.id`` ``model``."""
+    if model == GA_ID:
         tab = ga.contact_table(x, y, th, s, rim, asp, nasp, box, offset, pi, pj, buf)
         ci, cj, relative = tab[0], tab[1], tab[7]
         count = np.sum(tab[2]) + np.sum(tab[3]) + np.sum(tab[4])
-    elif model == 0:
+    elif model == FRICTIONLESS_ID:
         tab = disks.contact_table(x, y, s, box, offset, pi, pj)
         ci, cj, relative = tab[0], tab[1], tab[4]
         count = ci.shape[0]
@@ -206,17 +236,18 @@ def _secant_guess(p1, g1, p2, g2, n_jammed, target):
 
 
 @jit
-def _quench(method, model, x, y, th, s_unit, rim_unit, asp_unit, nasp, area_unit, box, ut,
-            mass_t, mass_r, params, dphi0, window, max_overlap, start_zero, max_min, max_eval,
-            secant, trace):
-    """The quench loop (``secant``: the secant search after the first overshoot, else
-    bisection; module docstring). Row ``m`` of ``trace`` (shape ``(rows, 3)``, may have no
-    rows) receives ``phi``, ``V/N`` and the force evaluations of relaxation ``m``.
+def _quench(method, model, x, y, th, ut, shapes, box, mass_t, mass_r, params, search, trace):
+    """The quench loop of the particles ``shapes`` (``UnitShapes``) under the
+    ``SearchSettings`` ``search`` (``secant``: the secant search after the first overshoot,
+    else bisection; module docstring). Row ``m`` of ``trace`` (shape ``(rows, 3)``, may have
+    no rows) receives ``phi``, ``V/N`` and the force evaluations of relaxation ``m``.
 
     Returns ``(phi, energy, status, n_min, n_eval, mean_overlap, n_eval_search)``: ``phi``
     of the last relaxed state (whatever the status), and the force evaluations spent after
     the first decompression (the search).
     """
+    s_unit, rim_unit, asp_unit, nasp, area_unit = shapes
+    dphi0, window, max_overlap, start_zero, max_min, max_eval, secant = search
     n = x.shape[0]
     vtol = params[P_VTOL]
     buf = ga.scratch_buffer(nasp)
@@ -318,65 +349,132 @@ def cores_overlap(particles: Particles, x, y, box: float) -> bool:
     """Whether two GA cores overlap (centre distance below ``R_i + R_j``): GA has no
     core-core term, so such a disk is trapped inside another, not jammed against it."""
     pi, pj = candidate_pairs(x, y, particles.outer_radius, box, 0.0, 0.0)
-    dx, dy = _separations(x, y, pi, pj, box, 0.0)
+    dx, dy = minimum_image_array(x[pj] - x[pi], y[pj] - y[pi], box, 0.0)
     reach = particles.rim_radius[pi] + particles.rim_radius[pj]
     return bool(np.any(dx * dx + dy * dy < reach * reach))
 
 
-def contact_forces(model: str, particles: Particles, x, y, theta, box: float, ut=None,
-                   mu: float = 0.0, kt_ratio: float = 1.0 / 3.0, offset: float = 0.0):
-    """Contacting pairs ``i, j`` and the total force ``(fx, fy)`` on ``j`` from ``i``."""
-    p = particles
-    pi, pj = candidate_pairs(x, y, p.outer_radius, box, offset, 0.0)
-    if model == "ga":
-        tab = ga.contact_table(x, y, theta, p.outer_radius, p.rim_radius, p.asperity_radius,
-                               p.n_asperities, box, offset, pi, pj,
-                               ga.scratch_buffer(p.n_asperities))
-        return tab[0], tab[1], tab[5], tab[6]
-    if model == "frictionless":
-        tab = disks.contact_table(x, y, p.outer_radius, box, offset, pi, pj)
-        return tab[0], tab[1], tab[2], tab[3]
-    ci, cj, f_n, f_t = cs.contact_table(x, y, p.outer_radius, box, offset, pi, pj, ut,
-                                        kt_ratio, mu)[:4]
-    dx, dy = _separations(x, y, ci, cj, box, offset)
+class ContactTable(NamedTuple):
+    """Contacting pairs ``i < j`` of one state, the same columns for every model; every
+    array has shape ``(M,)``.
+
+    - ``i``, ``j``: the disks (int64);
+    - ``dx``, ``dy``: the minimum-image separation ``r_j - r_i``;
+    - ``fx``, ``fy``: the total force ``F`` on ``j`` from ``i``;
+    - ``f_n = F.n``, ``f_t = F.t``: its components along ``n = (dx, dy) / r`` and
+      ``t = (-n_y, n_x)`` (the CS kernel gives these, and ``F`` follows from them; the
+      other kernels give ``F``);
+    - ``n_aa``, ``n_ac``, ``n_ca``: GA asperity-level interactions by kind (zeros for smooth
+      disks); ``n_asperity_contacts``: their sum for GA, 1 for smooth disks;
+    - ``sliding``: CS contacts at the Coulomb limit, False otherwise;
+    - ``overlap``: relative overlap, summed over the pair's interactions for GA
+      (``sum (d0 - r) / sigma_ij``), ``(sigma_ij - r_ij) / sigma_ij`` for smooth disks.
+    """
+
+    i: np.ndarray
+    j: np.ndarray
+    dx: np.ndarray
+    dy: np.ndarray
+    fx: np.ndarray
+    fy: np.ndarray
+    f_n: np.ndarray
+    f_t: np.ndarray
+    n_aa: np.ndarray
+    n_ac: np.ndarray
+    n_ca: np.ndarray
+    n_asperity_contacts: np.ndarray
+    sliding: np.ndarray
+    overlap: np.ndarray
+
+
+def contact_table(model, shapes, x, y, theta, box: float, offset: float = 0.0, ut=None,
+                  kt_ratio: float = 1.0 / 3.0, mu: float = 0.0) -> ContactTable:
+    """The ``ContactTable`` of a state as given (positions are not wrapped, the CS history
+    ``ut`` is read, not advanced).
+
+    ``model``: a name or a ``models.Model``; ``shapes``: anything with ``outer_radius``,
+    ``rim_radius``, ``asperity_radius`` and ``n_asperities`` of shape ``(N,)`` (a
+    ``particles.Particles``, an ``io.PackingState``); ``ut``: the CS history, shape
+    ``(N, N)``; ``kt_ratio``, ``mu``: CS ``k_t/k_n`` and Coulomb coefficient (read by CS
+    only); ``offset``: Lees-Edwards shift.
+    """
+    m = get_model(model)
+    x = np.ascontiguousarray(x, dtype=float)
+    y = np.ascontiguousarray(y, dtype=float)
+    s = np.ascontiguousarray(shapes.outer_radius, dtype=float)
+    pi, pj = candidate_pairs(x, y, s, box, offset, 0.0)
+    if m.asperities:
+        nasp = np.ascontiguousarray(shapes.n_asperities, dtype=np.int64)
+        ci, cj, n_aa, n_ac, n_ca, fx, fy, overlap = ga.contact_table(
+            x, y, np.ascontiguousarray(theta, dtype=float), s,
+            np.ascontiguousarray(shapes.rim_radius, dtype=float),
+            np.ascontiguousarray(shapes.asperity_radius, dtype=float), nasp, box, offset,
+            pi, pj, ga.scratch_buffer(nasp))
+        sliding = np.zeros(len(ci), dtype=bool)
+    elif m.history:
+        n = len(x)
+        if ut is None or np.shape(ut) != (n, n):
+            raise ValueError(f"a CS packing needs its tangential history ut of shape ({n}, {n})")
+        ci, cj, f_n, f_t, _, sliding, overlap = cs.contact_table(
+            x, y, s, box, offset, pi, pj, np.ascontiguousarray(ut, dtype=float),
+            float(kt_ratio), float(mu))
+    else:
+        ci, cj, fx, fy, overlap = disks.contact_table(x, y, s, box, offset, pi, pj)
+        sliding = np.zeros(len(ci), dtype=bool)
+    dx, dy = minimum_image_array(x[cj] - x[ci], y[cj] - y[ci], box, offset)
     r = np.hypot(dx, dy)
     nx, ny = dx / r, dy / r
-    return ci, cj, f_n * nx - f_t * ny, f_n * ny + f_t * nx
+    if m.history:
+        fx = f_n * nx - f_t * ny
+        fy = f_n * ny + f_t * nx
+    else:
+        f_n = fx * nx + fy * ny
+        f_t = -fx * ny + fy * nx
+    if m.asperities:
+        n_contacts = n_aa + n_ac + n_ca
+    else:
+        count = len(ci)
+        n_aa = np.zeros(count, np.int64)
+        n_ac = np.zeros(count, np.int64)
+        n_ca = np.zeros(count, np.int64)
+        n_contacts = np.ones(count, np.int64)
+    return ContactTable(i=ci, j=cj, dx=dx, dy=dy, fx=fx, fy=fy, f_n=f_n, f_t=f_t, n_aa=n_aa,
+                        n_ac=n_ac, n_ca=n_ca, n_asperity_contacts=n_contacts,
+                        sliding=sliding, overlap=overlap)
 
 
-def potential_energy(model: str, particles: Particles, x, y, theta, box: float, ut=None,
+def contact_forces(model, particles: Particles, x, y, theta, box: float, ut=None,
+                   mu: float = 0.0, kt_ratio: float = 1.0 / 3.0, offset: float = 0.0):
+    """Contacting pairs ``i, j`` and the total force ``(fx, fy)`` on ``j`` from ``i``
+    (``contact_table``)."""
+    tab = contact_table(model, particles, x, y, theta, box, offset, ut, kt_ratio, mu)
+    return tab.i, tab.j, tab.fx, tab.fy
+
+
+def potential_energy(model, particles: Particles, x, y, theta, box: float, ut=None,
                      mu: float = 0.0, kt_ratio: float = 1.0 / 3.0, offset: float = 0.0
                      ) -> float:
     """Total potential energy ``V`` of a state as stored: no relaxation, and the CS history
     ``ut`` is read, not advanced."""
+    m = get_model(model)
     p = particles
     n = len(x)
     pi, pj = candidate_pairs(x, y, p.outer_radius, box, offset, 0.0)
     history = np.array(ut, dtype=np.float64) if ut is not None else np.zeros((1, 1))
     scratch = [np.zeros(n) for _ in range(6)]
-    return float(evaluate(MODEL_ID[model], np.array(x, dtype=np.float64),
+    return float(evaluate(m.id, np.array(x, dtype=np.float64),
                           np.array(y, dtype=np.float64), np.array(theta, dtype=np.float64),
                           p.outer_radius, p.rim_radius, p.asperity_radius, p.n_asperities,
-                          box, offset, pi, pj, history, kt_ratio, mu if model == "cs" else 0.0,
-                          *scratch, False, ga.scratch_buffer(p.n_asperities)))
+                          box, offset, pi, pj, history, kt_ratio,
+                          mu if m.history else 0.0, *scratch, False,
+                          ga.scratch_buffer(p.n_asperities)))
 
 
-def _separations(x, y, ci, cj, box, offset):
-    """Minimum-image ``r_j - r_i`` for each pair."""
-    dy = y[cj] - y[ci]
-    row = np.floor(dy / box + 0.5)
-    dy = dy - row * box
-    dx = x[cj] - x[ci] - row * offset
-    dx = dx - np.floor(dx / box + 0.5) * box
-    return dx, dy
-
-
-def virial_pressure(model: str, particles: Particles, x, y, theta, box: float, ut=None,
+def virial_pressure(model, particles: Particles, x, y, theta, box: float, ut=None,
                     mu: float = 0.0, kt_ratio: float = 1.0 / 3.0) -> float:
     """``P = sum_pairs (r_j - r_i) . F_ij / (2 L**2)`` with ``F_ij`` the force on ``j``."""
-    ci, cj, fx, fy = contact_forces(model, particles, x, y, theta, box, ut, mu, kt_ratio)
-    dx, dy = _separations(x, y, ci, cj, box, 0.0)
-    return float(np.sum(dx * fx + dy * fy) / (2.0 * box * box))
+    tab = contact_table(model, particles, x, y, theta, box, 0.0, ut, kt_ratio, mu)
+    return float(np.sum(tab.dx * tab.fx + tab.dy * tab.fy) / (2.0 * box * box))
 
 
 def parameter_vector(params: QuenchParameters, mu: float) -> np.ndarray:
@@ -397,53 +495,57 @@ def parameter_vector(params: QuenchParameters, mu: float) -> np.ndarray:
     return vec
 
 
-def quench(model: str, n_particles: int, mu: float, n_asperities: int,
+def quench(model, n_particles: int, mu: float, n_asperities: int,
            rng: np.random.Generator, params: QuenchParameters = QuenchParameters(),
            box: float = 1.0, trace: np.ndarray | None = None) -> Packing:
     """Make one packing at jamming onset by the compressive quench.
 
-    ``mu`` is ``mu_eff`` for GA, the Coulomb coefficient for CS, ignored for frictionless.
+    ``model``: a name or a ``models.Model``. ``mu`` is ``mu_eff`` for GA, the Coulomb
+    coefficient for CS, ignored for frictionless.
     ``trace``: optional array of shape ``(rows, 3)`` that receives, per relaxation,
     ``phi``, ``V/N`` and its force evaluations (profiling; see ``benchmarks/``).
     """
     params.validate()
-    unit = make_particles(model, n_particles, mu, n_asperities, params.large_asperities)
+    m = get_model(model)
+    unit = make_particles(m, n_particles, mu, n_asperities, params.large_asperities)
     x, y, theta = initial_state(n_particles, rng, box)
-    ut = np.zeros((n_particles, n_particles)) if model == "cs" else np.zeros((1, 1))
-    method = METHODS[params.resolved_minimizer(model)]
+    ut = np.zeros((n_particles, n_particles)) if m.history else np.zeros((1, 1))
+    method = METHODS[params.resolved_minimizer(m)]
     mass_t = np.ones(n_particles)
-    mass_r = rotational_masses(unit, model, mu)
-    vec = parameter_vector(params, mu if model != "frictionless" else 0.0)
+    mass_r = rotational_masses(unit, m, mu)
+    mu = mu if m.friction is not None else 0.0
+    vec = parameter_vector(params, mu)
     if not all(np.all(np.isfinite(a)) for a in (x, y, theta)):
         return Packing(
             particles=unit, x=x, y=y, theta=theta, phi=math.nan, energy=math.nan,
             status=STATUSES[NON_FINITE_STATE], n_minimizations=0, n_force_evaluations=0,
-            wall_time_s=0.0, mean_overlap=math.nan, box_length=box, model=model,
-            mu=mu if model != "frictionless" else 0.0, kt_ratio=params.kt_ratio,
-            ut=ut if model == "cs" else None,
+            wall_time_s=0.0, mean_overlap=math.nan, box_length=box, model=m.name,
+            mu=mu, kt_ratio=params.kt_ratio, ut=ut if m.history else None,
             extra={"n_force_evaluations_search": 0, "pressure": math.nan, "cpu_time_s": 0.0})
+    shapes = UnitShapes(unit.outer_radius, unit.rim_radius, unit.asperity_radius,
+                        unit.n_asperities, float(np.sum(unit.area)))
+    search = SearchSettings(float(params.dphi), float(params.window),
+                            float(params.max_overlap), params.start == "zero",
+                            int(params.max_minimizations), int(params.max_force_evaluations),
+                            params.search == "secant")
     start = time.perf_counter()
     cpu_start = time.process_time()
     phi, energy, status, n_min, n_eval, overlap, n_search = _quench(
-        method, MODEL_ID[model], x, y, theta, unit.outer_radius, unit.rim_radius,
-        unit.asperity_radius, unit.n_asperities, float(np.sum(unit.area)), box, ut,
-        mass_t, mass_r, vec, params.dphi, params.window, params.max_overlap,
-        params.start == "zero", params.max_minimizations, params.max_force_evaluations,
-        params.search == "secant", np.zeros((0, 3)) if trace is None else trace)
+        method, m.id, x, y, theta, ut, shapes, box, mass_t, mass_r, vec, search,
+        np.zeros((0, 3)) if trace is None else trace)
     wall = time.perf_counter() - start
     cpu = time.process_time() - cpu_start  # unlike wall time, not stretched by other load
-    scale = math.sqrt(phi * box * box / float(np.sum(unit.area)))
+    scale = math.sqrt(phi * box * box / shapes.area)
     wrap_positions(x, y, box, 0.0)
     particles = unit.scaled(scale)
-    if status == OK and model == "ga" and cores_overlap(particles, x, y, box):
+    if status == OK and m.asperities and cores_overlap(particles, x, y, box):
         status = INTERPENETRATED  # held by asperities on a core it sits inside
-    pressure = virial_pressure(model, particles, x, y, theta, box, ut, mu, params.kt_ratio)
+    pressure = virial_pressure(m, particles, x, y, theta, box, ut, mu, params.kt_ratio)
     return Packing(
         particles=particles, x=x, y=y, theta=theta, phi=phi, energy=energy,
         status=STATUSES[status], n_minimizations=n_min, n_force_evaluations=n_eval,
-        wall_time_s=wall, mean_overlap=overlap, box_length=box, model=model,
-        mu=mu if model != "frictionless" else 0.0, kt_ratio=params.kt_ratio,
-        ut=ut if model == "cs" else None,
+        wall_time_s=wall, mean_overlap=overlap, box_length=box, model=m.name,
+        mu=mu, kt_ratio=params.kt_ratio, ut=ut if m.history else None,
         extra={"n_force_evaluations_search": n_search, "pressure": pressure,
                "cpu_time_s": cpu},
     )

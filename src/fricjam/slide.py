@@ -19,6 +19,8 @@ import math
 
 import numpy as np
 
+from .models import get_model
+
 PAIRS = ("small-small", "small-large", "large-large")
 _BOX = 100.0
 _CENTRE = 10.0
@@ -39,17 +41,14 @@ class _GAPair:
         from .particles import ga_disks
 
         self._ga = ga
-        disks = ga_disks(2, mu, n_asperities, large_asperities)
-        a, b = _species(pair)
-        pick = np.array([a, b])
-        self.s = disks.outer_radius[pick].copy()
-        self.rim = disks.rim_radius[pick].copy()
-        self.asp = disks.asperity_radius[pick].copy()
-        self.nasp = disks.n_asperities[pick].copy()
+        self.disks = ga_disks(2, mu, n_asperities, large_asperities).select(
+            np.array(_species(pair)))
+        self.s = self.disks.outer_radius
+        self.rim = self.disks.rim_radius
+        self.asp = self.disks.asperity_radius
+        self.nasp = self.disks.n_asperities
         self.sigma = float(self.s.sum())
         self.buf = ga.scratch_buffer(self.nasp)
-        self.pi = np.array([0], np.int64)
-        self.pj = np.array([1], np.int64)
         self.y = np.array([_CENTRE, _CENTRE])
 
     def _state(self, distance, angle, phase):
@@ -78,12 +77,12 @@ class _GAPair:
         return 0.5 * (lo + hi)
 
     def ratio(self, overlap, angle, phase):
+        from .protocol import contact_table
+
         distance = self.distance_at_overlap(overlap, angle, phase)
         x, theta = self._state(distance, angle, phase)
-        tab = self._ga.contact_table(x, self.y, theta, self.s, self.rim, self.asp, self.nasp,
-                                     _BOX, 0.0, self.pi, self.pj, self.buf)
-        f_n, f_t = tab[5][0], tab[6][0]
-        return f_t / f_n
+        tab = contact_table("ga", self.disks, x, self.y, theta, _BOX)
+        return tab.f_t[0] / tab.f_n[0]
 
 
 def _ga_curve(pair, mu, n_asperities, overlap, n_points, large_asperities, phase):
@@ -104,21 +103,23 @@ def sliding_curve(model, pair="small-small", mu=0.1, n_asperities=16, overlap=1e
     """
     if not overlap > 0:
         raise ValueError(f"overlap must be positive, got {overlap}")
-    if model == "ga":
+    m = get_model(model)
+    if m.asperities:
         _, _, u_t, ratio = _ga_curve(pair, mu, n_asperities, overlap, n_points,
                                      large_asperities, phase)
         return {"u_t": u_t, "ratio": ratio}
-    if model == "cs":
+    if m.history:
         return _cs_curve(pair, mu, overlap, n_points)
     raise ValueError(f"model must be 'ga' or 'cs', got {model!r}")
 
 
 def _cs_curve(pair, mu, overlap, n_points, kt_ratio=1.0 / 3.0):
+    from .protocol import contact_table
     from .models import cs
-    from .particles import SIZE_RATIO
+    from .particles import smooth_disks
 
-    a, b = _species(pair)
-    s = np.array([1.0, SIZE_RATIO])[[a, b]]
+    disks = smooth_disks(2).select(np.array(_species(pair)))
+    s = disks.outer_radius
     sigma = float(s.sum())
     x = np.array([_CENTRE, _CENTRE + sigma * (1 - overlap)])
     y = np.array([_CENTRE, _CENTRE])
@@ -134,9 +135,9 @@ def _cs_curve(pair, mu, overlap, n_points, kt_ratio=1.0 / 3.0):
     for k in range(1, n_points):
         cs.energy_forces(x, y, s, _BOX, 0.0, pi, pj, ut, kt_ratio, mu, *f, zero, zero, ddu,
                          True)
-        tab = cs.contact_table(x, y, s, _BOX, 0.0, pi, pj, ut, kt_ratio, mu)
+        tab = contact_table("cs", disks, x, y, zero, _BOX, 0.0, ut, kt_ratio, mu)
         u_t.append(k * step / sigma)
-        ratio.append(tab[3][0] / tab[2][0])
+        ratio.append(tab.f_t[0] / tab.f_n[0])
     return {"u_t": np.array(u_t), "ratio": np.array(ratio)}
 
 

@@ -20,6 +20,9 @@ their smooth surfaces (CS, frictionless) overlap). Columns:
 - ``overlap``: relative overlap, summed over the pair's interactions for GA
   (``sum (d0 - r) / sigma_ij``), ``(sigma_ij - r_ij) / sigma_ij`` for smooth disks.
 
+The bond table is read off ``protocol.contact_table``, the per-pair table of every model in
+one layout (``protocol.ContactTable``).
+
 ``ContactSummary().compute(model, packing)`` adds rattlers and the per-packing counts:
 ``N'``, ``Nr``, ``Npp``, ``z_pp``, ``Ncaa``, ``nu``, single/double/triple asperity contacts
 and low/high mobilization, all over contacts between non-rattlers.
@@ -30,9 +33,10 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
-from ..geometry import candidate_pairs, minimum_image_array, wrap_positions
-from ..models import MODELS, cs, disks, ga
+from ..geometry import wrap_positions
+from ..models import get_model
 from ..particles import mu_eff_from_rho
+from ..protocol import contact_table
 from .rattlers import RULES, rattlers_by_rule
 
 #: Mobilization threshold between low (``xi < XI_C``) and high (``xi >= XI_C``) contacts.
@@ -79,18 +83,12 @@ class BondTable:
 
 
 def _shapes(packing):
-    """``(s, R, a, n_asperities)`` of a ``protocol.Packing`` or an ``io.PackingState``."""
-    if hasattr(packing, "outer_radius"):
-        src = packing
-    else:
-        src = packing.particles
-    return (np.ascontiguousarray(src.outer_radius, dtype=float),
-            np.ascontiguousarray(src.rim_radius, dtype=float),
-            np.ascontiguousarray(src.asperity_radius, dtype=float),
-            np.ascontiguousarray(src.n_asperities, dtype=np.int64))
+    """The particle shapes of a ``protocol.Packing`` (its ``particles``) or of an
+    ``io.PackingState`` (the state itself)."""
+    return packing if hasattr(packing, "outer_radius") else packing.particles
 
 
-def packing_mu(model: str, packing, mu=None) -> float:
+def packing_mu(model, packing, mu=None) -> float:
     """Friction coefficient of a packing: ``mu`` if given, else the packing's own.
 
     The packing's own: a ``mu`` attribute (``io.PackingState``) or ``packing.extra['mu']``;
@@ -98,16 +96,19 @@ def packing_mu(model: str, packing, mu=None) -> float:
     disks (``rho = a/R``), the nominal control parameter. CS without any: an error.
     Frictionless: always 0.
     """
-    if model == "frictionless":
+    m = get_model(model)
+    if m.friction is None:
         return 0.0
     if mu is None:
         mu = getattr(packing, "mu", None)
     if mu is None:
         mu = getattr(packing, "extra", {}).get("mu")
-    if mu is None and model == "ga":
-        s, rim, asp, nasp = _shapes(packing)
-        small = int(np.argmin(s))
-        mu = float(mu_eff_from_rho(asp[small] / rim[small], int(nasp[small])))
+    if mu is None and m.asperities:
+        shapes = _shapes(packing)
+        small = int(np.argmin(shapes.outer_radius))
+        mu = float(mu_eff_from_rho(float(shapes.asperity_radius[small])
+                                   / float(shapes.rim_radius[small]),
+                                   int(shapes.n_asperities[small])))
     if mu is None:
         raise ValueError("the CS friction coefficient is not stored in the packing: pass mu")
     mu = float(mu)
@@ -116,67 +117,35 @@ def packing_mu(model: str, packing, mu=None) -> float:
     return mu
 
 
-def contact_bonds(model: str, packing, mu=None, kt_ratio=None,
+def contact_bonds(model, packing, mu=None, kt_ratio=None,
                   offset: float = 0.0) -> BondTable:
     """Bond table of one ``protocol.Packing`` or ``io.PackingState`` (module docstring).
 
-    ``mu``: see ``packing_mu`` (needed for a CS ``protocol.Packing``). ``kt_ratio``: the CS
-    ``k_t/k_n`` the packing was made with; default the packing's ``kt_ratio`` attribute if
-    it has one, else 1/3 (the ``QuenchParameters`` default). ``offset``: Lees-Edwards shift
-    (shear strain times the box side), 0 for quench packings. Positions are wrapped into the
-    box on a copy; the packing is not modified.
+    ``model``: a name or a ``models.Model``. ``mu``: see ``packing_mu`` (needed for a CS
+    ``protocol.Packing``). ``kt_ratio``: the CS ``k_t/k_n`` the packing was made with;
+    default the packing's ``kt_ratio`` attribute if it has one, else 1/3 (the
+    ``QuenchParameters`` default). ``offset``: Lees-Edwards shift (shear strain times the
+    box side), 0 for quench packings. Positions are wrapped into the box on a copy; the
+    packing is not modified.
     """
-    if model not in MODELS:
-        raise ValueError(f"model must be one of {MODELS}, got {model!r}")
-    mu = packing_mu(model, packing, mu)
+    m = get_model(model)
+    mu = packing_mu(m, packing, mu)
     if kt_ratio is None:
         kt_ratio = getattr(packing, "kt_ratio", KT_RATIO)
-    s, rim, asp, nasp = _shapes(packing)
     box = float(packing.box_length)
     x = np.array(packing.x, dtype=float)
     y = np.array(packing.y, dtype=float)
-    th = np.ascontiguousarray(packing.theta, dtype=float)
     wrap_positions(x, y, box, offset)
-    pi, pj = candidate_pairs(x, y, s, box, offset, 0.0)
-
-    if model == "ga":
-        buf = ga.scratch_buffer(nasp)
-        ci, cj, n_aa, n_ac, n_ca, fxj, fyj, overlap = ga.contact_table(
-            x, y, th, s, rim, asp, nasp, box, offset, pi, pj, buf)
-        sliding = np.zeros(len(ci), dtype=bool)
-    elif model == "frictionless":
-        ci, cj, fxj, fyj, overlap = disks.contact_table(x, y, s, box, offset, pi, pj)
-        sliding = np.zeros(len(ci), dtype=bool)
+    tab = contact_table(m, _shapes(packing), x, y, packing.theta, box, offset,
+                        getattr(packing, "ut", None) if m.history else None, kt_ratio, mu)
+    if m.friction is None:
+        xi = np.full(len(tab.i), np.nan)
     else:
-        ut = packing.ut
-        n = len(x)
-        if ut is None or np.shape(ut) != (n, n):
-            raise ValueError(f"a CS packing needs its tangential history ut of shape ({n}, {n})")
-        ci, cj, f_n, f_t, _, sliding, overlap = cs.contact_table(
-            x, y, s, box, offset, pi, pj, np.ascontiguousarray(ut, dtype=float),
-            float(kt_ratio), mu)
-
-    if model != "cs":
-        dx, dy = minimum_image_array(x[cj] - x[ci], y[cj] - y[ci], box, offset)
-        r = np.hypot(dx, dy)
-        nx, ny = dx / r, dy / r
-        f_n = fxj * nx + fyj * ny
-        f_t = -fxj * ny + fyj * nx
-    m = len(ci)
-    if model != "ga":
-        n_aa = np.zeros(m, np.int64)
-        n_ac = np.zeros(m, np.int64)
-        n_ca = np.zeros(m, np.int64)
-        n_contacts = np.ones(m, np.int64)
-    else:
-        n_contacts = n_aa + n_ac + n_ca
-    if model == "frictionless":
-        xi = np.full(m, np.nan)
-    else:
-        xi = np.abs(f_t) / (mu * f_n)
-    return BondTable(model=model, mu=mu, i=ci, j=cj, f_n=f_n, f_t=f_t, xi=xi,
-                     n_asperity_contacts=n_contacts, n_aa=n_aa, n_ac=n_ac, n_ca=n_ca,
-                     sliding=np.asarray(sliding, dtype=bool), overlap=overlap)
+        xi = np.abs(tab.f_t) / (mu * tab.f_n)
+    return BondTable(model=m.name, mu=mu, i=tab.i, j=tab.j, f_n=tab.f_n, f_t=tab.f_t, xi=xi,
+                     n_asperity_contacts=tab.n_asperity_contacts, n_aa=tab.n_aa,
+                     n_ac=tab.n_ac, n_ca=tab.n_ca, sliding=tab.sliding,
+                     overlap=tab.overlap)
 
 
 class ContactSummary:
@@ -214,9 +183,11 @@ class ContactSummary:
         """Analyse one packing; ``mu``, ``kt_ratio``, ``offset`` as in ``contact_bonds``."""
         if rule not in RULES:
             raise ValueError(f"rule must be one of {RULES}, got {rule!r}")
-        bonds = contact_bonds(model, packing, mu=mu, kt_ratio=kt_ratio, offset=offset)
+        descriptor = get_model(model)
+        bonds = contact_bonds(descriptor, packing, mu=mu, kt_ratio=kt_ratio, offset=offset)
         n = len(packing.x)
-        by_rule = {r: rattlers_by_rule(model, n, bonds.i, bonds.j, bonds.n_asperity_contacts, r)
+        by_rule = {r: rattlers_by_rule(descriptor, n, bonds.i, bonds.j,
+                                       bonds.n_asperity_contacts, r)
                    for r in RULES}
         rattlers = by_rule[rule]
         kept = ~(rattlers[bonds.i] | rattlers[bonds.j])
@@ -224,7 +195,7 @@ class ContactSummary:
         asp = bonds.n_asperity_contacts[kept]
         xi = bonds.xi[kept]
 
-        self.model = model
+        self.model = descriptor.name
         self.rule = rule
         self.bonds = bonds
         self.rattlers = rattlers
@@ -239,15 +210,15 @@ class ContactSummary:
         self.n_pp = int(kept.sum())
         self.z_pp = 2.0 * self.n_pp / n_kept if n_kept else math.nan
         self.n_caa = int(asp.sum())
-        if model == "ga":
-            self.n_isostatic = 3 * n_kept - 1
-            self.nu = ((self.n_caa + 1) / 3.0 + self.n_rattlers) / n
-        elif model == "frictionless":
-            self.n_isostatic = 2 * n_kept - 1
-            self.nu = ((self.n_pp + 1) / 2.0 + self.n_rattlers) / n
-        else:
+        isostatic = descriptor.isostatic_contacts(n_kept)
+        if isostatic is None:
             self.n_isostatic = math.nan
             self.nu = math.nan
+        else:
+            # n_caa counts one per pair for smooth disks (n_asperity_contacts = 1)
+            constraints = self.n_caa * descriptor.constraints_per_contact
+            self.n_isostatic = isostatic
+            self.nu = ((constraints + 1) / descriptor.dofs + self.n_rattlers) / n
         self.n_single = int(np.sum(asp == 1))
         self.n_double = int(np.sum(asp == 2))
         self.n_triple = int(np.sum(asp >= 3))
@@ -266,3 +237,26 @@ class ContactSummary:
         body = ", ".join(f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}"
                          for k, v in self.scalars().items())
         return f"ContactSummary(model={self.model!r}, rule={self.rule!r}, {body})"
+
+
+def asperity_contact_points(state, i: int, j: int) -> np.ndarray:
+    """Contact points ``(m, 2)`` of the GA asperity-level interactions of pair ``(i, j)`` of
+    a packing state (``io.PackingState``), measured from the centre of ``i``: on the
+    segment between the two interacting centres (asperity or core), at the share of
+    ``i``'s radius (``a_i`` or ``R_i``). The interactions are those of the GA pair routine
+    (``models.ga._pair_interactions``), as in the energy and the contact table."""
+    from ..models import ga
+
+    x, y, th = state.x, state.y, state.theta
+    cth, sth = ga.orientations(th)
+    buf = ga.scratch_buffer(state.n_asperities)
+    m = ga._pair_interactions(i, j, x, y, th, cth, sth, state.outer_radius, state.rim_radius,
+                              state.asperity_radius, state.n_asperities, state.box_length,
+                              0.0, buf, 0.0)
+    rows = buf[:m]
+    ri = np.where(rows[:, ga.KI] >= 0, state.asperity_radius[i], state.rim_radius[i])
+    rj = np.where(rows[:, ga.KJ] >= 0, state.asperity_radius[j], state.rim_radius[j])
+    share = ri / (ri + rj)
+    px = rows[:, ga.LIX] - share * rows[:, ga.DX]
+    py = rows[:, ga.LIY] - share * rows[:, ga.DY]
+    return np.column_stack([px, py])

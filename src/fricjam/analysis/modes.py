@@ -48,6 +48,8 @@ import math
 
 import numpy as np
 
+from ..models import get_model
+
 #: Relative eigenvalue threshold of a positive mode (as in the stability stage).
 EIGEN_TOLERANCE = 1e-12
 #: Readings of the paper's optical order parameter (module docstring).
@@ -61,13 +63,10 @@ Q_READINGS = {
 }
 
 
-def dofs_of(model: str) -> int:
-    """Generalized coordinates per particle: 3 (GA, CS) or 2 (frictionless)."""
-    if model in ("ga", "cs"):
-        return 3
-    if model == "frictionless":
-        return 2
-    raise ValueError(f"model must be one of ('ga', 'cs', 'frictionless'), got {model!r}")
+def dofs_of(model) -> int:
+    """Generalized coordinates per particle: 3 (GA, CS) or 2 (frictionless); ``ValueError``
+    for an unknown model."""
+    return get_model(model).dofs
 
 
 def mode_character(vectors: np.ndarray, dofs: int, bond_i=None, bond_j=None, *,
@@ -155,33 +154,32 @@ def positions_and_pairs(packing, offset: float = 0.0):
     return x, y, s, box, pi, pj
 
 
-def dynamical_matrix(model: str, packing, rattler, offset: float = 0.0, mu=None,
+def dynamical_matrix(model, packing, rattler, offset: float = 0.0, mu=None,
                      kt_ratio=None) -> np.ndarray:
     """The matrix whose eigenmodes ``ModeAnalysis`` takes (module docstring), non-rattlers
     only, rows ``dofs * index + coordinate`` with ``index`` numbering them in particle order.
 
-    For CS this is the full (non-symmetric) stiffness; ``mu`` and ``kt_ratio`` default to the
-    packing's.
+    For a model without a Hessian (CS) this is the full (non-symmetric) stiffness; ``mu``
+    and ``kt_ratio`` default to the packing's.
     """
     from ..models import cs, disks, ga
 
+    m = get_model(model)
     index = nonrattler_index(rattler)
     x, y, s, box, pi, pj = positions_and_pairs(packing, offset)
-    if model == "ga":
-        th = np.ascontiguousarray(packing.theta, dtype=float)
-        nasp = np.ascontiguousarray(packing.n_asperities, dtype=np.int64)
-        return ga.hessian(x, y, th, s, np.ascontiguousarray(packing.rim_radius, dtype=float),
-                          np.ascontiguousarray(packing.asperity_radius, dtype=float), nasp,
-                          box, offset, pi, pj, index, ga.scratch_buffer(nasp))
-    if model == "frictionless":
-        return disks.hessian(x, y, s, box, offset, pi, pj, index)
-    if model == "cs":
+    if not m.hessian:
         mu = float(packing.mu if mu is None else mu)
         kt_ratio = float(getattr(packing, "kt_ratio", 1.0 / 3.0) if kt_ratio is None
                          else kt_ratio)
         return cs.stiffness(x, y, s, box, offset, pi, pj, np.ascontiguousarray(packing.ut),
                             kt_ratio, mu, index)
-    raise ValueError(f"model must be one of ('ga', 'cs', 'frictionless'), got {model!r}")
+    if m.asperities:
+        th = np.ascontiguousarray(packing.theta, dtype=float)
+        nasp = np.ascontiguousarray(packing.n_asperities, dtype=np.int64)
+        return ga.hessian(x, y, th, s, np.ascontiguousarray(packing.rim_radius, dtype=float),
+                          np.ascontiguousarray(packing.asperity_radius, dtype=float), nasp,
+                          box, offset, pi, pj, index, ga.scratch_buffer(nasp))
+    return disks.hessian(x, y, s, box, offset, pi, pj, index)
 
 
 class ModeAnalysis:
@@ -200,24 +198,25 @@ class ModeAnalysis:
             raise ValueError(f"eigen_tolerance must lie in (0, 1), got {eigen_tolerance!r}")
         self.eigen_tolerance = float(eigen_tolerance)
 
-    def compute(self, model: str, packing, rattler, offset: float = 0.0, bonds=None):
-        """Diagonalize; ``bonds``: an ``analysis.BondTable`` of the packing (found when None)."""
+    def compute(self, model, packing, rattler, offset: float = 0.0, bonds=None):
+        """Diagonalize; ``model``: a name or a ``models.Model``; ``bonds``: an
+        ``analysis.BondTable`` of the packing (found when None)."""
         from .contacts import contact_bonds
 
-        dofs = dofs_of(model)
+        m = get_model(model)
         rattler = np.asarray(rattler, dtype=bool)
-        matrix = dynamical_matrix(model, packing, rattler, offset)
+        matrix = dynamical_matrix(m, packing, rattler, offset)
         self.asymmetry = 0.0
-        if model == "cs":
+        if not m.hessian:  # a stiffness: its symmetric part
             top = np.abs(matrix).max() if matrix.size else 0.0
             self.asymmetry = float(np.abs(matrix - matrix.T).max() / top) if top > 0 else 0.0
             matrix = 0.5 * (matrix + matrix.T)
         if bonds is None:
-            bonds = contact_bonds(model, packing, offset=offset)
+            bonds = contact_bonds(m, packing, offset=offset)
         index = nonrattler_index(rattler)
         kept = (index[bonds.i] >= 0) & (index[bonds.j] >= 0)
-        self.model = model
-        self.dofs = dofs
+        self.model = m.name
+        self.dofs = m.dofs
         self.nonrattlers = np.flatnonzero(~rattler)
         self.bond_i = index[bonds.i[kept]]
         self.bond_j = index[bonds.j[kept]]
@@ -231,7 +230,7 @@ class ModeAnalysis:
         self.n_positive = int(self.positive.sum())
         self.omega = np.sqrt(np.clip(self.eigenvalues, 0.0, None))
         radius = np.asarray(packing.outer_radius, dtype=float)[self.nonrattlers]
-        for name, values in mode_character(self.vectors, dofs, self.bond_i, self.bond_j,
+        for name, values in mode_character(self.vectors, m.dofs, self.bond_i, self.bond_j,
                                            radius=radius,
                                            bond_weight=bonds.n_asperity_contacts[kept]
                                            ).items():

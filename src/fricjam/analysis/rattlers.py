@@ -31,9 +31,10 @@ from typing import NamedTuple
 
 import numpy as np
 
+from ..models import get_model
+
 RULES = ("constraints", "paper")
 WEIGHT_KINDS = ("asperity_contacts", "contacts")
-_MODELS = ("frictionless", "ga", "cs")
 
 
 class RattlerRule(NamedTuple):
@@ -48,21 +49,21 @@ class RattlerRule(NamedTuple):
     iterate: bool
 
 
-def rattler_rule(model: str, rule: str = "constraints") -> RattlerRule:
+def rattler_rule(model, rule: str = "constraints") -> RattlerRule:
     """The rattler criterion of a model: ``(threshold, weight kind, iterate)``.
 
-    ``model`` is ``ga``, ``cs`` or ``frictionless``; ``rule`` is ``constraints`` (default,
-    iterated constraint counting) or ``paper`` (fewer than 3 interparticle contacts, once).
+    ``model`` is a name (``ga``, ``cs``, ``frictionless``) or a ``models.Model``; ``rule``
+    is ``constraints`` (default, iterated constraint counting) or ``paper`` (fewer than 3
+    interparticle contacts, once).
     """
-    if model not in _MODELS:
-        raise ValueError(f"model must be one of {_MODELS}, got {model!r}")
+    m = get_model(model)
     if rule not in RULES:
         raise ValueError(f"rule must be one of {RULES}, got {rule!r}")
     if rule == "paper":
         return RattlerRule(3, "contacts", False)
-    if model == "ga":
+    if m.asperities:
         return RattlerRule(3, "asperity_contacts", True)
-    if model == "cs":
+    if m.friction is not None:  # two frictional contacts balance force and torque
         return RattlerRule(2, "contacts", True)
     return RattlerRule(3, "contacts", True)
 

@@ -28,6 +28,8 @@ import math
 
 import numpy as np
 
+from ..analysis.contacts import asperity_contact_points
+from ..geometry import minimum_image_array
 from ..models import get_model
 from . import style
 
@@ -130,34 +132,8 @@ class Selection:
 # --------------------------------------------------------------------------- packings
 
 
-def _minimum_image(d, box):
-    return d - box * np.floor(d / box + 0.5)
-
-
 def _shifts(box):
     return [(a * box, b * box) for a in (-1, 0, 1) for b in (-1, 0, 1)]
-
-
-def interaction_points(state, i: int, j: int) -> np.ndarray:
-    """Contact points ``(m, 2)`` of the GA asperity-level interactions of pair ``(i, j)``,
-    measured from the centre of ``i`` (``models.ga._pair_interactions``): on the segment
-    between the two interacting centres, at the share of ``i``'s radius (asperity ``a_i``
-    or core ``R_i``)."""
-    from ..models import ga
-
-    x, y, th = state.x, state.y, state.theta
-    cth, sth = ga.orientations(th)
-    buf = ga.scratch_buffer(state.n_asperities)
-    m = ga._pair_interactions(i, j, x, y, th, cth, sth, state.outer_radius, state.rim_radius,
-                              state.asperity_radius, state.n_asperities, state.box_length,
-                              0.0, buf, 0.0)
-    rows = buf[:m]
-    ri = np.where(rows[:, ga.KI] >= 0, state.asperity_radius[i], state.rim_radius[i])
-    rj = np.where(rows[:, ga.KJ] >= 0, state.asperity_radius[j], state.rim_radius[j])
-    share = ri / (ri + rj)
-    px = rows[:, ga.LIX] - share * rows[:, ga.DX]
-    py = rows[:, ga.LIY] - share * rows[:, ga.DY]
-    return np.column_stack([px, py])
 
 
 def _draw_disk(ax, model, state, i, cx, cy, color, edge, zorder):
@@ -200,14 +176,15 @@ def draw_packing(ax, model, selection) -> None:
     points = []
     for b in range(len(bonds)):
         i, j = int(bonds.i[b]), int(bonds.j[b])
-        d = _minimum_image(np.array([state.x[j] - state.x[i], state.y[j] - state.y[i]]), box)
+        d = np.array(minimum_image_array(state.x[j] - state.x[i], state.y[j] - state.y[i], box,
+                                         0.0))
         asperities = get_model(model).asperities
         kind = min(int(bonds.n_asperity_contacts[b]), 3) if asperities else 1
         for sx, sy in _shifts(box):
             start = np.array([state.x[i] + sx, state.y[i] + sy])
             by_kind.setdefault(kind, []).append([start, start + d])
             if asperities:
-                points.append(start + interaction_points(state, i, j))
+                points.append(start + asperity_contact_points(state, i, j))
     for kind, segments in sorted(by_kind.items()):
         ax.add_collection(LineCollection(segments, colors="0.1", linewidths=1.3,
                                          linestyles=[BOND_STYLES[kind][0]], zorder=3,

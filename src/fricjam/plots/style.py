@@ -65,7 +65,6 @@ SYMBOLS = {
 }
 
 
-@contextlib.contextmanager
 def friction_symbol(model: str) -> str:
     """The TeX symbol of a model's friction parameter: ``\\mu_{\\rm eff}`` for GA."""
     from ..models import get_model
@@ -73,6 +72,7 @@ def friction_symbol(model: str) -> str:
     return FRICTION_SYMBOLS[get_model(model).friction]
 
 
+@contextlib.contextmanager
 def style_context():
     """``matplotlib.rc_context`` with ``RC`` (the one style of every fricjam figure)."""
     import matplotlib
