@@ -3,9 +3,8 @@
 import numpy as np
 import pytest
 
-from fricjam import io
-from fricjam.stages import _common, contacts, validate
 from fricjam.analysis import ContactSummary
+from fricjam.stages import _common, contacts, validate
 
 from helpers import assert_round_trips, validated_files
 

@@ -1,15 +1,13 @@
 """Vibrational modes: mode character, D(omega) normalization, the modes stage."""
 
-import math
-
 import numpy as np
 import pytest
 
-from fricjam import geometry, io, protocol
-from fricjam.stages import validate
+from fricjam import io
 from fricjam.analysis import modes as md
-from fricjam.stages.modes import mode_dataset
 from fricjam.models import cs
+from fricjam.stages import validate
+from fricjam.stages.modes import mode_dataset
 
 from helpers import validated_files
 

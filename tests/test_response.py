@@ -1,17 +1,15 @@
 """Response stage: quasistatic compression and shear against linear response."""
 
-import math
-
 import numpy as np
 import pytest
 
 from fricjam import geometry, io
-from fricjam.stages import validate
 from fricjam.analysis import ContactSummary
-from fricjam.analysis import modes as md
 from fricjam.models import ga
-from fricjam.stages.response import (KINDS, ResponseParameters, deformation_vector, mode_overlaps,
-                              perturb, reference_state, response_dataset)
+from fricjam.stages import validate
+from fricjam.stages.response import (KINDS, ResponseParameters, deformation_vector,
+                                     mode_overlaps, perturb, reference_state,
+                                     response_dataset)
 
 from helpers import write_file
 
