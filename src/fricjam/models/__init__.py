@@ -1,5 +1,5 @@
 """Interaction kernels (GA asperities, CS tangential springs, frictionless disks) and the
-descriptor of each model (docs/model.md#ga-model, #cs-model, #frictionless-disks).
+descriptor of each model (docs/model.md#ga-model, #cs-model and #frictionless-disks).
 
 Code above the kernels asks the descriptor what a model is (``get_model(name).rotates``,
 ``.dofs``, ...) instead of comparing its name; the kernels keep flat arrays and dispatch on

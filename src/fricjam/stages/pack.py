@@ -1,4 +1,4 @@
-"""A batch of packings of one parameter point and seed (docs/model.md#protocol;
+"""A batch of packings of one parameter point and seed (docs/model.md#quench-protocol;
 ``fricjam pack``).
 
 ``pack_batch`` makes ``count`` packings by the compressive quench (``protocol.quench``).
