@@ -1,4 +1,5 @@
-"""The workflow's stages, one module per ``fricjam`` verb and Snakemake rule.
+"""The workflow's stages, one module per ``fricjam`` verb and Snakemake rule (the
+``validate`` verb and rule write ``results/stability`` files).
 
 Each stage reads datasets (or parameters), computes with the physics and analysis layers,
 and returns a new dataset that ``fricjam.io`` writes; none of them parses arguments or
@@ -14,5 +15,8 @@ prints. ``_common`` holds what the per-packing stages share.
   overlaps).
 - ``twins``: the first CS and GA packings of one seed with one contact network (Fig. 1).
 - ``speed_accuracy``: errors of protocol settings against a reference setting.
+- ``stability_study``: statuses, iterations and condition numbers against friction, and
+  the sliding test's friction tables (``figs/stability.pdf``).
 - ``claims``: the paper's headline claims measured on a study's aggregates.
+- ``info``: the summary ``fricjam info`` prints of any dataset.
 """
