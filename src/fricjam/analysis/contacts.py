@@ -244,16 +244,12 @@ def asperity_contact_points(state, i: int, j: int) -> np.ndarray:
     a packing state (``io.PackingState``), measured from the centre of ``i``: on the
     segment between the two interacting centres (asperity or core), at the share of
     ``i``'s radius (``a_i`` or ``R_i``). The interactions are those of the GA pair routine
-    (``models.ga._pair_interactions``), as in the energy and the contact table."""
+    (``models.ga.pair_interactions``), as in the energy and the contact table."""
     from ..models import ga
 
-    x, y, th = state.x, state.y, state.theta
-    cth, sth = ga.orientations(th)
-    buf = ga.scratch_buffer(state.n_asperities)
-    m = ga._pair_interactions(i, j, x, y, th, cth, sth, state.outer_radius, state.rim_radius,
-                              state.asperity_radius, state.n_asperities, state.box_length,
-                              0.0, buf, 0.0)
-    rows = buf[:m]
+    rows = ga.pair_interactions(i, j, state.x, state.y, state.theta, state.outer_radius,
+                                state.rim_radius, state.asperity_radius, state.n_asperities,
+                                state.box_length)
     ri = np.where(rows[:, ga.KI] >= 0, state.asperity_radius[i], state.rim_radius[i])
     rj = np.where(rows[:, ga.KJ] >= 0, state.asperity_radius[j], state.rim_radius[j])
     share = ri / (ri + rj)

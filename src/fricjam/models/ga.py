@@ -120,6 +120,17 @@ def _window(k_near, n, rim, cth, sth, reach, px, py, buf):
     return k_lo, count, lo_x, lo_y
 
 
+def pair_interactions(i, j, x, y, th, s, rim, asp, nasp, box, offset=0.0) -> np.ndarray:
+    """The overlapping asperity-level interactions of pair ``(i, j)``, one row each with
+    the columns ``LIX ... KJ`` of the pair routine that the energy, the Hessian and the
+    contact table share: lever arms of both points, ``P_i - P_j``, its length, ``d0``, the
+    kind and the asperity indices (-1 for a core). Shape ``(m, N_COLUMNS)``; a copy."""
+    cth, sth = orientations(th)
+    buf = scratch_buffer(nasp)
+    m = _pair_interactions(i, j, x, y, th, cth, sth, s, rim, asp, nasp, box, offset, buf, 0.0)
+    return buf[:m].copy()
+
+
 @jit_inline
 def _pair_interactions(i, j, x, y, th, cth, sth, s, rim, asp, nasp, box, offset, buf,
                        skin):
