@@ -56,7 +56,8 @@ def at_least(minimum: int):
 def add_verb(verbs, name: str, summary: str, run):
     """The subparser of verb ``name``, which ``run(args, argv)`` carries out; its
     description in ``--help`` is ``run``'s docstring."""
-    parser = verbs.add_parser(name, help=summary, description=inspect.cleandoc(run.__doc__))
+    parser = verbs.add_parser(name, help=summary,
+                              description=inspect.cleandoc(run.__doc__ or summary))
     parser.set_defaults(func=run)
     return parser
 
