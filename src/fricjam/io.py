@@ -25,8 +25,9 @@ by ``fricjam pack`` used the random stream ``numpy.random.SeedSequence(seed).spa
   ``contact_i < contact_j`` and ``ut``. Entries not listed are 0. Order: by packing, then
   ``i``, then ``j``.
 
-``pressure``: taken from ``Packing.extra['pressure']`` when the protocol provides it, NaN
-otherwise (the protocol does not compute it yet).
+``pressure``: ``Packing.extra['pressure']``, the virial pressure the protocol computes of
+the final state (``protocol.virial_pressure``); NaN when it has none (a quench that could
+not start). io computes no physics quantity itself.
 
 Units: quantities in the model's reduced units carry ``units = "1"`` and a
 ``reduced_units`` attribute naming the scale: ``L`` (the simulation length unit: the box
