@@ -210,15 +210,13 @@ class ContactSummary:
         self.n_pp = int(kept.sum())
         self.z_pp = 2.0 * self.n_pp / n_kept if n_kept else math.nan
         self.n_caa = int(asp.sum())
-        isostatic = descriptor.isostatic_contacts(n_kept)
-        if isostatic is None:
+        if descriptor.isostatic:
+            # n_caa: the constraints (one per pair for smooth disks, n_asperity_contacts = 1)
+            self.n_isostatic = descriptor.isostatic_contacts(n_kept)
+            self.nu = ((self.n_caa + 1) / descriptor.dofs + self.n_rattlers) / n
+        else:
             self.n_isostatic = math.nan
             self.nu = math.nan
-        else:
-            # n_caa counts one per pair for smooth disks (n_asperity_contacts = 1)
-            constraints = self.n_caa * descriptor.constraints_per_contact
-            self.n_isostatic = isostatic
-            self.nu = ((constraints + 1) / descriptor.dofs + self.n_rattlers) / n
         self.n_single = int(np.sum(asp == 1))
         self.n_double = int(np.sum(asp == 2))
         self.n_triple = int(np.sum(asp >= 3))

@@ -27,9 +27,9 @@ class Model:
       for frictionless disks;
     - ``hessian``: stability is judged by the dynamical matrix (GA, frictionless) rather
       than by force and torque balance (CS, path dependent);
-    - ``constraints_per_contact``: constraints of one contact in the isostatic count:
-      one per asperity-level contact (GA) or pair (frictionless), None for CS, whose
-      Coulomb contacts have no fixed count.
+    - ``isostatic``: the isostatic count applies, one constraint per asperity-level
+      contact (GA) or pair (frictionless); not for CS, whose Coulomb contacts carry one or
+      two.
     """
 
     name: str
@@ -39,7 +39,7 @@ class Model:
     history: bool
     friction: str | None
     hessian: bool
-    constraints_per_contact: int | None
+    isostatic: bool
 
     @property
     def rotates(self) -> bool:
@@ -48,17 +48,15 @@ class Model:
     def isostatic_contacts(self, n_nonrattlers: int) -> int | None:
         """Contacts of an isostatic packing of ``n_nonrattlers`` disks, ``dofs N' - 1``
         (docs/model.md#isostaticity), or None when the model has no count (CS)."""
-        if self.constraints_per_contact is None:
-            return None
-        return (self.dofs * n_nonrattlers - 1) // self.constraints_per_contact
+        return self.dofs * n_nonrattlers - 1 if self.isostatic else None
 
 
 FRICTIONLESS = Model("frictionless", 0, dofs=2, asperities=False, history=False,
-                     friction=None, hessian=True, constraints_per_contact=1)
+                     friction=None, hessian=True, isostatic=True)
 GA = Model("ga", 1, dofs=3, asperities=True, history=False, friction="mu_eff", hessian=True,
-           constraints_per_contact=1)
+           isostatic=True)
 CS = Model("cs", 2, dofs=3, asperities=False, history=True, friction="mu", hessian=False,
-           constraints_per_contact=None)
+           isostatic=False)
 DESCRIPTORS = {m.name: m for m in (FRICTIONLESS, GA, CS)}
 MODEL_ID = {name: m.id for name, m in DESCRIPTORS.items()}
 

@@ -143,7 +143,7 @@ def compare_settings(packings: Mapping[str, Sequence], reference: str = "referen
             if both:
                 phi_error = abs(row["phi"] - ref["phi"])
                 changed = float(row["pairs"] != ref["pairs"])
-                if get_model(model).constraints_per_contact is None:  # no isostatic count
+                if not get_model(model).isostatic:
                     iso = abs(row["z_pp"] - ref["z_pp"])
                 else:
                     iso = abs(row["nu"] - 1.0)

@@ -203,8 +203,8 @@ def validate_packings(packing_ds, rattler_rule: str = "constraints",
     from .. import io
     from ..analysis import ContactSummary
 
-    StabilityParameters(rattler_rule, eigen_tolerance).validate()
     eigen_tolerance = float(eigen_tolerance)
+    StabilityParameters(rattler_rule, eigen_tolerance).validate()
     model = _check_packing_ds(packing_ds)
     descriptor = get_model(model)
     count = packing_ds.sizes["packing"]
