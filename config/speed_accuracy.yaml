@@ -1,45 +1,113 @@
-# Speed against accuracy of the protocol settings: figs/speed_accuracy.pdf
-# (workflow/rules/speed_accuracy.smk, schema workflow/schemas/speed_accuracy.schema.yaml).
-# Every setting makes `packings` packings of seed `seed` at every point (fewer when the
-# setting says so); packing k of a seed starts from the same random configuration in every
-# setting, so each is compared with the reference packing k. Settings vary one protocol
-# option at a time around the defaults; `reference` is the strictest. Cost and statistics:
-# config/README.md (speed against accuracy).
+# Speed against accuracy on ensembles: results/speed_accuracy/ensemble.csv and
+# figs/speed_accuracy.pdf (workflow/rules/speed_accuracy.smk, schema
+# workflow/schemas/speed_accuracy.schema.yaml, method fricjam.stages.speed_accuracy).
+# Every arm (a setting, or a simpler model, at one point) is an independent ensemble with
+# its own seed; each is compared with the default setting's arm at its point.
+#
+# Cost, estimated before the run from CPU seconds per packing at N = 48 (GA 1.0-1.9 s by
+# mu_eff, CS 2-2.5 s, CS without projective steps 3-10 s, CS strict about 23 s, damped GA
+# about 5-9 s): packing about 10,500 CPU s (GA settings 3,600, Na 8 and 32 700, CS
+# settings 5,400, frictionless 300) plus about 1,500 s of analysis and job start-up, about
+# 12,000 CPU s: about 100 min on 2 cores. A quarter of every count, for a quick look:
+#   snakemake --cores 2 figs/speed_accuracy.pdf --config 'speed_accuracy={scale: 0.25}'
 seed: 0
-packings: 4
-reference: reference
+scale: 1
 default: default
+alpha: 0.05
+# the difference of each observable that the study calls negligible ('same' needs the
+# whole 2-SE interval of the difference inside +-resolution)
+resolution:
+  phi: 0.005  # the paper's precision of phi_J
+  z_pp: 0.05
+  rattler_fraction: 0.01
+  p_xi_top: 0.02
+  nu: 0.01  # about one asperity contact in 3N at N = 48
+  lost_fraction: 0.05
 points:
   - model: ga
     N: 48
     Na: 16
-    mu: [0.001, 0.1, 1]
+    mu: [0.1, 1]
+    packings: 128
+  - model: ga
+    N: 48
+    Na: 16
+    mu: [0.001, 10]
+    packings: 64
   - model: cs
     N: 48
-    mu: [0.1, 1]
+    mu: [1]
+    packings: 128
+  - model: cs
+    N: 48
+    mu: [0.1, 10]
+    packings: 64
+  - model: frictionless
+    N: 48
+    packings: 64
 settings:
-  reference:
-    protocol: {vtol: 1.0e-16}
   default: {}
+  # the strictest stopping rule: is the default converged? dear for CS (about 23 s)
+  strict:
+    kind: strict
+    protocol: {vtol: 1.0e-16}
+    max_packings: {cs: 16}
+  dphi_1e-3:
+    protocol: {dphi: 0.001}
+  dphi_1e-3_secant:
+    protocol: {dphi: 0.001, search: secant}
   # the mean-overlap cap scales with sqrt(vtol) (overlaps do): at 1e-7 no packing with
   # vtol 1e-10 or 1e-12 can stop (every one ends dphi_underflow)
   vtol_1e-10:
     protocol: {vtol: 1.0e-10, max_overlap: 1.0e-5}
   vtol_1e-12:
     protocol: {vtol: 1.0e-12, max_overlap: 1.0e-6}
-  dphi_1e-3:
-    protocol: {dphi: 0.001}
   start_zero:
     protocol: {start: zero}
-  secant:
-    protocol: {search: secant}
-  dphi_1e-3_secant:
-    protocol: {dphi: 0.001, search: secant}
-  # the other minimizer of each model (FIRE is GA's default, damped dynamics CS's)
+  # the other minimizer of each model (FIRE is GA's and frictionless disks' default,
+  # damped dynamics CS's); damped GA is dear (5-9 s)
   damped:
-    models: [ga]
-    packings: 2
+    models: [ga, frictionless]
     protocol: {minimizer: damped}
+    max_packings: {ga: 24}
   fire:
     models: [cs]
     protocol: {minimizer: fire}
+  # null controls: the same physics by another route, whose ensembles must be the same
+  asperity_skin_0:
+    kind: control
+    models: [ga]
+    protocol: {asperity_skin: 0}
+  projective_0:
+    kind: control
+    models: [cs]
+    protocol: {projective: 0}
+# simpler models: the default arm of `model` against the default arm of `against` at the
+# same mu (mu_eff for GA)
+fidelity:
+  Na_8:
+    model: ga
+    Na: 8
+    against: {model: ga, Na: 16}
+    N: 48
+    mu: [0.001, 0.1, 1, 10]
+    packings: 64
+  Na_32:
+    model: ga
+    Na: 32
+    against: {model: ga, Na: 16}
+    N: 48
+    mu: [0.001, 0.1, 1, 10]
+    packings: 64
+  frictionless_vs_ga:
+    model: frictionless
+    against: {model: ga, Na: 16}
+    N: 48
+    mu: [0.001]
+    packings: 64
+  frictionless_vs_cs:
+    model: frictionless
+    against: {model: cs}
+    N: 48
+    mu: [0.001]
+    packings: 64

@@ -26,7 +26,8 @@ def checked_config(data, schema, source="config"):
 
 def side_study_config(name):
     """(path, config) of the side study `name`: config/<name>.yaml of the working
-    directory, else the workflow's copy, completed and checked by
+    directory, else the workflow's copy, with the top-level keys of config[name]
+    (--config '<name>={key: value}') in place of the file's, completed and checked by
     workflow/schemas/<name>.schema.yaml.
 
     The working directory comes first so that a user who edits the file in their checkout
@@ -37,7 +38,9 @@ def side_study_config(name):
     if not os.path.exists(path):
         path = os.path.join(workflow.basedir, "config", f"{name}.yaml")
     with open(path) as handle:
-        return path, checked_config(yaml.safe_load(handle), f"{name}.schema.yaml", path)
+        data = yaml.safe_load(handle)
+    data.update(config.get(name, {}))
+    return path, checked_config(data, f"{name}.schema.yaml", path)
 
 
 checked_config(config, "config.schema.yaml")

@@ -1,107 +1,111 @@
-# Speed against accuracy of protocol settings: figs/speed_accuracy.pdf.
+# Speed against accuracy on ensembles: figs/speed_accuracy.pdf.
 # Its own study file, config/speed_accuracy.yaml (the working directory's, else the
 # workflow's copy: side_study_config), checked against
-# workflow/schemas/speed_accuracy.schema.yaml:
-#   results/speed_accuracy/{setting}/{model}/N{N}_Na{Na}_mu{mu}/seed{seed}.nc   fricjam pack
-#   results/speed_accuracy/comparison.nc (+ summary.txt)          fricjam speed-accuracy compare
-#   figs/speed_accuracy.pdf                                       fricjam speed-accuracy figure
+# workflow/schemas/speed_accuracy.schema.yaml; arms and comparisons from
+# fricjam.stages.speed_accuracy.plan_study:
+#   results/speed_accuracy/packings/{setting}/{model}/N{N}_Na{Na}_mu{mu}/seed{seed}.nc  pack
+#   results/speed_accuracy/stability/...  and  .../contacts/...        validate, contacts
+#   results/speed_accuracy/ensemble.csv (+ ensemble.md)      fricjam speed-accuracy ensemble
+#   figs/speed_accuracy.pdf                                  fricjam speed-accuracy figure
+import json
 import re
 
+from fricjam.stages.speed_accuracy import plan_study
+
 SA_CONFIG_FILE, SA = side_study_config("speed_accuracy")
-for _name in (SA["reference"], SA["default"]):
-    if _name not in SA["settings"]:
-        raise WorkflowError(
-            f"{SA_CONFIG_FILE}: setting {_name!r} (reference or default) is not among the "
-            f"settings ({', '.join(SA['settings'])})"
-        )
-
-
-# (setting, model, N, Na, mu) of every pack job; the reference covers every point. Na and
-# mu are 0 for the models without them (as in expand_studies).
-SA_JOBS = [
-    (
-        setting,
-        point["model"],
-        point["N"],
-        point["Na"] if point["model"] == "ga" else 0,
-        format_mu(mu),
-    )
-    for setting, options in SA["settings"].items()
-    for point in SA["points"]
-    for mu in (point["mu"] if point["model"] != "frictionless" else [0])
-    if point["model"] in options["models"]
-]
-# a setting's own packings, else the study's: a fallback to another key's value, which a
-# schema `default` cannot state; at most the reference's
-SA_REQUESTED = {
-    name: options.get("packings", SA["packings"]) for name, options in SA["settings"].items()
-}
-SA_PACKINGS = {
-    name: min(count, SA_REQUESTED[SA["reference"]]) for name, count in SA_REQUESTED.items()
+try:
+    SA_PLAN = plan_study(SA)
+except ValueError as error:
+    sys.exit(f"{SA_CONFIG_FILE}: {error}")
+SA_ARMS = {
+    (arm.setting, arm.model, str(arm.N), str(arm.Na), format_mu(arm.mu), str(arm.seed)): arm
+    for arm in SA_PLAN.arms
 }
 SA_OPTIONS = {
     name: protocol_options(options["protocol"]) for name, options in SA["settings"].items()
 }
-SA_FILES = [
-    f"results/speed_accuracy/{s}/{m}/N{n}_Na{na}_mu{mu}/seed{SA['seed']}.nc"
-    for s, m, n, na, mu in SA_JOBS
-]
-SA_PAIRS = " ".join(
-    shlex.quote(f"{job[0]}={path}") for job, path in zip(SA_JOBS, SA_FILES)
+SA_WILDCARDS = dict(
+    setting="|".join(re.escape(name) for name in SA["settings"]),
+    seed=r"\d+",
 )
 
 
-# the study's pack rule (packings.smk), with each setting's count and protocol
+def sa_arm(wildcards):
+    w = wildcards
+    return SA_ARMS[(w.setting, w.model, w.N, w.Na, w.mu, w.seed)]
+
+
+# the study's pack, validate and contacts rules: the standard ones, under
+# results/speed_accuracy/{stage}/{setting}/, with each arm's count and protocol
 use rule pack as speed_accuracy_pack with:
     output:
-        "results/speed_accuracy/{setting}/{model}/N{N}_Na{Na}_mu{mu}/seed{seed}.nc",
+        "results/speed_accuracy/packings/{setting}/{model}/N{N}_Na{Na}_mu{mu}/seed{seed}.nc",
     log:
         "logs/speed_accuracy/pack/{setting}/{model}/N{N}_Na{Na}_mu{mu}/seed{seed}.log",
     wildcard_constraints:
-        setting="|".join(re.escape(name) for name in SA["settings"]),
+        **SA_WILDCARDS,
     params:
-        packings=lambda wildcards: SA_PACKINGS[wildcards.setting],
+        packings=lambda wildcards: sa_arm(wildcards).packings,
         protocol=lambda wildcards: SA_OPTIONS[wildcards.setting],
 
 
-rule speed_accuracy_compare:
+use rule validate as speed_accuracy_validate with:
     input:
-        SA_FILES,
+        "results/speed_accuracy/packings/{setting}/{model}/N{N}_Na{Na}_mu{mu}/seed{seed}.nc",
     output:
-        table="results/speed_accuracy/comparison.nc",
-        summary="results/speed_accuracy/summary.txt",
+        "results/speed_accuracy/stability/{setting}/{model}/N{N}_Na{Na}_mu{mu}/seed{seed}.nc",
     log:
-        "logs/speed_accuracy/compare.log",
+        "logs/speed_accuracy/validate/{setting}/{model}/N{N}_Na{Na}_mu{mu}/seed{seed}.log",
+    wildcard_constraints:
+        **SA_WILDCARDS,
+
+
+use rule contacts as speed_accuracy_contacts with:
+    input:
+        packings="results/speed_accuracy/packings/{setting}/{model}/N{N}_Na{Na}_mu{mu}/seed{seed}.nc",
+        stability="results/speed_accuracy/stability/{setting}/{model}/N{N}_Na{Na}_mu{mu}/seed{seed}.nc",
+    output:
+        "results/speed_accuracy/contacts/{setting}/{model}/N{N}_Na{Na}_mu{mu}/seed{seed}.nc",
+    log:
+        "logs/speed_accuracy/contacts/{setting}/{model}/N{N}_Na{Na}_mu{mu}/seed{seed}.log",
+    wildcard_constraints:
+        **SA_WILDCARDS,
+
+
+rule speed_accuracy_ensemble:
+    input:
+        packings=[arm.path("packings") for arm in SA_PLAN.arms],
+        contacts=[arm.path("contacts") for arm in SA_PLAN.arms],
+    output:
+        table="results/speed_accuracy/ensemble.csv",
+        summary="results/speed_accuracy/ensemble.md",
+    log:
+        "logs/speed_accuracy/ensemble.log",
     params:
-        pairs=SA_PAIRS,
-        reference=SA["reference"],
-        rattler_rule=config["analysis"]["rattler_rule"],
+        study=shlex.quote(json.dumps(SA, sort_keys=True)),
+        xi_bins=config["analysis"]["xi_bins"],
     threads: 1
     conda:
         CONDA_ENV
     shell:
-        "fricjam speed-accuracy compare {params.pairs} --reference {params.reference}"
-        " --rattler-rule {params.rattler_rule} -o {output.table}"
-        " > {output.summary} 2> {log}"
+        "fricjam speed-accuracy ensemble --study {params.study} --xi-bins {params.xi_bins}"
+        " -o {output.table} --summary {output.summary} 2> {log}"
 
 
 rule speed_accuracy_figure:
     input:
-        "results/speed_accuracy/comparison.nc",
+        "results/speed_accuracy/ensemble.csv",
     output:
         report(
             "figs/speed_accuracy.pdf",
             caption="../report/speed_accuracy.rst",
             category="Method",
-            labels={"figure": "speed_accuracy", "shows": "CPU time against error"},
+            labels={"figure": "speed_accuracy", "shows": "ensemble differences against CPU time"},
         ),
     log:
         "logs/speed_accuracy/figure.log",
-    params:
-        default=SA["default"],
     threads: 1
     conda:
         CONDA_ENV
     shell:
-        "fricjam speed-accuracy figure {input} --default {params.default}"
-        " -o {output} > {log} 2>&1"
+        "fricjam speed-accuracy figure {input} -o {output} > {log} 2>&1"

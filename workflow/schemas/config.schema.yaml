@@ -197,6 +197,17 @@ properties:
         type: integer
         minimum: 2
         default: 400
+  speed_accuracy:
+    description: >
+      overrides of top-level keys of the speed-accuracy study file
+      (config/speed_accuracy.yaml), e.g. --config 'speed_accuracy={scale: 0.25}'; checked
+      with that file against its own schema
+    type: object
+  stability:
+    description: >
+      overrides of top-level keys of the stability study file (config/stability.yaml),
+      checked with that file against its own schema
+    type: object
   studies:
     description: >
       parameter points; each entry is expanded into the cross product of its lists

@@ -178,7 +178,10 @@ def _top_bin_shares(ds, column: str, xi_bins: int) -> tuple[np.ndarray, np.ndarr
     return _ratio(n_top, n), _ratio(n_below, n)
 
 
-def _per_packing(ds, n_particles: int, xi_bins: int) -> dict[str, np.ndarray]:
+def packing_values(ds, n_particles: int, xi_bins: int) -> dict[str, np.ndarray]:
+    """The per-packing quantities of one contacts dataset that ``aggregate`` averages
+    (module docstring), each an array of shape ``(packing,)``."""
+
     def get(name):  # negative counts (-1: packing not analysable) become NaN; absent: NaN
         if name not in ds.variables:
             return np.full(ds.sizes["packing"], np.nan)
@@ -292,7 +295,7 @@ def aggregate(contact_datasets: Sequence["xarray.Dataset"], xi_bins: int = 50
             n_unstable[m] += int((ok & ~stable).sum())
             for name in np.unique(names[~ok]):
                 excluded(str(name))[m] += int(np.sum(names == name))
-            values = _per_packing(ds, n_particles, xi_bins)
+            values = packing_values(ds, n_particles, xi_bins)
             for q in QUANTITIES:
                 pooled[q].append(values[q][include])
             for suffix, column in XI_COLUMNS.items():

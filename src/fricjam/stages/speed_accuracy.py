@@ -1,259 +1,291 @@
-"""Speed against accuracy of protocol settings (``figs/speed_accuracy.pdf``).
+"""Speed against accuracy on ensembles (``results/speed_accuracy/ensemble.csv``,
+``figs/speed_accuracy.pdf``; study file ``config/speed_accuracy.yaml``).
 
-Every setting (a set of ``QuenchParameters`` overrides) makes packings from the same seeds
-as a *reference* setting, the strictest one, so packing ``k`` of seed ``S`` starts from the
-same random configuration in both (``SeedSequence(S).spawn(count)[k]``). ``compare_settings``
-pairs them up and measures, per packing:
+A quench is chaotic: the same seed under two settings gives two different packings, so a
+setting is judged by how far its *ensemble averages* move from those of the default
+setting (the paper's protocol), never packing by packing. Every *arm* (a setting, or a
+simpler model, at one point ``(model, N, Na, mu)``) is an independent sample: its seed is
+derived from the study seed and the whole arm key (``arm_seed``), so no two arms share a
+random stream.
 
-- ``cpu_time_s``: CPU time of the quench (``cpu_time_s`` of the packing file; files without
-  it fall back to ``wall_time_s``), one thread;
-- ``phi_error = |phi_J - phi_J^ref|``;
-- ``network_changed``: 1 when the set of contacting pairs ``(i, j)`` (all contacts, rattlers
-  included, ``analysis.contact_bonds``) differs from the reference packing's, else 0;
-- ``unstable``: 1 when the packing's status is not ``ok`` or it fails the stability check
-  (``stability.validate_packings``: GA and frictionless ``3N' - 2`` / ``2N' - 2`` positive
-  modes, CS force and torque balance), else 0;
-- ``isostaticity_error``: GA and frictionless ``|nu - 1|`` (``nu = 1`` is isostatic in
-  asperity contacts, docs/model.md#isostaticity); CS ``|z_pp - z_pp^ref|``. CS packings
-  are hyperstatic at any finite ``mu`` (``z_pp`` between 3 and 4: sliding contacts carry
-  one constraint, the others two), so no count is exact and ``z_pp - 3`` measures
-  friction, not error: the meaningful error is the change of ``z_pp`` against the
-  reference.
+``plan_study(study)`` turns the study file into arms and comparisons:
 
-``phi_error``, ``network_changed`` and ``isostaticity_error`` are NaN when the packing or
-its reference packing is not ``ok``; ``unstable`` and the time count every packing.
-``summarize`` averages them per ``(setting, model)`` (and optionally per ``mu``):
-the mean CPU time per packing, the mean ``phi_error``, the fractions of changed networks
-and of unstable packings, the mean ``isostaticity_error``, each with the number of packings
-it rests on, and the mean shift ``phi_J - phi_J^ref`` (bias of the ensemble). ``pareto_front`` marks the settings that no other setting beats in both time
-and error.
+- for every point and every setting that applies to its model, the arm ``(setting, point)``
+  compared with ``(default, point)``; settings are ``protocol`` changes (cheaper or other
+  methods), the ``strict`` one (shows whether the default is converged) and ``control``
+  ones, null controls whose ensembles must be the same (a ``differs`` there means the
+  comparison is wrong, not the engine);
+- for every ``fidelity`` entry and ``mu``, the default arm of a simpler model (another
+  ``Na``, or frictionless disks) compared with the default arm of the entry's ``against``
+  point at the same ``mu``.
+
+``arm_values`` reads one arm's packing and contacts files into per-packing values;
+``ensemble_rows`` makes one row per comparison and observable (``OBSERVABLES``):
+means over the *kept* packings (status ``ok`` and mechanically stable) of each arm, their
+difference with the combined standard error, ``z``, the two-sample Kolmogorov-Smirnov
+p-value on ``phi_J``, the share of lost packings (every other one), the median CPU seconds
+and mean force evaluations per packing, and a verdict (``fricjam.statistics.verdict``)
+after the Holm correction over every row of the table.
 """
 
 from __future__ import annotations
 
 import math
+import zlib
+from dataclasses import dataclass
 from typing import Mapping, Sequence
 
 import numpy as np
 
-from ..models import get_model
+from .. import statistics
 
-ERRORS = ("phi_error", "network_changed", "unstable", "isostaticity_error")
-#: ``(model, N, Na, mu, seed)`` attributes that pair a file with its reference file.
-KEY_ATTRS = ("model", "N", "Na", "mu", "seed")
-RECORD_VARIABLES = {
-    "setting": {"long_name": "protocol setting"},
-    "model": {"long_name": "model"},
-    "N": {"long_name": "number of disks", "units": "1"},
-    "Na": {"long_name": "asperities on a small disk (0 for smooth disks)", "units": "1"},
-    "mu": {"long_name": "mu_eff (ga) or Coulomb mu (cs)", "units": "1"},
-    "seed": {"long_name": "root seed", "units": "1"},
-    "packing": {"long_name": "packing index within the seed's batch", "units": "1"},
-    "packing_status": {"long_name": "protocol status of the packing"},
-    "cpu_time_s": {"long_name": "CPU time of the quench (one thread)", "units": "s"},
-    "n_force_evaluations": {"long_name": "force evaluations of the quench", "units": "1"},
-    "phi": {"long_name": "packing fraction phi_J", "units": "1"},
-    "phi_reference": {"long_name": "phi_J of the reference packing of the same seed",
-                      "units": "1"},
-    "phi_error": {"long_name": "|phi_J - phi_J^ref| (NaN unless both are ok)", "units": "1"},
-    "network_changed": {"long_name": "set of contacting pairs differs from the reference's "
-                                     "(1) or not (0); NaN unless both are ok", "units": "1"},
-    "unstable": {"long_name": "status not ok or mechanically unstable (1), else 0",
-                 "units": "1"},
-    "isostaticity_error": {"long_name": "ga, frictionless: |nu - 1|; cs: |z_pp - z_pp^ref|; "
-                                        "NaN unless both are ok", "units": "1"},
+#: Observables compared, with their long names; ``nu`` only where both models are
+#: isostatic (GA, frictionless), ``p_xi_top`` only where both have friction.
+OBSERVABLES = {
+    "phi": "<phi_J>",
+    "z_pp": "<z_pp>",
+    "rattler_fraction": "<Nr/N>",
+    "p_xi_top": "share of contacts in the last A(xi) bin (the xi = 1 peak)",
+    "nu": "<nu>",
+    "lost_fraction": "share of packings lost (status not ok, or unstable)",
 }
+#: Kinds of comparison: protocol settings, the strict arm, null controls, simpler models.
+KINDS = ("protocol", "strict", "control", "fidelity")
+#: Columns of ``ensemble.csv``, in order.
+COLUMNS = ("model", "N", "Na", "mu", "setting", "kind", "arm_model", "arm_Na", "observable",
+           "packings", "kept", "reference_packings", "reference_kept", "reference_mean",
+           "mean", "difference", "se", "z", "p", "p_holm", "ks_p", "resolution",
+           "detectable", "verdict", "cpu_s_median", "reference_cpu_s_median", "speedup",
+           "force_evaluations_mean", "lost_fraction")
 
 
-def _key(ds) -> tuple:
-    a = ds.attrs
-    missing = [k for k in KEY_ATTRS if k not in a]
-    if missing:
-        raise ValueError(f"packing dataset lacks the attribute {missing[0]!r}")
-    return (str(a["model"]), int(a["N"]), int(a["Na"]), float(a["mu"]), int(a["seed"]))
+@dataclass(frozen=True)
+class Arm:
+    """One ensemble: packings of ``setting`` at ``(model, N, Na, mu)`` (``Na = 0`` without
+    asperities, ``mu = 0`` for frictionless disks) from root seed ``seed``."""
+
+    setting: str
+    model: str
+    N: int
+    Na: int
+    mu: float
+    seed: int
+    packings: int
+
+    @property
+    def key(self) -> tuple:
+        return (self.setting, self.model, self.N, self.Na, self.mu)
+
+    def path(self, stage: str) -> str:
+        """``results/speed_accuracy/{stage}/{setting}/{model}/N{N}_Na{Na}_mu{mu}/seed{seed}.nc``
+        (``stage``: packings, stability or contacts)."""
+        return (f"results/speed_accuracy/{stage}/{self.setting}/{self.model}/"
+                f"N{self.N}_Na{self.Na}_mu{self.mu:g}/seed{self.seed}.nc")
 
 
-def packing_measures(ds, rattler_rule: str = "constraints") -> list[dict]:
-    """Per packing of one packing dataset: ``status``, ``phi``, ``cpu_time_s``,
-    ``n_force_evaluations``, ``stable`` (bool), ``pairs`` (frozenset of contacting
-    ``(i, j)``, None unless ok), ``nu`` and ``z_pp`` (NaN unless ok)."""
+@dataclass(frozen=True)
+class Comparison:
+    """``arm`` against ``reference`` (the default setting's arm), named ``name``."""
+
+    name: str
+    kind: str
+    arm: Arm
+    reference: Arm
+
+
+@dataclass(frozen=True)
+class StudyPlan:
+    arms: tuple[Arm, ...]
+    comparisons: tuple[Comparison, ...]
+
+
+def arm_seed(study_seed: int, setting: str, model: str, N: int, Na: int, mu: float) -> int:
+    """The root seed of one arm: a CRC-32 of the study seed and the arm key, the same
+    whatever the order of the study file, distinct for distinct arms."""
+    return zlib.crc32(f"{study_seed}/{setting}/{model}/{N}/{Na}/{mu:g}".encode())
+
+
+def _scaled(count: int, scale: float) -> int:
+    return max(2, int(round(count * scale)))
+
+
+def plan_study(study: Mapping) -> StudyPlan:
+    """Arms and comparisons of a validated study file (module docstring).
+
+    An arm requested twice (a fidelity reference that is also a point) gets the larger
+    count; packing ``k`` of a seed does not depend on the count, so nothing is made twice.
+    ``scale`` multiplies every count (at least 2 per arm).
+    """
+    default = study["default"]
+    settings = study["settings"]
+    if default not in settings:
+        raise ValueError(f"default setting {default!r} is not among the settings "
+                         f"({', '.join(settings)})")
+    scale = float(study.get("scale", 1.0))
+    counts: dict[tuple, int] = {}
+
+    def want(setting, model, N, Na, mu, count) -> tuple:
+        key = (setting, model, int(N), int(Na), float(mu))
+        counts[key] = max(counts.get(key, 0), _scaled(int(count), scale))
+        return key
+
+    pairs = []
+    for point in study["points"]:
+        model = point["model"]
+        Na = point.get("Na", 0) if model == "ga" else 0
+        mus = point.get("mu", [0.0]) if model != "frictionless" else [0.0]
+        count = point.get("packings", study["packings"])
+        for mu in mus:
+            reference = want(default, model, point["N"], Na, mu, count)
+            for name, options in settings.items():
+                if name == default or model not in options["models"]:
+                    continue
+                cap = options.get("max_packings", {}).get(model, count)
+                arm = want(name, model, point["N"], Na, mu, min(count, cap))
+                pairs.append((name, options["kind"], arm, reference))
+    for name, entry in study.get("fidelity", {}).items():
+        against = entry["against"]
+        for mu in entry["mu"]:
+            model = entry["model"]
+            arm = want(default, model, entry["N"], entry.get("Na", 0) if model == "ga" else 0,
+                       mu if model != "frictionless" else 0.0, entry["packings"])
+            ref_na = against.get("Na", 0) if against["model"] == "ga" else 0
+            reference = want(default, against["model"], entry["N"], ref_na, mu,
+                             entry["packings"])
+            pairs.append((name, "fidelity", arm, reference))
+    arms = {key: Arm(*key, seed=arm_seed(study["seed"], *key), packings=count)
+            for key, count in sorted(counts.items())}
+    comparisons = tuple(Comparison(name, kind, arms[a], arms[r]) for name, kind, a, r in pairs)
+    return StudyPlan(tuple(arms.values()), comparisons)
+
+
+def arm_values(packings, contacts, xi_bins: int = 50) -> dict[str, np.ndarray]:
+    """Per-packing values of one arm from its packing and contacts datasets: ``kept``
+    (status ok and mechanically stable), ``status``, ``cpu_time_s``,
+    ``n_force_evaluations`` and the observables (``OBSERVABLES`` but ``lost_fraction``;
+    NaN where a packing is not kept or the model lacks the quantity)."""
     from .. import io
-    from ..analysis import ContactSummary
-    from .validate import validate_packings
+    from .aggregate import packing_values
 
-    model = str(ds.attrs["model"])
-    statuses = io.status_names(ds)
-    stability = validate_packings(ds, rattler_rule=rattler_rule)
-    stable = np.asarray(stability["mechanically_stable"].values) == 1
-    times = ds["cpu_time_s"] if "cpu_time_s" in ds else ds["wall_time_s"]
-    out = []
-    for k in range(ds.sizes["packing"]):
-        row = {"status": str(statuses[k]), "phi": float(ds["phi"].values[k]),
-               "cpu_time_s": float(times.values[k]),
-               "n_force_evaluations": int(ds["n_force_evaluations"].values[k]),
-               "stable": bool(stable[k]), "pairs": None, "nu": math.nan, "z_pp": math.nan}
-        if row["status"] == "ok":
-            summary = ContactSummary().compute(model, io.packing_state(ds, k), rule=rattler_rule)
-            bonds = summary.bonds
-            row["pairs"] = frozenset(zip(bonds.i.tolist(), bonds.j.tolist()))
-            row["nu"] = float(summary.nu)
-            row["z_pp"] = float(summary.z_pp)
-        out.append(row)
+    if packings.sizes["packing"] != contacts.sizes["packing"]:
+        raise ValueError("packing and contacts datasets differ in their number of packings")
+    status = io.status_names(contacts)
+    kept = (status == "ok") & (np.asarray(contacts["mechanically_stable"].values) == 1)
+    values = packing_values(contacts, int(contacts.attrs["N"]), xi_bins)
+    times = packings["cpu_time_s"] if "cpu_time_s" in packings else packings["wall_time_s"]
+    out = {"kept": kept, "status": status,
+           "cpu_time_s": np.asarray(times.values, dtype=float),
+           "n_force_evaluations": np.asarray(packings["n_force_evaluations"].values, float)}
+    for name in OBSERVABLES:
+        if name != "lost_fraction":
+            out[name] = np.where(kept, values[name], np.nan)
     return out
 
 
-def compare_settings(packings: Mapping[str, Sequence], reference: str = "reference",
-                     rattler_rule: str = "constraints"):
-    """Per-packing speed and errors of every setting against ``reference`` (module
-    docstring).
+def _applies(observable: str, comparison: Comparison) -> bool:
+    from ..models import get_model
 
-    ``packings``: setting name -> packing datasets (``io.read_packings``), at most one per
-    ``(model, N, Na, mu, seed)``; every dataset must have a reference dataset of the same
-    key with at least as many packings. Returns an ``xarray.Dataset`` with dimension
-    ``record`` (one per packing of every setting, the reference included, whose errors
-    are 0) and the variables of ``RECORD_VARIABLES``; attribute ``reference``.
-    """
-    import xarray as xr
-
-    if reference not in packings:
-        raise ValueError(f"reference setting {reference!r} is not among the settings "
-                         f"({', '.join(sorted(packings)) or 'none'})")
-    measured = {}
-    for setting, datasets in packings.items():
-        for ds in datasets:
-            key = _key(ds)
-            if (setting, key) in measured:
-                raise ValueError(f"setting {setting!r}: two datasets for model={key[0]}, "
-                                 f"N={key[1]}, Na={key[2]}, mu={key[3]:g}, seed={key[4]}")
-            measured[(setting, key)] = packing_measures(ds, rattler_rule)
-    columns = {name: [] for name in RECORD_VARIABLES}
-    for (setting, key), rows in sorted(measured.items(), key=lambda item: item[0]):
-        ref_rows = measured.get((reference, key))
-        if ref_rows is None:
-            raise ValueError(f"setting {setting!r}: no reference ({reference!r}) dataset for "
-                             f"model={key[0]}, N={key[1]}, Na={key[2]}, mu={key[3]:g}, "
-                             f"seed={key[4]}")
-        if len(ref_rows) < len(rows):
-            raise ValueError(f"setting {setting!r}: {len(rows)} packings but the reference "
-                             f"has {len(ref_rows)} for model={key[0]}, mu={key[3]:g}, "
-                             f"seed={key[4]}")
-        model = key[0]
-        for k, (row, ref) in enumerate(zip(rows, ref_rows)):
-            both = row["status"] == "ok" and ref["status"] == "ok"
-            if both:
-                phi_error = abs(row["phi"] - ref["phi"])
-                changed = float(row["pairs"] != ref["pairs"])
-                if not get_model(model).isostatic:
-                    iso = abs(row["z_pp"] - ref["z_pp"])
-                else:
-                    iso = abs(row["nu"] - 1.0)
-            else:
-                phi_error = changed = iso = math.nan
-            values = {
-                "setting": setting, "model": model, "N": key[1], "Na": key[2], "mu": key[3],
-                "seed": key[4], "packing": k, "packing_status": row["status"],
-                "cpu_time_s": row["cpu_time_s"],
-                "n_force_evaluations": row["n_force_evaluations"], "phi": row["phi"],
-                "phi_reference": ref["phi"], "phi_error": phi_error,
-                "network_changed": changed,
-                "unstable": float(not (row["status"] == "ok" and row["stable"])),
-                "isostaticity_error": iso,
-            }
-            for name, value in values.items():
-                columns[name].append(value)
-    data_vars = {}
-    for name, meta in RECORD_VARIABLES.items():
-        values = columns[name]
-        if name in ("setting", "model", "packing_status"):
-            array = np.array(values, dtype=object)
-        elif name in ("N", "Na", "seed", "packing", "n_force_evaluations"):
-            array = np.array(values, dtype=np.int64)
-        else:
-            array = np.array(values, dtype=float)
-        data_vars[name] = (("record",), array, meta)
-    ds = xr.Dataset(data_vars)
-    ds.attrs.update({
-        "title": "fricjam speed against accuracy of protocol settings",
-        "stage": "speed_accuracy",
-        "reference": reference,
-        "rattler_rule": rattler_rule,
-        "comment": "errors of each packing against the reference packing of the same seed "
-                   "and index; see fricjam.stages.speed_accuracy",
-    })
-    return ds
+    models = [get_model(comparison.arm.model), get_model(comparison.reference.model)]
+    if observable == "nu":
+        return all(m.isostatic for m in models)
+    if observable == "p_xi_top":
+        return all(m.friction for m in models)
+    return True
 
 
-def summarize(table, by: Sequence[str] = ("setting", "model")) -> list[dict]:
-    """Averages of a ``compare_settings`` table per group of ``by`` columns.
+def _row(comparison: Comparison, observable: str, arm: dict, ref: dict,
+         resolution: float) -> dict:
+    from scipy.stats import ks_2samp
 
-    Each row: the ``by`` values, ``n_packings``, ``cpu_time_s`` (mean over all packings),
-    ``n_force_evaluations`` (mean), ``ok_fraction``; per error ``e`` of ``ERRORS`` its mean
-    ``e`` over the packings where it is defined (for the 0/1 errors: a fraction), ``e_sem``
-    (standard error of that mean, NaN below 2 packings) and ``e_n`` (packings it rests on);
-    ``phi_bias`` and ``phi_bias_sem``: mean and standard error of ``phi_J - phi_J^ref`` over
-    the packings where ``phi_error`` is defined (a shift of the ensemble, where
-    ``phi_error`` counts any change of packing). Rows are sorted by the ``by`` values.
-    """
-    columns = {name: np.asarray(table[name].values) for name in table.data_vars}
-    for name in by:
-        if name not in columns:
-            raise ValueError(f"cannot group by {name!r}: not a column of the table")
-    keys = sorted({tuple(columns[name][r] for name in by)
-                   for r in range(table.sizes["record"])})
-    rows = []
-    for key in keys:
-        mask = np.ones(table.sizes["record"], dtype=bool)
-        for name, value in zip(by, key):
-            mask &= columns[name] == value
-        row = dict(zip(by, key))
-        row["n_packings"] = int(mask.sum())
-        row["cpu_time_s"] = float(np.mean(columns["cpu_time_s"][mask]))
-        row["n_force_evaluations"] = float(np.mean(columns["n_force_evaluations"][mask]))
-        row["ok_fraction"] = float(np.mean(columns["packing_status"][mask] == "ok"))
-        for error in ERRORS:
-            values = columns[error][mask].astype(float)
-            values = values[np.isfinite(values)]
-            row[error + "_n"] = int(values.size)
-            row[error] = float(np.mean(values)) if values.size else math.nan
-            row[error + "_sem"] = (float(np.std(values, ddof=1) / math.sqrt(values.size))
-                                   if values.size > 1 else math.nan)
-        ok = (columns["packing_status"][mask] == "ok") & np.isfinite(
-            columns["phi_error"][mask].astype(float))
-        bias = (columns["phi"][mask] - columns["phi_reference"][mask])[ok].astype(float)
-        row["phi_bias"] = float(np.mean(bias)) if bias.size else math.nan
-        row["phi_bias_sem"] = (float(np.std(bias, ddof=1) / math.sqrt(bias.size))
-                               if bias.size > 1 else math.nan)
-        rows.append(row)
+    a, r = comparison.arm, comparison.reference
+    n_arm, n_ref = arm["kept"].size, ref["kept"].size
+    lost_arm = int(n_arm - arm["kept"].sum())
+    if observable == "lost_fraction":
+        d = statistics.proportion_difference(int(n_ref - ref["kept"].sum()), n_ref,
+                                             lost_arm, n_arm)
+    else:
+        d = statistics.mean_difference(ref[observable], arm[observable])
+    ks_p = math.nan
+    if observable == "phi":
+        x, y = ref["phi"][np.isfinite(ref["phi"])], arm["phi"][np.isfinite(arm["phi"])]
+        if x.size >= 2 and y.size >= 2:
+            ks_p = float(ks_2samp(x, y).pvalue)
+    cpu, cpu_ref = float(np.median(arm["cpu_time_s"])), float(np.median(ref["cpu_time_s"]))
+    return {
+        "model": r.model, "N": r.N, "Na": r.Na, "mu": r.mu, "setting": comparison.name,
+        "kind": comparison.kind, "arm_model": a.model, "arm_Na": a.Na,
+        "observable": observable, "packings": n_arm, "kept": int(arm["kept"].sum()),
+        "reference_packings": n_ref, "reference_kept": int(ref["kept"].sum()),
+        "reference_mean": d.mean_a, "mean": d.mean_b, "difference": d.difference,
+        "se": d.se, "z": d.z, "p": d.p, "p_holm": math.nan, "ks_p": ks_p,
+        "resolution": resolution, "detectable": statistics.detectable(d.se),
+        "verdict": "", "cpu_s_median": cpu, "reference_cpu_s_median": cpu_ref,
+        "speedup": cpu_ref / cpu if cpu > 0 else math.nan,
+        "force_evaluations_mean": float(np.mean(arm["n_force_evaluations"])),
+        "lost_fraction": lost_arm / n_arm if n_arm else math.nan,
+    }
+
+
+def ensemble_rows(plan: StudyPlan, values: Mapping[tuple, dict],
+                  resolution: Mapping[str, float], alpha: float = 0.05) -> list[dict]:
+    """One row (``COLUMNS``) per comparison of ``plan`` and observable that applies to
+    both of its models; ``values``: arm key -> ``arm_values``; ``resolution``:
+    observable -> the difference the study calls negligible. ``p_holm`` is the Holm
+    correction over every row of the table, and ``verdict`` compares it with ``alpha``
+    (``fricjam.statistics.verdict``)."""
+    missing = [name for name in OBSERVABLES if name not in resolution]
+    if missing:
+        raise ValueError(f"resolution: no value for the observable {missing[0]!r}")
+    rows = [_row(c, name, values[c.arm.key], values[c.reference.key], resolution[name])
+            for c in plan.comparisons for name in OBSERVABLES if _applies(name, c)]
+    adjusted = statistics.holm([row["p"] for row in rows])
+    for row, p in zip(rows, adjusted):
+        row["p_holm"] = float(p)
+        row["verdict"] = statistics.verdict(row["difference"], row["se"], float(p),
+                                            row["resolution"], alpha)
     return rows
 
 
-def pareto_front(times, errors) -> np.ndarray:
-    """Bool mask of the points ``(time, error)`` that no other point dominates (another
-    point is at most as slow and at most as wrong, and better in one). NaN points are
-    never on the front and dominate nothing."""
-    times = np.asarray(times, dtype=float)
-    errors = np.asarray(errors, dtype=float)
-    finite = np.isfinite(times) & np.isfinite(errors)
-    front = finite.copy()
-    for a in np.flatnonzero(finite):
-        for b in np.flatnonzero(finite):
-            if (times[b] <= times[a] and errors[b] <= errors[a]
-                    and (times[b] < times[a] or errors[b] < errors[a])):
-                front[a] = False
-                break
-    return front
+def read_ensemble(path) -> list[dict]:
+    """The rows of an ``ensemble.csv`` with numbers as numbers."""
+    import csv
+
+    text = ("model", "setting", "kind", "arm_model", "observable", "verdict")
+    with open(path, newline="") as handle:
+        reader = csv.DictReader(handle)
+        if reader.fieldnames is None or "observable" not in reader.fieldnames:
+            raise ValueError(f"{path} is not an ensemble table (no 'observable' column)")
+        rows = []
+        for row in reader:
+            rows.append({key: value if key in text else
+                         (float(value) if value not in ("", "nan") else math.nan)
+                         for key, value in row.items()})
+    return rows
 
 
-def format_summary(rows: Sequence[dict], by: Sequence[str] = ("setting", "model")) -> str:
-    """A plain-text table of ``summarize`` rows (time, then every error with its count)."""
-    head = [*by, "packings", "cpu_s", "evals", *ERRORS, "phi_bias"]
-    lines = ["  ".join(f"{h:>14}" for h in head)]
+def cheapest_same(rows: Sequence[dict]) -> list[dict]:
+    """Per ``(kind group, observable)``: the settings (protocol, strict, control) or simpler
+    models (fidelity) that are ``same`` at every point where they were compared, with
+    their smallest and largest speedup. Rows: ``observable``, ``group`` (``settings`` or
+    ``models``), ``name``, ``points``, ``same``, ``differs``, ``not_resolved``,
+    ``speedup_min``, ``speedup_max``, sorted by observable, then fewest points lost."""
+    table: dict[tuple, dict] = {}
     for row in rows:
-        cells = [f"{row[name]!s:>14}" for name in by]
-        cells.append(f"{row['n_packings']:>14d}")
-        cells.append(f"{row['cpu_time_s']:>14.3g}")
-        cells.append(f"{row['n_force_evaluations']:>14.3g}")
-        cells += [f"{row[e]:>9.2g} ({row[e + '_n']:>2d})" for e in ERRORS]
-        cells.append(f"{row['phi_bias']:>+9.2g} +- {row['phi_bias_sem']:.1g}")
-        lines.append("  ".join(cells))
-    return "\n".join(lines)
+        group = "models" if row["kind"] == "fidelity" else "settings"
+        key = (row["observable"], group, row["setting"])
+        entry = table.setdefault(key, {"observable": key[0], "group": group, "name": key[2],
+                                       "points": 0, "same": 0, "differs": 0,
+                                       "not_resolved": 0, "speedups": []})
+        entry["points"] += 1
+        entry[row["verdict"].replace(" ", "_")] += 1
+        entry["speedups"].append(row["speedup"])
+    out = []
+    for entry in table.values():
+        speedups = [s for s in entry.pop("speedups") if math.isfinite(s)]
+        entry["speedup_min"] = min(speedups) if speedups else math.nan
+        entry["speedup_max"] = max(speedups) if speedups else math.nan
+        out.append(entry)
+    order = {name: k for k, name in enumerate(OBSERVABLES)}
+    out.sort(key=lambda e: (order.get(e["observable"], 99), e["group"], -e["same"],
+                            e["differs"], e["name"]))
+    return out
