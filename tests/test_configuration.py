@@ -30,7 +30,8 @@ def stability_study():
 
 def speed_accuracy_study():
     return {"points": [{"model": "cs", "N": 6, "mu": [0.1]}],
-            "settings": {"reference": {"protocol": {"vtol": 1e-16}}, "default": {}}}
+            "settings": {"strict": {"kind": "strict", "protocol": {"vtol": 1e-16}},
+                         "default": {}}}
 
 
 def error_lines(config, schema=MAIN, source="config"):
@@ -64,7 +65,7 @@ MAIN_ERRORS = [
     ("unknown-key-no-close-name", {"bogus": 1},
      ["Invalid config: bogus = 1",
       "  unknown key; allowed keys: packings_per_seed, seeds, protocol, analysis, figures, "
-      "modes, response,", "    fig1, studies"]),
+      "modes, response,", "    fig1, speed_accuracy, stability, studies"]),
     ("if-ga-then-required", {"studies": [{"model": "ga", "N": [6], "Na": [16]}]},
      ["Invalid config: studies[0].mu is missing", "  required when model is 'ga'"]),
     ("if-cs-then-no-Na", {"studies": [{"model": "cs", "N": [6], "Na": [16], "mu": [1]}]},
@@ -146,10 +147,10 @@ def test_integer_places_get_integers():
 
 def test_string_places_keep_numeric_text():
     study = speed_accuracy_study()
-    study["reference"] = "1e-3"
+    study["default"] = "1e-3"
     study["settings"]["1e-3"] = {}
     validate_config(study, SPEED_ACCURACY)
-    assert study["reference"] == "1e-3"
+    assert study["default"] == "1e-3"
     assert error_lines({"studies": studies(), "fig1": {"pair": "1e-3"}})[0] == (
         "Invalid config: fig1.pair = '1e-3'")
 
@@ -181,13 +182,18 @@ def test_side_study_defaults():
     study = validate_config(stability_study(), STABILITY)
     assert study["seeds"] == 1 and study["friction"]["overlap"] == 1e-6
     study = validate_config(speed_accuracy_study(), SPEED_ACCURACY)
-    assert (study["seed"], study["packings"]) == (0, 4)
-    assert (study["reference"], study["default"]) == ("reference", "default")
-    # every setting (a value of an additionalProperties mapping) gets its defaults; its
-    # packings stay absent: their default is the top-level packings (speed_accuracy.smk)
+    assert (study["seed"], study["packings"], study["scale"]) == (0, 64, 1)
+    assert (study["default"], study["alpha"], study["fidelity"]) == ("default", 0.05, {})
+    assert study["resolution"] == {"phi": 0.005, "z_pp": 0.05, "rattler_fraction": 0.01,
+                                   "p_xi_top": 0.02, "nu": 0.01, "lost_fraction": 0.05}
+    # every setting (a value of an additionalProperties mapping) gets its defaults; a
+    # point's packings stay absent: their default is the top-level packings (plan_study)
+    every = ["ga", "cs", "frictionless"]
     assert study["settings"] == {
-        "reference": {"models": ["ga", "cs", "frictionless"], "protocol": {"vtol": 1e-16}},
-        "default": {"models": ["ga", "cs", "frictionless"], "protocol": {}}}
+        "strict": {"kind": "strict", "models": every, "max_packings": {},
+                   "protocol": {"vtol": 1e-16}},
+        "default": {"kind": "protocol", "models": every, "max_packings": {}, "protocol": {}}}
+    assert "packings" not in study["points"][0]
 
 
 def test_defaults_are_fresh_copies():

@@ -15,7 +15,7 @@ BASE, PHYSICS, ANALYSIS, IO, STAGES, PLOTS, CLI = range(7)
 LAYERS = {
     "fricjam": BASE, "fricjam._numeric": BASE, "fricjam.models": BASE, "fricjam.status": BASE,
     "fricjam.geometry": BASE, "fricjam.particles": BASE, "fricjam.progress": BASE,
-    "fricjam.configuration": BASE,
+    "fricjam.configuration": BASE, "fricjam.statistics": BASE,
     "fricjam.models.ga": PHYSICS, "fricjam.models.cs": PHYSICS, "fricjam.models.disks": PHYSICS,
     "fricjam.minimize": PHYSICS, "fricjam.protocol": PHYSICS, "fricjam.slide": PHYSICS,
     "fricjam.analysis": ANALYSIS,

@@ -1,222 +1,272 @@
-"""Speed-accuracy comparison of protocol settings (fricjam.stages.speed_accuracy) on small real
-packings and on hand-made tables."""
+"""Speed against accuracy on ensembles (fricjam.stages.speed_accuracy): the study plan, the
+per-arm values of real small packings, the ensemble rows on constructed arms, the verb
+and the figure."""
 
+import json
 import math
+import os
 
 import numpy as np
 import pytest
-import xarray as xr
 
 from fricjam import io
+from fricjam.cli import main
 from fricjam.protocol import QuenchParameters, quench
-from fricjam.stages.speed_accuracy import (
-    ERRORS, RECORD_VARIABLES, compare_settings, pareto_front, summarize,
-)
+from fricjam.stages import speed_accuracy as sa
+from fricjam.stages.aggregate import aggregate
+from fricjam.stages.contacts import contact_dataset
+from fricjam.stages.validate import validate_packings
+
+RESOLUTION = {"phi": 0.005, "z_pp": 0.05, "rattler_fraction": 0.01, "p_xi_top": 0.02,
+              "nu": 0.01, "lost_fraction": 0.05}
 
 
-def batch(model, mu, count=2, n=6, seed=0, **protocol):
+def study(**changes):
+    """A completed study (the schema's defaults written out, as the workflow passes it)."""
+    out = {
+        "seed": 0, "scale": 1, "packings": 4, "default": "default", "alpha": 0.05,
+        "resolution": dict(RESOLUTION),
+        "points": [{"model": "ga", "N": 6, "Na": 16, "mu": [0.1], "packings": 4},
+                   {"model": "cs", "N": 6, "mu": [0.5]},
+                   {"model": "frictionless", "N": 6}],
+        "settings": {
+            "default": {"kind": "protocol", "models": ["ga", "cs", "frictionless"],
+                        "max_packings": {}, "protocol": {}},
+            "coarse": {"kind": "protocol", "models": ["ga", "cs", "frictionless"],
+                       "max_packings": {"cs": 3}, "protocol": {"dphi": 0.01}},
+            "skin_0": {"kind": "control", "models": ["ga"], "max_packings": {},
+                       "protocol": {"asperity_skin": 0.0}},
+        },
+        "fidelity": {"smooth": {"model": "frictionless", "against": {"model": "ga", "Na": 16},
+                                "N": 6, "mu": [0.1], "packings": 5}},
+    }
+    out.update(changes)
+    return out
+
+
+# ------------------------------------------------------------------ plan
+
+
+def test_the_plan_has_one_independent_arm_per_setting_and_point():
+    plan = sa.plan_study(study())
+    keys = [arm.key for arm in plan.arms]
+    assert len(keys) == len(set(keys))
+    assert len({arm.seed for arm in plan.arms}) == len(plan.arms)  # no shared stream
+    by_key = {arm.key: arm for arm in plan.arms}
+    assert by_key[("coarse", "cs", 6, 0, 0.5)].packings == 3  # the setting's cap
+    assert by_key[("default", "cs", 6, 0, 0.5)].packings == 4  # the study's count
+    # the frictionless default arm serves its point (4) and the fidelity entry (5)
+    assert by_key[("default", "frictionless", 6, 0, 0.0)].packings == 5
+    assert ("skin_0", "cs", 6, 0, 0.5) not in by_key  # a ga-only setting
+    kinds = sorted((c.name, c.kind, c.arm.model, c.reference.model) for c in plan.comparisons)
+    assert kinds == [("coarse", "protocol", "cs", "cs"),
+                     ("coarse", "protocol", "frictionless", "frictionless"),
+                     ("coarse", "protocol", "ga", "ga"),
+                     ("skin_0", "control", "ga", "ga"),
+                     ("smooth", "fidelity", "frictionless", "ga")]
+    for c in plan.comparisons:
+        assert c.reference.setting == "default"
+        if c.kind == "fidelity":  # frictionless disks against GA at the entry's mu_eff
+            assert (c.arm.mu, c.reference.mu, c.reference.Na) == (0.0, 0.1, 16)
+        else:  # the default arm of the same point
+            assert c.reference.key[1:] == c.arm.key[1:]
+
+
+def test_seeds_depend_on_the_arm_not_on_the_order_of_the_file():
+    one = sa.plan_study(study())
+    settings = dict(reversed(list(study()["settings"].items())))
+    other = sa.plan_study(study(settings=settings, points=study()["points"][::-1]))
+    assert {a.key: a.seed for a in one.arms} == {a.key: a.seed for a in other.arms}
+    moved = sa.plan_study(study(seed=1))
+    assert not set(a.seed for a in one.arms) & set(a.seed for a in moved.arms)
+    arm = one.arms[0]
+    assert arm.path("contacts") == (f"results/speed_accuracy/contacts/{arm.setting}/"
+                                    f"{arm.model}/N6_Na{arm.Na}_mu{arm.mu:g}/seed{arm.seed}.nc")
+
+
+def test_scale_multiplies_every_count_and_keeps_two():
+    plan = sa.plan_study(study(scale=0.25))
+    assert {a.packings for a in plan.arms} == {2}
+    with pytest.raises(ValueError, match="default setting 'nope'"):
+        sa.plan_study(study(default="nope"))
+
+
+# ------------------------------------------------------------------ rows on constructed arms
+
+
+def constructed(rng, n, shift=0.0, lost=0, model="ga"):
+    kept = np.ones(n, bool)
+    kept[:lost] = False
+    values = {"kept": kept, "status": np.array(["ok"] * n, object),
+              "cpu_time_s": np.full(n, 2.0), "n_force_evaluations": np.full(n, 1e5)}
+    for name, (mean, spread) in {"phi": (0.8, 0.01), "z_pp": (3.5, 0.1),
+                                 "rattler_fraction": (0.05, 0.02), "p_xi_top": (0.1, 0.03),
+                                 "nu": (1.0, 0.005)}.items():
+        values[name] = np.where(kept, rng.normal(mean, spread, n), np.nan)
+    values["phi"] = values["phi"] + shift
+    if model == "cs":
+        values["nu"][:] = np.nan
+    return values
+
+
+def plan_of(*names, model="ga", n=6):
+    ref = sa.Arm("default", model, n, 16 if model == "ga" else 0, 0.1, 1, 64)
+    comparisons = tuple(sa.Comparison(name, kind, sa.Arm(name, model, n, ref.Na, 0.1, k + 2, 64),
+                                      ref) for k, (name, kind) in enumerate(names))
+    return sa.StudyPlan((ref,) + tuple(c.arm for c in comparisons), comparisons)
+
+
+def test_rows_find_a_shift_and_call_an_equal_ensemble_same():
+    rng = np.random.default_rng(0)
+    plan = plan_of(("shifted", "protocol"), ("equal", "control"))
+    values = {plan.arms[0].key: constructed(rng, 4000),
+              plan.arms[1].key: constructed(rng, 4000, shift=0.003, lost=400),
+              plan.arms[2].key: constructed(rng, 4000)}
+    rows = sa.ensemble_rows(plan, values, RESOLUTION)
+    assert [r["observable"] for r in rows[:6]] == list(sa.OBSERVABLES)
+    assert set(rows[0]) == set(sa.COLUMNS)
+    got = {(r["setting"], r["observable"]): r for r in rows}
+    phi = got[("shifted", "phi")]
+    assert phi["verdict"] == "differs" and phi["difference"] == pytest.approx(0.003, abs=5e-4)
+    assert phi["ks_p"] < 1e-6 and phi["kept"] == 3600 and phi["packings"] == 4000
+    assert got[("shifted", "lost_fraction")]["verdict"] == "differs"
+    assert got[("shifted", "lost_fraction")]["lost_fraction"] == pytest.approx(0.1)
+    assert all(got[("equal", name)]["verdict"] == "same" for name in sa.OBSERVABLES)
+    assert all(r["p_holm"] >= r["p"] for r in rows)
+    assert got[("equal", "phi")]["speedup"] == 1.0
+
+
+def test_small_arms_are_not_resolved_and_observables_follow_the_models():
+    rng = np.random.default_rng(1)
+    plan = plan_of(("few", "protocol"), model="cs")
+    values = {plan.arms[0].key: constructed(rng, 64, model="cs"),
+              plan.arms[1].key: constructed(rng, 3, model="cs")}
+    rows = sa.ensemble_rows(plan, values, RESOLUTION)
+    assert "nu" not in {r["observable"] for r in rows}  # CS is not isostatic
+    assert {r["verdict"] for r in rows if r["observable"] != "lost_fraction"} == {
+        "not resolved"}
+    with pytest.raises(ValueError, match="resolution: no value for the observable 'nu'"):
+        sa.ensemble_rows(plan, values, {k: v for k, v in RESOLUTION.items() if k != "nu"})
+
+
+# ------------------------------------------------------------------ real packings
+
+
+def packing_file(path, model, mu, na, count, seed, **protocol):
     params = QuenchParameters(**protocol)
-    streams = np.random.SeedSequence(seed).spawn(count)
-    packings = [quench(model, n, mu, 16 if model == "ga" else 0,
-                       np.random.default_rng(s), params) for s in streams]
-    attrs = {"model": model, "N": n, "Na": 16 if model == "ga" else 0, "mu": mu,
-             "seed": seed}
-    return io.build_dataset(packings, attrs, params=params)
+    packings = [quench(model, 6, mu, na, np.random.default_rng(s), params)
+                for s in np.random.SeedSequence(seed).spawn(count)]
+    io.write_packings(path, packings, {"model": model, "Na": na, "mu": mu, "seed": seed},
+                      params=params)
+    return io.read_packings(path)
+
+
+def write_arm(root, arm, protocol):
+    paths = {stage: root / arm.path(stage) for stage in ("packings", "stability", "contacts")}
+    for path in paths.values():
+        path.parent.mkdir(parents=True, exist_ok=True)
+    ds = packing_file(paths["packings"], arm.model, arm.mu, arm.Na, arm.packings, arm.seed,
+                      **protocol)
+    stability = validate_packings(ds)
+    io.write_dataset(paths["stability"], stability)
+    io.write_dataset(paths["contacts"], contact_dataset(ds, stability))
 
 
 @pytest.fixture(scope="module")
-def ga_sets():
-    return {"reference": batch("ga", 0.1, vtol=1e-16),
-            "coarse": batch("ga", 0.1, dphi=1e-2)}
+def study_dir(tmp_path_factory):
+    root = tmp_path_factory.mktemp("speed_accuracy")
+    config = study()
+    for arm in sa.plan_study(config).arms:
+        write_arm(root, arm, config["settings"][arm.setting]["protocol"])
+    return root, config
 
 
-@pytest.fixture(scope="module")
-def cs_reference():
-    return batch("cs", 0.5, n=6)
+def test_arm_values_are_the_aggregate_stage_values_of_kept_packings(study_dir):
+    root, config = study_dir
+    arm = next(a for a in sa.plan_study(config).arms if a.model == "ga")
+    packings = io.read_packings(root / arm.path("packings"))
+    contacts = io.read_packings(root / arm.path("contacts"))
+    values = sa.arm_values(packings, contacts)
+    agg = aggregate([contacts]).isel(mu=0)
+    assert values["kept"].sum() == int(agg["n_included"])
+    for name in ("phi", "z_pp", "rattler_fraction", "p_xi_top", "nu"):
+        assert np.nanmean(values[name]) == pytest.approx(float(agg[f"{name}_mean"]),
+                                                         rel=1e-12), name
+    np.testing.assert_array_equal(values["cpu_time_s"], packings["cpu_time_s"].values)
+    with pytest.raises(ValueError, match="differ in their number of packings"):
+        sa.arm_values(packings.isel(packing=[0]), contacts)
 
 
-def records(table, setting):
-    mask = table["setting"].values == setting
-    return {name: table[name].values[mask] for name in table.data_vars}
+def test_the_verb_writes_the_table_the_summary_and_the_figure(study_dir, monkeypatch, capsys):
+    root, config = study_dir
+    monkeypatch.chdir(root)
+    out = root / "ensemble.csv"
+    code = main(["speed-accuracy", "ensemble", "--study", json.dumps(config), "-o", str(out),
+                 "--summary", str(root / "ensemble.md")])
+    assert code == 0
+    rows = sa.read_ensemble(out)
+    plan = sa.plan_study(config)
+    observables = {"ga": 6, "cs": 5, "frictionless": 5}  # no nu for CS, no xi for smooth
+    assert len(rows) == sum(observables[c.arm.model] if c.kind != "fidelity" else 5
+                            for c in plan.comparisons)
+    assert {r["verdict"] for r in rows} <= set(("differs", "same", "not resolved"))
+    text = (root / "ensemble.md").read_text()
+    assert "study hash" in text and "| phi | coarse |" in text
+    readme = root / "README.md"
+    readme.write_text("intro\n<!-- speed-accuracy:begin -->\nold\n<!-- speed-accuracy:end -->"
+                      "\nrest\n")
+    assert main(["speed-accuracy", "report", str(out), "--into", str(readme),
+                 "--source", "run of today"]) == 0
+    updated = readme.read_text()
+    assert updated.startswith("intro\n<!-- speed-accuracy:begin -->\nrun of today\n")
+    assert "old" not in updated and updated.endswith("<!-- speed-accuracy:end -->\nrest\n")
+    assert main(["speed-accuracy", "figure", str(out), "-o", str(root / "sa.pdf")]) == 0
+    assert (root / "sa.pdf").stat().st_size > 1000
+    capsys.readouterr()
 
 
-def test_a_setting_equal_to_the_reference_has_no_error(ga_sets, cs_reference):
-    """The reference compared with itself, under another name: every error is 0 (CS
-    isostaticity error is the z_pp change, 0 too); GA |nu - 1| is 0 only where nu = 1."""
-    from fricjam.analysis import ContactSummary
-
-    ref = ga_sets["reference"]
-    table = compare_settings({"reference": [ref, cs_reference], "same": [ref, cs_reference]})
-    same = records(table, "same")
-    assert set(table.data_vars) == set(RECORD_VARIABLES)
-    assert np.all(same["phi_error"] == 0) and np.all(same["network_changed"] == 0)
-    cs = same["model"] == "cs"
-    assert np.all(same["isostaticity_error"][cs] == 0)
-    for k in range(ref.sizes["packing"]):
-        nu = ContactSummary().compute("ga", io.packing_state(ref, k)).nu
-        assert same["isostaticity_error"][~cs][k] == pytest.approx(abs(nu - 1), abs=1e-15)
-
-
-def test_errors_follow_the_changes_made_to_a_packing(ga_sets):
-    """Shift phi of packing 0 and move one disk of packing 1 into another: phi_error is the
-    shift, the moved disk changes the contact network; a packing marked not_converged is
-    unstable and has no errors."""
-    ref = ga_sets["reference"]
-    changed = ref.copy(deep=True)
-    changed["phi"].values[0] += 1e-3
-    other = changed["x"].values[1]
-    overlapping = int(np.argmin(np.abs(other - other[0]) + np.eye(len(other))[0]))
-    changed["x"].values[1, overlapping] = other[0] + 1e-3
-    changed["y"].values[1, overlapping] = changed["y"].values[1, 0]
-    broken = ref.copy(deep=True)
-    flags = dict(zip(str(broken["status"].attrs["flag_meanings"]).split(),
-                     np.asarray(broken["status"].attrs["flag_values"]).ravel()))
-    broken["status"].values[0] = flags["not_converged"]
-    table = compare_settings({"reference": [ref], "changed": [changed]})
-    rows = records(table, "changed")
-    assert rows["phi_error"][0] == pytest.approx(1e-3, rel=1e-9)
-    assert rows["network_changed"].tolist() == [0.0, 1.0]
-    table = compare_settings({"reference": [ref], "broken": [broken]})
-    rows = records(table, "broken")
-    assert rows["unstable"][0] == 1 and all(math.isnan(rows[e][0]) for e in
-                                            ("phi_error", "network_changed",
-                                             "isostaticity_error"))
-    assert rows["packing_status"][0] == "not_converged"
+def test_the_verb_names_a_missing_arm_and_a_bad_study(study_dir, monkeypatch, capsys):
+    root, config = study_dir
+    monkeypatch.chdir(root)
+    extra = study(points=study()["points"] + [{"model": "ga", "N": 8, "Na": 16, "mu": [1.0]}])
+    assert main(["speed-accuracy", "ensemble", "--study", json.dumps(extra),
+                 "-o", "x.csv"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "no such file: results/speed_accuracy/packings/" in err[0]
+    assert main(["speed-accuracy", "ensemble", "--study", "{", "-o", "x.csv"]) == 2
+    assert "argument --study: not JSON text" in capsys.readouterr().err
+    assert not os.path.exists(root / "x.csv")
+    readme = root / "plain.md"
+    readme.write_text("no markers\n")
+    assert main(["speed-accuracy", "report", str(root / "ensemble.csv"), "--into",
+                 str(readme)]) == 2
+    assert "argument --into:" in capsys.readouterr().err
+    assert readme.read_text() == "no markers\n"
 
 
-def test_a_coarse_setting_is_compared_packing_by_packing(ga_sets):
-    """Errors of a real coarser setting pair packing k with reference packing k."""
-    table = compare_settings({name: [ds] for name, ds in ga_sets.items()})
-    rows = records(table, "coarse")
-    ref, coarse = ga_sets["reference"], ga_sets["coarse"]
-    np.testing.assert_allclose(rows["phi_error"],
-                               np.abs(coarse["phi"].values - ref["phi"].values))
-    np.testing.assert_array_equal(rows["cpu_time_s"], coarse["cpu_time_s"].values)
-    assert np.all(rows["cpu_time_s"] > 0)
-    assert set(rows["unstable"]) <= {0.0, 1.0}
+def test_cheapest_same_counts_verdicts_per_setting():
+    rows = [{"observable": "phi", "kind": "protocol", "setting": s, "verdict": v,
+             "speedup": x} for s, v, x in (("a", "same", 2.0), ("a", "same", 3.0),
+                                             ("b", "differs", 5.0), ("b", "same", 4.0))]
+    rows.append({"observable": "phi", "kind": "fidelity", "setting": "m", "verdict":
+                 "not resolved", "speedup": math.nan})
+    entries = {e["name"]: e for e in sa.cheapest_same(rows)}
+    assert (entries["a"]["same"], entries["a"]["speedup_min"], entries["a"]["speedup_max"]) \
+        == (2, 2.0, 3.0)
+    assert entries["b"]["differs"] == 1 and entries["m"]["group"] == "models"
+    text = sa.summary_markdown(rows)
+    assert "- phi, settings: a (x2)" in text and "- phi, simpler models: none" in text
 
 
-def test_mismatched_inputs_are_clear_errors(ga_sets):
-    ref, coarse = ga_sets["reference"], ga_sets["coarse"]
-    with pytest.raises(ValueError, match="reference setting 'strict'"):
-        compare_settings({"coarse": [coarse]}, reference="strict")
-    with pytest.raises(ValueError, match="no reference"):
-        compare_settings({"reference": [ref], "other": [batch("ga", 0.1, seed=1, count=1)]})
-    with pytest.raises(ValueError, match="two datasets"):
-        compare_settings({"reference": [ref, ref]})
-    with pytest.raises(ValueError, match="the reference has 1"):
-        compare_settings({"reference": [ref.isel(packing=[0])], "coarse": [coarse]})
-
-
-def table_of(rows):
-    """A comparison table from dicts (missing numbers NaN)."""
-    data = {}
-    for name in RECORD_VARIABLES:
-        values = [row.get(name, math.nan) for row in rows]
-        data[name] = (("record",), np.array(values, dtype=object if name in (
-            "setting", "model", "packing_status") else float))
-    return xr.Dataset(data, attrs={"reference": "reference"})
-
-
-def test_summarize_averages_fractions_and_counts():
-    """Means over defined values, fractions of 0/1 errors, counts, time over all packings."""
-    rows = [
-        {"setting": "a", "model": "ga", "packing_status": "ok", "cpu_time_s": 1.0,
-         "n_force_evaluations": 10, "phi": 0.8, "phi_reference": 0.79, "phi_error": 0.01,
-         "network_changed": 1.0, "unstable": 0.0, "isostaticity_error": 0.0},
-        {"setting": "a", "model": "ga", "packing_status": "ok", "cpu_time_s": 3.0,
-         "n_force_evaluations": 30, "phi": 0.78, "phi_reference": 0.79, "phi_error": 0.01,
-         "network_changed": 0.0, "unstable": 1.0, "isostaticity_error": 0.02},
-        {"setting": "a", "model": "ga", "packing_status": "not_converged", "cpu_time_s": 5.0,
-         "n_force_evaluations": 50, "phi": 0.7, "phi_reference": 0.79, "unstable": 1.0},
-        {"setting": "b", "model": "ga", "packing_status": "ok", "cpu_time_s": 2.0,
-         "n_force_evaluations": 20, "phi": 0.79, "phi_reference": 0.79, "phi_error": 0.0,
-         "network_changed": 0.0, "unstable": 0.0, "isostaticity_error": 0.0},
-    ]
-    a, b = summarize(table_of(rows))
-    assert (a["setting"], b["setting"]) == ("a", "b")
-    assert a["n_packings"] == 3 and a["cpu_time_s"] == pytest.approx(3.0)
-    assert a["ok_fraction"] == pytest.approx(2 / 3)
-    assert a["phi_error"] == pytest.approx(0.01) and a["phi_error_n"] == 2
-    assert a["network_changed"] == pytest.approx(0.5)
-    assert a["unstable"] == pytest.approx(2 / 3) and a["unstable_n"] == 3
-    assert a["isostaticity_error"] == pytest.approx(0.01)
-    assert a["phi_bias"] == pytest.approx(0.0, abs=1e-12)
-    assert a["phi_bias_sem"] == pytest.approx(0.01)
-    assert b["n_packings"] == 1 and math.isnan(b["phi_error_sem"])
-    assert set(ERRORS) <= set(a)
-
-
-def test_pareto_front():
-    """Dominated points (slower and no more accurate) are off the front; NaN never on it."""
-    times = [1.0, 2.0, 3.0, 2.5, 0.5, 4.0]
-    errors = [0.5, 0.1, 0.1, 0.3, math.nan, 0.0]
-    assert pareto_front(times, errors).tolist() == [True, True, False, False, False, True]
-    assert pareto_front([1.0, 1.0], [0.2, 0.2]).tolist() == [True, True]
-
-
-def test_cli_compare_and_figure(ga_sets, tmp_path, capsys):
-    """`fricjam speed-accuracy compare` writes the table and prints a summary; `figure`
-    draws it; a file that is not a comparison is a one-line error."""
-    from fricjam.cli import main
-
-    paths = {}
-    for name, ds in ga_sets.items():
-        paths[name] = tmp_path / f"{name}.nc"
-        io.write_dataset(paths[name], ds)
-    table = tmp_path / "table.nc"
-    argv = ["speed-accuracy", "compare", *(f"{k}={v}" for k, v in paths.items()),
-            "-o", str(table)]
-    assert main(argv) == 0
-    assert "coarse" in capsys.readouterr().out
-    assert io.read_packings(table).sizes["record"] == 4
-    pdf = tmp_path / "fig.pdf"
-    assert main(["speed-accuracy", "figure", str(table), "--default", "coarse",
-                 "-o", str(pdf)]) == 0
-    assert pdf.read_bytes()[:4] == b"%PDF"
-    assert main(["speed-accuracy", "figure", str(paths["coarse"]), "-o", str(pdf)]) == 2
-    assert "is a packing file, not a speed_accuracy file" in capsys.readouterr().err
-
-
-def dry_run(workdir, study):
-    """`snakemake -n figs/speed_accuracy.pdf` in ``workdir`` with ``study`` as its
-    config/speed_accuracy.yaml (the working directory's copy is read first)."""
-    import shutil
-    import subprocess
-    import sys
-    from pathlib import Path
-
-    import yaml
-
-    root = Path(__file__).resolve().parents[1]
-    exe = Path(sys.executable).with_name("snakemake")
-    snakemake = str(exe) if exe.exists() else shutil.which("snakemake")
-    if snakemake is None:
-        pytest.skip("snakemake is not installed")
-    (workdir / "config").mkdir(exist_ok=True)
-    (workdir / "config" / "speed_accuracy.yaml").write_text(yaml.safe_dump(study))
-    return subprocess.run([snakemake, "-s", str(root / "Snakefile"), "--directory",
-                           str(workdir), "--configfile", str(root / "config" / "smoke.yaml"),
-                           "-n", "figs/speed_accuracy.pdf"],
-                          capture_output=True, text=True, timeout=300, cwd=workdir)
-
-
-def test_workflow_builds_one_pack_job_per_setting_and_point(tmp_path):
-    """Settings limited to some models run only there; bad keys are schema errors."""
-    study = {"packings": 2, "points": [{"model": "ga", "N": 6, "Na": 16, "mu": [0.1, 1]},
-                                       {"model": "cs", "N": 6, "mu": [0.1]}],
-             "settings": {"reference": {"protocol": {"vtol": 1e-16}}, "default": {},
-                          "damped": {"models": ["ga"], "protocol": {"minimizer": "damped"}}}}
-    result = dry_run(tmp_path, study)
-    assert result.returncode == 0, result.stderr
-    import re
-
-    assert re.search(r"^speed_accuracy_pack\s+8$", result.stdout, re.M), result.stdout
-    assert "results/speed_accuracy/damped/ga/N6_Na16_mu1/seed0.nc" in result.stdout
-    assert "results/speed_accuracy/damped/cs" not in result.stdout
-    study["settings"]["default"] = {"protocol": {"vtoll": 1e-14}}
-    result = dry_run(tmp_path, study)
-    assert result.returncode != 0 and "vtoll" in result.stdout + result.stderr
-    del study["settings"]["default"]
-    result = dry_run(tmp_path, study)
-    assert result.returncode != 0 and "'default'" in result.stdout + result.stderr
+def test_lost_shares_list_every_arm_once():
+    base = {"observable": "lost_fraction", "model": "ga", "Na": 16, "mu": 0.1,
+            "reference_mean": 0.0, "reference_packings": 128}
+    rows = [dict(base, setting="fast", kind="protocol", arm_model="ga", arm_Na=16,
+                 mean=0.25, packings=64),
+            dict(base, setting="Na_8", kind="fidelity", arm_model="ga", arm_Na=8,
+                 mean=0.5, packings=4),
+            dict(base, observable="phi", setting="x", kind="protocol", arm_model="ga",
+                 arm_Na=16, mean=0.8, packings=64)]
+    shares = sa.lost_shares(rows)
+    assert [(a["setting"], a["Na"], a["lost"], a["packings"]) for a in shares] == [
+        ("Na_8", 8, 2, 4), ("default", 16, 0, 128), ("fast", 16, 16, 64)]

@@ -74,6 +74,19 @@ def test_stability_study_verbs_write_the_table_and_the_figure(table, tmp_path):
                  "--table", str(listing), "-o", str(figure)]) == 0
     assert figure.read_bytes().startswith(b"%PDF")
     assert listing.read_text().count("\n") == len(rows) + 1
+    # with the speed-accuracy table: one more row of lost shares
+    from fricjam.stages.speed_accuracy import COLUMNS
+
+    lost = {"model": "ga", "N": 48, "Na": 16, "mu": 0.1, "setting": "fast",
+            "kind": "protocol", "arm_model": "ga", "arm_Na": 16,
+            "observable": "lost_fraction", "packings": 64, "reference_packings": 128,
+            "mean": 0.125, "reference_mean": 0.0}
+    ensemble = tmp_path / "ensemble.csv"
+    io.write_rows(ensemble, [{c: lost.get(c, float("nan")) for c in COLUMNS}], COLUMNS)
+    assert main(["stability-study", "figure", "--packings", *paths["packings"],
+                 "--stability", *paths["stability"], "--ensemble", str(ensemble),
+                 "-o", str(figure)]) == 0
+    assert figure.read_bytes().startswith(b"%PDF")
 
 
 @pytest.mark.parametrize("args,message", [

@@ -241,28 +241,58 @@ def test_protocol_overrides_become_pack_options(tmp_path):
 
 
 def test_derived_rules_run_the_commands_of_their_base_rules(tmp_path):
-    """fig1_validate, fig1_contacts and speed_accuracy_pack are `use rule` copies of
-    validate, contacts and pack: the same command lines on their own paths."""
+    """fig1_validate, fig1_contacts and the speed-accuracy pack, validate and contacts
+    rules are `use rule` copies of validate, contacts and pack: the same command lines on
+    their own paths, with each arm's own seed, count and protocol."""
+    from fricjam.stages.speed_accuracy import arm_seed
+
     result = run_snakemake(tmp_path, SMOKE, "-n", "-p", "figs/fig1.pdf",
                            "figs/speed_accuracy.pdf")
     output = result.stdout + result.stderr
     assert result.returncode == 0, output
+    damped = arm_seed(0, "damped", "ga", 48, 16, 0.001)
+    strict = arm_seed(0, "strict", "cs", 48, 0, 0.1)
+    arm = f"strict/cs/N48_Na0_mu0.1/seed{strict}.nc"
     for command in (
         "fricjam validate results/fig1/packings_ga.nc --rattler-rule constraints"
         " --eigen-tolerance 1e-12 -o results/fig1/stability_ga.nc"
         " > logs/fig1/validate_ga.log 2>&1",
         "fricjam contacts results/fig1/packings_cs.nc results/fig1/stability_cs.nc"
         " --xi-split 0.5 -o results/fig1/contacts_cs.nc > logs/fig1/contacts_cs.log 2>&1",
-        # a setting's own packings and protocol; the ga-only setting has no cs job
-        "fricjam pack --model ga --N 48 --Na 16 --mu 0.001 --seed 0 --count 2 --threads 1"
-        " --minimizer damped -o results/speed_accuracy/damped/ga/N48_Na16_mu0.001/seed0.nc"
-        " > logs/speed_accuracy/pack/damped/ga/N48_Na16_mu0.001/seed0.log 2>&1",
-        "fricjam pack --model cs --N 48 --Na 0 --mu 0.1 --seed 0 --count 4 --threads 1"
-        " --vtol 1e-16 -o results/speed_accuracy/reference/cs/N48_Na0_mu0.1/seed0.nc"
-        " > logs/speed_accuracy/pack/reference/cs/N48_Na0_mu0.1/seed0.log 2>&1",
+        # a setting's own protocol and its cap on the count; the ga-only setting has no
+        # cs job
+        f"fricjam pack --model ga --N 48 --Na 16 --mu 0.001 --seed {damped} --count 24"
+        f" --threads 1 --minimizer damped -o results/speed_accuracy/packings/damped/ga/"
+        f"N48_Na16_mu0.001/seed{damped}.nc > logs/speed_accuracy/pack/damped/ga/"
+        f"N48_Na16_mu0.001/seed{damped}.log 2>&1",
+        f"fricjam pack --model cs --N 48 --Na 0 --mu 0.1 --seed {strict} --count 16"
+        f" --threads 1 --vtol 1e-16 -o results/speed_accuracy/packings/{arm}",
+        f"fricjam validate results/speed_accuracy/packings/{arm} --rattler-rule constraints"
+        f" --eigen-tolerance 1e-12 -o results/speed_accuracy/stability/{arm}",
+        f"fricjam contacts results/speed_accuracy/packings/{arm}"
+        f" results/speed_accuracy/stability/{arm} --xi-split 0.5"
+        f" -o results/speed_accuracy/contacts/{arm}",
     ):
         assert command in output, command
-    assert "results/speed_accuracy/damped/cs/" not in output
+    assert "results/speed_accuracy/packings/damped/cs/" not in output
+    assert output.count("fricjam speed-accuracy ensemble --study") == 1
+
+
+def test_a_smaller_speed_accuracy_study_is_one_override(tmp_path):
+    """--config 'speed_accuracy={scale: 0.25}' scales every arm's count (config/README.md);
+    a bad override is refused naming the study file's key."""
+    damped = "results/speed_accuracy/packings/damped/ga/N48_Na16_mu0.001/"
+    result = run_snakemake(tmp_path, SMOKE, "-n", "-p", "figs/speed_accuracy.pdf",
+                           "--config", "speed_accuracy={scale: 0.25}")
+    output = result.stdout + result.stderr
+    assert result.returncode == 0, output
+    line = next(line for line in output.splitlines()
+                if "fricjam pack" in line and damped in line)
+    assert " --count 6 " in line  # 24 * 0.25
+    result = run_snakemake(tmp_path, SMOKE, "-n", "figs/speed_accuracy.pdf",
+                           "--config", "speed_accuracy={scale: -1}")
+    assert result.returncode != 0
+    assert "Invalid" in result.stderr and "scale = -1" in result.stderr, result.stderr
 
 
 def test_sliding_curves_use_the_protocol_large_asperities(tmp_path):
@@ -284,14 +314,14 @@ def test_side_studies_read_the_working_directory_copy_first(tmp_path):
     """config/<study>.yaml of the working directory, else the workflow's (config/README.md)."""
     targets = ("figs/stability.pdf", "figs/speed_accuracy.pdf")
     shipped = dry_run(tmp_path, SMOKE, *targets)
-    assert shipped["speed_accuracy_pack"] == 45 and shipped["stability_friction"] == 3
+    assert shipped["speed_accuracy_pack"] == 80 and shipped["stability_friction"] == 3
     (tmp_path / "config").mkdir()
     write_config(tmp_path / "config" / "stability.yaml",
                  {"points": [{"model": "cs", "N": [6], "mu": [0.1]}],
                   "friction": {"Na": [16], "mu": [0.1]}})
     write_config(tmp_path / "config" / "speed_accuracy.yaml",
                  {"points": [{"model": "cs", "N": 6, "mu": [0.1]}],
-                  "settings": {"reference": {}, "default": {}, "damped": {"models": ["ga"]}}})
+                  "settings": {"strict": {}, "default": {}, "damped": {"models": ["ga"]}}})
     local = dry_run(tmp_path, SMOKE, *targets)
     assert local["speed_accuracy_pack"] == 2 and local["stability_friction"] == 1, local
     assert local["pack"] == 1 and local["validate"] == 1, local

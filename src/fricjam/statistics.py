@@ -19,7 +19,7 @@ VERDICTS = ("differs", "same", "not resolved")
 
 class Difference(NamedTuple):
     """``mean_b - mean_a`` of two independent samples: ``difference``, its standard error
-    ``se``, ``z = difference / se`` and the two-sided normal ``p``; the means and sizes."""
+    ``se``, ``z = difference / se`` and the two-sided ``p``; the means and sizes."""
 
     mean_a: float
     mean_b: float
@@ -46,24 +46,36 @@ def mean_sem(values) -> tuple[float, float, int]:
     return mean, sem, n
 
 
-def _z_and_p(difference: float, se: float) -> tuple[float, float]:
+def _z_and_p(difference: float, se: float, dof: float = math.inf) -> tuple[float, float]:
+    """``z = difference / se`` and its two-sided p-value: Student's t with ``dof``
+    degrees of freedom (the normal distribution when infinite)."""
     if not (math.isfinite(difference) and math.isfinite(se)):
         return math.nan, math.nan
     if se == 0.0:  # two constant samples: equal (z = 0) or surely different
         return (0.0, 1.0) if difference == 0.0 else (math.copysign(math.inf, difference), 0.0)
     z = difference / se
-    return z, math.erfc(abs(z) / math.sqrt(2.0))
+    if math.isinf(dof):
+        return z, math.erfc(abs(z) / math.sqrt(2.0))
+    from scipy.stats import t
+
+    return z, float(2.0 * t.sf(abs(z), dof))
 
 
 def mean_difference(a, b) -> Difference:
     """Difference of the means of two independent samples (finite values only), with the
-    combined standard error ``sqrt(sem_a**2 + sem_b**2)``; NaN where a sample has fewer
-    than two finite values."""
+    combined standard error ``sqrt(sem_a**2 + sem_b**2)`` and Welch's two-sided p-value
+    (t with the Welch-Satterthwaite degrees of freedom: the normal tail would call equal
+    ensembles of 64 different too often at the small thresholds of a corrected table);
+    NaN where a sample has fewer than two finite values."""
     mean_a, sem_a, n_a = mean_sem(a)
     mean_b, sem_b, n_b = mean_sem(b)
     difference = mean_b - mean_a
     se = math.hypot(sem_a, sem_b)
-    return Difference(mean_a, mean_b, n_a, n_b, difference, se, *_z_and_p(difference, se))
+    dof = math.inf
+    if se > 0:
+        dof = se**4 / (sem_a**4 / max(n_a - 1, 1) + sem_b**4 / max(n_b - 1, 1))
+    return Difference(mean_a, mean_b, n_a, n_b, difference, se,
+                      *_z_and_p(difference, se, dof))
 
 
 def proportion_difference(hits_a: int, n_a: int, hits_b: int, n_b: int) -> Difference:
@@ -116,3 +128,15 @@ def detectable(se: float) -> float:
     a two-sided 5% test: ``(1.96 + 0.84) se``. The Holm correction asks more of the
     table's most significant rows, so this is a lower bound of what the table resolves."""
     return 2.8 * se if math.isfinite(se) else math.nan
+
+
+def wilson_interval(hits: int, n: int, z: float = 1.96) -> tuple[float, float]:
+    """The Wilson score interval of a binomial proportion ``hits / n`` (95% for the
+    default ``z``); unlike ``p +- z sqrt(p(1-p)/n)`` it does not shrink to a point at 0
+    of n. ``(nan, nan)`` when ``n = 0``."""
+    if n <= 0:
+        return math.nan, math.nan
+    p = hits / n
+    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
+    return max(0.0, centre - half), min(1.0, centre + half)

@@ -1,5 +1,7 @@
 # Stability study, figs/stability.pdf: status fractions, minimizer iterations and condition
-# numbers against friction (GA and CS), and the measured effective friction of GA pairs.
+# numbers against friction (GA and CS), the measured effective friction of GA pairs, and
+# the lost share of every arm of the speed-accuracy study (its ensemble.csv, so the figure
+# waits for that study: speed_accuracy.smk).
 #
 # The study has its own config, config/stability.yaml, which lists only points, seeds and
 # the sliding test (the working directory's file, else the workflow's copy:
@@ -52,6 +54,7 @@ rule figure_stability:
         friction=expand(
             "results/stability_study/friction_Na{Na}.csv", Na=STABILITY_FRICTION["Na"]
         ),
+        ensemble="results/speed_accuracy/ensemble.csv",
     output:
         figure=report(
             "figs/stability.pdf",
@@ -68,4 +71,5 @@ rule figure_stability:
     shell:
         "fricjam stability-study figure --packings {input.packings}"
         " --stability {input.stability} --friction {input.friction}"
-        " --table {output.table} -o {output.figure} > {log} 2>&1"
+        " --ensemble {input.ensemble} --table {output.table} -o {output.figure}"
+        " > {log} 2>&1"

@@ -20,8 +20,8 @@ Verbs, each a thin layer over one module of ``fricjam.stages``:
 - ``figure``: one of the paper's figures (``fricjam.plots``): fig2-4 from aggregate files,
   fig5 and fig5_cs from vibrations aggregates, fig1 from packing and contacts files of cs
   and ga and the CSV curves of ``slide``.
-- ``speed-accuracy``: errors of protocol settings against a reference setting, and their
-  chart (``stages.speed_accuracy``).
+- ``speed-accuracy``: ensembles of protocol settings and simpler models against the
+  default setting's: the table, its summary and its chart (``stages.speed_accuracy``).
 - ``stability-study``: the sliding-test friction tables and the figure of where the
   methods fail (``stages.stability_study``).
 - ``claims``: the paper's headline claims measured on a study's aggregate files, as a CSV

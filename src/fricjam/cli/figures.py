@@ -3,12 +3,12 @@ side studies behind them."""
 
 from __future__ import annotations
 
+import datetime
 import math
 import os
 
-from ._common import (CLIError, add_actions, add_output, add_rattler_rule, add_verb, at_least,
-                      check_output, command_line, log, pairs, read_dataset, read_stage_file,
-                      stage_of)
+from ._common import (CLIError, add_actions, add_output, add_verb, at_least, check_output, log,
+                      read_dataset, read_stage_file, stage_of)
 
 FIGURES = ("fig1", "fig2", "fig3", "fig4", "fig5", "fig5_cs", "fig3_measured")
 
@@ -33,25 +33,40 @@ def add_parsers(verbs, verb) -> None:
 
 def _add_speed_accuracy_parser(verbs) -> None:
     actions = add_actions(add_verb(verbs, "speed-accuracy",
-                                   "speed against accuracy of protocol settings",
-                                   speed_accuracy_verb))
-    compare = actions.add_parser("compare", help="per-packing errors against the reference",
-                                 description="Pair packings with the reference packings of "
-                                             "the same (model, N, Na, mu, seed) and measure "
-                                             "time and errors; prints a summary.")
-    compare.add_argument("packings", metavar="SETTING=FILE", nargs="+",
-                         help="a packing file (fricjam pack) and the setting that made it")
-    compare.add_argument("--reference", default="reference",
-                         help="the reference setting (default: %(default)s)")
-    add_rattler_rule(compare)
-    compare.add_argument("-o", "--output", required=True, metavar="FILE",
-                         help="comparison netCDF file to write")
+                                   "speed against accuracy of settings and models, on "
+                                   "ensembles", speed_accuracy_verb))
+    ensemble = actions.add_parser(
+        "ensemble", help="compare every arm's ensemble with the default's (CSV)",
+        description="Read every arm of a speed-accuracy study (its packing and contacts "
+                    "files under results/speed_accuracy/) and write one row per comparison "
+                    "and observable (fricjam.stages.speed_accuracy).")
+    ensemble.add_argument("--study", required=True, metavar="JSON",
+                          help="the study as the workflow completes and checks it "
+                               "(config/speed_accuracy.yaml with the schema's defaults), "
+                               "as JSON text")
+    ensemble.add_argument("--xi-bins", type=at_least(1), default=50,
+                          help="bins of A(xi); the last one is the xi = 1 peak "
+                               "(default: %(default)s)")
+    ensemble.add_argument("--summary", metavar="MD", default=None,
+                          help="also write the Markdown summary and every row")
+    add_output(ensemble, metavar="CSV", what="ensemble table to write")
+    report = actions.add_parser(
+        "report", help="the Markdown summary of an ensemble table",
+        description="Print the summary of an ensemble table (which settings and models are "
+                    "'same' for which observable, and what they save); with --into, put "
+                    "it between the markers '<!-- speed-accuracy:begin -->' and "
+                    "'<!-- speed-accuracy:end -->' of a Markdown file.")
+    report.add_argument("table", metavar="CSV", help="ensemble table (speed-accuracy ensemble)")
+    report.add_argument("--into", metavar="MD", default=None,
+                        help="Markdown file whose marked block is replaced")
+    report.add_argument("--source", default=None,
+                        help="one line naming the run (date, commit, machine) written above "
+                             "the summary")
     draw = actions.add_parser("figure", help="draw the speed-accuracy figure",
-                              description="Draw CPU time against each error from a "
-                                          "comparison file.")
-    draw.add_argument("table", metavar="TABLE", help="comparison file (speed-accuracy compare)")
-    draw.add_argument("--default", default="default",
-                      help="the setting of the defaults, marked (default: %(default)s)")
+                              description="Draw every ensemble difference with 2-SE bars "
+                                          "against CPU seconds per packing, protocol "
+                                          "settings on page 1, simpler models on page 2.")
+    draw.add_argument("table", metavar="CSV", help="ensemble table (speed-accuracy ensemble)")
     add_output(draw, metavar="PDF", what="figure file to write")
 
 
@@ -79,6 +94,9 @@ def _add_stability_study_parser(verbs) -> None:
                       help="friction tables (stability-study friction)")
     draw.add_argument("--table", default=None, metavar="CSV",
                       help="also write the per-packing table it plots")
+    draw.add_argument("--ensemble", default=None, metavar="CSV",
+                      help="the speed-accuracy study's ensemble table: adds the lost share "
+                           "of each of its arms")
     add_output(draw, metavar="PDF", what="figure file to write")
 
 
@@ -143,41 +161,100 @@ def figure_verb(args, argv) -> int:
     return 0
 
 
+def _read_ensemble(path: str, label: str = "CSV") -> list[dict]:
+    from ..stages.speed_accuracy import read_ensemble
+
+    if not os.path.isfile(path):
+        raise CLIError(f"argument {label}: no such file: {path}")
+    try:
+        return read_ensemble(path)
+    except (OSError, KeyError, ValueError, UnicodeDecodeError) as err:
+        raise CLIError(f"argument {label}: {err}") from None
+
+
+def _study(text: str) -> dict:
+    import json
+
+    try:
+        study = json.loads(text)
+    except json.JSONDecodeError as err:
+        raise CLIError(f"argument --study: not JSON text ({err})") from None
+    if not isinstance(study, dict):
+        raise CLIError("argument --study: expected a JSON object")
+    return study
+
+
 def speed_accuracy_verb(args, argv) -> int:
-    """compare: errors of packings made with several protocol settings against a
-    reference setting of the same seeds (fricjam.stages.speed_accuracy); figure: CPU
-    time against each error, Pareto front and defaults marked."""
+    """ensemble: compare every arm of a speed-accuracy study with the default setting's
+    ensemble (differences of means with standard errors, KS on phi_J, lost packings,
+    CPU time; Holm-corrected verdicts); report: the Markdown summary of such a table;
+    figure: the differences against CPU time (fricjam.stages.speed_accuracy)."""
     from .. import io
+    from ..stages import speed_accuracy as sa
 
     if args.action == "figure":
-        table = read_stage_file(args.table, "TABLE", "speed_accuracy")
+        rows = _read_ensemble(args.table)
         output = check_output(args.output)
         from ..plots.speed_accuracy import make_speed_accuracy_figure
 
         try:
-            make_speed_accuracy_figure(table, output, default=args.default)
+            make_speed_accuracy_figure(rows, output)
         except ValueError as err:
-            raise CLIError(f"argument TABLE: {err}") from None
+            raise CLIError(f"argument CSV: {err}") from None
         log(f"fricjam speed-accuracy: wrote {output}")
         return 0
-    by_setting = {}
-    for setting, path in pairs(args.packings, "SETTING=FILE"):
-        by_setting.setdefault(setting, []).append(
-            read_stage_file(path, "SETTING=FILE", "packing"))
+    if args.action == "report":
+        rows = _read_ensemble(args.table)
+        text = sa.summary_markdown(rows)
+        if args.source:
+            text = f"{args.source}\n\n{text}"
+        if args.into is None:
+            print(text)
+            return 0
+        try:
+            sa.replace_block(args.into, text)
+        except (OSError, ValueError) as err:
+            raise CLIError(f"argument --into: {err}") from None
+        log(f"fricjam speed-accuracy: updated {args.into}")
+        return 0
+    study = _study(args.study)
     output = check_output(args.output)
-    from .. import __version__
-    from ..stages.speed_accuracy import compare_settings, format_summary, summarize
-
+    summary = check_output(args.summary, "--summary") if args.summary else None
     try:
-        table = compare_settings(by_setting, reference=args.reference,
-                                 rattler_rule=args.rattler_rule)
-    except ValueError as err:
-        raise CLIError(f"argument SETTING=FILE: {err}") from None
-    table.attrs.update({"fricjam_schema": io.SCHEMA_VERSION, "fricjam_version": __version__,
-                        "history": io.history_line(command_line(argv))})
-    io.write_dataset(output, table)
-    print(format_summary(summarize(table, by=("model", "setting")), by=("model", "setting")))
-    log(f"fricjam speed-accuracy: wrote {output}: {table.sizes['record']} packings")
+        plan = sa.plan_study(study)
+    except (KeyError, TypeError, ValueError) as err:
+        raise CLIError(f"argument --study: {err!r}") from None
+    for arm in plan.arms:  # every file first: a missing arm fails before any work
+        for path in (arm.path("packings"), arm.path("contacts")):
+            if not os.path.isfile(path):
+                raise CLIError(f"argument --study: arm {arm.setting} {arm.model} N={arm.N} "
+                               f"Na={arm.Na} mu={arm.mu:g}: no such file: {path}")
+    values = {}
+    for number, arm in enumerate(plan.arms, 1):
+        packings = read_stage_file(arm.path("packings"), "--study", "packing")
+        contacts = read_stage_file(arm.path("contacts"), "--study", "contacts")
+        try:
+            values[arm.key] = sa.arm_values(packings, contacts, args.xi_bins)
+        except ValueError as err:
+            raise CLIError(f"argument --study: {arm.path('contacts')}: {err}") from None
+        log(f"fricjam speed-accuracy: {number}/{len(plan.arms)} arms read")
+    try:
+        rows = sa.ensemble_rows(plan, values, study["resolution"], study["alpha"])
+    except (KeyError, ValueError) as err:
+        raise CLIError(f"argument --study: {err}") from None
+    io.write_rows(output, rows, sa.COLUMNS)
+    if summary:
+        from .. import __version__
+
+        stamp = datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
+        head = (f"# Speed against accuracy on ensembles\n\nWritten {stamp} by fricjam "
+                f"{__version__}, study hash {io.config_hash(study)}; verdicts per kind: "
+                f"{sa.verdict_counts(rows)}")
+        text = "\n\n".join([head, sa.summary_markdown(rows), "## Every row",
+                              sa.rows_markdown(rows)]) + "\n"
+        io.write_text(summary, text)
+    log(f"fricjam speed-accuracy: wrote {output}: {len(rows)} rows, "
+        f"{len(plan.comparisons)} comparisons of {len(plan.arms)} arms")
     return 0
 
 
@@ -216,6 +293,11 @@ def stability_study_verb(args, argv) -> int:
             friction += study.read_friction(path)
         except ValueError as err:
             raise CLIError(f"argument --friction: {err}") from None
+    lost = []
+    if args.ensemble:
+        from ..stages.speed_accuracy import lost_shares
+
+        lost = lost_shares(_read_ensemble(args.ensemble, "--ensemble"))
     try:
         rows = study.packing_table(packings, stability)
     except ValueError as err:
@@ -227,7 +309,7 @@ def stability_study_verb(args, argv) -> int:
 
     suffix = os.path.splitext(output)[1].lstrip(".").lower() or "pdf"
     with style_context():
-        fig = draw(rows, friction)
+        fig = draw(rows, friction, lost)
         io.atomic_write(output, lambda tmp: fig.savefig(tmp, format=suffix))
     log(f"fricjam stability-study: wrote {output} from {len(packings)} packing files")
     return 0

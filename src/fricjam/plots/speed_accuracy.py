@@ -1,114 +1,142 @@
-"""Speed against accuracy of protocol settings: CPU time per packing against each error
-(``fricjam.stages.speed_accuracy``), one row per model, one point per setting (averaged over the
-model's parameter points), the Pareto front joined by a line, the defaults and the
-reference marked.
+"""Speed against accuracy on ensembles (``figs/speed_accuracy.pdf``), from the rows of
+``results/speed_accuracy/ensemble.csv`` (``fricjam.stages.speed_accuracy``).
+
+One column per observable. The top rows (one per model) hold the protocol settings, the
+strict arm and the null controls; the bottom row the simpler models. Each marker is one
+comparison: its difference from the default setting's ensemble at the same point, with a
+2-SE bar, against the median CPU seconds per packing of the arm (log axis). Marker shape:
+the setting or model; colour: the friction coefficient of the point; hollow: a null
+control; red ring: ``differs``. A black star marks the default's own cost at each point
+(difference 0), and the grey band is the study's resolution of the observable, so a
+setting left of the stars whose bar stays inside the band is a free lunch.
 """
 
 from __future__ import annotations
 
+import math
 import os
 
-import numpy as np
+from ..stages.speed_accuracy import OBSERVABLES
+from .style import MODEL_LABELS, new_figure, style_context
 
-from ..stages.speed_accuracy import ERRORS, pareto_front, summarize
-from .style import MODEL_COLORS, MODEL_LABELS, new_figure, style_context
-
-ERROR_LABELS = {
-    "phi_error": r"$\langle|\phi_J-\phi_J^{\rm ref}|\rangle$",
-    "network_changed": "contact network changed",
-    "unstable": "not ok or unstable",
-    "isostaticity_error": {"ga": r"$\langle|\nu-1|\rangle$",
-                           "frictionless": r"$\langle|\nu-1|\rangle$",
-                           "cs": r"$\langle|z_{pp}-z_{pp}^{\rm ref}|\rangle$"},
+SHORT_LABELS = {
+    "phi": r"$\Delta\langle\phi_J\rangle$",
+    "z_pp": r"$\Delta\langle z_{pp}\rangle$",
+    "rattler_fraction": r"$\Delta\langle N_r/N\rangle$",
+    "p_xi_top": r"$\Delta$ share at $\xi=1$",
+    "nu": r"$\Delta\langle\nu\rangle$",
+    "lost_fraction": r"$\Delta$ lost share",
 }
-#: Errors drawn on a symmetric-log axis (linear below the threshold, so 0 is shown).
-SYMLOG = {"phi_error": 1e-9, "isostaticity_error": 1e-4}
+MARKERS = ("o", "s", "^", "v", "D", "<", ">", "p", "h", "P", "X", "d", "8", "H")
+#: Colours of the friction coefficients, low to high (0: frictionless points).
+MU_CMAP = "viridis"
 
 
-def _label(error, model):
-    label = ERROR_LABELS[error]
-    return label[model] if isinstance(label, dict) else label
+def _mu_colors(rows) -> dict:
+    from matplotlib import colormaps
+
+    mus = sorted({r["mu"] for r in rows})
+    cmap = colormaps[MU_CMAP]
+    return {mu: cmap(k / max(len(mus) - 1, 1) * 0.9) for k, mu in enumerate(mus)}
 
 
-#: One marker per setting, in the order the settings first appear in the table.
-SETTING_MARKERS = ("o", "s", "^", "v", "D", "<", ">", "p", "h", "P", "X", "*", "d", "8")
-
-
-def draw(table, default: str = "default"):
-    """The figure of a ``compare_settings`` table; ``default`` names the setting of the
-    defaults, ringed (the reference, the table's ``reference`` attribute, is squared).
-    Filled markers in the model's colour are on the Pareto front, grey ones dominated."""
-    from matplotlib.lines import Line2D
+def _panel(ax, rows, observable, markers, colors, default_costs):
     from matplotlib.ticker import NullFormatter
 
-    reference = str(table.attrs.get("reference", "reference"))
-    rows = summarize(table, by=("model", "setting"))
-    models = [m for m in ("ga", "cs", "frictionless") if any(r["model"] == m for r in rows)]
-    if not models:
-        raise ValueError("the speed-accuracy table has no records")
-    names = list(dict.fromkeys(str(s) for s in table["setting"].values))
-    marker = {name: SETTING_MARKERS[k % len(SETTING_MARKERS)] for k, name in enumerate(names)}
-    fig = new_figure(width=7.2, height=2.2 * len(models) + 0.8)
-    axes = fig.subplots(len(models), len(ERRORS), squeeze=False)
-    for r, model in enumerate(models):
-        points = [row for row in rows if row["model"] == model]
-        times = np.array([p["cpu_time_s"] for p in points])
-        color = MODEL_COLORS.get(model, "gray")
-        for c, error in enumerate(ERRORS):
-            ax = axes[r, c]
-            values = np.array([p[error] for p in points])
-            front = pareto_front(times, values)
-            order = np.argsort(times[front])
-            ax.plot(times[front][order], values[front][order], color=color, linewidth=0.8,
-                    drawstyle="steps-post", zorder=1)
-            for p, t, v, on_front in zip(points, times, values, front):
-                if not np.isfinite(v):
-                    continue
-                name = p["setting"]
-                ax.scatter([t], [v], s=16, marker=marker[name],
-                           color=color if on_front else "0.65", zorder=2)
-                if name == default:
-                    ax.scatter([t], [v], s=90, facecolors="none", edgecolors="black",
-                               linewidths=0.9, zorder=3)
-                if name == reference:
-                    ax.scatter([t], [v], s=70, marker="s", facecolors="none",
-                               edgecolors="black", linewidths=0.6, linestyle=":", zorder=3)
-            ax.set_xscale("log")
-            ax.margins(x=0.12)
-            ax.xaxis.set_minor_formatter(NullFormatter())
-            if error in SYMLOG:
-                ax.set_yscale("symlog", linthresh=SYMLOG[error])
-                top = np.nanmax(values) if np.any(np.isfinite(values)) else 0.0
-                ax.set_ylim(0, max(3.0 * top, 10.0 * SYMLOG[error]))
-            else:
-                ax.set_ylim(-0.05, 1.05)
-            ax.set_ylabel(_label(error, model), fontsize=7)
-            ax.tick_params(labelsize=6)
-            if r == len(models) - 1:
-                ax.set_xlabel("CPU time per packing (s)", fontsize=7)
-            if c == 0:
-                n_packings = sum(p["n_packings"] for p in points) // max(len(points), 1)
-                ax.set_title(f"{MODEL_LABELS.get(model, model)} (about {n_packings} "
-                             "packings per setting)", fontsize=7, loc="left")
-    handles = [Line2D([], [], linestyle="", marker=marker[n], color="0.3", label=n)
-               for n in names]
-    handles.append(Line2D([], [], linestyle="", marker="o", markersize=9, markerfacecolor="none",
-                          markeredgecolor="black", label=f"{default} (defaults)"))
-    handles.append(Line2D([], [], linestyle="", marker="s", markersize=8, markerfacecolor="none",
-                          markeredgecolor="black", label=f"{reference} (reference)"))
-    handles.append(Line2D([], [], color="0.3", linewidth=0.8, label="Pareto front"))
-    fig.legend(handles=handles, loc="lower center", ncol=7, fontsize=6,
-               bbox_to_anchor=(0.5, 0.0))
-    fig.subplots_adjust(wspace=0.5, hspace=0.35, bottom=0.2)
+    chosen = [r for r in rows if r["observable"] == observable]
+    if not chosen:
+        ax.text(0.5, 0.5, "n/a", transform=ax.transAxes, ha="center", va="center",
+                fontsize=6, color="0.5")
+        ax.set_xticks([])
+        ax.set_yticks([])
+        return
+    resolution = chosen[0]["resolution"]
+    ax.axhspan(-resolution, resolution, color="0.88", zorder=0, linewidth=0)
+    ax.axhline(0.0, color="0.6", linewidth=0.5, zorder=0)
+    for r in chosen:
+        x, y, se = r["cpu_s_median"], r["difference"], r["se"]
+        if not (math.isfinite(x) and math.isfinite(y)):
+            continue
+        color = colors[r["mu"]]
+        hollow = r["kind"] == "control"
+        ax.errorbar([x], [y], yerr=[2 * se] if math.isfinite(se) else None, fmt="none",
+                    ecolor="0.35", elinewidth=0.6, capsize=1.2, zorder=2)
+        ax.scatter([x], [y], s=14, marker=markers[r["setting"]],
+                   facecolors="none" if hollow else [color], edgecolors=[color],
+                   linewidths=0.9, zorder=3)
+        if r["verdict"] == "differs":
+            ax.scatter([x], [y], s=55, marker="o", facecolors="none", edgecolors="red",
+                       linewidths=0.8, zorder=4)
+    for (mu, cost) in default_costs:
+        if math.isfinite(cost):
+            ax.scatter([cost], [0.0], s=36, marker="*", color="black", zorder=5)
+    ax.set_xscale("log")
+    ax.margins(x=0.15)
+    ax.xaxis.set_minor_formatter(NullFormatter())
+    ax.tick_params(labelsize=5.5)
+
+
+def draw(rows):
+    """The figure of ``ensemble.csv`` rows (module docstring)."""
+    from matplotlib.lines import Line2D
+
+    if not rows:
+        raise ValueError("the ensemble table has no rows")
+    protocol = [r for r in rows if r["kind"] != "fidelity"]
+    fidelity = [r for r in rows if r["kind"] == "fidelity"]
+    models = [m for m in ("ga", "cs", "frictionless") if any(r["model"] == m for r in protocol)]
+    names = list(dict.fromkeys(r["setting"] for r in rows))
+    markers = {name: MARKERS[k % len(MARKERS)] for k, name in enumerate(names)}
+    colors = _mu_colors(rows)
+    groups = [(f"{MODEL_LABELS.get(m, m)}: protocol settings",
+               [r for r in protocol if r["model"] == m]) for m in models]
+    if fidelity:
+        groups.append(("simpler models, against the default model", fidelity))
+    observables = list(OBSERVABLES)
+    fig = new_figure(width=7.2, height=1.45 * len(groups) + 1.3)
+    axes = fig.subplots(len(groups), len(observables), squeeze=False)
+    for g, (title, chosen) in enumerate(groups):
+        costs = sorted({(r["model"], r["Na"], r["mu"], r["reference_cpu_s_median"])
+                        for r in chosen})
+        default_costs = [(mu, cost) for _, _, mu, cost in costs]
+        for c, observable in enumerate(observables):
+            ax = axes[g, c]
+            _panel(ax, chosen, observable, markers, colors, default_costs)
+            if g == 0:
+                ax.set_title(SHORT_LABELS[observable], fontsize=7)
+            if g == len(groups) - 1:
+                ax.set_xlabel("CPU s / packing", fontsize=6)
+        axes[g, 0].annotate(title, xy=(0, 1.02), xycoords="axes fraction", fontsize=6.5,
+                            ha="left", va="bottom",
+                            xytext=(0, 9 if g == 0 else 2), textcoords="offset points")
+    handles = [Line2D([], [], linestyle="", marker=markers[n], color="0.3", markersize=4,
+                      label=n) for n in names]
+    handles += [Line2D([], [], linestyle="", marker="s", color=colors[mu], markersize=4,
+                       label=("mu = 0" if mu == 0 else f"mu = {mu:g}")) for mu in colors]
+    handles += [
+        Line2D([], [], linestyle="", marker="*", color="black", markersize=6,
+               label="default (difference 0)"),
+        Line2D([], [], linestyle="", marker="o", markerfacecolor="none",
+               markeredgecolor="0.3", markersize=4, label="null control"),
+        Line2D([], [], linestyle="", marker="o", markerfacecolor="none",
+               markeredgecolor="red", markersize=7, label="differs (Holm)"),
+        Line2D([], [], color="0.88", linewidth=5, label="resolution"),
+    ]
+    fig.legend(handles=handles, loc="lower center", ncol=7, fontsize=5.5,
+               bbox_to_anchor=(0.5, 0.0), frameon=False)
+    bottom = 0.9 / (1.45 * len(groups) + 1.3) + 0.03
+    fig.subplots_adjust(wspace=0.55, hspace=0.45, bottom=bottom + 0.05, top=0.93,
+                        left=0.07, right=0.99)
     return fig
 
 
-def make_speed_accuracy_figure(table, output_path, default: str = "default") -> None:
-    """Draw the figure of a ``compare_settings`` table into ``output_path`` (format from
-    the suffix, pdf by default), atomically."""
+def make_speed_accuracy_figure(rows, output_path) -> None:
+    """Draw the figure of ``ensemble.csv`` rows into ``output_path`` (format from the
+    suffix, pdf by default), atomically."""
     from ..io import atomic_write
 
     suffix = os.path.splitext(os.fspath(output_path))[1].lstrip(".").lower() or "pdf"
     with style_context():
-        fig = draw(table, default=default)
+        fig = draw(rows)
         atomic_write(output_path, lambda tmp: fig.savefig(tmp, format=suffix))
+

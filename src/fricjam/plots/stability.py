@@ -6,7 +6,10 @@ Columns: one per GA ``Na`` and one for CS. Rows: category fractions pooled over 
 and ``n_minimizations`` per packing (bars: smallest to largest); the median condition
 number of the dynamical matrix over ``ok`` packings (bars: smallest to largest; GA only).
 The CS column's last panel shows the measured effective friction of the three GA pair
-types against nominal ``mu_eff``.
+types against nominal ``mu_eff``. Given the lost shares of the speed-accuracy study's arms
+(``stages.speed_accuracy.lost_shares``), a last row spanning the columns shows, per point
+and per setting or simpler model, the share of packings lost (status not ok, or unstable)
+with 95% Wilson intervals.
 
 matplotlib is imported only when a figure is drawn.
 """
@@ -54,9 +57,9 @@ def _range_plot(ax, mu, triples, color, label, marker="o"):
                 markersize=3, linewidth=1.0, capsize=1.5)
 
 
-def draw(rows: Sequence[dict], friction: Sequence[dict]):
-    """The figure (a ``matplotlib.figure.Figure``) of ``packing_table`` rows and
-    ``friction`` rows."""
+def draw(rows: Sequence[dict], friction: Sequence[dict], lost: Sequence[dict] = ()):
+    """The figure (a ``matplotlib.figure.Figure``) of ``packing_table`` rows,
+    ``friction`` rows and, optionally, the ``lost`` shares of speed-accuracy arms."""
     from . import style
 
     if not rows:
@@ -65,10 +68,15 @@ def draw(rows: Sequence[dict], friction: Sequence[dict]):
     cols = _columns(rows)
     sizes = sorted({r["N"] for r in rows})
     colors = _n_colors(sizes)
-    fig = style.new_figure(2.6 * len(cols), 11.0)
-    axes = np.atleast_2d(fig.subplots(5, len(cols), squeeze=False))
-    fig.subplots_adjust(left=0.08, right=0.98, top=0.94, bottom=0.06, hspace=0.35,
-                        wspace=0.3)
+    n_rows = 6 if lost else 5
+    fig = style.new_figure(max(2.6 * len(cols), 7.0), 11.0 * n_rows / 5)
+    grid = fig.add_gridspec(n_rows, len(cols))
+    axes = np.array([[fig.add_subplot(grid[r, c]) for c in range(len(cols))]
+                     for r in range(5)])
+    fig.subplots_adjust(left=0.08, right=0.98, top=0.94, bottom=0.06,
+                        hspace=0.45 if lost else 0.35, wspace=0.3)
+    if lost:
+        _lost_panel(fig.add_subplot(grid[5, :]), lost)
     for c, (model, na) in enumerate(cols):
         keys = sorted(k for k in stats if k[0] == model and k[1] == na)
         mus = sorted({k[3] for k in keys})
@@ -140,6 +148,40 @@ def draw(rows: Sequence[dict], friction: Sequence[dict]):
         fig.legend(list(handles.values()), list(handles), loc="lower center",
                    ncol=len(handles), bbox_to_anchor=(0.5, anchor), fontsize=7)
     return fig
+
+
+def _lost_panel(ax, lost):
+    """Lost share of every speed-accuracy arm, grouped by point, with Wilson intervals."""
+    from ..statistics import wilson_interval
+
+    points = sorted({(a["model"], a["Na"], a["mu"]) for a in lost})
+    settings = list(dict.fromkeys(a["setting"] for a in sorted(
+        lost, key=lambda a: (a["setting"] != "default", a["setting"]))))
+    markers = ("*", "o", "s", "^", "v", "D", "<", ">", "p", "h", "P", "X", "d", "8")
+    width = 0.8 / max(len(settings), 1)
+    for k, setting in enumerate(settings):
+        xs, ys, lows, highs = [], [], [], []
+        for a in lost:
+            if a["setting"] != setting:
+                continue
+            low, high = wilson_interval(a["lost"], a["packings"])
+            share = a["lost"] / a["packings"]
+            xs.append(points.index((a["model"], a["Na"], a["mu"])) - 0.4 + (k + 0.5) * width)
+            ys.append(share)
+            lows.append(share - low)
+            highs.append(high - share)
+        ax.errorbar(xs, ys, yerr=[lows, highs], fmt=markers[k % len(markers)],
+                    markersize=3, linewidth=0.7, capsize=1, label=setting,
+                    color="black" if setting == "default" else None)
+    ax.set_xticks(range(len(points)))
+    ax.set_xticklabels([f"{m} {'Na=' + str(na) + ' ' if na else ''}"
+                        f"{'mu=' + format(mu, 'g') if mu else ''}".strip()
+                        for m, na, mu in points], fontsize=5.5, rotation=30, ha="right")
+    ax.set_ylabel("lost share\n(95% Wilson)")
+    ax.set_ylim(bottom=0)
+    ax.set_title("speed-accuracy study: packings lost per setting and simpler model",
+                 fontsize=7)
+    ax.legend(fontsize=5, ncol=8, loc="upper left")
 
 
 def _friction_panel(ax, friction):

@@ -14,7 +14,8 @@ prints. ``_common`` holds what the per-packing stages share.
 - ``aggregate_modes``: the same for modes and response files (densities of states,
   overlaps).
 - ``twins``: the first CS and GA packings of one seed with one contact network (Fig. 1).
-- ``speed_accuracy``: errors of protocol settings against a reference setting.
+- ``speed_accuracy``: ensembles of protocol settings and simpler models against the
+  default setting's (``figs/speed_accuracy.pdf``).
 - ``stability_study``: statuses, iterations and condition numbers against friction, and
   the sliding test's friction tables (``figs/stability.pdf``).
 - ``claims``: the paper's headline claims measured on a study's aggregates.

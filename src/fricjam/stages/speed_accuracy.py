@@ -289,3 +289,97 @@ def cheapest_same(rows: Sequence[dict]) -> list[dict]:
     out.sort(key=lambda e: (order.get(e["observable"], 99), e["group"], -e["same"],
                             e["differs"], e["name"]))
     return out
+
+
+def _fmt(value, digits=3) -> str:
+    return "-" if not (isinstance(value, float) and math.isfinite(value)) else f"{value:.{digits}g}"
+
+
+def summary_markdown(rows: Sequence[dict]) -> str:
+    """The answer per observable, as Markdown: for protocol settings and for simpler
+    models, how many of the points each is ``same``, ``not resolved`` or ``differs`` at,
+    and its CPU speedup over the default (median CPU s per packing, smallest to largest
+    over the points); then the cheapest setting and simplest model that are ``same``
+    at every point."""
+    entries = cheapest_same(rows)
+    lines = ["| observable | setting or model | points | same | not resolved | differs | "
+             "speedup |", "|---|---|---|---|---|---|---|"]
+    for e in entries:
+        lines.append(f"| {e['observable']} | {e['name']} | {e['points']} | {e['same']} | "
+                     f"{e['not_resolved']} | {e['differs']} | {_fmt(e['speedup_min'], 2)}-"
+                     f"{_fmt(e['speedup_max'], 2)} |")
+    lines += ["", "Same at every point, per observable (fastest first):", ""]
+    for observable in OBSERVABLES:
+        for group, label in (("settings", "settings"), ("models", "simpler models")):
+            same = sorted((e for e in entries if e["observable"] == observable
+                           and e["group"] == group and e["points"] == e["same"]),
+                          key=lambda e: -e["speedup_min"] if math.isfinite(e["speedup_min"])
+                          else math.inf)
+            names = ", ".join(f"{e['name']} (x{_fmt(e['speedup_min'], 2)})" for e in same)
+            lines.append(f"- {observable}, {label}: {names or 'none'}")
+    return "\n".join(lines)
+
+
+def rows_markdown(rows: Sequence[dict]) -> str:
+    """Every row of the table as Markdown (difference +- se, verdict, cost)."""
+    lines = ["| model | Na | mu | setting | kind | observable | packings (kept) | reference "
+             "| difference +- se | detectable | p_holm | KS p | verdict | CPU s | speedup |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        arm = r["setting"] if r["kind"] != "fidelity" else f"{r['setting']} ({r['arm_model']})"
+        lines.append(
+            f"| {r['model']} | {int(r['Na'])} | {r['mu']:g} | {arm} | {r['kind']} | "
+            f"{r['observable']} | {int(r['packings'])} ({int(r['kept'])}) | "
+            f"{_fmt(r['reference_mean'], 4)} | {_fmt(r['difference'], 2)} +- "
+            f"{_fmt(r['se'], 2)} | {_fmt(r['detectable'], 2)} | {_fmt(r['p_holm'], 2)} | "
+            f"{_fmt(r['ks_p'], 2)} | {r['verdict']} | {_fmt(r['cpu_s_median'], 3)} | "
+            f"{_fmt(r['speedup'], 2)} |")
+    return "\n".join(lines)
+
+
+def verdict_counts(rows: Sequence[dict]) -> dict:
+    """``kind -> {verdict: rows}``."""
+    counts: dict = {}
+    for row in rows:
+        kind = counts.setdefault(row["kind"], dict.fromkeys(statistics.VERDICTS, 0))
+        kind[row["verdict"]] += 1
+    return counts
+
+
+#: Markers of the generated block in a Markdown file (``replace_block``).
+BLOCK = ("<!-- speed-accuracy:begin -->", "<!-- speed-accuracy:end -->")
+
+
+def replace_block(path, text: str) -> None:
+    """Put ``text`` between the ``BLOCK`` markers of the Markdown file ``path`` (each
+    present once, in order), leaving the rest of the file as it was."""
+    from ..io import write_text
+
+    with open(path) as handle:
+        content = handle.read()
+    begin, end = BLOCK
+    if content.count(begin) != 1 or content.count(end) != 1 or (
+            content.index(begin) > content.index(end)):
+        raise ValueError(f"{path}: needs one {begin!r} line before one {end!r} line")
+    head, rest = content.split(begin)
+    _, tail = rest.split(end)
+    write_text(path, f"{head}{begin}\n{text.strip()}\n{end}{tail}")
+
+
+def lost_shares(rows: Sequence[dict], default: str = "default") -> list[dict]:
+    """Per arm of an ensemble table: ``model``, ``Na``, ``mu`` (of the point; the arm's
+    own model and ``Na`` for a simpler model), ``setting``, ``lost`` and ``packings``,
+    from its ``lost_fraction`` rows; the default arm of every point once."""
+    arms: dict[tuple, dict] = {}
+    for row in rows:
+        if row["observable"] != "lost_fraction":
+            continue
+        for setting, model, na, share, count in (
+                (default, row["model"], row["Na"], row["reference_mean"],
+                 row["reference_packings"]),
+                (row["setting"], row["arm_model"], row["arm_Na"], row["mean"],
+                 row["packings"])):
+            key = (model, int(na), row["mu"], setting)
+            arms[key] = {"model": model, "Na": int(na), "mu": row["mu"], "setting": setting,
+                         "lost": int(round(share * count)), "packings": int(count)}
+    return [arms[key] for key in sorted(arms)]
