@@ -78,10 +78,12 @@ settings:
     kind: control
     models: [ga]
     protocol: {asperity_skin: 0}
+  # explicit damped steps creep: about 16 s per packing at mu = 1 (heavy tail), so fewer
   projective_0:
     kind: control
     models: [cs]
     protocol: {projective: 0}
+    max_packings: {cs: 32}
 # simpler models: the default arm of `model` against the default arm of `against` at the
 # same mu (mu_eff for GA)
 fidelity:

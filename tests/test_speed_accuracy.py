@@ -220,6 +220,8 @@ def test_the_verb_writes_the_table_the_summary_and_the_figure(study_dir, monkeyp
     updated = readme.read_text()
     assert updated.startswith("intro\n<!-- speed-accuracy:begin -->\nrun of today\n")
     assert "old" not in updated and updated.endswith("<!-- speed-accuracy:end -->\nrest\n")
+    assert main(["speed-accuracy", "report", str(out), "--brief"]) == 0
+    assert "- Null controls: " in capsys.readouterr().out
     assert main(["speed-accuracy", "figure", str(out), "-o", str(root / "sa.pdf")]) == 0
     assert (root / "sa.pdf").stat().st_size > 1000
     capsys.readouterr()
@@ -256,6 +258,8 @@ def test_cheapest_same_counts_verdicts_per_setting():
     assert entries["b"]["differs"] == 1 and entries["m"]["group"] == "models"
     text = sa.summary_markdown(rows)
     assert "- phi, settings: a (x2)" in text and "- phi, simpler models: none" in text
+    brief = sa.brief_markdown(rows)
+    assert "- <phi_J>: same everywhere: a; differs: b (1 of 2)." in brief
 
 
 def test_lost_shares_list_every_arm_once():

@@ -59,6 +59,9 @@ def _add_speed_accuracy_parser(verbs) -> None:
     report.add_argument("table", metavar="CSV", help="ensemble table (speed-accuracy ensemble)")
     report.add_argument("--into", metavar="MD", default=None,
                         help="Markdown file whose marked block is replaced")
+    report.add_argument("--brief", action="store_true",
+                        help="only the verdicts of the null controls and the strict arm and "
+                             "one line per observable (for a README)")
     report.add_argument("--source", default=None,
                         help="one line naming the run (date, commit, machine) written above "
                              "the summary")
@@ -205,7 +208,7 @@ def speed_accuracy_verb(args, argv) -> int:
         return 0
     if args.action == "report":
         rows = _read_ensemble(args.table)
-        text = sa.summary_markdown(rows)
+        text = sa.brief_markdown(rows) if args.brief else sa.summary_markdown(rows)
         if args.source:
             text = f"{args.source}\n\n{text}"
         if args.into is None:

@@ -320,6 +320,27 @@ def summary_markdown(rows: Sequence[dict]) -> str:
     return "\n".join(lines)
 
 
+def brief_markdown(rows: Sequence[dict]) -> str:
+    """A few lines for a README: verdicts of the null controls and of the strict arm,
+    then, per observable, what is ``same`` at every point and what ``differs`` where."""
+    counts = verdict_counts(rows)
+    lines = []
+    for kind, label in (("control", "Null controls"), ("strict", "Strict stopping rule")):
+        if kind in counts:
+            c = counts[kind]
+            lines.append(f"- {label}: {sum(c.values())} rows, {c['differs']} differs, "
+                         f"{c['same']} same, {c['not resolved']} not resolved.")
+    entries = cheapest_same(rows)
+    for observable in OBSERVABLES:
+        chosen = [e for e in entries if e["observable"] == observable]
+        same = [e["name"] for e in chosen if e["points"] == e["same"]]
+        moved = [f"{e['name']} ({e['differs']} of {e['points']})" for e in chosen
+                 if e["differs"]]
+        lines.append(f"- {OBSERVABLES[observable]}: same everywhere: "
+                     f"{', '.join(same) or 'none'}; differs: {', '.join(moved) or 'none'}.")
+    return "\n".join(lines)
+
+
 def rows_markdown(rows: Sequence[dict]) -> str:
     """Every row of the table as Markdown (difference +- se, verdict, cost)."""
     lines = ["| model | Na | mu | setting | kind | observable | packings (kept) | reference "
