@@ -498,3 +498,30 @@ def test_smoke_study_end_to_end(tmp_path):
     assert "Paper&#39;s claim" in html or "Paper's claim" in html
     assert "N = 12" in html  # figures.main_N of the smoke config, rendered by Jinja
     assert "claims against this run" in html
+
+
+@pytest.mark.slow
+def test_a_small_speed_accuracy_study_end_to_end(tmp_path):
+    """snakemake figs/speed_accuracy.pdf builds every arm through the standard stages,
+    the ensemble table (one row per comparison and observable) and the figure."""
+    from fricjam.stages.speed_accuracy import read_ensemble
+
+    (tmp_path / "config").mkdir()
+    write_config(tmp_path / "config" / "speed_accuracy.yaml", {
+        "points": [{"model": "ga", "N": 6, "Na": 16, "mu": [0.1], "packings": 3},
+                   {"model": "cs", "N": 6, "mu": [0.5], "packings": 3}],
+        "settings": {"default": {}, "coarse": {"protocol": {"dphi": 0.01}}},
+        "fidelity": {"smooth": {"model": "frictionless", "against": {"model": "ga", "Na": 16},
+                                "N": 6, "mu": [0.1], "packings": 3}}})
+    result = run_snakemake(tmp_path, SMOKE, "--cores", "2", "--show-failed-logs",
+                           "figs/speed_accuracy.pdf", timeout=900)
+    output = result.stdout + result.stderr
+    assert result.returncode == 0, output[-6000:]
+    assert (tmp_path / "figs" / "speed_accuracy.pdf").read_bytes().startswith(b"%PDF")
+    rows = read_ensemble(tmp_path / "results" / "speed_accuracy" / "ensemble.csv")
+    # coarse: 6 observables at GA, 5 at CS (no nu); smooth against GA: 5 (no xi)
+    assert len(rows) == 16
+    assert {(r["setting"], r["model"]) for r in rows} == {
+        ("coarse", "ga"), ("coarse", "cs"), ("smooth", "ga")}
+    assert all(r["packings"] == 3 for r in rows)
+    assert "## Every row" in (tmp_path / "results" / "speed_accuracy" / "ensemble.md").read_text()

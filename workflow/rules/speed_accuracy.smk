@@ -30,11 +30,6 @@ SA_WILDCARDS = dict(
 )
 
 
-def sa_arm(wildcards):
-    w = wildcards
-    return SA_ARMS[(w.setting, w.model, w.N, w.Na, w.mu, w.seed)]
-
-
 # the study's pack, validate and contacts rules: the standard ones, under
 # results/speed_accuracy/{stage}/{setting}/, with each arm's count and protocol
 use rule pack as speed_accuracy_pack with:
@@ -45,7 +40,7 @@ use rule pack as speed_accuracy_pack with:
     wildcard_constraints:
         **SA_WILDCARDS,
     params:
-        packings=lambda wildcards: sa_arm(wildcards).packings,
+        packings=lambda w: SA_ARMS[(w.setting, w.model, w.N, w.Na, w.mu, w.seed)].packings,
         protocol=lambda wildcards: SA_OPTIONS[wildcards.setting],
 
 

@@ -93,7 +93,8 @@ def draw(rows):
     if fidelity:
         groups.append(("simpler models, against the default model", fidelity))
     observables = list(OBSERVABLES)
-    fig = new_figure(width=7.2, height=1.45 * len(groups) + 1.3)
+    height = 1.45 * len(groups) + 1.1
+    fig = new_figure(width=7.2, height=height)
     axes = fig.subplots(len(groups), len(observables), squeeze=False)
     for g, (title, chosen) in enumerate(groups):
         costs = sorted({(r["model"], r["Na"], r["mu"], r["reference_cpu_s_median"])
@@ -108,7 +109,8 @@ def draw(rows):
                 ax.set_xlabel("CPU s / packing", fontsize=6)
         axes[g, 0].annotate(title, xy=(0, 1.02), xycoords="axes fraction", fontsize=6.5,
                             ha="left", va="bottom",
-                            xytext=(0, 9 if g == 0 else 2), textcoords="offset points")
+                            xytext=(0, 12 if g == 0 else 2), textcoords="offset points",
+                            fontweight="bold")
     handles = [Line2D([], [], linestyle="", marker=markers[n], color="0.3", markersize=4,
                       label=n) for n in names]
     handles += [Line2D([], [], linestyle="", marker="s", color=colors[mu], markersize=4,
@@ -124,9 +126,8 @@ def draw(rows):
     ]
     fig.legend(handles=handles, loc="lower center", ncol=7, fontsize=5.5,
                bbox_to_anchor=(0.5, 0.0), frameon=False)
-    bottom = 0.9 / (1.45 * len(groups) + 1.3) + 0.03
-    fig.subplots_adjust(wspace=0.55, hspace=0.45, bottom=bottom + 0.05, top=0.93,
-                        left=0.07, right=0.99)
+    fig.subplots_adjust(wspace=0.55, hspace=0.5, bottom=1.05 / height,
+                        top=1 - 0.45 / height, left=0.07, right=0.99)
     return fig
 
 
