@@ -22,7 +22,7 @@ LAYERS = {
     "fricjam.io": IO,
     "fricjam.stages": STAGES,
     "fricjam.plots": PLOTS,
-    "fricjam.cli": CLI, "fricjam.__main__": CLI,
+    "fricjam.cli": CLI, "fricjam.__main__": CLI, "fricjam.api": CLI,
 }
 
 
