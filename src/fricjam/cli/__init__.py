@@ -26,6 +26,8 @@ Verbs, each a thin layer over one module of ``fricjam.stages``:
   methods fail (``stages.stability_study``).
 - ``claims``: the paper's headline claims measured on a study's aggregate files, as a CSV
   table (and an HTML one for the report), or a claims CSV as Markdown (``stages.claims``).
+- ``export``: one packing as extended XYZ (OVITO, ASE, freud) or a LAMMPS data file
+  (``stages.export``).
 
 This package only parses arguments, checks them (through the parameters' own checks),
 calls the stage and reports. Bad input (an invalid argument, an output directory that
@@ -40,11 +42,11 @@ from __future__ import annotations
 
 import sys
 
-from . import analysis, claims, figures, packing, twins
+from . import analysis, claims, export, figures, packing, twins
 from ._common import CLIError, Parser
 
 VERBS = ("pack", "info", "slide", "validate", "contacts", "modes", "response", "aggregate",
-         "twins", "figure", "speed-accuracy", "stability-study", "claims")
+         "twins", "figure", "speed-accuracy", "stability-study", "claims", "export")
 
 
 def _version() -> str:
@@ -62,7 +64,7 @@ def build_parser(verb: str | None = None) -> Parser:
     parser.add_argument("--version", action="version", version=f"fricjam {_version()}")
     verbs = parser.add_subparsers(dest="verb", metavar="VERB", required=True,
                                   parser_class=Parser)
-    for module in (packing, analysis, twins, figures, claims):
+    for module in (packing, analysis, twins, figures, claims, export):
         module.add_parsers(verbs, verb)
     return parser
 

@@ -20,4 +20,5 @@ prints. ``_common`` holds what the per-packing stages share.
   the sliding test's friction tables (``figs/stability.pdf``).
 - ``claims``: the paper's headline claims measured on a study's aggregates.
 - ``info``: the summary ``fricjam info`` prints of any dataset.
+- ``export``: one packing as extended XYZ or LAMMPS data text (docs/export.md).
 """
