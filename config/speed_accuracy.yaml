@@ -18,8 +18,8 @@ alpha: 0.05
 # whole 2-SE interval of the difference inside +-resolution)
 resolution:
   phi: 0.005  # the paper's precision of phi_J
-  z_pp: 0.05
-  rattler_fraction: 0.01
+  z_pp: 0.05  # about one contact more or less at N = 48 (2 / N')
+  rattler_fraction: 0.02  # about one rattler in 48 disks
   p_xi_top: 0.02
   nu: 0.01  # about one asperity contact in 3N at N = 48
   lost_fraction: 0.05

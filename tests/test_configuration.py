@@ -184,7 +184,7 @@ def test_side_study_defaults():
     study = validate_config(speed_accuracy_study(), SPEED_ACCURACY)
     assert (study["seed"], study["packings"], study["scale"]) == (0, 64, 1)
     assert (study["default"], study["alpha"], study["fidelity"]) == ("default", 0.05, {})
-    assert study["resolution"] == {"phi": 0.005, "z_pp": 0.05, "rattler_fraction": 0.01,
+    assert study["resolution"] == {"phi": 0.005, "z_pp": 0.05, "rattler_fraction": 0.02,
                                    "p_xi_top": 0.02, "nu": 0.01, "lost_fraction": 0.05}
     # every setting (a value of an additionalProperties mapping) gets its defaults; a
     # point's packings stay absent: their default is the top-level packings (plan_study)

@@ -41,7 +41,7 @@ properties:
     properties:
       phi: {type: number, exclusiveMinimum: 0, default: 0.005}
       z_pp: {type: number, exclusiveMinimum: 0, default: 0.05}
-      rattler_fraction: {type: number, exclusiveMinimum: 0, default: 0.01}
+      rattler_fraction: {type: number, exclusiveMinimum: 0, default: 0.02}
       p_xi_top: {type: number, exclusiveMinimum: 0, default: 0.02}
       nu: {type: number, exclusiveMinimum: 0, default: 0.01}
       lost_fraction: {type: number, exclusiveMinimum: 0, default: 0.05}
