@@ -28,6 +28,9 @@ Verbs, each a thin layer over one module of ``fricjam.stages``:
   table (and an HTML one for the report), or a claims CSV as Markdown (``stages.claims``).
 - ``export``: one packing as extended XYZ (OVITO, ASE, freud) or a LAMMPS data file
   (``stages.export``).
+- ``draw``: a picture of one packing: disks (GA with asperities), rattlers hollow, the
+  contact network with widths proportional to ``f_n``, sliding contacts marked
+  (``plots.packing``).
 
 This package only parses arguments, checks them (through the parameters' own checks),
 calls the stage and reports. Bad input (an invalid argument, an output directory that
@@ -42,11 +45,11 @@ from __future__ import annotations
 
 import sys
 
-from . import analysis, claims, export, figures, packing, twins
+from . import analysis, claims, draw, export, figures, packing, twins
 from ._common import CLIError, Parser
 
 VERBS = ("pack", "info", "slide", "validate", "contacts", "modes", "response", "aggregate",
-         "twins", "figure", "speed-accuracy", "stability-study", "claims", "export")
+         "twins", "figure", "speed-accuracy", "stability-study", "claims", "export", "draw")
 
 
 def _version() -> str:
@@ -64,7 +67,7 @@ def build_parser(verb: str | None = None) -> Parser:
     parser.add_argument("--version", action="version", version=f"fricjam {_version()}")
     verbs = parser.add_subparsers(dest="verb", metavar="VERB", required=True,
                                   parser_class=Parser)
-    for module in (packing, analysis, twins, figures, claims, export):
+    for module in (packing, analysis, twins, figures, claims, export, draw):
         module.add_parsers(verbs, verb)
     return parser
 

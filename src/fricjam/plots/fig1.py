@@ -29,14 +29,13 @@ import math
 import numpy as np
 
 from ..analysis.contacts import asperity_contact_points
-from ..geometry import minimum_image_array
 from ..models import get_model
 from . import style
+from .packing import DISK_FILLS, contact_vectors, disk_images, image_shifts
 
 MODELS = ("cs", "ga")
 #: GA contact styles by number of asperity-level interactions (3 stands for 3 or more).
 BOND_STYLES = {1: ("-", "single"), 2: ((0, (2.0, 1.2)), "double"), 3: (":", "triple")}
-_FILL = {"cs": ("#b9c9ef", "#8aa3e0"), "ga": ("#f3b9b4", "#e88a82")}  # small, large
 _RATTLER = "#d9d9d9"
 
 
@@ -132,10 +131,6 @@ class Selection:
 # --------------------------------------------------------------------------- packings
 
 
-def _shifts(box):
-    return [(a * box, b * box) for a in (-1, 0, 1) for b in (-1, 0, 1)]
-
-
 def _draw_disk(ax, model, state, i, cx, cy, color, edge, zorder):
     from matplotlib.patches import Circle
 
@@ -163,24 +158,19 @@ def draw_packing(ax, model, selection) -> None:
     summary = selection.summaries[model]
     box = state.box_length
     small = state.outer_radius <= np.min(state.outer_radius) * (1 + 1e-9)
-    for i in range(state.n):
-        rattler = bool(summary.rattlers[i])
-        color = _RATTLER if rattler else _FILL[model][0 if small[i] else 1]
-        s = state.outer_radius[i]
-        for sx, sy in _shifts(box):
-            cx, cy = state.x[i] + sx, state.y[i] + sy
-            if -s < cx < box + s and -s < cy < box + s:
-                _draw_disk(ax, model, state, i, cx, cy, color, "0.25", zorder=1)
+    for i, cx, cy, _ in disk_images(state):
+        color = _RATTLER if summary.rattlers[i] else DISK_FILLS[model][0 if small[i] else 1]
+        _draw_disk(ax, model, state, i, cx, cy, color, "0.25", zorder=1)
     bonds = summary.bonds.select(summary.nonrattler_bonds)
+    vectors = contact_vectors(state, bonds.i, bonds.j)
     by_kind = {}
     points = []
     for b in range(len(bonds)):
         i, j = int(bonds.i[b]), int(bonds.j[b])
-        d = np.array(minimum_image_array(state.x[j] - state.x[i], state.y[j] - state.y[i], box,
-                                         0.0))
+        d = vectors[b]
         asperities = get_model(model).asperities
         kind = min(int(bonds.n_asperity_contacts[b]), 3) if asperities else 1
-        for sx, sy in _shifts(box):
+        for sx, sy in image_shifts(box):
             start = np.array([state.x[i] + sx, state.y[i] + sy])
             by_kind.setdefault(kind, []).append([start, start + d])
             if asperities:
@@ -282,8 +272,8 @@ def draw_geometry(ax, mu_eff, n_asperities, large_asperities="similar") -> None:
     half = math.pi / n
     # centre of the resting asperity of the right disk: it touches two asperities of the left
     dist = rim * math.cos(half) + math.sqrt(4 * a * a - (rim * math.sin(half)) ** 2)
-    _ga_outline(ax, 0.0, 0.0, half, rim, a, n, _FILL["ga"][0])
-    _ga_outline(ax, dist + rim, 0.0, math.pi, rim, a, n, _FILL["ga"][1])
+    _ga_outline(ax, 0.0, 0.0, half, rim, a, n, DISK_FILLS["ga"][0])
+    _ga_outline(ax, dist + rim, 0.0, math.pi, rim, a, n, DISK_FILLS["ga"][1])
     line = {"color": "black", "linewidth": 0.8, "zorder": 3}
     label = {"fontsize": 8, "zorder": 4,
              "bbox": {"boxstyle": "round,pad=0.1", "facecolor": "white", "edgecolor": "none",
