@@ -28,6 +28,5 @@ include: "workflow/rules/speed_accuracy.smk"
 
 rule all:
     input:
-        FIGURE_FILES,
-        CLAIMS_FILES,
+        default_targets,
     default_target: True

@@ -525,3 +525,85 @@ def test_a_small_speed_accuracy_study_end_to_end(tmp_path):
         ("coarse", "ga"), ("coarse", "cs"), ("smooth", "ga")}
     assert all(r["packings"] == 3 for r in rows)
     assert "## Every row" in (tmp_path / "results" / "speed_accuracy" / "ensemble.md").read_text()
+
+
+# ------------------------------------------------------------------- studies of one's own
+
+OWN_STUDIES = {
+    "ga-only": ({"studies": [{"model": "ga", "N": [12], "Na": [16], "mu": [0.001]}],
+                 "figures": {"main_N": 12}},
+                ["figs/fig2.pdf: skipped, no cs point",
+                 "figs/fig3.pdf: skipped, no cs point at N = 12 (figures: main_N)",
+                 "figs/fig4.pdf: skipped, no cs point at N = 12 (figures: main_N)",
+                 "figs/fig5_cs.pdf: skipped, no cs point at N = 12 (figures: main_N)"]),
+    "cs-only": ({"studies": [{"model": "cs", "N": [12], "mu": [0.1]}],
+                 "figures": {"main_N": 12}},
+                ["figs/fig2.pdf: skipped, no ga point",
+                 "figs/fig3.pdf: skipped, no ga point at N = 12 (figures: main_N)",
+                 "figs/fig4.pdf: skipped, no ga point",
+                 "figs/fig3_measured.pdf: skipped, no ga point at N = 12 (figures: main_N)",
+                 "figs/fig5.pdf: skipped, no ga point at N = 12 (figures: main_N)",
+                 "figs/fig5_cs.pdf: skipped, no ga point at N = 12 (figures: main_N)"]),
+    "frictionless-only": ({"studies": [{"model": "frictionless", "N": [12]}],
+                           "figures": {"main_N": 12}}, 6),
+    "no-main-N": ({"studies": [{"model": "ga", "N": [12], "Na": [16], "mu": [0.1]},
+                               {"model": "cs", "N": [12], "mu": [0.1]}]},
+                  ["figs/fig3.pdf: skipped, no ga and no cs point at N = 48 "
+                   "(figures: main_N)",
+                   "figs/fig4.pdf: skipped, no cs point at N = 48 (figures: main_N)",
+                   "figs/fig3_measured.pdf: skipped, no ga point at N = 48 (figures: main_N)",
+                   "figs/fig5.pdf: skipped, no ga point at N = 48 (figures: main_N)",
+                   "figs/fig5_cs.pdf: skipped, no ga and no cs point at N = 48 "
+                   "(figures: main_N)"]),
+}
+
+
+@pytest.mark.parametrize("name", OWN_STUDIES)
+def test_the_default_rule_builds_what_a_study_supports(tmp_path, name):
+    """rule all asks for every figure the study's points can make and names each other
+    one in a line; the stages, aggregates and claims of every point are built."""
+    config, expected = OWN_STUDIES[name]
+    result = run_snakemake(tmp_path, write_config(tmp_path / "c.yaml", config), "-n")
+    output = result.stdout + result.stderr
+    assert result.returncode == 0, output
+    skipped = [line for line in output.splitlines() if ": skipped, " in line]
+    if isinstance(expected, int):
+        assert len(skipped) == expected, skipped
+    else:
+        assert skipped == expected
+    stats = job_stats(output)
+    assert stats["claims"] == 1 and stats["aggregate"] >= 1 and stats["pack"] >= 1, stats
+    made = {f"figs/{n}.pdf" for n in ("fig1", "fig2", "fig3", "fig4", "fig3_measured",
+                                       "fig5", "fig5_cs")}
+    for line in skipped:
+        made.discard(line.split(":")[0])
+    rules = {f"figure_{path[5:-4]}" for path in made}
+    assert {rule for rule in stats if rule.startswith("figure_")} == rules
+
+
+def test_asking_for_a_figure_the_study_cannot_make_is_one_line(tmp_path):
+    config, _ = OWN_STUDIES["ga-only"]
+    result = run_snakemake(tmp_path, write_config(tmp_path / "c.yaml", config), "-n",
+                           "figs/fig5_cs.pdf")
+    assert result.returncode != 0
+    output = result.stdout + result.stderr
+    assert "Traceback" not in output and "Exception" not in output, output
+    tail = output.split("Building DAG of jobs...")[-1].strip().splitlines()
+    assert tail == ["figs/fig5_cs.pdf: cannot be made from this config: no cs point at "
+                    "N = 12 (figures: main_N)"], output
+    assert ": skipped, " not in output  # the default rule was not asked for
+
+
+@pytest.mark.slow
+def test_a_ga_only_study_runs_to_completion(tmp_path):
+    """A newcomer's GA-only study at N = 12 (README): every stage, the claims and the
+    figures it supports."""
+    config = {"packings_per_seed": 2, "studies": [
+        {"model": "ga", "N": [12], "Na": [16], "mu": [0.001, 0.1]}], "figures": {"main_N": 12}}
+    result = run_snakemake(tmp_path, write_config(tmp_path / "c.yaml", config), "--cores", "2",
+                           timeout=900)
+    output = result.stdout + result.stderr
+    assert result.returncode == 0, output[-6000:]
+    assert sorted(p.name for p in (tmp_path / "figs").iterdir()) == [
+        "claims.html", "fig1.pdf", "fig3_measured.pdf", "fig5.pdf"]
+    assert (tmp_path / "results" / "aggregate" / "ga" / "N12_Na16.nc").exists()

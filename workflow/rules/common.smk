@@ -11,6 +11,7 @@ import sys
 
 from snakemake.exceptions import WorkflowError
 
+from fricjam.plots import REQUIRED_MODELS
 from fricjam.protocol import QuenchParameters
 
 MODELS = ("ga", "cs", "frictionless")
@@ -124,11 +125,9 @@ def fig1_file(kind, model):
     return f"results/fig1/{kind}_{model}.{suffix}"
 
 
-# targets of the Snakefile's default rule: the paper's figures and the claims table
-FIGURE_FILES = [
-    f"figs/{name}.pdf"
-    for name in ("fig1", "fig2", "fig3", "fig4", "fig3_measured", "fig5", "fig5_cs")
-]
+# the paper's figures; the Snakefile's default rule asks for those the studies can make
+# (buildable_figures) and for the claims table
+FIGURES = ("fig1", "fig2", "fig3", "fig4", "fig3_measured", "fig5", "fig5_cs")
 CLAIMS_FILES = ["results/claims.csv", "figs/claims.html"]
 
 
@@ -213,52 +212,62 @@ def modes_of_group(wildcards):
 
 
 def figure_groups(name):
-    """(model, N, Na) groups a figure plots, derived from the studies."""
+    """(model, N, Na) groups a figure plots, derived from the studies, and why the
+    studies cannot make it: (groups, None), or ([], "no cs point at N = 12 ...") when a
+    model the figure cannot do without (fricjam.plots.REQUIRED_MODELS) has no group."""
     main_N = config["figures"]["main_N"]
-    if name == "fig2":  # phi_J, z_pp, Nr/N vs mu: every model and size
-        groups = list(GROUPS)
-    elif name == "fig3":  # A(xi) at the main size, frictional models
-        groups = [g for g in GROUPS if g[0] in ("ga", "cs") and g[1] == main_N]
-    elif name == "fig3_measured":  # GA A(xi) against nominal and measured friction
-        groups = [g for g in GROUPS if g[0] == "ga" and g[1] == main_N]
-    elif name == "fig4":  # isostaticity and contact classes: all GA, CS at main size
-        groups = [g for g in GROUPS if g[0] == "ga" or (g[0] == "cs" and g[1] == main_N)]
-    else:
+    # models of the figure and whether it takes them at the main size only
+    scope = {
+        "fig2": {"ga": False, "cs": False, "frictionless": False},
+        "fig3": {"ga": True, "cs": True},
+        "fig3_measured": {"ga": True},
+        "fig4": {"ga": False, "cs": True},
+        "fig5": {"ga": True, "frictionless": True},
+        "fig5_cs": {"ga": True, "cs": True, "frictionless": True},
+    }
+    if name not in scope:
         raise WorkflowError(f"unknown figure {name!r}")
-    if not groups:
-        raise WorkflowError(
-            f"figs/{name}.pdf: no study point fits it (figures: main_N = {main_N})"
-        )
-    return groups
+    groups = [
+        g
+        for g in GROUPS
+        if g[0] in scope[name] and (g[1] == main_N or not scope[name][g[0]])
+    ]
+    missing = [m for m in REQUIRED_MODELS[name] if not any(g[0] == m for g in groups)]
+    if missing:
+        where = f" at N = {main_N} (figures: main_N)" if scope[name][missing[0]] else ""
+        return [], f"no {' and no '.join(missing)} point{where}"
+    return groups, None
 
 
-def figure_inputs(name):
-    """Input function of a figure rule (evaluated only when the figure is requested)."""
+def default_targets(wildcards):
+    """Input function of the default rule: the figures of FIGURES the studies can make,
+    then the claims table; one line on stderr for each figure it leaves out, naming what
+    that figure lacks (evaluated only when the run asks for the default rule)."""
+    out = []
+    for name in FIGURES:
+        reason = figure_groups(name)[1] if name != "fig1" else None
+        if reason is None:
+            out.append(f"figs/{name}.pdf")
+        else:
+            print(f"figs/{name}.pdf: skipped, {reason}", file=sys.stderr)
+    return out + CLAIMS_FILES
+
+
+def figure_inputs(name, aggregate=aggregate_file):
+    """Input function of a figure rule, evaluated only when the figure is requested. It
+    gives the aggregate files; a figure the studies cannot make ends the run with one
+    line."""
 
     def inputs(wildcards):
-        return [aggregate_file(*g) for g in figure_groups(name)]
+        groups, reason = figure_groups(name)
+        if reason:
+            sys.exit(f"figs/{name}.pdf: cannot be made from this config: {reason}")
+        return [aggregate(*g) for g in groups]
 
     return inputs
-
-
-def mode_figure_groups(name):
-    """(model, N, Na) groups of the vibrations figures: GA (every Na) and frictionless at
-    figures.main_N for fig5; GA, CS and frictionless there for fig5_cs."""
-    main_N = config["figures"]["main_N"]
-    models = ("ga", "frictionless") if name == "fig5" else ("ga", "cs", "frictionless")
-    groups = [g for g in GROUPS if g[0] in models and g[1] == main_N]
-    needed = ("ga",) if name == "fig5" else ("ga", "cs")
-    missing = [m for m in needed if not any(g[0] == m for g in groups)]
-    if missing:
-        raise WorkflowError(
-            f"figs/{name}.pdf: no {' or '.join(missing)} study point at figures.main_N = "
-            f"{main_N}"
-        )
-    return groups
 
 
 def mode_figure_inputs(name):
-    def inputs(wildcards):
-        return [modes_aggregate_file(*g) for g in mode_figure_groups(name)]
+    """figure_inputs of a vibrations figure: the groups' modes aggregates."""
+    return figure_inputs(name, modes_aggregate_file)
 
-    return inputs

@@ -23,9 +23,10 @@ FIGURES = ("fig1", "fig2", "fig3", "fig4", "fig5", "fig5_cs", "fig3_measured")
 INPUT_STAGES = {"fig1": ("packing", "contacts"), "fig2": ("aggregate",),
                 "fig3": ("aggregate",), "fig4": ("aggregate",), "fig3_measured": ("aggregate",),
                 "fig5": ("aggregate_modes",), "fig5_cs": ("aggregate_modes",)}
-#: Models each figure cannot do without.
+#: Models each figure cannot do without (the workflow's default rule skips a figure whose
+#: models the study lacks).
 REQUIRED_MODELS = {"fig2": ("ga", "cs"), "fig3": ("ga", "cs"), "fig4": ("ga", "cs"),
-                   "fig3_measured": ("ga",)}
+                   "fig3_measured": ("ga",), "fig5": ("ga",), "fig5_cs": ("ga", "cs")}
 #: Preferred asperity number of the main (largest N) GA curves (paper: N = 48, Na = 16).
 MAIN_NA = 16
 
