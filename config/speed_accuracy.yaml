@@ -4,11 +4,15 @@
 # Every arm (a setting, or a simpler model, at one point) is an independent ensemble with
 # its own seed; each is compared with the default setting's arm at its point.
 #
-# Cost, estimated before the run from CPU seconds per packing at N = 48 (GA 1.0-1.9 s by
-# mu_eff, CS 2-2.5 s, CS without projective steps 3-10 s, CS strict about 23 s, damped GA
-# about 5-9 s): packing about 10,500 CPU s (GA settings 3,600, Na 8 and 32 700, CS
-# settings 5,400, frictionless 300) plus about 1,500 s of analysis and job start-up, about
-# 12,000 CPU s: about 100 min on 2 cores. A quarter of every count, for a quick look:
+# Cost. First estimate, before any run, from CPU seconds per packing at N = 48 (GA 1.0-1.9
+# s, CS 2-2.5 s, CS strict about 23 s, damped GA 5-9 s): about 12,000 CPU s, 100 min on 2
+# cores. The first arms measured more (mean CPU s per packing, heavy tails): CS 2.4-3.1 s
+# at mu = 1 and about 9 s at mu = 10, explicit CS steps 12-16 s, GA 1.8 s at
+# mu_eff = 1e-3, which put the study at about 16,000 CPU s. To fit about 2 hours the dear
+# arms were capped (CS strict 16, explicit CS steps 24, damped GA 16) and two arms left
+# out (start: zero, the same packings as the default; Na 8 and 32 at mu_eff = 1e-3):
+# about 12,500 CPU s. The recorded run: benchmarks/results/speed_accuracy.md.
+# A quarter of every count, for a quick look:
 #   snakemake --cores 2 figs/speed_accuracy.pdf --config 'speed_accuracy={scale: 0.25}'
 seed: 0
 scale: 1
@@ -56,20 +60,21 @@ settings:
     protocol: {dphi: 0.001}
   dphi_1e-3_secant:
     protocol: {dphi: 0.001, search: secant}
+  # `start: zero` is left out: it reproduces the default's packings bit for bit
+  # (benchmarks/results/start_equivalence.md), so its ensemble is the default's and it
+  # costs as much; add `start_zero: {protocol: {start: zero}}` to compare it anyway.
   # the mean-overlap cap scales with sqrt(vtol) (overlaps do): at 1e-7 no packing with
   # vtol 1e-10 or 1e-12 can stop (every one ends dphi_underflow)
   vtol_1e-10:
     protocol: {vtol: 1.0e-10, max_overlap: 1.0e-5}
   vtol_1e-12:
     protocol: {vtol: 1.0e-12, max_overlap: 1.0e-6}
-  start_zero:
-    protocol: {start: zero}
   # the other minimizer of each model (FIRE is GA's and frictionless disks' default,
   # damped dynamics CS's); damped GA is dear (5-9 s)
   damped:
     models: [ga, frictionless]
     protocol: {minimizer: damped}
-    max_packings: {ga: 24}
+    max_packings: {ga: 16, frictionless: 32}
   fire:
     models: [cs]
     protocol: {minimizer: fire}
@@ -83,7 +88,7 @@ settings:
     kind: control
     models: [cs]
     protocol: {projective: 0}
-    max_packings: {cs: 32}
+    max_packings: {cs: 24}
 # simpler models: the default arm of `model` against the default arm of `against` at the
 # same mu (mu_eff for GA)
 fidelity:
@@ -92,14 +97,14 @@ fidelity:
     Na: 8
     against: {model: ga, Na: 16}
     N: 48
-    mu: [0.001, 0.1, 1, 10]
+    mu: [0.1, 1, 10]
     packings: 64
   Na_32:
     model: ga
     Na: 32
     against: {model: ga, Na: 16}
     N: 48
-    mu: [0.001, 0.1, 1, 10]
+    mu: [0.1, 1, 10]
     packings: 64
   frictionless_vs_ga:
     model: frictionless

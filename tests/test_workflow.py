@@ -261,7 +261,7 @@ def test_derived_rules_run_the_commands_of_their_base_rules(tmp_path):
         " --xi-split 0.5 -o results/fig1/contacts_cs.nc > logs/fig1/contacts_cs.log 2>&1",
         # a setting's own protocol and its cap on the count; the ga-only setting has no
         # cs job
-        f"fricjam pack --model ga --N 48 --Na 16 --mu 0.001 --seed {damped} --count 24"
+        f"fricjam pack --model ga --N 48 --Na 16 --mu 0.001 --seed {damped} --count 16"
         f" --threads 1 --minimizer damped -o results/speed_accuracy/packings/damped/ga/"
         f"N48_Na16_mu0.001/seed{damped}.nc > logs/speed_accuracy/pack/damped/ga/"
         f"N48_Na16_mu0.001/seed{damped}.log 2>&1",
@@ -288,7 +288,7 @@ def test_a_smaller_speed_accuracy_study_is_one_override(tmp_path):
     assert result.returncode == 0, output
     line = next(line for line in output.splitlines()
                 if "fricjam pack" in line and damped in line)
-    assert " --count 6 " in line  # 24 * 0.25
+    assert " --count 4 " in line  # 16 * 0.25
     result = run_snakemake(tmp_path, SMOKE, "-n", "figs/speed_accuracy.pdf",
                            "--config", "speed_accuracy={scale: -1}")
     assert result.returncode != 0
@@ -314,7 +314,7 @@ def test_side_studies_read_the_working_directory_copy_first(tmp_path):
     """config/<study>.yaml of the working directory, else the workflow's (config/README.md)."""
     targets = ("figs/stability.pdf", "figs/speed_accuracy.pdf")
     shipped = dry_run(tmp_path, SMOKE, *targets)
-    assert shipped["speed_accuracy_pack"] == 80 and shipped["stability_friction"] == 3
+    assert shipped["speed_accuracy_pack"] == 70 and shipped["stability_friction"] == 3
     (tmp_path / "config").mkdir()
     write_config(tmp_path / "config" / "stability.yaml",
                  {"points": [{"model": "cs", "N": [6], "mu": [0.1]}],
