@@ -54,7 +54,8 @@ from ..models import get_model
 EIGEN_TOLERANCE = 1e-12
 #: Readings of the paper's optical order parameter (module docstring).
 Q_READINGS = {
-    "q_opt": "pair-normalized sum over contacting non-rattlers, u = s theta (MODEL.md)",
+    "q_opt": "pair-normalized sum over contacting non-rattlers, u = s theta "
+             "(docs/model.md#optical-order-parameter-readings)",
     "q_opt_theta": "as q_opt with the angles theta = u / s",
     "q_opt_asperity": "as q_opt with pairs weighted by their asperity-level contacts",
     "q_opt_mean_field": "contact sum over z sum_i u_i^2, z = 2 Npp / N'",
