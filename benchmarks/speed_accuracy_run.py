@@ -1,0 +1,115 @@
+"""Run the speed-accuracy study (config/speed_accuracy.yaml) in a clone and record it.
+
+Runs ``snakemake --cores C figs/speed_accuracy.pdf`` in DIRECTORY (a fresh clone, with the
+package installed in DIRECTORY/.venv), measures its wall time and the CPU time of
+snakemake and every job, then appends to benchmarks/results/speed_accuracy.md: the machine,
+date and commit of DIRECTORY, the times, the quench CPU seconds per model (the packings'
+``cpu_time_s``), the verdict counts and the summary of ``results/speed_accuracy/ensemble.csv``
+(``fricjam speed-accuracy report``).
+
+    python benchmarks/speed_accuracy_run.py /path/to/clone --cores 2
+    python benchmarks/speed_accuracy_run.py /path/to/clone --config 'speed_accuracy={scale: 0.25}'
+    python benchmarks/speed_accuracy_run.py /path/to/clone --no-run --wall 7200 --cpu 14000 \\
+        --note "how the run was made"   # record a run made by hand
+
+With ``--no-run`` it records the study already in DIRECTORY, with the times given.
+"""
+
+import argparse
+import glob
+import resource
+import subprocess
+import time
+from pathlib import Path
+
+from pack_speed import machine, record  # noqa: E402  (same folder)
+
+RESULTS = Path(__file__).parent / "results" / "speed_accuracy.md"
+
+
+def run(directory: Path, cores: int, config: list[str]) -> tuple[float, float]:
+    """Wall and CPU seconds (snakemake and its jobs) of the study in ``directory``."""
+    command = [str(directory / ".venv" / "bin" / "snakemake"), "--cores", str(cores),
+               "--workflow-profile", "workflow/profiles/default", "figs/speed_accuracy.pdf"]
+    if config:
+        command += ["--config", *config]
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    start = time.perf_counter()
+    subprocess.run(command, cwd=directory, check=True)
+    wall = time.perf_counter() - start
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    return wall, cpu
+
+
+def quench_cpu(directory: Path) -> dict[str, tuple[int, float]]:
+    """Model -> (packings, sum of their quench CPU seconds)."""
+    import xarray as xr
+
+    out: dict[str, tuple[int, float]] = {}
+    pattern = str(directory / "results" / "speed_accuracy" / "packings" / "*" / "*" / "*" / "*.nc")
+    for path in glob.glob(pattern):
+        with xr.open_dataset(path) as ds:
+            model = str(ds.attrs["model"])
+            count, total = out.get(model, (0, 0.0))
+            out[model] = (count + ds.sizes["packing"], total + float(ds["cpu_time_s"].sum()))
+    return out
+
+
+def commit_of(directory: Path) -> str:
+    return subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=directory,
+                          capture_output=True, text=True, check=True).stdout.strip()
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("directory", type=Path, help="a clone with .venv installed")
+    parser.add_argument("--cores", type=int, default=2)
+    parser.add_argument("--config", nargs="*", default=[],
+                        help="snakemake --config items, e.g. 'speed_accuracy={scale: 0.25}'")
+    parser.add_argument("--no-run", action="store_true",
+                        help="record the study already in DIRECTORY (give --wall, --cpu)")
+    parser.add_argument("--wall", type=float, help="wall seconds of a run made by hand")
+    parser.add_argument("--cpu", type=float, help="CPU seconds of a run made by hand")
+    parser.add_argument("--note", default="", help="a line on how the run was made")
+    parser.add_argument("--no-record", action="store_true")
+    args = parser.parse_args()
+    directory = args.directory.resolve()
+    if args.no_run:
+        if args.wall is None or args.cpu is None:
+            parser.error("--no-run needs --wall and --cpu")
+        wall, cpu = args.wall, args.cpu
+    else:
+        wall, cpu = run(directory, args.cores, args.config)
+
+    from fricjam.stages import speed_accuracy as sa
+
+    rows = sa.read_ensemble(directory / "results" / "speed_accuracy" / "ensemble.csv")
+    quench = quench_cpu(directory)
+    packings = sum(count for count, _ in quench.values())
+    lines = [
+        f"Study of commit {commit_of(directory)}, `snakemake --cores {args.cores} "
+        f"figs/speed_accuracy.pdf`{' --config ' + ' '.join(args.config) if args.config else ''}"
+        f" from a fresh clone. {args.note}".strip(),
+        "",
+        f"Wall {wall / 60:.1f} min, CPU {cpu / 3600:.2f} h ({cpu / max(wall, 1e-9):.2f} "
+        f"cores busy); {packings} packings, quench CPU "
+        + ", ".join(f"{m} {total:.0f} s for {count}" for m, (count, total)
+                    in sorted(quench.items()))
+        + f" ({sum(t for _, t in quench.values()):.0f} s).",
+        "",
+        f"Verdicts per kind: {sa.verdict_counts(rows)}.",
+        "",
+        sa.brief_markdown(rows),
+        "",
+        sa.summary_markdown(rows),
+        "",
+    ]
+    text = "\n".join(lines)
+    print(text)
+    if not args.no_record:
+        record(RESULTS, text)
+
+
+if __name__ == "__main__":
+    main()
