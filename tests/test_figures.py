@@ -153,3 +153,40 @@ def test_fig3_measured_needs_the_measured_distribution(tmp_path, datasets):
     old = [ds.drop_vars("A_xi_measured") for ds in datasets]
     with pytest.raises(ValueError, match="A_xi_measured"):
         make_figure("fig3_measured", old, tmp_path / "x.pdf")
+
+
+@pytest.mark.parametrize("name", ["fig2", "fig3", "fig4"])
+def test_figures_fit_one_column_of_the_paper(tmp_path, datasets, name):
+    """Drawn at the paper's column width, legends included (the saved bounding box)."""
+    from importlib import import_module
+
+    from fricjam.plots import Selection
+    from fricjam.plots.style import COLUMN_WIDTH, style_context
+
+    with style_context():
+        fig = import_module(f"fricjam.plots.{name}").draw(Selection(datasets))
+        box = fig.get_tightbbox(fig.canvas.get_renderer())
+    assert fig.get_size_inches()[0] == COLUMN_WIDTH
+    assert box.width <= COLUMN_WIDTH * 1.05, box.width
+
+
+def test_fig4_gives_each_contact_class_its_colour_and_each_model_its_line(datasets):
+    """Four GA curves and two CS curves in the top panel: one colour per class (whose
+    lightness differs, so greyscale keeps them apart), solid GA, dashed CS."""
+    from matplotlib.colors import to_rgb
+
+    from fricjam.plots import Selection, fig4
+    from fricjam.plots.style import CLASS_COLORS, style_context
+
+    with style_context():
+        top = fig4.draw(Selection(datasets)).axes[0]
+    lines = {c.get_label(): c.lines[0] for c in top.containers}
+    assert len(lines) == 6, sorted(lines)
+    colors = {label: to_rgb(line.get_color()) for label, line in lines.items()}
+    assert len({colors[label] for label in lines if label.startswith("GA")}) == 4
+    for label, line in lines.items():
+        assert line.get_linestyle() == ("-" if label.startswith("GA") else "--"), label
+    assert colors["GA high, $\\xi\\geq\\xi_c$"] == colors["CS high, $\\xi\\geq\\xi_c$"]
+    grey = sorted(0.299 * r + 0.587 * g + 0.114 * b
+                  for r, g, b in map(to_rgb, CLASS_COLORS.values()))
+    assert min(np.diff(grey)) > 0.1, grey

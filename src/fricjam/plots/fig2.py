@@ -3,7 +3,8 @@
 Top: ``<phi_J>`` versus ``mu`` (CS) / ``mu_eff`` (GA) at the largest N (GA: N = 48, Na = 16
 when present); lower-left inset: ``<phi_J>`` for every other (N, Na) of GA and CS (markers of
 the Fig. 4 caption, GA filled, CS open; the main curves are repeated there for reference;
-one legend of those markers right of the panels). Bottom: ``<z_pp>``
+one legend of those markers below the panels, beside the legend of the bottom panel, so the
+figure is one column of the paper's width). Bottom: ``<z_pp>``
 the same way, with a lower-left inset of the other (N, Na) and an upper-right inset of the
 rattler fraction ``Nr/N`` of the main curves. The frictionless aggregate (mu = 0) is a black
 dotted line (the mu -> 0 limit), with its standard error as a grey band. The main ``<z_pp>``
@@ -64,9 +65,9 @@ def _size_inset(ax, selection, name, main, bounds):
 
 def draw(selection):
     main = {model: selection.main(model) for model in ("cs", "ga")}
-    fig = style.new_figure(5.2, 6.4)
+    fig = style.new_figure(style.COLUMN_WIDTH, 7.6)
     top, bottom = fig.subplots(2, 1, sharex=True)
-    fig.subplots_adjust(left=0.15, right=0.68, top=0.97, bottom=0.08, hspace=0.06)
+    fig.subplots_adjust(left=0.2, right=0.97, top=0.98, bottom=0.26, hspace=0.06)
 
     _main_curves(top, selection, "phi", main)
     style.log_mu_axis(top, label=False)
@@ -76,7 +77,7 @@ def draw(selection):
 
     _main_curves(bottom, selection, "z_pp", main)
     _other_rule_curves(bottom, main, "z_pp")
-    bottom.legend(loc="lower left", bbox_to_anchor=(1.0, 0.0), fontsize=6)
+    bottom.legend(loc="upper left", bbox_to_anchor=(-0.2, -0.14), fontsize=5.5)
     style.log_mu_axis(bottom)
     bottom.set_ylabel(style.SYMBOLS["z_pp"])
     _size_inset(bottom, selection, "z_pp", main, [0.2, 0.08, 0.4, 0.4])
@@ -93,6 +94,6 @@ def draw(selection):
 
     if size_inset is not None:  # one legend of the (N, Na) markers of both insets
         handles, labels = size_inset.get_legend_handles_labels()
-        fig.legend(handles, labels, loc="center left", bbox_to_anchor=(0.69, 0.5),
-                   title="insets: (N, Na)", title_fontsize=7, fontsize=6)
+        fig.legend(handles, labels, loc="upper right", bbox_to_anchor=(0.99, 0.215),
+                   title="insets: (N, Na)", title_fontsize=6, fontsize=5.5)
     return fig

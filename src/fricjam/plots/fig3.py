@@ -1,5 +1,5 @@
-"""Fig. 3: cumulative mobilization distributions ``A(xi)`` at the largest N, CS (left) and
-GA (right), one curve per ``mu`` / ``mu_eff`` in (1e-3, 1e-1, 1, 10) that the aggregate holds
+"""Fig. 3: cumulative mobilization distributions ``A(xi)`` at the largest N, CS (top) and
+GA (bottom) in one column of the paper's width, one curve per ``mu`` / ``mu_eff`` in (1e-3, 1e-1, 1, 10) that the aggregate holds
 (every ``mu > 0`` of the aggregate when it holds none of them). ``A`` is drawn at the bin
 upper edges from ``A(0) = 0``; the bin at ``xi = 1`` holds every ``xi >= 1``, so ``A(1) = 1``.
 """
@@ -59,11 +59,13 @@ def _colors(n):
 
 
 def draw(selection):
-    fig = style.new_figure(6.4, 3.0)
-    left, right = fig.subplots(1, 2, sharey=True)
+    fig = style.new_figure(style.COLUMN_WIDTH, 5.6)
+    top, bottom = fig.subplots(2, 1, sharex=True)
     cs, ga = selection.main("cs"), selection.main("ga")
-    _panel(left, cs, f"CS, {style.size_label(cs)[3:]}")
-    _panel(right, ga, f"GA, {style.size_label(ga)[3:]}")
-    left.set_ylabel(style.SYMBOLS["A_xi"])
+    _panel(top, cs, f"CS, {style.size_label(cs)[3:]}")
+    _panel(bottom, ga, f"GA, {style.size_label(ga)[3:]}")
+    top.set_xlabel("")
+    for ax in (top, bottom):
+        ax.set_ylabel(style.SYMBOLS["A_xi"])
     fig.tight_layout()
     return fig

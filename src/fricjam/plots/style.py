@@ -1,6 +1,7 @@
 """One plotting style for Figs. 2-4: fonts, colours and line styles per model (GA solid red,
 CS dashed blue as in the paper, frictionless black), markers per ``(N, Na)`` as in the
-Fig. 4 caption, and helpers for error bars, log ``mu`` axes and reference lines.
+Fig. 4 caption, a colour per contact class, the paper's column width, and helpers for
+error bars, log ``mu`` axes and reference lines.
 
 Figures are built on ``matplotlib.figure.Figure`` with the Agg canvas: no pyplot, no global
 backend switch.
@@ -46,8 +47,12 @@ MARKERS = {
     (48, 16): "*", (48, 32): "h",
 }
 _FALLBACK_MARKERS = ("D", "P", "X", "d", "p", "8", "H", "+", "x")
-#: Fig. 4 top: contact classes -> marker.
+#: Fig. 4 top: contact classes -> marker and colour (the model is the line style and the
+#: marker fill: GA solid and filled, CS dashed and open). The colours differ in lightness
+#: too, so the classes stay apart in greyscale.
 CLASS_MARKERS = {"p_single": ">", "p_double": "<", "p_low": "s", "p_high": "p"}
+CLASS_COLORS = {"p_single": "#e08214", "p_double": "#542788", "p_low": "#1b9e77",
+                "p_high": "#111111"}
 CLASS_LABELS = {"p_single": "single", "p_double": "double",
                 "p_low": r"low, $\xi<\xi_c$", "p_high": r"high, $\xi\geq\xi_c$"}
 
@@ -81,7 +86,11 @@ def style_context():
         yield
 
 
-def new_figure(width=3.4, height=5.0):
+#: Width of one column of the paper (PRL), in inches.
+COLUMN_WIDTH = 3.4
+
+
+def new_figure(width=COLUMN_WIDTH, height=5.0):
     """A ``Figure`` with an Agg canvas (no pyplot state)."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
