@@ -250,3 +250,16 @@ def test_slide_verb_wiring(tmp_path, monkeypatch, capsys):
     assert rows[0] == ["u_t", "ratio"] and len(rows) == 12
     assert float(rows[6][0]) == 0.5 and float(rows[6][1]) == -0.75
     assert os.listdir(tmp_path) == ["c.csv"]
+
+
+def test_the_readme_names_every_verb():
+    """README's command list has a line for every verb the parser knows."""
+    from fricjam.cli import build_parser
+
+    from helpers import ROOT
+
+    parser = build_parser()
+    verbs = next(a for a in parser._actions if a.dest == "verb").choices
+    readme = (ROOT / "README.md").read_text()
+    missing = [verb for verb in verbs if f"`fricjam {verb}" not in readme]
+    assert not missing, missing

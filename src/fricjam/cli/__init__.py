@@ -48,9 +48,6 @@ import sys
 from . import analysis, claims, draw, export, figures, packing, twins
 from ._common import CLIError, Parser
 
-VERBS = ("pack", "info", "slide", "validate", "contacts", "modes", "response", "aggregate",
-         "twins", "figure", "speed-accuracy", "stability-study", "claims", "export", "draw")
-
 
 def _version() -> str:
     from .. import __version__
