@@ -248,10 +248,11 @@ def test_the_verb_names_a_missing_arm_and_a_bad_study(study_dir, monkeypatch, ca
 
 def test_cheapest_same_counts_verdicts_per_setting():
     rows = [{"observable": "phi", "kind": "protocol", "setting": s, "verdict": v,
-             "speedup": x} for s, v, x in (("a", "same", 2.0), ("a", "same", 3.0),
-                                             ("b", "differs", 5.0), ("b", "same", 4.0))]
+             "speedup": x, "packings": 64}
+            for s, v, x in (("a", "same", 2.0), ("a", "same", 3.0), ("b", "differs", 5.0),
+                            ("b", "same", 4.0))]
     rows.append({"observable": "phi", "kind": "fidelity", "setting": "m", "verdict":
-                 "not resolved", "speedup": math.nan})
+                 "not resolved", "speedup": math.nan, "packings": 64})
     entries = {e["name"]: e for e in sa.cheapest_same(rows)}
     assert (entries["a"]["same"], entries["a"]["speedup_min"], entries["a"]["speedup_max"]) \
         == (2, 2.0, 3.0)
@@ -274,3 +275,14 @@ def test_lost_shares_list_every_arm_once():
     shares = sa.lost_shares(rows)
     assert [(a["setting"], a["Na"], a["lost"], a["packings"]) for a in shares] == [
         ("Na_8", 8, 2, 4), ("default", 16, 0, 128), ("fast", 16, 16, 64)]
+
+
+def test_same_everywhere_needs_every_observable_and_point():
+    rows = [{"observable": o, "kind": "protocol", "setting": s, "verdict": v, "speedup": 2.0,
+             "packings": n}
+            for s, v, n in (("fast", "same", 300), ("risky", "not resolved", 300),
+                            ("small", "same", 64))
+            for o in ("phi", "z_pp")]
+    assert sa.same_everywhere(rows) == [("fast", 300, 2.0), ("small", 64, 2.0)]
+    text = sa.summary_markdown(rows)
+    assert "offered for large studies: fast (x2)." in text

@@ -295,6 +295,23 @@ def _fmt(value, digits=3) -> str:
     return "-" if not (isinstance(value, float) and math.isfinite(value)) else f"{value:.{digits}g}"
 
 
+#: Packings per arm a setting needs before the study offers it for large studies.
+OFFER_PACKINGS = 256
+
+
+def same_everywhere(rows: Sequence[dict]) -> list[tuple[str, int, float]]:
+    """``(setting, smallest arm, smallest speedup)`` of every protocol setting that is
+    ``same`` for every observable at every point where it was compared."""
+    by_setting: dict[str, list[dict]] = {}
+    for row in rows:
+        if row["kind"] == "protocol":
+            by_setting.setdefault(row["setting"], []).append(row)
+    return [(name, int(min(r["packings"] for r in chosen)),
+             min(r["speedup"] for r in chosen))
+            for name, chosen in sorted(by_setting.items())
+            if all(r["verdict"] == "same" for r in chosen)]
+
+
 def summary_markdown(rows: Sequence[dict]) -> str:
     """The answer per observable, as Markdown: for protocol settings and for simpler
     models, how many of the points each is ``same``, ``not resolved`` or ``differs`` at,
@@ -308,6 +325,14 @@ def summary_markdown(rows: Sequence[dict]) -> str:
         lines.append(f"| {e['observable']} | {e['name']} | {e['points']} | {e['same']} | "
                      f"{e['not_resolved']} | {e['differs']} | {_fmt(e['speedup_min'], 2)}-"
                      f"{_fmt(e['speedup_max'], 2)} |")
+    lunches = same_everywhere(rows)
+    offered = [f"{name} (x{_fmt(speedup, 2)})" for name, smallest, speedup in lunches
+               if smallest >= OFFER_PACKINGS]
+    lines += ["", "Protocol settings `same` for every observable at every point: "
+              + (", ".join(f"{name} (x{_fmt(speedup, 2)}, arms of {smallest} or more)"
+                           for name, smallest, speedup in lunches) or "none")
+              + f"; with at least {OFFER_PACKINGS} packings per arm, offered for large "
+              f"studies: {', '.join(offered) or 'none'}."]
     lines += ["", "Same at every point, per observable (fastest first):", ""]
     for observable in OBSERVABLES:
         for group, label in (("settings", "settings"), ("models", "simpler models")):
