@@ -58,6 +58,8 @@ from typing import TYPE_CHECKING, Sequence
 
 import numpy as np
 
+from ..statistics import mean_sem
+
 if TYPE_CHECKING:  # pragma: no cover
     import xarray
 
@@ -129,17 +131,6 @@ def _ratio(num, den) -> np.ndarray:
     ok = den > 0
     out[ok] = num[ok] / den[ok]
     return out
-
-
-def _mean_sem(values: np.ndarray) -> tuple[float, float]:
-    values = np.asarray(values, dtype=np.float64)
-    values = values[np.isfinite(values)]
-    n = len(values)
-    if n == 0:
-        return np.nan, np.nan
-    mean = float(np.mean(values))
-    sem = float(np.std(values, ddof=1) / np.sqrt(n)) if n >= 2 else np.nan
-    return mean, sem
 
 
 def xi_edges(xi_bins: int) -> np.ndarray:
@@ -306,7 +297,7 @@ def aggregate(contact_datasets: Sequence["xarray.Dataset"], xi_bins: int = 50
                     xi_values[suffix].append(
                         np.asarray(ds[column].values, dtype=np.float64)[keep])
         for q in QUANTITIES:
-            out[q][0][m], out[q][1][m] = _mean_sem(np.concatenate(pooled[q]))
+            out[q][0][m], out[q][1][m], _ = mean_sem(np.concatenate(pooled[q]))
         for suffix, parts in xi_values.items():
             xi_all = np.concatenate(parts) if parts else np.zeros(0)
             n_xi[suffix][m] = int(np.isfinite(xi_all).sum())

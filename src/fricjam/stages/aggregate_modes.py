@@ -53,6 +53,8 @@ from typing import Sequence
 
 import numpy as np
 
+from ..statistics import mean_sem
+
 #: Largest dip-to-peak ratio of ``omega D(omega)`` that separates a low-frequency peak.
 PEAK_DIP = 0.5
 #: Smallest share of the modes a low-frequency peak holds.
@@ -122,15 +124,6 @@ def _by_mu(datasets, stage):
         seen.add(key)
         groups.setdefault(key[0], []).append(ds)
     return groups
-
-
-def _mean_sem(values) -> tuple[float, float]:
-    values = np.asarray(values, dtype=float)
-    values = values[np.isfinite(values)]
-    if len(values) == 0:
-        return math.nan, math.nan
-    sem = float(np.std(values, ddof=1) / math.sqrt(len(values))) if len(values) > 1 else math.nan
-    return float(np.mean(values)), sem
 
 
 def _weighted_mean(values, weights) -> float:
@@ -267,8 +260,8 @@ def aggregate_modes(mode_datasets: Sequence, response_datasets: Sequence = (),
                 for ds in mode_groups[mu]
                 for k in np.flatnonzero(np.asarray(ds["analysed"].values) == 1)]
         for name in sorted({key for row in rows for key in row}):
-            summaries.setdefault(name, np.full((n_mu, 2), math.nan))[m] = _mean_sem(
-                [row.get(name, math.nan) for row in rows])
+            summaries.setdefault(name, np.full((n_mu, 2), math.nan))[m] = mean_sem(
+                [row.get(name, math.nan) for row in rows])[:2]
         for name in character_names:
             character[name][m] = _mode_means(sums[name], hits[name])
 
@@ -290,9 +283,9 @@ def aggregate_modes(mode_datasets: Sequence, response_datasets: Sequence = (),
         for kind in KINDS:
             if curves[kind]:
                 otilde[kind][m] = np.nanmean(curves[kind], axis=0)
-                rot_overlap[kind][m], rot_overlap_sem[kind][m] = _mean_sem(rotational[kind])
+                rot_overlap[kind][m], rot_overlap_sem[kind][m], _ = mean_sem(rotational[kind])
                 if dip_bin is not None:
-                    otilde_peak[kind][m], otilde_peak_sem[kind][m] = _mean_sem(
+                    otilde_peak[kind][m], otilde_peak_sem[kind][m], _ = mean_sem(
                         [curve[dip_bin] for curve in curves[kind]])
 
     mo = ("mu", "omega")
