@@ -1,0 +1,45 @@
+"""The workflow's config schema mirrors the parameter records of the package: the protocol
+section has one key per QuenchParameters field with its choices, and the analysis
+defaults are the stages' own defaults (a test fails when one side changes alone)."""
+
+import dataclasses
+import inspect
+
+import yaml
+
+from fricjam.minimize import METHODS
+from fricjam.particles import LARGE_ASPERITY_CONVENTIONS
+from fricjam.protocol import SEARCHES, STARTS, QuenchParameters
+from fricjam.stages.aggregate import aggregate
+from fricjam.stages.contacts import contact_dataset
+from fricjam.stages.validate import StabilityParameters
+
+from helpers import ROOT
+
+SCHEMA = yaml.safe_load((ROOT / "workflow" / "schemas" / "config.schema.yaml").read_text())
+PROPERTIES = SCHEMA["properties"]
+
+
+def test_protocol_keys_are_the_quench_parameters():
+    schema = PROPERTIES["protocol"]["properties"]
+    fields = {f.name: f for f in dataclasses.fields(QuenchParameters)}
+    assert list(schema) == list(fields)
+    for name, rule in schema.items():
+        kind = type(fields[name].default)
+        assert rule["type"] == {float: "number", int: "integer", str: "string"}[kind], name
+        assert "default" not in rule  # absent keys stay absent: fricjam's default applies
+    choices = {"start": STARTS, "search": SEARCHES, "minimizer": ("",) + tuple(METHODS),
+               "large_asperities": LARGE_ASPERITY_CONVENTIONS}
+    for name, values in choices.items():
+        assert tuple(schema[name]["enum"]) == tuple(values), name
+
+
+def test_analysis_defaults_are_the_stages_defaults():
+    schema = {name: rule["default"] for name, rule in
+              PROPERTIES["analysis"]["properties"].items()}
+    record = StabilityParameters()
+    assert schema["rattler_rule"] == record.rattler_rule
+    assert schema["eigen_tolerance"] == record.eigen_tolerance
+    assert schema["xi_split"] == inspect.signature(contact_dataset).parameters[
+        "xi_split"].default
+    assert schema["xi_bins"] == inspect.signature(aggregate).parameters["xi_bins"].default
