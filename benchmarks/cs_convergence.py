@@ -22,7 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from equivalence import one, overrides  # noqa: E402  (same folder)
-from pack_speed import record  # noqa: E402
+from pack_speed import publish  # noqa: E402
 
 RESULTS = Path(__file__).parent / "results" / "cs_convergence.md"
 MUS = (1e-3, 0.01, 0.1, 1.0, 10.0)
@@ -74,10 +74,7 @@ def main():
         for mu in args.mus:
             lines.append(table_row(n, mu, [r for job, r in zip(jobs, results)
                                            if job[3] == n and job[4] == mu]))
-    text = "\n".join(lines)
-    print(text)
-    if not args.no_record:
-        record(RESULTS, text)
+    publish(RESULTS, "\n".join(lines), keep=not args.no_record)
 
 
 if __name__ == "__main__":

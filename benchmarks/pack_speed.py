@@ -102,6 +102,13 @@ def record(path, text):
     print(f"recorded in {path}")
 
 
+def publish(path, text, keep=True):
+    """Print ``text`` and, when ``keep``, ``record`` it in ``path``."""
+    print(text)
+    if keep:
+        record(path, text)
+
+
 def machine():
     cpu = platform.processor() or platform.machine()
     return (f"{datetime.datetime.now().isoformat(timespec='seconds')}, fricjam {__version__}, "

@@ -22,7 +22,7 @@ import subprocess
 import time
 from pathlib import Path
 
-from pack_speed import machine, record  # noqa: E402  (same folder)
+from pack_speed import publish  # noqa: E402  (same folder)
 
 RESULTS = Path(__file__).parent / "results" / "speed_accuracy.md"
 
@@ -105,10 +105,7 @@ def main():
         sa.summary_markdown(rows),
         "",
     ]
-    text = "\n".join(lines)
-    print(text)
-    if not args.no_record:
-        record(RESULTS, text)
+    publish(RESULTS, "\n".join(lines), keep=not args.no_record)
 
 
 if __name__ == "__main__":

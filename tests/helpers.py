@@ -21,6 +21,30 @@ SMOKE = ROOT / "config" / "smoke.yaml"
 _exe = Path(sys.executable).with_name("snakemake")
 SNAKEMAKE = str(_exe) if _exe.exists() else shutil.which("snakemake")
 
+# ------------------------------------------------------------------ the command line
+
+
+def start(*args):
+    """``python -m fricjam ARGS`` started in a subprocess (text pipes)."""
+    import subprocess
+
+    return subprocess.Popen([sys.executable, "-m", "fricjam", *map(str, args)],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+
+def finish(process):
+    """A started process waited for, as a ``CompletedProcess``."""
+    import subprocess
+
+    stdout, stderr = process.communicate(timeout=600)
+    return subprocess.CompletedProcess(process.args, process.returncode, stdout, stderr)
+
+
+def run(*args):
+    """``python -m fricjam ARGS`` run to its end."""
+    return finish(start(*args))
+
+
 # ------------------------------------------------------------------ hand-placed pairs
 
 SCALE = 0.1  # small outer radius 0.1 in a unit box: sigma = 0.24 < L/2

@@ -1,7 +1,6 @@
 """The command line, run as ``python -m fricjam`` in a subprocess."""
 
 import csv
-import importlib.util
 import os
 import subprocess
 import sys
@@ -11,21 +10,9 @@ import pytest
 
 from fricjam import io
 
+from helpers import finish, run, start
+
 PACK = ["pack", "--model", "frictionless", "--N", "8", "--seed", "7"]
-
-
-def start(*args):
-    return subprocess.Popen([sys.executable, "-m", "fricjam", *map(str, args)],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-
-
-def finish(process):
-    stdout, stderr = process.communicate(timeout=600)
-    return subprocess.CompletedProcess(process.args, process.returncode, stdout, stderr)
-
-
-def run(*args):
-    return finish(start(*args))
 
 
 def packing_arrays(ds, k):
@@ -186,11 +173,6 @@ def test_pack_has_one_option_per_protocol_parameter():
         assert "--" + name.replace("_", "-") in result.stdout, name
 
 
-needs_slide = pytest.mark.skipif(importlib.util.find_spec("fricjam.slide") is None,
-                                 reason="fricjam.slide is not written yet")
-
-
-@needs_slide
 @pytest.mark.parametrize("model,extra", [("ga", ["--Na", "16"]), ("cs", [])])
 def test_slide_prints_largest_ratio_and_writes_csv(tmp_path, model, extra):
     output = tmp_path / "curve.csv"
@@ -211,7 +193,6 @@ def test_slide_prints_largest_ratio_and_writes_csv(tmp_path, model, extra):
     assert os.listdir(tmp_path) == ["curve.csv"]
 
 
-@needs_slide
 def test_pack_ga_stores_measured_effective_friction(tmp_path):
     output = tmp_path / "g.nc"
     result = run("pack", "--model", "ga", "--N", "6", "--Na", "8", "--mu", "1", "--count", "1",

@@ -1,9 +1,6 @@
 """The validate, contacts, aggregate and figure verbs: round trips and one-line errors."""
 
-import importlib.util
 import os
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -12,12 +9,7 @@ from fricjam import io
 from fricjam.stages import contacts, validate
 from fricjam.cli import main
 
-from helpers import write_file
-
-
-def run(*args):
-    return subprocess.run([sys.executable, "-m", "fricjam", *map(str, args)],
-                          capture_output=True, text=True, timeout=600)
+from helpers import run, write_file
 
 
 def error_of(capsys, *args):
@@ -158,8 +150,6 @@ def test_help_of_every_new_verb():
         assert result.returncode == 0 and f"fricjam {verb}" in result.stdout, verb
 
 
-@pytest.mark.skipif(importlib.util.find_spec("fricjam.stages.aggregate") is None,
-                    reason="fricjam.stages.aggregate not installed yet")
 def test_aggregate_verb_calls_the_aggregate_module(pipeline, tmp_path, capsys):
     from fricjam.stages.aggregate import aggregate
 
