@@ -61,6 +61,8 @@ from typing import TYPE_CHECKING, Any, Mapping, Sequence
 
 import numpy as np
 
+from .models import MODELS
+
 if TYPE_CHECKING:  # pragma: no cover
     import xarray
 
@@ -69,7 +71,6 @@ if TYPE_CHECKING:  # pragma: no cover
 SCHEMA_VERSION = 1
 CONVENTIONS = "CF-1.10"
 ENGINE = "netcdf4"
-MODELS = ("frictionless", "ga", "cs")
 
 LENGTH = {"units": "1", "reduced_units": "L"}
 ENERGY = {"units": "1", "reduced_units": "eps"}
