@@ -286,3 +286,9 @@ def test_same_everywhere_needs_every_observable_and_point():
     assert sa.same_everywhere(rows) == [("fast", 300, 2.0), ("small", 64, 2.0)]
     text = sa.summary_markdown(rows)
     assert "offered for large studies: fast (x2)." in text
+
+
+def test_a_plan_whose_arms_would_share_a_seed_is_refused(monkeypatch):
+    monkeypatch.setattr(sa, "arm_seed", lambda *key: 7)
+    with pytest.raises(ValueError, match="seed: two arms get one root seed"):
+        sa.plan_study(study())

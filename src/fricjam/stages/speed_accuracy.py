@@ -38,6 +38,7 @@ from typing import Mapping, Sequence
 import numpy as np
 
 from .. import statistics
+from ..models import get_model
 
 #: Observables compared, with their long names; ``nu`` only where both models are
 #: isostatic (GA, frictionless), ``p_xi_top`` only where both have friction.
@@ -101,7 +102,8 @@ class StudyPlan:
 
 def arm_seed(study_seed: int, setting: str, model: str, N: int, Na: int, mu: float) -> int:
     """The root seed of one arm: a CRC-32 of the study seed and the arm key, the same
-    whatever the order of the study file, distinct for distinct arms."""
+    whatever the order of the study file (``plan_study`` refuses a plan in which two arms
+    would share one)."""
     return zlib.crc32(f"{study_seed}/{setting}/{model}/{N}/{Na}/{mu:g}".encode())
 
 
@@ -129,11 +131,14 @@ def plan_study(study: Mapping) -> StudyPlan:
         counts[key] = max(counts.get(key, 0), _scaled(int(count), scale))
         return key
 
+    def point_na(spec) -> int:
+        return spec.get("Na", 0) if get_model(spec["model"]).asperities else 0
+
     pairs = []
     for point in study["points"]:
         model = point["model"]
-        Na = point.get("Na", 0) if model == "ga" else 0
-        mus = point.get("mu", [0.0]) if model != "frictionless" else [0.0]
+        Na = point_na(point)
+        mus = point.get("mu", [0.0]) if get_model(model).friction else [0.0]
         count = point.get("packings", study["packings"])
         for mu in mus:
             reference = want(default, model, point["N"], Na, mu, count)
@@ -146,15 +151,17 @@ def plan_study(study: Mapping) -> StudyPlan:
     for name, entry in study.get("fidelity", {}).items():
         against = entry["against"]
         for mu in entry["mu"]:
-            model = entry["model"]
-            arm = want(default, model, entry["N"], entry.get("Na", 0) if model == "ga" else 0,
-                       mu if model != "frictionless" else 0.0, entry["packings"])
-            ref_na = against.get("Na", 0) if against["model"] == "ga" else 0
-            reference = want(default, against["model"], entry["N"], ref_na, mu,
+            own_mu = mu if get_model(entry["model"]).friction else 0.0
+            arm = want(default, entry["model"], entry["N"], point_na(entry), own_mu,
+                       entry["packings"])
+            reference = want(default, against["model"], entry["N"], point_na(against), mu,
                              entry["packings"])
             pairs.append((name, "fidelity", arm, reference))
     arms = {key: Arm(*key, seed=arm_seed(study["seed"], *key), packings=count)
             for key, count in sorted(counts.items())}
+    if len({arm.seed for arm in arms.values()}) < len(arms):
+        raise ValueError(f"seed: two arms get one root seed from seed {study['seed']}; "
+                         "choose another study seed")
     comparisons = tuple(Comparison(name, kind, arms[a], arms[r]) for name, kind, a, r in pairs)
     return StudyPlan(tuple(arms.values()), comparisons)
 
@@ -183,8 +190,6 @@ def arm_values(packings, contacts, xi_bins: int = 50) -> dict[str, np.ndarray]:
 
 
 def _applies(observable: str, comparison: Comparison) -> bool:
-    from ..models import get_model
-
     models = [get_model(comparison.arm.model), get_model(comparison.reference.model)]
     if observable == "nu":
         return all(m.isostatic for m in models)
