@@ -235,6 +235,12 @@ def test_the_verb_names_a_missing_arm_and_a_bad_study(study_dir, monkeypatch, ca
                  "-o", "x.csv"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "no such file: results/speed_accuracy/packings/" in err[0]
+    assert main(["speed-accuracy", "ensemble", "--study", json.dumps(extra), "--available",
+                 "-o", "part.csv", "--summary", "part.md"]) == 0
+    rows = sa.read_ensemble(root / "part.csv")  # the extra point's arms are all missing
+    assert len(rows) == 6 + 6 + 5 + 5 + 5 and {r["N"] for r in rows} == {6}
+    assert "partial: 5 of 7 comparisons, 2 arms missing" in (root / "part.md").read_text()
+    capsys.readouterr()
     assert main(["speed-accuracy", "ensemble", "--study", "{", "-o", "x.csv"]) == 2
     assert "argument --study: not JSON text" in capsys.readouterr().err
     assert not os.path.exists(root / "x.csv")

@@ -49,6 +49,9 @@ def _add_speed_accuracy_parser(verbs) -> None:
                                "(default: %(default)s)")
     ensemble.add_argument("--summary", metavar="MD", default=None,
                           help="also write the Markdown summary and every row")
+    ensemble.add_argument("--available", action="store_true",
+                          help="compare only the arms whose files exist (a study still "
+                               "running); the summary says how many were left out")
     add_output(ensemble, metavar="CSV", what="ensemble table to write")
     report = actions.add_parser(
         "report", help="the Markdown summary of an ensemble table",
@@ -227,11 +230,21 @@ def speed_accuracy_verb(args, argv) -> int:
         plan = sa.plan_study(study)
     except (KeyError, TypeError, ValueError) as err:
         raise CLIError(f"argument --study: {err!r}") from None
-    for arm in plan.arms:  # every file first: a missing arm fails before any work
+    missing = {}  # arm key -> its first missing file
+    for arm in plan.arms:
         for path in (arm.path("packings"), arm.path("contacts")):
             if not os.path.isfile(path):
-                raise CLIError(f"argument --study: arm {arm.setting} {arm.model} N={arm.N} "
-                               f"Na={arm.Na} mu={arm.mu:g}: no such file: {path}")
+                missing.setdefault(arm.key, path)
+    if missing and not args.available:  # every file first: fail before any work
+        key, path = next(iter(missing.items()))
+        raise CLIError(f"argument --study: arm {key[0]} {key[1]} N={key[2]} Na={key[3]} "
+                       f"mu={key[4]:g}: no such file: {path}")
+    full = len(plan.comparisons)
+    plan = plan.restricted(a.key for a in plan.arms if a.key not in missing)
+    partial = (f"partial: {len(plan.comparisons)} of {full} comparisons, {len(missing)} "
+               "arms missing" if missing else "")
+    if partial:
+        log(f"fricjam speed-accuracy: {partial}")
     values = {}
     for number, arm in enumerate(plan.arms, 1):
         packings = read_stage_file(arm.path("packings"), "--study", "packing")
@@ -252,7 +265,7 @@ def speed_accuracy_verb(args, argv) -> int:
         stamp = datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
         head = (f"# Speed against accuracy on ensembles\n\nWritten {stamp} by fricjam "
                 f"{__version__}, study hash {io.config_hash(study)}; verdicts per kind: "
-                f"{sa.verdict_counts(rows)}")
+                f"{sa.verdict_counts(rows)}" + (f"; {partial}" if partial else ""))
         text = "\n\n".join([head, sa.summary_markdown(rows), "## Every row",
                               sa.rows_markdown(rows)]) + "\n"
         io.write_text(summary, text)

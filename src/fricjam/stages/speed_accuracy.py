@@ -99,6 +99,14 @@ class StudyPlan:
     arms: tuple[Arm, ...]
     comparisons: tuple[Comparison, ...]
 
+    def restricted(self, keys) -> "StudyPlan":
+        """The plan of the arms with these keys and the comparisons between them (a
+        study still running)."""
+        keys = set(keys)
+        return StudyPlan(tuple(a for a in self.arms if a.key in keys),
+                         tuple(c for c in self.comparisons
+                               if c.arm.key in keys and c.reference.key in keys))
+
 
 def arm_seed(study_seed: int, setting: str, model: str, N: int, Na: int, mu: float) -> int:
     """The root seed of one arm: a CRC-32 of the study seed and the arm key, the same
