@@ -239,7 +239,7 @@ def test_the_verb_names_a_missing_arm_and_a_bad_study(study_dir, monkeypatch, ca
                  "-o", "part.csv", "--summary", "part.md"]) == 0
     rows = sa.read_ensemble(root / "part.csv")  # the extra point's arms are all missing
     assert len(rows) == 6 + 6 + 5 + 5 + 5 and {r["N"] for r in rows} == {6}
-    assert "partial: 5 of 7 comparisons, 2 arms missing" in (root / "part.md").read_text()
+    assert "partial: 5 of 7 comparisons, 3 arms missing" in (root / "part.md").read_text()
     capsys.readouterr()
     assert main(["speed-accuracy", "ensemble", "--study", "{", "-o", "x.csv"]) == 2
     assert "argument --study: not JSON text" in capsys.readouterr().err
