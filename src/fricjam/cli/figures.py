@@ -70,8 +70,9 @@ def _add_speed_accuracy_parser(verbs) -> None:
                              "the summary")
     draw = actions.add_parser("figure", help="draw the speed-accuracy figure",
                               description="Draw every ensemble difference with 2-SE bars "
-                                          "against CPU seconds per packing, protocol "
-                                          "settings on page 1, simpler models on page 2.")
+                                          "against CPU seconds per packing: one column per "
+                                          "observable, a row of protocol settings per "
+                                          "model, then a row of simpler models.")
     draw.add_argument("table", metavar="CSV", help="ensemble table (speed-accuracy ensemble)")
     add_output(draw, metavar="PDF", what="figure file to write")
 

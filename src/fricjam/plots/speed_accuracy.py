@@ -17,7 +17,7 @@ import math
 import os
 
 from ..stages.speed_accuracy import OBSERVABLES
-from .style import MODEL_LABELS, new_figure, style_context
+from .style import MODEL_LABELS, new_figure, sequential_colors, style_context
 
 SHORT_LABELS = {
     "phi": r"$\Delta\langle\phi_J\rangle$",
@@ -28,16 +28,6 @@ SHORT_LABELS = {
     "lost_fraction": r"$\Delta$ lost share",
 }
 MARKERS = ("o", "s", "^", "v", "D", "<", ">", "p", "h", "P", "X", "d", "8", "H")
-#: Colours of the friction coefficients, low to high (0: frictionless points).
-MU_CMAP = "viridis"
-
-
-def _mu_colors(rows) -> dict:
-    from matplotlib import colormaps
-
-    mus = sorted({r["mu"] for r in rows})
-    cmap = colormaps[MU_CMAP]
-    return {mu: cmap(k / max(len(mus) - 1, 1) * 0.9) for k, mu in enumerate(mus)}
 
 
 def _panel(ax, rows, observable, markers, colors, default_costs):
@@ -87,7 +77,7 @@ def draw(rows):
     models = [m for m in ("ga", "cs", "frictionless") if any(r["model"] == m for r in protocol)]
     names = list(dict.fromkeys(r["setting"] for r in rows))
     markers = {name: MARKERS[k % len(MARKERS)] for k, name in enumerate(names)}
-    colors = _mu_colors(rows)
+    colors = sequential_colors(sorted({r["mu"] for r in rows}))
     groups = [(f"{MODEL_LABELS.get(m, m)}: protocol settings",
                [r for r in protocol if r["model"] == m]) for m in models]
     if fidelity:

@@ -41,14 +41,6 @@ def _columns(rows):
     return cols
 
 
-def _n_colors(sizes):
-    import matplotlib
-
-    cmap = matplotlib.colormaps["viridis"]
-    span = max(len(sizes) - 1, 1)
-    return {n: cmap(0.9 * i / span) for i, n in enumerate(sizes)}
-
-
 def _range_plot(ax, mu, triples, color, label, marker="o"):
     mid = np.array([t[0] for t in triples])
     low = mid - np.array([t[1] for t in triples])
@@ -67,7 +59,7 @@ def draw(rows: Sequence[dict], friction: Sequence[dict], lost: Sequence[dict] = 
     stats = summary(rows)
     cols = _columns(rows)
     sizes = sorted({r["N"] for r in rows})
-    colors = _n_colors(sizes)
+    colors = style.sequential_colors(sizes)
     n_rows = 6 if lost else 5
     fig = style.new_figure(max(2.6 * len(cols), 7.0), 11.0 * n_rows / 5)
     grid = fig.add_gridspec(n_rows, len(cols))

@@ -100,6 +100,17 @@ def new_figure(width=COLUMN_WIDTH, height=5.0):
     return fig
 
 
+def sequential_colors(values) -> dict:
+    """``value -> colour`` along viridis (up to 0.9 of it, so the last stays visible on
+    white), in the order of ``values``: lightness grows with the value, so the order
+    survives greyscale."""
+    import matplotlib
+
+    cmap = matplotlib.colormaps["viridis"]
+    span = max(len(values) - 1, 1)
+    return {v: cmap(0.9 * i / span) for i, v in enumerate(values)}
+
+
 def marker_for(n: int, na: int) -> str:
     """Fig. 4 caption marker of ``(N, Na)``; CS and frictionless (``Na = 0``) take the
     ``Na = 16`` marker of their ``N``; other pairs a stable fallback."""
