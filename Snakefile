@@ -24,6 +24,7 @@ include: "workflow/rules/fig1.smk"
 include: "workflow/rules/claims.smk"
 include: "workflow/rules/stability_study.smk"
 include: "workflow/rules/speed_accuracy.smk"
+include: "workflow/rules/finite_size.smk"
 
 
 rule all:

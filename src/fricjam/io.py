@@ -461,6 +461,35 @@ def write_rows(path, rows: Sequence[Mapping[str, Any]], columns: Sequence[str]) 
     atomic_write(path, write)
 
 
+def replace_block(path, name: str, text: str) -> None:
+    """Put ``text`` between the markers ``<!-- NAME:begin -->`` and ``<!-- NAME:end -->`` of
+    the Markdown file ``path`` (each present once, in order), leaving the rest of the file
+    as it was; ``ValueError`` when the markers are not so."""
+    with open(path) as handle:
+        content = handle.read()
+    begin, end = f"<!-- {name}:begin -->", f"<!-- {name}:end -->"
+    if content.count(begin) != 1 or content.count(end) != 1 or (
+            content.index(begin) > content.index(end)):
+        raise ValueError(f"{path}: needs one {begin!r} line before one {end!r} line")
+    head, rest = content.split(begin)
+    _, tail = rest.split(end)
+    write_text(path, f"{head}{begin}\n{text.strip()}\n{end}{tail}")
+
+
+def read_rows(path, text: Sequence[str], what: str, column: str) -> list[dict]:
+    """The rows of a CSV table written by ``write_rows``, numbers as floats but in the
+    ``text`` columns; ``ValueError`` naming ``what`` when it has no ``column``."""
+    import csv
+
+    with open(path, newline="") as handle:
+        reader = csv.DictReader(handle)
+        if reader.fieldnames is None or column not in reader.fieldnames:
+            raise ValueError(f"{path} is not {what} (no {column!r} column)")
+        return [{key: value if key in text else
+                 (float(value) if value not in ("", "nan") else math.nan)
+                 for key, value in row.items()} for row in reader]
+
+
 def write_dataset(path, ds) -> None:
     """Write ``ds`` to ``path`` as netCDF-4, atomically (see ``atomic_write``)."""
     atomic_write(path, lambda tmp: ds.to_netcdf(tmp, engine=ENGINE, format="NETCDF4",

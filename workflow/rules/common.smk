@@ -154,11 +154,29 @@ def protocol_value(field):
 # ------------------------------------------------------------------ packings.smk
 
 
-def pack_count(wildcards):
-    """packings_per_seed of the point a pack job makes; a point outside the studies (the
-    stability study's) gets the top-level value."""
-    point = (wildcards.model, int(wildcards.N), int(wildcards.Na), wildcards.mu)
+def point_count(point):
+    """packings_per_seed of a point (model, N, Na, mu); a point outside the studies (a side
+    study's) gets the top-level value."""
     return PACKINGS.get(point, config["packings_per_seed"])
+
+
+def pack_count(wildcards):
+    """packings_per_seed of the point a pack job makes (point_count)."""
+    return point_count((wildcards.model, int(wildcards.N), int(wildcards.Na), wildcards.mu))
+
+
+# ------------------------------------------------------------------ finite_size.smk
+
+
+def seed_files(entries):
+    """(point, seeds) of side-study entries that ask for `packings` packings per point:
+    ceil(packings / point_count(point)) seed files each, the most any entry asks for."""
+    seeds = {}
+    for entry in entries:
+        for point in expand_studies([entry]):
+            needed = -(-entry["packings"] // point_count(point))
+            seeds[point] = max(seeds.get(point, 0), needed)
+    return sorted(seeds.items(), key=lambda item: item[0])
 
 
 # ------------------------------------------------------------------ aggregate.smk

@@ -197,6 +197,11 @@ properties:
         type: integer
         minimum: 2
         default: 400
+  finite_size:
+    description: >
+      overrides of top-level keys of the finite-size study file (config/finite_size.yaml),
+      checked with that file against its own schema
+    type: object
   speed_accuracy:
     description: >
       overrides of top-level keys of the speed-accuracy study file

@@ -24,6 +24,8 @@ Verbs, each a thin layer over one module of ``fricjam.stages``:
   default setting's: the table, its summary and its chart (``stages.speed_accuracy``).
 - ``stability-study``: the sliding-test friction tables and the figure of where the
   methods fail (``stages.stability_study``).
+- ``finite-size``: ``<phi_J>``, ``<z_pp>`` and ``Nr/N`` against ``N``, their fits
+  ``q_inf - A N^-w``, the claims at ``N -> inf`` and the figure (``stages.finite_size``).
 - ``claims``: the paper's headline claims measured on a study's aggregate files, as a CSV
   table (and an HTML one for the report), or a claims CSV as Markdown (``stages.claims``).
 - ``export``: one packing as extended XYZ (OVITO, ASE, freud) or a LAMMPS data file
@@ -45,7 +47,7 @@ from __future__ import annotations
 
 import sys
 
-from . import analysis, claims, draw, export, figures, packing, twins
+from . import analysis, claims, draw, export, figures, finite_size, packing, twins
 from ._common import CLIError, Parser
 
 
@@ -64,7 +66,7 @@ def build_parser(verb: str | None = None) -> Parser:
     parser.add_argument("--version", action="version", version=f"fricjam {_version()}")
     verbs = parser.add_subparsers(dest="verb", metavar="VERB", required=True,
                                   parser_class=Parser)
-    for module in (packing, analysis, twins, figures, claims, export, draw):
+    for module in (packing, analysis, twins, figures, finite_size, claims, export, draw):
         module.add_parsers(verbs, verb)
     return parser
 

@@ -219,7 +219,7 @@ def speed_accuracy_verb(args, argv) -> int:
             print(text)
             return 0
         try:
-            sa.replace_block(args.into, text)
+            io.replace_block(args.into, "speed-accuracy", text)
         except (OSError, ValueError) as err:
             raise CLIError(f"argument --into: {err}") from None
         log(f"fricjam speed-accuracy: updated {args.into}")

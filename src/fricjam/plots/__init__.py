@@ -14,7 +14,6 @@ with the Agg canvas.
 
 from __future__ import annotations
 
-import os
 from typing import Sequence
 
 FIGURES = ("fig1", "fig2", "fig3", "fig4", "fig5", "fig5_cs", "fig3_measured")
@@ -111,13 +110,11 @@ def make_figure(name: str, aggregate_datasets: Sequence, output_path, **options)
 
     from importlib import import_module
 
-    from ..io import atomic_write
-    from .style import style_context
+    from .style import style_context, write_figure
 
     module = import_module(f".{name}", __name__)
-    suffix = os.path.splitext(os.fspath(output_path))[1].lstrip(".").lower() or "pdf"
     with style_context():
         drawn = module.draw(*inputs, **options)
         fig, summary = drawn if isinstance(drawn, tuple) else (drawn, None)
-        atomic_write(output_path, lambda tmp: fig.savefig(tmp, format=suffix))
+        write_figure(fig, output_path)
     return summary

@@ -14,10 +14,9 @@ setting left of the stars whose bar stays inside the band is a free lunch.
 from __future__ import annotations
 
 import math
-import os
 
 from ..stages.speed_accuracy import OBSERVABLES
-from .style import MODEL_LABELS, new_figure, sequential_colors, style_context
+from .style import MODEL_LABELS, new_figure, sequential_colors, style_context, write_figure
 
 SHORT_LABELS = {
     "phi": r"$\Delta\langle\phi_J\rangle$",
@@ -124,10 +123,6 @@ def draw(rows):
 def make_speed_accuracy_figure(rows, output_path) -> None:
     """Draw the figure of ``ensemble.csv`` rows into ``output_path`` (format from the
     suffix, pdf by default), atomically."""
-    from ..io import atomic_write
-
-    suffix = os.path.splitext(os.fspath(output_path))[1].lstrip(".").lower() or "pdf"
     with style_context():
-        fig = draw(rows)
-        atomic_write(output_path, lambda tmp: fig.savefig(tmp, format=suffix))
+        write_figure(draw(rows), output_path)
 

@@ -100,6 +100,17 @@ def new_figure(width=COLUMN_WIDTH, height=5.0):
     return fig
 
 
+def write_figure(fig, output_path) -> None:
+    """Write ``fig`` to ``output_path`` atomically, in the format of its suffix (pdf by
+    default)."""
+    import os
+
+    from ..io import atomic_write
+
+    suffix = os.path.splitext(os.fspath(output_path))[1].lstrip(".").lower() or "pdf"
+    atomic_write(output_path, lambda tmp: fig.savefig(tmp, format=suffix))
+
+
 def sequential_colors(values) -> dict:
     """``value -> colour`` along viridis (up to 0.9 of it, so the last stays visible on
     white), in the order of ``values``: lightness grows with the value, so the order

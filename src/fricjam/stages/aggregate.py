@@ -204,6 +204,33 @@ def packing_values(ds, n_particles: int, xi_bins: int) -> dict[str, np.ndarray]:
     return out
 
 
+def kept_values(packings, contacts, names, xi_bins: int = 50) -> dict[str, np.ndarray]:
+    """Per-packing values of an ensemble from its packing and contacts datasets (one file,
+    or several concatenated along ``packing``): ``kept`` (status ok and mechanically
+    stable), ``status``, ``phi_stopped`` (the packing's ``phi`` whatever its status),
+    ``cpu_time_s``, ``n_force_evaluations`` and the ``packing_values`` ``names``, NaN
+    where a packing is not kept or the model lacks the quantity."""
+    from .. import io
+
+    if packings.sizes["packing"] != contacts.sizes["packing"]:
+        raise ValueError("packing and contacts datasets differ in their number of packings")
+    if "phi" in contacts and not np.array_equal(contacts["phi"].values, packings["phi"].values,
+                                                equal_nan=True):
+        raise ValueError("the contacts dataset does not belong to the packing dataset "
+                         "(their phi differ)")
+    status = io.status_names(contacts)
+    kept = (status == "ok") & (np.asarray(contacts["mechanically_stable"].values) == 1)
+    values = packing_values(contacts, int(contacts.attrs["N"]), xi_bins)
+    times = packings["cpu_time_s"] if "cpu_time_s" in packings else packings["wall_time_s"]
+    out = {"kept": kept, "status": status,
+           "phi_stopped": np.asarray(packings["phi"].values, dtype=float),
+           "cpu_time_s": np.asarray(times.values, dtype=float),
+           "n_force_evaluations": np.asarray(packings["n_force_evaluations"].values, float)}
+    for name in names:
+        out[name] = np.where(kept, values[name], np.nan)
+    return out
+
+
 def aggregate(contact_datasets: Sequence["xarray.Dataset"], xi_bins: int = 50
               ) -> "xarray.Dataset":
     """The aggregate dataset of contacts-stage datasets of one ``(model, N, Na)`` (module

@@ -60,6 +60,20 @@ MAIN_NA = 16
 SLOPE_NA = 32
 
 
+PHI_RANGE = ("<phi_J> falls from about 0.84 to 0.75 and <z_pp> from about 4 to 3 as "
+             "friction grows, for both models")
+#: The ends of the friction range: (observable, paper's value, its precision, mu, end).
+RANGE_TARGETS = (("phi", 0.84, 0.005, LOW_MU, "low"), ("phi", 0.75, 0.005, HIGH_MU, "high"),
+                 ("z_pp", 4.0, 0.5, LOW_MU, "low"), ("z_pp", 3.0, 0.5, HIGH_MU, "high"))
+#: GA against CS at large friction: observable -> (paper's words, GA / CS - 1, precision).
+GA_ABOVE_CS = {
+    "phi": ("GA <phi_J> is about 1% larger at large mu_eff, as expected for finite Na",
+            0.01, 0.005),
+    "z_pp": ("GA <z_pp> is about 5% larger at large mu_eff (fewer rattlers detected)",
+             0.05, 0.005),
+}
+
+
 class Missing(LookupError):
     """A point or variable a claim needs is not in the study."""
 
@@ -396,6 +410,12 @@ def fig1_value(study: Study, model: str, name: str) -> Measure:
 # --------------------------------------------------------------------------- the claims
 
 
+def _ga_above_cs_statement(q: str, target: float, tol: float) -> str:
+    symbol = "phi_J" if q == "phi" else q
+    return (f"GA <{symbol}> / CS <{symbol}> - 1 at the largest common mu >= 1 is "
+            f"{target:g} +- {tol:g}")
+
+
 def claims(study: Study) -> list[Claim]:
     """Every checkable statement of the headline results (docs/model.md#headline-claims),
     in their order."""
@@ -404,14 +424,9 @@ def claims(study: Study) -> list[Claim]:
     main = study.group
     models = (("ga", "GA"), ("cs", "CS"))
 
-    phi_range = ("<phi_J> falls from about 0.84 to 0.75 and <z_pp> from about 4 to 3 as "
-                 "friction grows, for both models")
     for model, name in models:
-        for q, target, tol, mu, end in (("phi", 0.84, 0.005, LOW_MU, "low"),
-                                        ("phi", 0.75, 0.005, HIGH_MU, "high"),
-                                        ("z_pp", 4.0, 0.5, LOW_MU, "low"),
-                                        ("z_pp", 3.0, 0.5, HIGH_MU, "high")):
-            add(Claim(f"{q}_{end}_friction_{model}", phi_range,
+        for q, target, tol, mu, end in RANGE_TARGETS:
+            add(Claim(f"{q}_{end}_friction_{model}", PHI_RANGE,
                       f"{name} <{q}> at mu = {mu:g} is {target:g} +- {tol:g}", "value",
                       target, lambda m=model, q=q, mu=mu: at(main(m), q, mu), tol))
     crossover_text = "the crossover from frictionless to frictional behaviour is near mu* ~ 0.1"
@@ -430,12 +445,9 @@ def claims(study: Study) -> list[Claim]:
             return relative_excess(a, b) if rel else difference(b, a)
         return measure
 
-    add(Claim("phi_ga_above_cs", "GA <phi_J> is about 1% larger at large mu_eff, as expected "
-              "for finite Na", "GA <phi_J> / CS <phi_J> - 1 at the largest common mu >= 1 is "
-              "0.01 +- 0.005", "value", 0.01, ga_cs("phi"), 0.005))
-    add(Claim("z_pp_ga_above_cs", "GA <z_pp> is about 5% larger at large mu_eff (fewer "
-              "rattlers detected)", "GA <z_pp> / CS <z_pp> - 1 at the largest common mu >= 1 "
-              "is 0.05 +- 0.005", "value", 0.05, ga_cs("z_pp"), 0.005))
+    for q, (paper, target, tol) in GA_ABOVE_CS.items():
+        add(Claim(f"{q}_ga_above_cs", paper, _ga_above_cs_statement(q, target, tol), "value",
+                  target, ga_cs(q), tol))
     add(Claim("rattlers_ga_below_cs", "fewer rattlers are detected for GA at large mu_eff",
               "CS Nr/N - GA Nr/N at the largest common mu >= 1 is above 0", "above", 0.0,
               ga_cs("rattler_fraction", rel=False)))
@@ -598,6 +610,68 @@ def _fig1_claims(study: Study) -> list[Claim]:
     out.append(Claim("fig1_isostatic_ga", paper, f"the GA twin has Ncaa = 3N - 1 = {3 * n - 1}",
                      "exact", float(3 * n - 1), lambda: fig1_value(study, "ga", "n_caa")))
     return out
+
+
+# --------------------------------------------------------------------------- N -> inf
+
+
+def limit_measures(fits: Sequence[dict], fit: str = "fixed") -> dict[tuple, Measure]:
+    """``(model, observable, mu)`` -> the ``Measure`` of the ``fit`` rows' ``value_inf``
+    of a finite-size fits table (``stages.finite_size.fit_rows``; GA at ``Na = MAIN_NA``)."""
+    out = {}
+    for row in fits:
+        model = str(row["model"])
+        if row["fit"] != fit or (model == "ga" and int(row["Na"]) != MAIN_NA):
+            continue
+        mu = float(row["mu"])
+        label = (f"{model}{f' Na{MAIN_NA}' if model == 'ga' else ''} mu={mu:g} "
+                 f"N{int(row['N_min'])}-{int(row['N_max'])} -> inf (w = {row['w']:.3g})")
+        out[(model, str(row["observable"]), mu)] = Measure(
+            float(row["value_inf"]), float(row["se"]), int(row["packings"]), [label])
+    return out
+
+
+def value_claims(measures: dict[tuple, Measure], where: str, suffix: str) -> list[Claim]:
+    """The claims that compare a value with the paper (``RANGE_TARGETS``, ``GA_ABOVE_CS``)
+    measured on ``measures`` (``(model, observable, mu)`` -> ``Measure``, e.g.
+    ``limit_measures``): ids end in ``suffix``, statements in ``where``. The other value
+    claims (crossovers, contact and mode counts) need points over the whole friction
+    range."""
+    def get(model, q, mu):
+        for (m, name, value), measure in measures.items():
+            if m == model and name == q and math.isclose(value, mu, rel_tol=1e-4):
+                return measure
+        raise Missing(f"{model} {q} at mu = {mu:g}{where}")
+
+    out: list[Claim] = []
+    for model, name in (("ga", "GA"), ("cs", "CS")):
+        for q, target, tol, mu, end in RANGE_TARGETS:
+            out.append(Claim(f"{q}_{end}_friction_{model}{suffix}", PHI_RANGE,
+                             f"{name} <{q}> at mu = {mu:g} is {target:g} +- {tol:g}{where}",
+                             "value", target, lambda m=model, q=q, mu=mu: get(m, q, mu), tol))
+
+    def ga_cs(q):
+        def measure():
+            mus = [{mu for m, name, mu in measures if m == model and name == q}
+                   for model in ("ga", "cs")]
+            large = sorted(mu for mu in mus[0] & mus[1] if mu >= 1.0)
+            if not large:
+                raise Missing(f"GA and CS {q} at a common mu >= 1{where}")
+            return relative_excess(get("ga", q, large[-1]), get("cs", q, large[-1]))
+        return measure
+
+    for q, (paper, target, tol) in GA_ABOVE_CS.items():
+        out.append(Claim(f"{q}_ga_above_cs{suffix}", paper,
+                         _ga_above_cs_statement(q, target, tol) + where, "value", target,
+                         ga_cs(q), tol))
+    return out
+
+
+def limit_rows(fits: Sequence[dict], fit: str = "fixed", study: str = "") -> list[dict]:
+    """One row (``COLUMNS``) per ``value_claims`` claim at ``N -> inf``: the ``fit`` rows of
+    a finite-size fits table; ids end in ``_N_inf``."""
+    where = f" at N -> inf (fit q_inf - A N^-w, w {fit})"
+    return [c.row(study) for c in value_claims(limit_measures(fits, fit), where, "_N_inf")]
 
 
 # --------------------------------------------------------------------------- output

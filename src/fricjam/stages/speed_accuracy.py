@@ -175,26 +175,12 @@ def plan_study(study: Mapping) -> StudyPlan:
 
 
 def arm_values(packings, contacts, xi_bins: int = 50) -> dict[str, np.ndarray]:
-    """Per-packing values of one arm from its packing and contacts datasets: ``kept``
-    (status ok and mechanically stable), ``status``, ``cpu_time_s``,
-    ``n_force_evaluations`` and the observables (``OBSERVABLES`` but ``lost_fraction``;
-    NaN where a packing is not kept or the model lacks the quantity)."""
-    from .. import io
-    from .aggregate import packing_values
+    """Per-packing values of one arm from its packing and contacts datasets:
+    ``aggregate.kept_values`` of the ``OBSERVABLES`` but ``lost_fraction``."""
+    from .aggregate import kept_values
 
-    if packings.sizes["packing"] != contacts.sizes["packing"]:
-        raise ValueError("packing and contacts datasets differ in their number of packings")
-    status = io.status_names(contacts)
-    kept = (status == "ok") & (np.asarray(contacts["mechanically_stable"].values) == 1)
-    values = packing_values(contacts, int(contacts.attrs["N"]), xi_bins)
-    times = packings["cpu_time_s"] if "cpu_time_s" in packings else packings["wall_time_s"]
-    out = {"kept": kept, "status": status,
-           "cpu_time_s": np.asarray(times.values, dtype=float),
-           "n_force_evaluations": np.asarray(packings["n_force_evaluations"].values, float)}
-    for name in OBSERVABLES:
-        if name != "lost_fraction":
-            out[name] = np.where(kept, values[name], np.nan)
-    return out
+    return kept_values(packings, contacts,
+                       [name for name in OBSERVABLES if name != "lost_fraction"], xi_bins)
 
 
 def _applies(observable: str, comparison: Comparison) -> bool:
@@ -261,19 +247,10 @@ def ensemble_rows(plan: StudyPlan, values: Mapping[tuple, dict],
 
 def read_ensemble(path) -> list[dict]:
     """The rows of an ``ensemble.csv`` with numbers as numbers."""
-    import csv
+    from .. import io
 
-    text = ("model", "setting", "kind", "arm_model", "observable", "verdict")
-    with open(path, newline="") as handle:
-        reader = csv.DictReader(handle)
-        if reader.fieldnames is None or "observable" not in reader.fieldnames:
-            raise ValueError(f"{path} is not an ensemble table (no 'observable' column)")
-        rows = []
-        for row in reader:
-            rows.append({key: value if key in text else
-                         (float(value) if value not in ("", "nan") else math.nan)
-                         for key, value in row.items()})
-    return rows
+    return io.read_rows(path, ("model", "setting", "kind", "arm_model", "observable",
+                               "verdict"), "an ensemble table", "observable")
 
 
 def cheapest_same(rows: Sequence[dict]) -> list[dict]:
@@ -403,26 +380,6 @@ def verdict_counts(rows: Sequence[dict]) -> dict:
         kind = counts.setdefault(row["kind"], dict.fromkeys(statistics.VERDICTS, 0))
         kind[row["verdict"]] += 1
     return counts
-
-
-#: Markers of the generated block in a Markdown file (``replace_block``).
-BLOCK = ("<!-- speed-accuracy:begin -->", "<!-- speed-accuracy:end -->")
-
-
-def replace_block(path, text: str) -> None:
-    """Put ``text`` between the ``BLOCK`` markers of the Markdown file ``path`` (each
-    present once, in order), leaving the rest of the file as it was."""
-    from ..io import write_text
-
-    with open(path) as handle:
-        content = handle.read()
-    begin, end = BLOCK
-    if content.count(begin) != 1 or content.count(end) != 1 or (
-            content.index(begin) > content.index(end)):
-        raise ValueError(f"{path}: needs one {begin!r} line before one {end!r} line")
-    head, rest = content.split(begin)
-    _, tail = rest.split(end)
-    write_text(path, f"{head}{begin}\n{text.strip()}\n{end}{tail}")
 
 
 def lost_shares(rows: Sequence[dict], default: str = "default") -> list[dict]:

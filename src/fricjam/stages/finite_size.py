@@ -1,0 +1,417 @@
+"""Finite-size study (``results/finite_size/``, ``figs/finite_size.pdf``; study file
+``config/finite_size.yaml``; docs/finite_size.md).
+
+Every *point* ``(model, N, Na, mu)`` is the ensemble of its standard packing and contacts
+files. ``point_values`` reads one point into per-packing values: a packing is *kept* when
+its status is ``ok`` and it is mechanically stable, and *lost* otherwise (its ``phi`` when
+it stopped is kept, to show whether the lost packings differ). ``point_rows`` gives one
+row per point (``POINT_COLUMNS``).
+
+A *curve* is one ``(model, Na, mu)`` over ``N``. ``fit_rows`` fits every curve and
+observable (``OBSERVABLES``) with
+
+    <q>(N) = q_inf - A N^(-w)
+
+by weighted least squares (weights ``1 / se^2`` of the point means):
+
+- ``free``: ``w`` free (the profile of ``chi^2`` over ``w`` on ``W_GRID``, refined by a
+  bounded scalar minimisation; ``q_inf`` and ``A`` are linear given ``w``);
+- ``fixed``: ``w`` fixed at the frictionless curve's free-fit ``w`` of the same observable
+  (the best-measured curve, reaching the largest ``N``); the frictional curves' free fits
+  test that choice.
+
+Standard errors of ``q_inf``, ``A`` and ``w`` come from a bootstrap over packings: each
+replicate resamples the kept packings of every point with replacement and refits with the
+original weights; a ``fixed`` fit takes, in each replicate, the frictionless replicate's
+``w``, so the uncertainty of the exponent is carried into ``q_inf``.
+
+``difference_rows``: GA minus CS ``<phi_J>`` at the friction values both have (``mu >=
+1``), per ``N`` and at ``N -> inf`` (the ``fixed`` fits).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Mapping, Sequence
+
+import numpy as np
+
+from .. import statistics
+
+#: Observables against N, with their long names.
+OBSERVABLES = {"phi": "<phi_J>", "z_pp": "<z_pp>", "rattler_fraction": "<Nr/N>"}
+FITS = ("free", "fixed")
+#: Exponents the free fit may take: the profile grid (log-spaced), then refined.
+W_GRID = np.geomspace(0.05, 4.0, 400)
+#: Friction at which GA is compared with CS: the values both curves have, from this one up.
+DIFFERENCE_MU_MIN = 1.0
+POINT_COLUMNS = (("model", "N", "Na", "mu", "packings", "kept", "lost", "lost_statuses",
+                  "lost_phi_mean", "kept_phi_min", "kept_phi_max")
+                 + tuple(f"{q}_{s}" for q in OBSERVABLES for s in ("mean", "se"))
+                 + ("cpu_s_mean", "cpu_s_total", "force_evaluations_mean"))
+FIT_COLUMNS = ("model", "mu", "Na", "observable", "fit", "value_inf", "se", "w", "w_se", "A",
+               "A_se", "chi2_per_dof", "points", "N_min", "N_max", "packings", "lost")
+DIFFERENCE_COLUMNS = ("mu", "N", "phi_ga", "phi_ga_se", "phi_cs", "phi_cs_se", "difference",
+                      "se", "packings")
+
+
+def point_values(packings, contacts, xi_bins: int = 50) -> dict[str, np.ndarray]:
+    """Per-packing values of one point from its packing and contacts datasets (several
+    files concatenated along ``packing``): ``aggregate.kept_values`` of the
+    ``OBSERVABLES``."""
+    from .aggregate import kept_values
+
+    return kept_values(packings, contacts, OBSERVABLES, xi_bins)
+
+
+def _lost_statuses(values) -> str:
+    """``status:count`` of the lost packings (``unstable`` for ok but not stable ones)."""
+    names = np.where(values["status"] == "ok", "unstable", values["status"])[~values["kept"]]
+    kinds, counts = np.unique(names.astype(str), return_counts=True)
+    return " ".join(f"{k}:{c}" for k, c in zip(kinds, counts))
+
+
+def point_rows(values: Mapping[tuple, dict]) -> list[dict]:
+    """One row (``POINT_COLUMNS``) per point; ``values``: ``(model, N, Na, mu)`` ->
+    ``point_values``, in the order given."""
+    rows = []
+    for (model, n, na, mu), v in values.items():
+        kept = v["kept"]
+        lost_phi = v["phi_stopped"][~kept]
+        kept_phi = v["phi_stopped"][kept]
+        row = {"model": model, "N": int(n), "Na": int(na), "mu": float(mu),
+               "packings": int(kept.size), "kept": int(kept.sum()),
+               "lost": int(kept.size - kept.sum()), "lost_statuses": _lost_statuses(v),
+               "lost_phi_mean": float(lost_phi.mean()) if lost_phi.size else math.nan,
+               "kept_phi_min": float(kept_phi.min()) if kept_phi.size else math.nan,
+               "kept_phi_max": float(kept_phi.max()) if kept_phi.size else math.nan,
+               "cpu_s_mean": float(np.mean(v["cpu_time_s"])),
+               "cpu_s_total": float(np.sum(v["cpu_time_s"])),
+               "force_evaluations_mean": float(np.mean(v["n_force_evaluations"]))}
+        for q in OBSERVABLES:
+            mean, se, _ = statistics.mean_sem(np.where(kept, v[q], np.nan))
+            row[f"{q}_mean"], row[f"{q}_se"] = mean, se
+        rows.append(row)
+    return rows
+
+
+# --------------------------------------------------------------------------- fits
+
+
+class PowerFit:
+    """Weighted least squares of ``y = q_inf - A N^(-w)`` on the points ``N`` (shape
+    ``(P,)``) with standard errors ``se`` (shape ``(P,)``); ``fit(y, w)`` takes means of
+    shape ``(P,)`` or ``(B, P)`` (bootstrap replicates) and a fixed ``w`` (scalar or shape
+    ``(B,)``), or ``w=None`` for the free exponent."""
+
+    def __init__(self, n, se):
+        self.log_n = np.log(np.asarray(n, dtype=float))
+        self.weight = 1.0 / np.asarray(se, dtype=float) ** 2
+
+    def _solve(self, y, w):
+        """``(q_inf, A, chi2)`` for means ``y`` (shape ``(..., P)``) and exponents ``w``
+        broadcast against ``y``'s leading shape."""
+        x = -np.exp(-np.asarray(w, dtype=float)[..., None] * self.log_n)  # y = q + A x
+        wt = self.weight
+        s, sx, sxx = wt.sum(), (wt * x).sum(-1), (wt * x * x).sum(-1)
+        sy, sxy = (wt * y).sum(-1), (wt * x * y).sum(-1)
+        det = s * sxx - sx * sx
+        a = (s * sxy - sx * sy) / det
+        q = (sy - a * sx) / s
+        chi2 = (wt * (y - q[..., None] - a[..., None] * x) ** 2).sum(-1)
+        return q, a, chi2
+
+    def fit(self, y, w=None):
+        """``(q_inf, A, w, chi2)``, each of ``y``'s leading shape."""
+        y = np.asarray(y, dtype=float)
+        if w is not None:
+            w = np.broadcast_to(np.asarray(w, dtype=float), y.shape[:-1])
+            q, a, chi2 = self._solve(y, w)
+            return q, a, w, chi2
+        grid = np.broadcast_to(W_GRID, y.shape[:-1] + W_GRID.shape)
+        chi2 = self._solve(y[..., None, :], grid)[2]
+        best = W_GRID[np.argmin(chi2, axis=-1)]
+        if y.ndim == 1:
+            best = self._refine(y, float(best))
+        q, a, c = self._solve(y, best)
+        return q, a, np.asarray(best), c
+
+    def _refine(self, y, start: float) -> float:
+        from scipy.optimize import minimize_scalar
+
+        k = int(np.searchsorted(W_GRID, start))
+        low, high = W_GRID[max(k - 1, 0)], W_GRID[min(k + 1, W_GRID.size - 1)]
+        if low == high:
+            return start
+        result = minimize_scalar(lambda w: float(self._solve(y, w)[2]), bounds=(low, high),
+                                 method="bounded", options={"xatol": 1e-6})
+        return float(result.x) if result.fun <= self._solve(y, start)[2] else start
+
+
+@dataclass
+class _Curve:
+    model: str
+    Na: int
+    mu: float
+    n: np.ndarray  # (P,)
+    samples: list  # P arrays of the kept finite values
+    packings: int
+    lost: int
+
+
+def _curves(values: Mapping[tuple, dict], observable: str) -> list[_Curve]:
+    """The curves of ``observable``: points with at least two finite values, sorted by N."""
+    groups: dict[tuple, list] = {}
+    for (model, n, na, mu), v in values.items():
+        groups.setdefault((model, int(na), float(mu)), []).append((int(n), v))
+    out = []
+    for (model, na, mu), items in sorted(groups.items()):
+        items.sort(key=lambda item: item[0])
+        usable = [(n, v[observable][np.isfinite(v[observable])], v) for n, v in items]
+        usable = [(n, s, v) for n, s, v in usable if s.size >= 2 and np.std(s) > 0]
+        out.append(_Curve(model, na, mu, np.array([n for n, _, _ in usable]),
+                          [s for _, s, _ in usable],
+                          sum(int(v["kept"].size) for _, _, v in usable),
+                          sum(int((~v["kept"]).sum()) for _, _, v in usable)))
+    return out
+
+
+def _replicates(samples, bootstrap: int, rng) -> np.ndarray:
+    """Bootstrap means, shape ``(bootstrap, P)``."""
+    out = np.empty((bootstrap, len(samples)))
+    for p, s in enumerate(samples):
+        draws = rng.integers(0, s.size, size=(bootstrap, s.size))
+        out[:, p] = s[draws].mean(axis=1)
+    return out
+
+
+def _std(values) -> float:
+    values = np.asarray(values, dtype=float)
+    values = values[np.isfinite(values)]
+    return float(values.std(ddof=1)) if values.size >= 2 else math.nan
+
+
+def fit_rows(values: Mapping[tuple, dict], bootstrap: int = 1000, seed: int = 0,
+             reference: str = "frictionless") -> list[dict]:
+    """One row (``FIT_COLUMNS``) per curve, observable and fit (``FITS``; module
+    docstring). ``values``: ``(model, N, Na, mu)`` -> ``point_values``; ``reference``: the
+    model whose free-fit exponent the ``fixed`` fits take. A free fit needs four points,
+    a fixed one three; a curve with fewer gets no row. Reruns give the same numbers
+    (``seed``)."""
+    if int(bootstrap) != bootstrap or bootstrap < 2:
+        raise ValueError(f"bootstrap must be an integer >= 2, got {bootstrap!r}")
+    rows = []
+    for index, observable in enumerate(OBSERVABLES):
+        curves = _curves(values, observable)
+        fitted = {}
+        for number, curve in enumerate(curves):
+            rng = np.random.default_rng([seed, index, number])
+            means = np.array([s.mean() for s in curve.samples])
+            se = np.array([statistics.mean_sem(s)[1] for s in curve.samples])
+            fitted[id(curve)] = (PowerFit(curve.n, se), means,
+                                 _replicates(curve.samples, bootstrap, rng))
+        ref = [c for c in curves if c.model == reference and c.n.size >= 4]
+        ref_w = ref_w_boot = None
+        if ref:
+            power, means, boot = fitted[id(ref[0])]
+            ref_w = float(power.fit(means)[2])
+            ref_w_boot = power.fit(boot)[2]
+        for curve in curves:
+            power, means, boot = fitted[id(curve)]
+            for kind in FITS:
+                if kind == "free":
+                    if curve.n.size < 4:
+                        continue
+                    w, w_boot = None, None
+                else:
+                    if ref_w is None or curve.model == reference or curve.n.size < 3:
+                        continue
+                    w, w_boot = ref_w, ref_w_boot
+                q, a, w_fit, chi2 = power.fit(means, w)
+                q_b, a_b, w_b, _ = power.fit(boot, w_boot)
+                dof = curve.n.size - (3 if kind == "free" else 2)
+                rows.append({
+                    "model": curve.model, "mu": curve.mu, "Na": curve.Na,
+                    "observable": observable, "fit": kind, "value_inf": float(q),
+                    "se": _std(q_b), "w": float(w_fit), "w_se": _std(w_b), "A": float(a),
+                    "A_se": _std(a_b), "chi2_per_dof": float(chi2) / dof if dof else math.nan,
+                    "points": int(curve.n.size), "N_min": int(curve.n.min()),
+                    "N_max": int(curve.n.max()), "packings": curve.packings,
+                    "lost": curve.lost})
+    return rows
+
+
+def difference_rows(point_table: Sequence[dict], fits: Sequence[dict],
+                    fit: str = "fixed") -> list[dict]:
+    """GA (``Na = 16`` if present) minus CS ``<phi_J>`` at every ``mu >= DIFFERENCE_MU_MIN``
+    both have: one row (``DIFFERENCE_COLUMNS``) per ``N`` both have, then ``N = inf`` from
+    the ``fit`` rows (independent bootstrap errors added in quadrature)."""
+    def by(model):
+        rows = [r for r in point_table if r["model"] == model]
+        nas = sorted({r["Na"] for r in rows})
+        na = 16 if 16 in nas else (nas[0] if nas else 0)
+        return {(r["mu"], r["N"]): r for r in rows if r["Na"] == na}, na
+
+    ga, na = by("ga")
+    cs, _ = by("cs")
+    out = []
+    for mu in sorted({mu for mu, _ in ga} & {mu for mu, _ in cs}):
+        if mu < DIFFERENCE_MU_MIN:
+            continue
+        sizes = sorted({n for m, n in ga if m == mu} & {n for m, n in cs if m == mu})
+        for n in sizes:
+            a, b = ga[(mu, n)], cs[(mu, n)]
+            out.append({"mu": mu, "N": n, "phi_ga": a["phi_mean"], "phi_ga_se": a["phi_se"],
+                        "phi_cs": b["phi_mean"], "phi_cs_se": b["phi_se"],
+                        "difference": a["phi_mean"] - b["phi_mean"],
+                        "se": math.hypot(a["phi_se"], b["phi_se"]),
+                        "packings": a["kept"] + b["kept"]})
+        limit = {r["model"]: r for r in fits if r["observable"] == "phi" and r["fit"] == fit
+                 and r["mu"] == mu and r["model"] in ("ga", "cs")
+                 and (r["model"] == "cs" or r["Na"] == na)}
+        if len(limit) == 2:
+            a, b = limit["ga"], limit["cs"]
+            out.append({"mu": mu, "N": math.inf, "phi_ga": a["value_inf"],
+                        "phi_ga_se": a["se"], "phi_cs": b["value_inf"], "phi_cs_se": b["se"],
+                        "difference": a["value_inf"] - b["value_inf"],
+                        "se": math.hypot(a["se"], b["se"]),
+                        "packings": a["packings"] + b["packings"]})
+    return out
+
+
+# --------------------------------------------------------------------------- report
+
+#: Largest share of lost packings the study aims at, up to ``LOST_TARGET_N_MAX``.
+LOST_TARGET = 1 / 32
+LOST_TARGET_N_MAX = 192
+
+
+def size_measures(points: Sequence[dict], n: int) -> dict:
+    """``(model, observable, mu)`` -> ``claims.Measure`` of the point means at size ``n``
+    (GA at ``claims.MAIN_NA``), for ``claims.value_claims``."""
+    from .claims import MAIN_NA, Measure
+
+    out = {}
+    for row in points:
+        if int(row["N"]) != n or (row["model"] == "ga" and int(row["Na"]) != MAIN_NA):
+            continue
+        for q in OBSERVABLES:
+            out[(str(row["model"]), q, float(row["mu"]))] = Measure(
+                float(row[f"{q}_mean"]), float(row[f"{q}_se"]), int(row["kept"]),
+                [f"{row['model']} N{n} mu={float(row['mu']):g}"])
+    return out
+
+
+def claims_by_size(points: Sequence[dict], fits: Sequence[dict], fit: str = "fixed"
+                   ) -> dict[str, dict]:
+    """The value claims (``claims.value_claims``) judged at every size of the study and at
+    ``N -> inf``: claim id -> {``N`` or ``math.inf``: claims row}."""
+    from . import claims
+
+    table: dict[str, dict] = {}
+    sizes = sorted({int(r["N"]) for r in points})
+    judged = [(n, claims.value_claims(size_measures(points, n), f" at N = {n}", ""))
+              for n in sizes]
+    judged.append((math.inf, claims.value_claims(claims.limit_measures(fits, fit),
+                                                 " at N -> inf", "")))
+    for n, items in judged:
+        for claim in items:
+            row = claim.row()
+            if row["note"].startswith("missing"):
+                continue
+            table.setdefault(claim.claim, {})[n] = row
+    return table
+
+
+def reading(at_main: str, at_limit: str, main_n: int) -> str:
+    """What the verdicts at the main size ``main_n`` and at ``N -> inf`` say about a
+    disagreement with the paper."""
+    if at_main == "disagrees":
+        return {"disagrees": "remains at N -> inf",
+                "agrees": "finite-size effect"}.get(at_limit, "finite-size effect or "
+                                                               "not resolved at N -> inf")
+    if at_limit == "disagrees":
+        return "appears at N -> inf"
+    return f"{at_main} at N = {main_n}, {at_limit} at N -> inf"
+
+
+def _pm(value, se, digits=4) -> str:
+    if not math.isfinite(value):
+        return "-"
+    return f"{value:.{digits}g} ± {se:.2g}" if math.isfinite(se) else f"{value:.{digits}g}"
+
+
+def report_markdown(points: Sequence[dict], fits: Sequence[dict],
+                    differences: Sequence[dict], main_n: int = 48,
+                    fit: str = "fixed") -> str:
+    """The Markdown summary of a finite-size study's tables (docs/finite_size.md): limits,
+    the value claims against N, lost packings, GA minus CS and the cost."""
+    short = {"agrees": "agrees", "disagrees": "**disagrees**", "not resolved": "n.r."}
+    lines = ["### Limits N -> inf", "",
+             "| curve | N | packings (lost) | <phi_J> w fixed | <phi_J> w free | w free | "
+             "chi2/dof fixed, free | <z_pp> w fixed | <Nr/N> w fixed |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    curves = sorted({(r["model"], int(r["Na"]), float(r["mu"])) for r in fits},
+                    key=lambda k: (("frictionless", "ga", "cs").index(k[0]), k[1], k[2]))
+    for model, na, mu in curves:
+        get = {(r["observable"], r["fit"]): r for r in fits
+               if (r["model"], int(r["Na"]), float(r["mu"])) == (model, na, mu)}
+        own = "free" if model == "frictionless" else fit
+        phi = get.get(("phi", own)) or get.get(("phi", "free"))
+        if phi is None:
+            continue
+        free = get.get(("phi", "free"), {})
+        cells = [f"{model}" + (f" Na {na}" if na else "") + (f" mu {mu:g}" if mu else ""),
+                 f"{int(phi['N_min'])}-{int(phi['N_max'])}",
+                 f"{int(phi['packings'])} ({int(phi['lost'])})",
+                 _pm(phi["value_inf"], phi["se"]),
+                 _pm(free.get("value_inf", math.nan), free.get("se", math.nan)),
+                 _pm(free.get("w", math.nan), free.get("w_se", math.nan), 3),
+                 f"{phi['chi2_per_dof']:.2g}, {free.get('chi2_per_dof', math.nan):.2g}",
+                 _pm(get.get(("z_pp", own), {}).get("value_inf", math.nan),
+                     get.get(("z_pp", own), {}).get("se", math.nan)),
+                 _pm(get.get(("rattler_fraction", own), {}).get("value_inf", math.nan),
+                     get.get(("rattler_fraction", own), {}).get("se", math.nan), 3)]
+        lines.append("| " + " | ".join(cells) + " |")
+    table = claims_by_size(points, fits, fit)
+    sizes = sorted({n for row in table.values() for n in row if math.isfinite(n)})
+    lines += ["", "### The paper's values against N", "",
+              "| claim | " + " | ".join(f"N = {n}" for n in sizes) + " | N -> inf | reading |",
+              "|---|" + "---|" * (len(sizes) + 2)]
+    for claim, row in table.items():
+        cells = [claim]
+        for n in sizes + [math.inf]:
+            r = row.get(n)
+            cells.append("-" if r is None else
+                         f"{_pm(r['measured'], r['sem'])} {short[r['verdict']]}")
+        main, limit = row.get(main_n), row.get(math.inf)
+        cells.append(reading(main["verdict"], limit["verdict"], main_n)
+                     if main and limit else "-")
+        lines.append("| " + " | ".join(cells) + " |")
+    missed = [r for r in points if int(r["N"]) <= LOST_TARGET_N_MAX
+              and r["lost"] > LOST_TARGET * r["packings"]]
+    lost = sum(int(r["lost"]) for r in points)
+    total = sum(int(r["packings"]) for r in points)
+    lines += ["", "### Lost packings", "",
+              f"{lost} of {total} packings lost (status other than ok, or unstable). Points "
+              f"up to N = {LOST_TARGET_N_MAX} losing more than 1 in {round(1 / LOST_TARGET)}: "
+              f"{len(missed) or 'none'}" + ("." if not missed else ":")]
+    if missed:
+        lines += ["", "| point | lost | statuses | phi at stop (mean) | kept <phi_J> |",
+                  "|---|---|---|---|---|"]
+        lines += [f"| {r['model']} N {int(r['N'])} mu {float(r['mu']):g} | {int(r['lost'])} of "
+                  f"{int(r['packings'])} | {r['lost_statuses']} | {r['lost_phi_mean']:.4f} | "
+                  f"{r['phi_mean']:.4f} |" for r in missed]
+    if differences:
+        lines += ["", "### GA minus CS <phi_J>", "", "| mu | N | GA | CS | GA - CS |",
+                  "|---|---|---|---|---|"]
+        for r in differences:
+            n = "inf" if not math.isfinite(r["N"]) else str(int(r["N"]))
+            lines.append(f"| {r['mu']:g} | {n} | {_pm(r['phi_ga'], r['phi_ga_se'])} | "
+                         f"{_pm(r['phi_cs'], r['phi_cs_se'])} | "
+                         f"{_pm(r['difference'], r['se'], 3)} |")
+    cpu = sum(float(r["cpu_s_total"]) for r in points)
+    lines += ["", f"Packing CPU time: {cpu:,.0f} s over {total} packings "
+                  f"({len(points)} points)."]
+    return "\n".join(lines)
