@@ -23,11 +23,12 @@ studies:
     mu: [0.001, 0.01, 0.1, 1, 10]
     packings_per_seed: 36
   # Na dependence at the main size; Fig. 5 (mu_eff = 10**0.5 written 3.16228) and the
-  # omega_max, D(omega_max) scaling at Na = 32
+  # omega_max, D(omega_max) scaling at Na = 32: the low-frequency peak exists up to about
+  # mu_eff = 0.03, so the slopes rest on the half decades from 1e-4 (six points, 2.5 decades)
   - model: ga
     N: [48]
     Na: [32]
-    mu: [0.001, 0.01, 0.1, 1, 3.16228]
+    mu: [0.0001, 0.000316228, 0.001, 0.00316228, 0.01, 0.0316228, 0.1, 1, 3.16228]
     packings_per_seed: 32
   # size and Na dependence (insets, Fig. 4)
   - model: ga

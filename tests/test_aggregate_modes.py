@@ -4,13 +4,14 @@ import math
 
 import numpy as np
 import pytest
+import xarray as xr
 
 from fricjam.stages import validate
-from fricjam.stages.aggregate_modes import aggregate_modes, frequency_edges, low_frequency_peak
+from fricjam.stages.aggregate_modes import (aggregate_modes, frequency_edges, low_frequency_peak,
+                                            peak_slope)
 from fricjam.analysis.modes import density_of_states
 from fricjam.stages.modes import mode_dataset
 from fricjam.plots import make_figure
-from fricjam.plots.fig5 import power_law_slope
 from fricjam.stages.response import ResponseParameters, response_dataset
 
 from helpers import write_file
@@ -38,11 +39,40 @@ def test_peak_of_a_bimodal_spectrum_and_none_of_a_single_band():
     assert math.isnan(low_frequency_peak(stray, EDGES)["omega_max"])
 
 
-def test_power_law_slope():
-    mu = np.array([1e-3, 1e-2, 1e-1, 1.0])
-    assert power_law_slope(mu, 3 * mu) == pytest.approx(1.0)
-    assert power_law_slope(mu, [np.nan, 5.0, 0.5, 99.0]) == pytest.approx(-1.0)
-    assert math.isnan(power_law_slope(mu, [1.0, np.nan, np.nan, np.nan]))
+def peak_aggregate(mu, omega, sem):
+    return xr.Dataset({"omega_max": ("mu", np.asarray(omega, float)),
+                       "omega_max_log10_sem": ("mu", np.asarray(sem, float))},
+                      coords={"mu": np.asarray(mu, float)})
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_peak_slope_is_the_weighted_line_of_numpy(seed):
+    rng = np.random.default_rng(seed)
+    mu = np.array([0.0, 1e-4, 3e-4, 1e-3, 3e-3, 1e-2, 0.1, 1.0])
+    sem = rng.uniform(0.01, 0.1, mu.size)
+    omega = 10 * mu * 10 ** rng.normal(0, sem)
+    omega[-1] = np.nan  # no peak at mu_eff = 1 (and it lies above SLOPE_MU_MAX anyway)
+    fit = peak_slope(peak_aggregate(mu, omega, sem), "omega_max")
+    x, y, s = np.log10(mu[1:7]), np.log10(omega[1:7]), sem[1:7]
+    slope, intercept = np.polyfit(x, y, 1, w=1 / s)  # numpy weights multiply residuals
+    assert (fit.slope, fit.intercept) == pytest.approx((slope, intercept), rel=1e-10)
+    design = np.column_stack([x, np.ones_like(x)]) / s[:, None]
+    assert fit.se == pytest.approx(math.sqrt(np.linalg.inv(design.T @ design)[0, 0]))
+    np.testing.assert_allclose(fit.residuals, y - intercept - slope * x, atol=1e-12)
+    assert fit.enough and list(fit.mu) == list(mu[1:7])
+
+
+def test_peak_slope_needs_points_and_decades():
+    few = peak_aggregate([1e-3, 1e-2, 0.1], [0.01, 0.1, 1.0], [0.03] * 3)
+    fit = peak_slope(few, "omega_max")
+    assert fit.slope == pytest.approx(1.0) and not fit.enough  # three points
+    narrow = peak_aggregate([1e-3, 2e-3, 4e-3, 8e-3], [1, 2, 4, 8], [0.03] * 4)
+    assert not peak_slope(narrow, "omega_max").enough  # under a decade
+    assert peak_slope(peak_aggregate([1e-3, 1.0], [1.0, np.nan], [0.1, 0.1]),
+                      "omega_max") is None
+    unweighted = peak_slope(peak_aggregate([1e-4, 1e-3, 1e-2, 0.1], [1e-3, 1e-2, 0.1, 1],
+                                           [np.nan] * 4), "omega_max")
+    assert unweighted.slope == pytest.approx(1.0) and math.isnan(unweighted.se)
 
 
 def test_frequency_edges_reject_bad_ranges():

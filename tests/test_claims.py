@@ -196,9 +196,16 @@ def test_mode_claims():
     modes = vibrations(na=32, low_q_opt_mean=-0.48, low_q_opt_sem=0.01, high_q_opt_mean=0.2,
                        high_q_opt_sem=0.01)
     rows = rows_by_claim([aggregate("ga"), aggregate("cs"), modes])
-    assert float(rows["omega_max_slope"]["measured"]) == pytest.approx(1.0)
-    assert rows["omega_max_slope"]["verdict"] == "agrees"
-    assert float(rows["dos_max_slope"]["measured"]) == pytest.approx(-1.0)
+    # three peaks (1e-3 to 0.1): a line through three points is no scaling law
+    assert rows["omega_max_slope"]["verdict"] == "not resolved"
+    assert "at 4 mu_eff" in rows["omega_max_slope"]["note"]
+    slope_mus = np.array([1e-4, 3.16228e-4, 1e-3, 1e-2, 1e-1, 1.0, 10.0])
+    more = vibrations(na=32, peaks=(True,) * 5 + (False,) * 2, mus=slope_mus)
+    rows_more = rows_by_claim([aggregate("ga"), aggregate("cs"), more])
+    assert float(rows_more["omega_max_slope"]["measured"]) == pytest.approx(1.0)
+    assert rows_more["omega_max_slope"]["verdict"] == "agrees"
+    assert float(rows_more["dos_max_slope"]["measured"]) == pytest.approx(-1.0)
+    assert rows_more["omega_max_slope"]["n_packings"] == 5 * 8
     assert float(rows["peak_disappears"]["measured"]) == pytest.approx(-0.5)
     assert rows["peak_disappears"]["verdict"] == "not resolved"  # a decade-wide bracket
     assert rows["q_opt_low_frequency"]["verdict"] == "agrees"

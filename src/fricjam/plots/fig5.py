@@ -8,8 +8,10 @@
     lowest and highest ``mu_eff`` with a response, with vertical lines at ``omega_max``;
 (c) ``R/T`` of the modes (bin means) against ``omega`` on a linear axis;
 (d) ``omega_max`` and ``D(omega_max)`` of the low-frequency peak against ``mu_eff`` for
-    ``Na = 32`` (16 when there is no 32), with lines of slope 1 and -1 and the least-squares
-    slopes over ``mu_eff <= SLOPE_MU_MAX``.
+    ``Na = 32`` (16 when there is no 32), with lines of slope 1 and -1 (dotted), the
+    weighted least-squares power laws over ``mu_eff <= SLOPE_MU_MAX``
+    (``stages.aggregate_modes.peak_slope``, solid) and, in the inset, their residuals in
+    ``log10``.
 """
 
 from __future__ import annotations
@@ -18,11 +20,10 @@ import math
 
 import numpy as np
 
+from ..stages.aggregate_modes import SLOPE_MU_MAX, peak_slope
 from . import Selection, style
 
 TARGET_MU = (1e-3, 1e-1, 1.0, 10**0.5)
-#: Largest mu_eff of the power-law fits of omega_max and D(omega_max) (the mu_eff -> 0 regime).
-SLOPE_MU_MAX = 0.1
 NA_STYLES = {16: "-", 32: "--"}
 
 
@@ -38,16 +39,6 @@ def chosen_mu(ds, targets=TARGET_MU):
     mus = [float(m) for m in ds["mu"].values if m > 0]
     hits = [m for m in mus if any(math.isclose(m, t, rel_tol=1e-4) for t in targets)]
     return hits or mus
-
-
-def power_law_slope(mu, values, mu_max=SLOPE_MU_MAX):
-    """Least-squares slope of ``log values`` against ``log mu`` over finite points with
-    ``mu <= mu_max``; NaN with fewer than two."""
-    mu, values = np.asarray(mu, float), np.asarray(values, float)
-    keep = np.isfinite(values) & (values > 0) & (mu > 0) & (mu <= mu_max * (1 + 1e-9))
-    if keep.sum() < 2:
-        return math.nan
-    return float(np.polyfit(np.log10(mu[keep]), np.log10(values[keep]), 1)[0])
 
 
 def _ga_at_main_n(selection):
@@ -122,24 +113,31 @@ def _content_panel(ax, ds, colors):
 
 
 def _peak_panel(ax, ds):
+    """Panel (d); returns the two ``peak_slope`` fits (None where there is none)."""
     mu = np.asarray(ds["mu"].values, float)
     keep = mu > 0
-    omega_max = np.asarray(ds["omega_max"].values, float)
-    dos_max = np.asarray(ds["dos_max"].values, float)
-    slopes = (power_law_slope(mu[keep], omega_max[keep]),
-              power_law_slope(mu[keep], dos_max[keep]))
     right = ax.twinx()
-    ax.plot(mu[keep], omega_max[keep], "o-", color="#d62728",
-            label=rf"$\omega_{{\max}}$ (slope {slopes[0]:.2f})")
-    right.plot(mu[keep], dos_max[keep], "s-", color="#1f4fbf",
-               label=rf"$D(\omega_{{\max}})$ (slope {slopes[1]:.2f})")
-    finite = np.isfinite(omega_max) & keep
-    if finite.any():
-        m0, w0, d0 = mu[finite][0], omega_max[finite][0], dos_max[finite][0]
-        grid = np.array([mu[keep].min(), mu[keep].max()])
-        ax.plot(grid, w0 * grid / m0, color="#d62728", linewidth=0.6, linestyle="--")
-        right.plot(grid, d0 * m0 / grid, color="#1f4fbf", linewidth=0.6, linestyle="--")
-    for axis in (ax, right):
+    fits = []
+    for axis, name, color, marker, symbol, sign in (
+            (ax, "omega_max", "#d62728", "o", r"\omega_{\max}", 1),
+            (right, "dos_max", "#1f4fbf", "s", r"D(\omega_{\max})", -1)):
+        values = np.asarray(ds[name].values, float)
+        fit = peak_slope(ds, name)
+        fits.append(fit)
+        text = "" if fit is None else f" (slope {fit.slope:.2f}" + (
+            f" $\\pm$ {fit.se:.2f})" if math.isfinite(fit.se) else ")")
+        axis.plot(mu[keep], values[keep], marker=marker, linestyle="none", color=color,
+                  label=rf"${symbol}${text}")
+        finite = np.isfinite(values) & keep
+        if finite.any():  # the paper's power law through the smallest mu_eff
+            m0, v0 = mu[finite][0], values[finite][0]
+            grid = np.array([mu[keep].min(), mu[keep].max()])
+            axis.plot(grid, v0 * (grid / m0) ** sign, color=color, linewidth=0.6,
+                      linestyle=":")
+        if fit is not None:
+            grid = np.array([fit.mu.min(), fit.mu.max()])
+            axis.plot(grid, 10 ** (fit.intercept + fit.slope * np.log10(grid)), color=color,
+                      linewidth=0.9)
         axis.set_xscale("log")
         axis.set_yscale("log")
     ax.set_xlabel(rf"$\mu_{{\rm eff}}$ ($N_a={int(ds.attrs['Na'])}$)")
@@ -147,7 +145,15 @@ def _peak_panel(ax, ds):
     right.set_ylabel(r"$D(\omega_{\max})$", color="#1f4fbf")
     lines = ax.get_lines()[:1] + right.get_lines()[:1]
     ax.legend(lines, [line.get_label() for line in lines], fontsize=5, loc="lower center")
-    return slopes
+    inset = style.inset(ax, (0.08, 0.62, 0.36, 0.3))
+    for fit, color, marker in zip(fits, ("#d62728", "#1f4fbf"), ("o", "s")):
+        if fit is not None:
+            inset.plot(fit.mu, fit.residuals, marker=marker, color=color, linestyle="none",
+                       markersize=2.5)
+    inset.axhline(0.0, color="0.5", linewidth=0.5)
+    inset.set_xscale("log")
+    inset.set_title("residuals, log$_{10}$", fontsize=5, pad=2)
+    return fits
 
 
 def draw(datasets):
@@ -169,8 +175,11 @@ def draw(datasets):
     axes[0, 1].set_title(rf"(b) $\tilde O(\omega)$, $N_a={int(response_source.attrs['Na'])}$")
     _content_panel(axes[1, 0], main, colors)
     axes[1, 0].set_title(rf"(c) rotational / translational, $N_a={int(main.attrs['Na'])}$")
-    slopes = _peak_panel(axes[1, 1], peak_source)
+    fits = _peak_panel(axes[1, 1], peak_source)
     axes[1, 1].set_title("(d) low-frequency peak")
     fig.tight_layout()
-    return fig, (f"slopes omega_max {slopes[0]:.3f}, D(omega_max) {slopes[1]:.3f} "
-                 f"(mu_eff <= {SLOPE_MU_MAX:g}, Na={int(peak_source.attrs['Na'])})")
+    slopes = ", ".join(f"{name} {'-' if fit is None else f'{fit.slope:.3f}'} "
+                       f"({0 if fit is None else fit.mu.size} points)"
+                       for name, fit in zip(("omega_max", "D(omega_max)"), fits))
+    return fig, (f"slopes {slopes} (mu_eff <= {SLOPE_MU_MAX:g}, "
+                 f"Na={int(peak_source.attrs['Na'])})")

@@ -49,12 +49,17 @@ from __future__ import annotations
 
 import datetime
 import math
-from typing import Sequence
+from typing import NamedTuple, Sequence
 
 import numpy as np
 
 from ..statistics import mean_sem
 
+#: The power laws of the low-frequency peak (Fig. 5(d)): fitted over mu_eff <= SLOPE_MU_MAX
+#: (the mu_eff -> 0 regime), on at least SLOPE_MIN_POINTS points spanning SLOPE_MIN_DECADES.
+SLOPE_MU_MAX = 0.1
+SLOPE_MIN_POINTS = 4
+SLOPE_MIN_DECADES = 2.0
 #: Largest dip-to-peak ratio of ``omega D(omega)`` that separates a low-frequency peak.
 PEAK_DIP = 0.5
 #: Smallest share of the modes a low-frequency peak holds.
@@ -376,3 +381,40 @@ def aggregate_modes(mode_datasets: Sequence, response_datasets: Sequence = (),
                    f"({len(modes)} modes, {len(responses)} response inputs)",
     })
     return out
+
+
+class PeakSlope(NamedTuple):
+    """Weighted least-squares line ``log10 q = intercept + slope log10 mu`` of a peak
+    quantity over the points ``mu`` (shape ``(P,)``) with their ``residuals`` (``log10``,
+    shape ``(P,)``); ``se`` is NaN when a point has no standard error (then unweighted);
+    ``enough``: at least ``SLOPE_MIN_POINTS`` points over ``SLOPE_MIN_DECADES``."""
+
+    slope: float
+    se: float
+    intercept: float
+    mu: np.ndarray
+    residuals: np.ndarray
+    enough: bool
+
+
+def peak_slope(ds, name: str) -> PeakSlope | None:
+    """The power law of ``name`` (``omega_max`` or ``dos_max``) of a vibrations aggregate
+    against ``mu`` over its finite points with ``0 < mu <= SLOPE_MU_MAX``, weighted by
+    ``1 / <name>_log10_sem**2``; None with fewer than two points."""
+    mus = np.asarray(ds["mu"].values, dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        y = np.log10(np.asarray(ds[name].values, dtype=float))
+    s = np.asarray(ds[f"{name}_log10_sem"].values, dtype=float)
+    keep = (mus > 0) & (mus <= SLOPE_MU_MAX * (1 + 1e-9)) & np.isfinite(y)
+    if keep.sum() < 2:
+        return None
+    mu, x, y, s = mus[keep], np.log10(mus[keep]), y[keep], s[keep]
+    weighted = bool(np.all(np.isfinite(s)) and np.all(s > 0))
+    w = 1.0 / s**2 if weighted else np.ones_like(x)
+    xm, ym = np.sum(w * x) / np.sum(w), np.sum(w * y) / np.sum(w)
+    sxx = float(np.sum(w * (x - xm) ** 2))
+    slope = float(np.sum(w * (x - xm) * y) / sxx)
+    intercept = float(ym - slope * xm)
+    enough = bool(mu.size >= SLOPE_MIN_POINTS and x.max() - x.min() >= SLOPE_MIN_DECADES - 1e-9)
+    return PeakSlope(slope, 1.0 / math.sqrt(sxx) if weighted else math.nan, intercept, mu,
+                     y - intercept - slope * x, enough)

@@ -43,6 +43,7 @@ from typing import Callable, Sequence
 import numpy as np
 
 from ..models import get_model
+from .aggregate_modes import SLOPE_MU_MAX
 
 VERDICTS = ("agrees", "disagrees", "not resolved")
 KINDS = ("value", "above", "below", "exact")
@@ -54,8 +55,6 @@ MODES_HIGH_MU = 1.0
 BOOTSTRAP = 2000
 #: The paper's crossover friction, as log10 mu*.
 LOG_MU_STAR = -1.0
-#: Largest mu_eff of the omega_max and D(omega_max) slopes (the mu_eff -> 0 regime).
-SLOPE_MU_MAX = 0.1
 MAIN_NA = 16
 SLOPE_NA = 32
 
@@ -327,25 +326,20 @@ def largest_common_mu(a, b, minimum: float = 1.0) -> float:
 
 
 def slope(ds, name: str) -> Measure:
-    """Weighted least-squares slope of ``log10 name`` against ``log10 mu`` over the finite
-    points with ``mu <= SLOPE_MU_MAX`` (errors ``<name>_log10_sem``)."""
+    """The power-law slope of ``name`` against ``mu`` (``aggregate_modes.peak_slope``);
+    ``Missing`` unless it rests on ``SLOPE_MIN_POINTS`` points over ``SLOPE_MIN_DECADES``."""
+    from .aggregate_modes import SLOPE_MIN_DECADES, SLOPE_MIN_POINTS, peak_slope
+
+    fit = peak_slope(ds, name)
+    if fit is None or not fit.enough:
+        found = "" if fit is None else f" (found {fit.mu.size}: " + ", ".join(
+            f"{m:g}" for m in fit.mu) + ")"
+        raise Missing(f"a low-frequency peak at {SLOPE_MIN_POINTS} mu_eff <= {SLOPE_MU_MAX:g} "
+                      f"over {SLOPE_MIN_DECADES:g} decades of {point_label(ds)}{found}")
+    points = [point_label(ds) + " mu=" + ",".join(f"{m:g}" for m in fit.mu)]
     mus = np.asarray(ds["mu"].values, dtype=float)
-    y = np.log10(np.asarray(ds[name].values, dtype=float))
-    s = np.asarray(ds[f"{name}_log10_sem"].values, dtype=float)
-    keep = (mus > 0) & (mus <= SLOPE_MU_MAX * (1 + 1e-9)) & np.isfinite(y)
-    if keep.sum() < 2:
-        raise Missing(f"a low-frequency peak at two mu_eff <= {SLOPE_MU_MAX:g} of "
-                      f"{point_label(ds)}")
-    x, y, s = np.log10(mus[keep]), y[keep], s[keep]
-    points = [point_label(ds) + " mu=" + ",".join(f"{m:g}" for m in mus[keep])]
-    n = sum(_count(ds, k) for k in np.flatnonzero(keep))
-    if not np.all(np.isfinite(s)) or np.any(s <= 0):
-        return Measure(float(np.polyfit(x, y, 1)[0]), math.nan, n, points)
-    w = 1.0 / s**2
-    xm = np.sum(w * x) / np.sum(w)
-    sxx = np.sum(w * (x - xm) ** 2)
-    value = float(np.sum(w * (x - xm) * y) / sxx)
-    return Measure(value, float(1.0 / math.sqrt(sxx)), n, points)
+    n = sum(_count(ds, int(np.flatnonzero(np.isclose(mus, m))[0])) for m in fit.mu)
+    return Measure(fit.slope, fit.se, n, points)
 
 
 def peak_disappears(ds) -> Measure:
