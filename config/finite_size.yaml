@@ -10,12 +10,14 @@
 # the point's packings_per_seed in the workflow config (the default study's count at its
 # points, else the top-level value): at least `packings` packings.
 #
-# Cost, estimated before the run from CPU seconds per packing (one thread, today's engine):
-# frictionless N 96: 1.4, 384: 8, 768: 18; GA (Na = 16) N 96: 3, 192: 8-13, 384: 20-25,
-# 768: about 70; CS N 48: 2-9, N 96: 3-25, N 192: 15-100 (mu 1e-3 to 10); about 11,400
-# CPU s of packings plus job start-up: about 1 h 45 min on 2 cores. The budget of about
-# 2 hours forced CS at N = 192 to 16 packings and left CS at N = 384 out (16 packings at
-# mu = 1 alone would cost about 4,000 CPU s). The recorded run: docs/finite_size.md.
+# Cost. Estimated before the run from CPU seconds per packing at N <= 384 (one thread):
+# frictionless N 96: 1.4, 384: 8, 768: 18; GA (Na = 16) N 96: 3, 192: 8-13, 384: 20-25;
+# CS N 48: 2-9, N 96: 3-25, N 192: 15-100 (mu 1e-3 to 10): about 11,400 CPU s. The first
+# jobs measured more at large N: GA N = 384 took 45 s per packing at mu_eff = 10 and 75 s
+# at 1e-3, GA N = 768 at 1e-3 about 270 s, CS N = 192 at mu = 1 56 s, which put the study
+# near 17,000 CPU s. To fit about 2 hours on 2 cores, GA N = 768 was cut to 8 packings
+# (about 2,200 CPU s) and CS N = 192 kept at 16; CS N = 384 is left out (16 packings at
+# mu = 1 alone would cost over 4,000 CPU s). The recorded run: docs/finite_size.md.
 bootstrap: 1000  # replicates of the fits' standard errors
 points:
   - model: frictionless
@@ -42,11 +44,11 @@ points:
     Na: [16]
     mu: [0.001, 1, 10]
     packings: 16
-  - model: ga
+  - model: ga  # 8 packings, not 16: about 270 CPU s each
     N: [768]
     Na: [16]
     mu: [0.001]
-    packings: 16
+    packings: 8
   - model: cs
     N: [24, 48, 96]
     mu: [0.001, 1, 10]

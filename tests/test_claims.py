@@ -288,3 +288,30 @@ def test_claims_do_not_import_matplotlib():
     code = ("import sys, fricjam.stages.claims as c; c.Study; "
             "assert 'matplotlib' not in sys.modules")
     subprocess.run([sys.executable, "-c", code], check=True)
+
+
+def test_the_results_document_reads_every_number_from_the_data(tmp_path, capsys):
+    from fricjam.cli import main
+
+    datasets = [aggregate("ga"), aggregate("cs"), aggregate("ga", n=24)]
+    for ds in datasets:
+        ds["n_packings"] = ("mu", np.full(ds.sizes["mu"], 70))
+        ds.attrs.update({"fricjam_schema": 1})
+    paths = []
+    for k, ds in enumerate(datasets):
+        paths.append(tmp_path / f"agg{k}.nc")
+        ds.to_netcdf(paths[-1])
+    table = tmp_path / "claims.csv"
+    assert main(["claims", *map(str, paths), "--main-N", "48", "-o", str(table)]) == 0
+    out = tmp_path / "results.md"
+    assert main(["results", str(table), *map(str, paths), "--source", "run of today",
+                 "-o", str(out)]) == 0
+    text = out.read_text()
+    assert "run of today" in text and "### ga N48 Na16" in text and "### cs N48" in text
+    assert "### ga N24" not in text  # main curves at the largest N only
+    first = f"| 0.001 | 64 / 70 | {float(datasets[0]['phi_mean'][0]):.4g} ± 0.001 |"
+    assert first in text
+    rows = claims.read_csv(table)
+    assert f"Verdicts: {sum(r['verdict'] == 'agrees' for r in rows)} agrees" in text
+    assert main(["results", str(tmp_path / "none.csv"), "-o", str(out)]) == 2
+    assert "CLAIMS" in capsys.readouterr().err

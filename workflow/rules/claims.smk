@@ -44,3 +44,22 @@ rule claims:
     shell:
         "fricjam claims {input} --main-N {params.main_N} --study {params.study:q}"
         " -o {output.csv} --html-output {output.html} > {log} 2>&1"
+
+
+# the results document (docs/results.md is this file of a recorded run)
+rule results_document:
+    input:
+        claims="results/claims.csv",
+        aggregates=[aggregate_file(*g) for g in GROUPS],
+    output:
+        "results/results.md",
+    log:
+        "logs/results_document.log",
+    threads: 1
+    conda:
+        CONDA_ENV
+    shell:
+        'fricjam results {input.claims} {input.aggregates} -o {output} --source "Run of'
+        ' $(date -u +%Y-%m-%d), $(fricjam --version), commit'
+        ' $(git rev-parse --short HEAD 2>/dev/null || echo unknown), on $(uname -n)."'
+        " > {log} 2>&1"

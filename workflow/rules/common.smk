@@ -128,7 +128,7 @@ def fig1_file(kind, model):
 # the paper's figures; the Snakefile's default rule asks for those the studies can make
 # (buildable_figures) and for the claims table
 FIGURES = ("fig1", "fig2", "fig3", "fig4", "fig3_measured", "fig5", "fig5_cs")
-CLAIMS_FILES = ["results/claims.csv", "figs/claims.html"]
+CLAIMS_FILES = ["results/claims.csv", "figs/claims.html", "results/results.md"]
 
 
 # ------------------------------------------------------------------ protocol

@@ -28,6 +28,8 @@ Verbs, each a thin layer over one module of ``fricjam.stages``:
   ``q_inf - A N^-w``, the claims at ``N -> inf`` and the figure (``stages.finite_size``).
 - ``claims``: the paper's headline claims measured on a study's aggregate files, as a CSV
   table (and an HTML one for the report), or a claims CSV as Markdown (``stages.claims``).
+- ``results``: the results document of a run (docs/results.md) from its claims table and
+  aggregate files (``stages.claims``).
 - ``export``: one packing as extended XYZ (OVITO, ASE, freud) or a LAMMPS data file
   (``stages.export``).
 - ``draw``: a picture of one packing: disks (GA with asperities), rattlers hollow, the

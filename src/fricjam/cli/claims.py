@@ -25,6 +25,38 @@ def add_parsers(verbs, verb) -> None:
     claims.add_argument("--select", metavar="TEXT", action="append", default=[],
                         help="with --markdown: only the claims whose name contains TEXT "
                              "(repeat for several)")
+    add_results_parser(verbs)
+
+
+def add_results_parser(verbs) -> None:
+    results = add_verb(verbs, "results", "docs/results.md from a claims table and aggregates",
+                       results_verb)
+    results.add_argument("claims", metavar="CLAIMS", help="claims CSV (fricjam claims)")
+    results.add_argument("aggregates", metavar="AGGREGATE", nargs="*",
+                         help="aggregate files (fricjam aggregate) of the same run")
+    results.add_argument("--source", default="",
+                         help="one line naming the run (date, commit, machine)")
+    results.add_argument("-o", "--output", required=True, metavar="MD",
+                         help="Markdown file to write")
+
+
+def results_verb(args, argv) -> int:
+    """The results document (docs/results.md) of a run: its claims table and the main
+    curves of its aggregate files, every number read from them (fricjam.stages.claims)."""
+    from ..io import write_text
+    from ..stages import claims
+
+    if not os.path.isfile(args.claims):
+        raise CLIError(f"argument CLAIMS: no such file: {args.claims}")
+    try:
+        rows = claims.read_csv(args.claims)
+    except ValueError as err:
+        raise CLIError(f"argument CLAIMS: {err}") from None
+    datasets = [read_dataset(path, "AGGREGATE") for path in args.aggregates]
+    output = check_output(args.output)
+    write_text(output, claims.results_markdown(rows, datasets, args.source))
+    log(f"fricjam results: wrote {output}: {len(rows)} claims, {len(datasets)} aggregates")
+    return 0
 
 
 def _markdown(args) -> int:

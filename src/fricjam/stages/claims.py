@@ -748,3 +748,52 @@ def to_html(rows: Sequence[dict]) -> str:
             "collapse}td,th{border:1px solid #999;padding:3px;vertical-align:top}</style>"
             f"</head><body><p>Study: {study}. {counts}.</p><table><tr>{head}</tr>"
             + "".join(body) + "</table></body></html>\n")
+
+
+# --------------------------------------------------------------------------- results document
+
+#: Observables of the main-curve tables of ``results_markdown``: name -> column heading.
+CURVE_COLUMNS = {"phi": "<phi_J>", "z_pp": "<z_pp>", "rattler_fraction": "Nr/N",
+                 "nu": "<nu>", "p_high": "p_high"}
+
+
+def _curve_table(ds) -> list[str]:
+    """One Markdown row per ``mu`` of an aggregate dataset: kept of read packings and the
+    ``CURVE_COLUMNS`` it has, as ``mean ± sem``."""
+    names = [q for q in CURVE_COLUMNS if f"{q}_mean" in ds]
+    lines = ["| mu | kept / packings | " + " | ".join(CURVE_COLUMNS[q] for q in names) + " |",
+             "|---" * (len(names) + 2) + "|"]
+    for k, mu in enumerate(np.asarray(ds["mu"].values, dtype=float)):
+        cells = [f"{mu:g}", f"{_count(ds, k)} / {int(ds['n_packings'].values[k])}"]
+        for q in names:
+            m, s = float(ds[f"{q}_mean"].values[k]), float(ds[f"{q}_sem"].values[k])
+            cells.append("-" if not math.isfinite(m) else
+                         f"{m:.4g} ± {s:.2g}" if math.isfinite(s) else f"{m:.4g}")
+        lines.append("| " + " | ".join(cells) + " |")
+    return lines
+
+
+def results_markdown(rows: Sequence[dict], aggregates: Sequence, source: str = "") -> str:
+    """docs/results.md: the claims table ``rows`` (``read_csv``) and the main curves of the
+    aggregate datasets, every number read from them; ``source`` names the run."""
+    study = rows[0]["study"] if rows else ""
+    counts = ", ".join(f"{sum(r['verdict'] == v for r in rows)} {v}" for v in VERDICTS)
+    lines = ["# Results of the default study", "",
+             "Written by `fricjam results` from `results/claims.csv` and the aggregate files "
+             "of one run; nothing here is typed by hand. Verdict rules: "
+             "[headline claims](model.md#headline-claims); the paper's values judged at "
+             "N -> infinity: [finite_size.md](finite_size.md).", ""]
+    if source:
+        lines += [source, ""]
+    lines += [f"Study: {study}. Verdicts: {counts}.", "", "## Main curves", ""]
+    order = {"ga": 0, "cs": 1, "frictionless": 2}
+    main = [ds for ds in aggregates if str(ds.attrs.get("stage")) == "aggregate"]
+    sizes = [int(ds.attrs["N"]) for ds in main if str(ds.attrs["model"]) != "frictionless"]
+    main_n = max(sizes) if sizes else None
+    for ds in sorted(main, key=lambda d: (order.get(str(d.attrs["model"]), 3),
+                                          int(d.attrs["Na"]))):
+        if int(ds.attrs["N"]) != main_n:
+            continue
+        lines += [f"### {point_label(ds)}", ""] + _curve_table(ds) + [""]
+    lines += ["## Every claim", "", to_markdown(rows)]
+    return "\n".join(lines)
