@@ -286,3 +286,12 @@ def test_the_report_reads_each_claim_against_n_and_at_the_limit(tmp_path):
     io.replace_block(readme, "finite-size", text)
     assert readme.read_text().startswith("a\n<!-- finite-size:begin -->\n### Limits")
     assert readme.read_text().endswith("<!-- finite-size:end -->\nb\n")
+
+
+def test_the_brief_report_has_one_line_per_claim_at_both_sizes():
+    values = ensembles()
+    points, fits = fs.point_rows(values), fs.fit_rows(values, 100, 0)
+    lines = fs.brief_markdown(points, fits, 48).splitlines()
+    assert lines and all(line.startswith("- `") for line in lines)
+    assert any("phi_low_friction_ga" in ln and "finite-size effect" in ln for ln in lines)
+    assert "| ga Na 16 | 0.001 | 1 s, 1 |" in fs.report_markdown(points, fits, [], 48)

@@ -72,7 +72,7 @@ class QuenchParameters:
     dt_max: float = 0.5
     dt_start: float = 0.5
     damping: float = 0.3
-    dt_damped: float = 0.5  # original engine: 0.2 with max_steps 1e6, projective 0 (README)
+    dt_damped: float = 0.5  # original engine: 0.2 with max_steps 1e6, projective 0 (docs/performance.md)
     skin: float = 0.1
     kt_ratio: float = 1.0 / 3.0
     large_asperities: str = "similar"

@@ -58,6 +58,9 @@ def add_parsers(verbs, verb) -> None:
     _add_tables(report, ("points", "fits", "differences"))
     report.add_argument("--main-N", type=at_least(2), default=48,
                         help="the size of the default study's claims (default: %(default)s)")
+    report.add_argument("--brief", action="store_true",
+                        help="only the paper's values at --main-N and at N -> inf, one line "
+                             "each (for a README)")
     report.add_argument("--into", metavar="MD", default=None,
                         help="Markdown file whose marked block is replaced")
     report.add_argument("--source", default=None,
@@ -133,8 +136,9 @@ def finite_size_verb(args, argv) -> int:
 
     if args.action == "report":
         tables = _tables(args, ("points", "fits", "differences"))
-        text = fs.report_markdown(tables["points"], tables["fits"], tables["differences"],
-                                  args.main_N)
+        text = (fs.brief_markdown(tables["points"], tables["fits"], args.main_N) if args.brief
+                else fs.report_markdown(tables["points"], tables["fits"],
+                                        tables["differences"], args.main_N))
         if args.source:
             text = f"{args.source}\n\n{text}"
         if args.into is None:

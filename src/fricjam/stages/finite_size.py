@@ -342,11 +342,26 @@ def _pm(value, se, digits=4) -> str:
     return f"{value:.{digits}g} ± {se:.2g}" if math.isfinite(se) else f"{value:.{digits}g}"
 
 
+def brief_markdown(points: Sequence[dict], fits: Sequence[dict], main_n: int = 48,
+                   fit: str = "fixed") -> str:
+    """The value claims at ``main_n`` and at ``N -> inf`` with their reading, one line
+    each (for a README)."""
+    lines = []
+    for claim, row in claims_by_size(points, fits, fit).items():
+        main, limit = row.get(main_n), row.get(math.inf)
+        if main and limit:
+            lines.append(f"- `{claim}`: {_pm(main['measured'], main['sem'])} at N = {main_n} "
+                         f"({main['verdict']}), {_pm(limit['measured'], limit['sem'])} at "
+                         f"N -> inf ({limit['verdict']}): "
+                         f"{reading(main['verdict'], limit['verdict'], main_n)}.")
+    return "\n".join(lines)
+
+
 def report_markdown(points: Sequence[dict], fits: Sequence[dict],
                     differences: Sequence[dict], main_n: int = 48,
                     fit: str = "fixed") -> str:
     """The Markdown summary of a finite-size study's tables (docs/finite_size.md): limits,
-    the value claims against N, lost packings, GA minus CS and the cost."""
+    the value claims against N, lost packings, GA minus CS and the cost per packing."""
     short = {"agrees": "agrees", "disagrees": "**disagrees**", "not resolved": "n.r."}
     lines = ["### Limits N -> inf", "",
              "| curve | N | packings (lost) | <phi_J> w fixed | <phi_J> w free | w free | "
@@ -412,6 +427,18 @@ def report_markdown(points: Sequence[dict], fits: Sequence[dict],
                          f"{_pm(r['phi_cs'], r['phi_cs_se'])} | "
                          f"{_pm(r['difference'], r['se'], 3)} |")
     cpu = sum(float(r["cpu_s_total"]) for r in points)
-    lines += ["", f"Packing CPU time: {cpu:,.0f} s over {total} packings "
-                  f"({len(points)} points)."]
+    lines += ["", "### CPU seconds per packing (one thread)", "",
+              f"{cpu:,.0f} CPU s of quenches over {total} packings ({len(points)} points); "
+              "mean, and the mean force evaluations, per point:", "",
+              "| model | mu | " + " | ".join(f"N = {n}" for n in sizes) + " |",
+              "|---|---|" + "---|" * len(sizes)]
+    for model, na, mu in sorted({(r["model"], int(r["Na"]), float(r["mu"])) for r in points},
+                                key=lambda k: (("frictionless", "ga", "cs").index(k[0]),
+                                               k[1], k[2])):
+        by_n = {int(r["N"]): r for r in points
+                if (r["model"], int(r["Na"]), float(r["mu"])) == (model, na, mu)}
+        cells = [f"{r['cpu_s_mean']:.3g} s, {r['force_evaluations_mean']:.2g}"
+                 if (r := by_n.get(n)) else "-" for n in sizes]
+        lines.append(f"| {model}{f' Na {na}' if na else ''} | {mu:g} | " + " | ".join(cells)
+                     + " |")
     return "\n".join(lines)

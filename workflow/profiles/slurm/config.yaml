@@ -2,7 +2,7 @@
 #   snakemake --workflow-profile workflow/profiles/slurm --configfile config/paper.yaml
 # The plugin takes the user's default account and partition; set others below under
 # default-resources (slurm_account, slurm_partition), or pass --slurm-no-account.
-# README.md: "Running on a SLURM cluster".
+# docs/cluster.md.
 
 # Submit every job with sbatch; the plugin polls job states with sacct.
 executor: slurm
@@ -54,7 +54,7 @@ default-resources:
 # measured spread): GA 0.12 N (0.75 + Na/64) s (N = 48, Na = 16: 5.8 s), CS 0.0045 N^2 s
 # (N = 48: about 10 s; damped dynamics slows down with N), frictionless 0.01 N s.
 # The factor 100 is the batch, packings_per_seed of config/paper.yaml: set it to the batch
-# of another study in a copy of this profile (README.md has the resulting time limits).
+# of another study in a copy of this profile (docs/cluster.md).
 set-resources:
   pack:
     # minutes: 5 of start-up and margin plus twice the estimate for 100 packings
