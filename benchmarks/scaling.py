@@ -1,0 +1,146 @@
+"""The engine at large N: cost per packing against N, with fitted exponents.
+
+Two sources, one table each, appended (machine, date, commit) to
+benchmarks/results/scaling.md:
+
+- ``--points CSV`` (default ``results/finite_size/points.csv``, the finite-size study's
+  per-point table): mean CPU seconds and force evaluations per packing and CPU
+  microseconds per evaluation for every curve, against N, and the exponents ``p`` of
+  ``cost ~ N^p`` fitted on log-log axes over ``--fit-range`` (default 96 to 768);
+- ``--measure``: the engine's targets measured directly (one thread, ``--packings`` each,
+  means): GA ``Na = 16`` at ``N = 384``, ``mu_eff = 0.1`` (target 10 s), frictionless
+  ``N = 384`` (4 s), CS ``N = 192``, ``mu = 1`` (20 s), and the cost of one force
+  evaluation on random configurations at ``phi = 0.8`` from ``N = 48`` to 1024.
+
+    python benchmarks/scaling.py                        # the study's table
+    python benchmarks/scaling.py --measure --packings 2 # also the targets
+"""
+
+import argparse
+import csv
+import math
+from pathlib import Path
+
+import numpy as np
+
+from pack_speed import publish, time_evaluation  # noqa: E402  (same folder)
+
+RESULTS = Path(__file__).parent / "results" / "scaling.md"
+#: (model, N, mu, target CPU s per packing) of the engine's targets (issue 20).
+TARGETS = (("ga", 384, 0.1, 10.0), ("frictionless", 384, 0.0, 4.0), ("cs", 192, 1.0, 20.0))
+#: Largest exponent of cost against N the engine aims at.
+TARGET_EXPONENT = 1.5
+
+
+def read_points(path):
+    with open(path, newline="") as handle:
+        return [{k: (v if k in ("model", "lost_statuses") else float(v or "nan"))
+                 for k, v in row.items()} for row in csv.DictReader(handle)]
+
+
+def exponent(n, values):
+    """Least-squares slope of ``log values`` against ``log n`` (NaN with fewer than 2)."""
+    n, values = np.asarray(n, float), np.asarray(values, float)
+    keep = np.isfinite(values) & (values > 0)
+    if keep.sum() < 2:
+        return math.nan
+    return float(np.polyfit(np.log(n[keep]), np.log(values[keep]), 1)[0])
+
+
+def study_table(points, low, high):
+    """Per curve: cost at every N and the fitted exponents over ``low <= N <= high``."""
+    curves = sorted({(r["model"], int(r["Na"]), r["mu"]) for r in points},
+                    key=lambda k: (("frictionless", "ga", "cs").index(k[0]), k[1], k[2]))
+    sizes = sorted({int(r["N"]) for r in points})
+    lines = ["CPU s per packing (mean) / force evaluations per packing (mean) / CPU us per "
+             "evaluation, and the exponents p of cost ~ N^p over "
+             f"{low} <= N <= {high}:", "",
+             "| curve | " + " | ".join(f"N = {n}" for n in sizes)
+             + " | p(CPU) | p(evaluations) | p(us/eval) |",
+             "|---|" + "---|" * (len(sizes) + 3)]
+    for model, na, mu in curves:
+        rows = {int(r["N"]): r for r in points
+                if (r["model"], int(r["Na"]), r["mu"]) == (model, na, mu)}
+        cells, fit = [], {"n": [], "cpu": [], "evals": [], "per": []}
+        for n in sizes:
+            r = rows.get(n)
+            if r is None:
+                cells.append("-")
+                continue
+            per = 1e6 * r["cpu_s_mean"] / r["force_evaluations_mean"]
+            cells.append(f"{r['cpu_s_mean']:.3g} / {r['force_evaluations_mean']:.3g} / "
+                         f"{per:.3g}")
+            if low <= n <= high:
+                for key, value in (("n", n), ("cpu", r["cpu_s_mean"]),
+                                   ("evals", r["force_evaluations_mean"]), ("per", per)):
+                    fit[key].append(value)
+        p = [exponent(fit["n"], fit[key]) for key in ("cpu", "evals", "per")]
+        flag = "" if not p[0] > TARGET_EXPONENT else " (above 1.5)"
+        name = f"{model}" + (f" Na {na}" if na else "") + (f" mu {mu:g}" if mu else "")
+        lines.append(f"| {name} | " + " | ".join(cells) + f" | {p[0]:.2f}{flag} | "
+                     f"{p[1]:.2f} | {p[2]:.2f} |")
+    return "\n".join(lines) + "\n"
+
+
+def measured_targets(packings):
+    """The targets, measured: mean CPU s, evaluations, statuses."""
+    from fricjam._numeric import set_threads
+    from fricjam.protocol import QuenchParameters, quench
+
+    set_threads(1)
+    params = QuenchParameters()
+    quench("ga", 6, 0.1, 16, np.random.default_rng(0), params)  # load the kernels
+    lines = ["Targets, one thread, default protocol (means over the packings):", "",
+             "| model | N | mu | packings | CPU s/packing | target | force evaluations | "
+             "us/eval | statuses |", "|---|---|---|---|---|---|---|---|---|"]
+    for model, n, mu, target in TARGETS:
+        cpu, evals, statuses = [], [], []
+        for seed in range(packings):
+            p = quench(model, n, mu or 1.0, 16, np.random.default_rng(seed), params)
+            cpu.append(p.extra["cpu_time_s"])
+            evals.append(p.n_force_evaluations)
+            statuses.append(p.status)
+            print(f"{model} N={n} mu={mu:g} seed {seed}: {cpu[-1]:.1f} s, {p.status}",
+                  flush=True)
+        mean = float(np.mean(cpu))
+        verdict = "met" if mean <= target else "missed"
+        counts = {s: statuses.count(s) for s in sorted(set(statuses))}
+        lines.append(f"| {model} | {n} | {mu:g} | {packings} | {mean:.2f} | {target:g} s: "
+                     f"{verdict} | {np.mean(evals):.3g} | {1e6 * mean / np.mean(evals):.3g} | "
+                     f"{counts} |")
+    lines += ["", "One force evaluation on random configurations at phi = 0.8:", "",
+              "| model | N | us/eval | us/eval/particle |", "|---|---|---|---|"]
+    for model, mu in (("ga", 0.1), ("frictionless", 1.0)):
+        costs = []
+        for n in (48, 96, 192, 384, 768, 1024):
+            cost = time_evaluation(model, n, mu, QuenchParameters().asperity_skin)
+            costs.append(cost)
+            lines.append(f"| {model} | {n} | {cost:.2f} | {cost / n:.4f} |")
+        lines.append(f"| {model} | exponent | {exponent([48, 96, 192, 384, 768, 1024], costs):.2f}"
+                     " | |")
+    return "\n".join(lines) + "\n"
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--points", default="results/finite_size/points.csv",
+                        help="the finite-size study's per-point table ('' to skip)")
+    parser.add_argument("--fit-range", type=int, nargs=2, default=[96, 768],
+                        metavar=("LOW", "HIGH"), help="sizes of the exponent fits")
+    parser.add_argument("--measure", action="store_true", help="also measure the targets")
+    parser.add_argument("--packings", type=int, default=2, help="packings per target")
+    parser.add_argument("--no-record", action="store_true", help="do not append results")
+    args = parser.parse_args()
+    parts = []
+    if args.points:
+        parts.append(f"From `{args.points}`. " + study_table(read_points(args.points),
+                                                             *args.fit_range))
+    if args.measure:
+        parts.append(measured_targets(args.packings))
+    if not parts:
+        parser.error("nothing to do: give --points or --measure")
+    publish(RESULTS, "\n".join(parts), keep=not args.no_record)
+
+
+if __name__ == "__main__":
+    main()
