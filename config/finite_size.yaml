@@ -16,8 +16,10 @@
 # jobs measured more at large N: GA N = 384 took 45 s per packing at mu_eff = 10 and 75 s
 # at 1e-3, GA N = 768 at 1e-3 about 270 s, CS N = 192 at mu = 1 56 s, which put the study
 # near 17,000 CPU s. To fit about 2 hours on 2 cores, GA N = 768 was cut to 8 packings
-# (about 2,200 CPU s) and CS N = 192 kept at 16; CS N = 384 is left out (16 packings at
-# mu = 1 alone would cost over 4,000 CPU s). The recorded run: docs/finite_size.md.
+# (about 2,200 CPU s saved), CS at mu = 10 to 32 packings at N = 96 and 8 at N = 192 (about
+# 1,800 CPU s), CS N = 192 at mu 1e-3 and 1 kept at 16; CS N = 384 is left out (16
+# packings at mu = 1 alone would cost over 4,000 CPU s). The recorded run:
+# docs/finite_size.md.
 bootstrap: 1000  # replicates of the fits' standard errors
 points:
   - model: frictionless
@@ -51,9 +53,21 @@ points:
     packings: 8
   - model: cs
     N: [24, 48, 96]
-    mu: [0.001, 1, 10]
+    mu: [0.001, 1]
+    packings: 64
+  - model: cs  # mu = 10 creeps: 32 at N = 96, 8 at 192 (about 125 CPU s each)
+    N: [24, 48]
+    mu: [10]
     packings: 64
   - model: cs
+    N: [96]
+    mu: [10]
+    packings: 32
+  - model: cs
     N: [192]
-    mu: [0.001, 1, 10]
+    mu: [0.001, 1]
     packings: 16
+  - model: cs
+    N: [192]
+    mu: [10]
+    packings: 8
