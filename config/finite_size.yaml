@@ -15,10 +15,12 @@
 # CS N 48: 2-9, N 96: 3-25, N 192: 15-100 (mu 1e-3 to 10): about 11,400 CPU s. The first
 # jobs measured more at large N: GA N = 384 took 45 s per packing at mu_eff = 10 and 75 s
 # at 1e-3, GA N = 768 at 1e-3 about 270 s, CS N = 192 at mu = 1 56 s, which put the study
-# near 17,000 CPU s. To fit about 2 hours on 2 cores, GA N = 768 was cut to 8 packings
-# (about 2,200 CPU s saved), CS at mu = 10 to 32 packings at N = 96 and 8 at N = 192 (about
-# 1,800 CPU s), CS N = 192 at mu 1e-3 and 1 kept at 16; CS N = 384 is left out (16
-# packings at mu = 1 alone would cost over 4,000 CPU s). The recorded run:
+# near 17,000 CPU s; with job start-up and the analysis stages the first 80 minutes
+# showed that it would take over 3 hours. To fit about 2 hours on 2 cores the budget
+# forced, at the points that were still to do: GA N = 768 8 packings (not 16), GA N = 384
+# at 1e-3 8, GA N = 192 16 (not 32), GA N = 96 at 1e-3 32; CS at mu = 10 36 at N = 48,
+# 16 at 96 and 8 at 192, CS N = 96 at 1e-3 32, CS N = 192 at 1e-3 and 1 16; CS N = 384 is
+# left out (16 packings at mu = 1 alone would cost over 4,000 CPU s). The recorded run:
 # docs/finite_size.md.
 bootstrap: 1000  # replicates of the fits' standard errors
 points:
@@ -32,38 +34,65 @@ points:
     N: [384, 768]
     packings: 16
   - model: ga
-    N: [24, 48, 96]
+    N: [24, 48]
     Na: [16]
     mu: [0.001, 1, 10]
     packings: 64
+  - model: ga  # 32 at mu_eff = 1e-3 (1.5 times dearer)
+    N: [96]
+    Na: [16]
+    mu: [1, 10]
+    packings: 64
+  - model: ga
+    N: [96]
+    Na: [16]
+    mu: [0.001]
+    packings: 32
   - model: ga
     N: [192]
     Na: [16]
     mu: [0.001, 1, 10]
-    packings: 32
+    packings: 16
+  - model: ga  # 8 at mu_eff 1e-3 (67 CPU s each), 16 at 1 and 10
+    N: [384]
+    Na: [16]
+    mu: [0.001]
+    packings: 8
   - model: ga
     N: [384]
     Na: [16]
-    mu: [0.001, 1, 10]
+    mu: [1, 10]
     packings: 16
-  - model: ga  # 8 packings, not 16: about 270 CPU s each
+  - model: ga  # 8 packings, not 16: about 175 CPU s each
     N: [768]
     Na: [16]
     mu: [0.001]
     packings: 8
   - model: cs
-    N: [24, 48, 96]
+    N: [24]
+    mu: [0.001, 1, 10]
+    packings: 64
+  - model: cs  # one seed file of 36 at mu = 10
+    N: [48]
     mu: [0.001, 1]
     packings: 64
-  - model: cs  # mu = 10 creeps: 32 at N = 96, 8 at 192 (about 125 CPU s each)
-    N: [24, 48]
+  - model: cs
+    N: [48]
     mu: [10]
+    packings: 36
+  - model: cs  # creep: 32 at mu 1e-3, 64 at 1, 16 at 10
+    N: [96]
+    mu: [0.001]
+    packings: 32
+  - model: cs
+    N: [96]
+    mu: [1]
     packings: 64
   - model: cs
     N: [96]
     mu: [10]
-    packings: 32
-  - model: cs
+    packings: 16
+  - model: cs  # mu = 10: about 165 CPU s each
     N: [192]
     mu: [0.001, 1]
     packings: 16
