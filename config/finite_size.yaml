@@ -18,8 +18,8 @@
 # near 17,000 CPU s; with job start-up and the analysis stages the first 80 minutes
 # showed that it would take over 3 hours. To fit about 2 hours on 2 cores the budget
 # forced, at the points that were still to do: GA N = 768 8 packings (not 16), GA N = 384
-# at 1e-3 8, GA N = 192 16 (not 32), GA N = 96 at 1e-3 32; CS at mu = 10 36 at N = 48,
-# 16 at 96 and 8 at 192, CS N = 96 at 1e-3 32, CS N = 192 at 1e-3 and 1 16; CS N = 384 is
+# at 1e-3 8, GA N = 192 8 (not 32), GA N = 96 at 1e-3 16; CS at mu = 10 36 at N = 48,
+# 16 at 96 and 8 at 192, CS N = 96 at 1e-3 16, CS N = 192 8 (not 16); CS N = 384 is
 # left out (16 packings at mu = 1 alone would cost over 4,000 CPU s). The recorded run:
 # docs/finite_size.md.
 bootstrap: 1000  # replicates of the fits' standard errors
@@ -38,7 +38,7 @@ points:
     Na: [16]
     mu: [0.001, 1, 10]
     packings: 64
-  - model: ga  # 32 at mu_eff = 1e-3 (1.5 times dearer)
+  - model: ga  # 16 at mu_eff = 1e-3 (1.5 times dearer)
     N: [96]
     Na: [16]
     mu: [1, 10]
@@ -47,12 +47,12 @@ points:
     N: [96]
     Na: [16]
     mu: [0.001]
-    packings: 32
+    packings: 16
   - model: ga
     N: [192]
     Na: [16]
     mu: [0.001, 1, 10]
-    packings: 16
+    packings: 8
   - model: ga  # 8 at mu_eff 1e-3 (67 CPU s each), 16 at 1 and 10
     N: [384]
     Na: [16]
@@ -80,10 +80,10 @@ points:
     N: [48]
     mu: [10]
     packings: 36
-  - model: cs  # creep: 32 at mu 1e-3, 64 at 1, 16 at 10
+  - model: cs  # creep: 16 at mu 1e-3, 64 at 1, 16 at 10
     N: [96]
     mu: [0.001]
-    packings: 32
+    packings: 16
   - model: cs
     N: [96]
     mu: [1]
@@ -92,10 +92,10 @@ points:
     N: [96]
     mu: [10]
     packings: 16
-  - model: cs  # mu = 10: about 165 CPU s each
+  - model: cs  # 8 each; mu = 10: about 165 CPU s each
     N: [192]
     mu: [0.001, 1]
-    packings: 16
+    packings: 8
   - model: cs
     N: [192]
     mu: [10]
