@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from fricjam.stages.aggregate import aggregate, cumulative_xi, write_aggregate
+from fricjam.io import write_dataset
+from fricjam.stages.aggregate import aggregate, cumulative_xi
 
 from helpers import contacts_ds
 
@@ -118,10 +119,10 @@ def test_mixed_inputs_raise():
         aggregate([a, a])
 
 
-def test_write_aggregate_roundtrip(tmp_path, inputs):
+def test_aggregate_file_roundtrip(tmp_path, inputs):
     agg = aggregate(inputs)
     path = tmp_path / "agg.nc"
-    write_aggregate(path, agg)
+    write_dataset(path, agg)
     with xr.open_dataset(path) as back:
         back = back.load()
     np.testing.assert_allclose(back.phi_mean.values, agg.phi_mean.values)

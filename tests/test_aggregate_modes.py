@@ -7,8 +7,8 @@ import pytest
 import xarray as xr
 
 from fricjam.stages import validate
-from fricjam.stages.aggregate_modes import (aggregate_modes, frequency_edges, low_frequency_peak,
-                                            peak_slope)
+from fricjam.stages.aggregate_modes import (FREQUENCY_BINS, aggregate_modes, frequency_edges,
+                                            low_frequency_peak, peak_slope)
 from fricjam.analysis.modes import density_of_states
 from fricjam.stages.modes import mode_dataset
 from fricjam.plots import make_figure
@@ -16,7 +16,7 @@ from fricjam.stages.response import ResponseParameters, response_dataset
 
 from helpers import write_file
 
-EDGES = frequency_edges(1e-4, 1e2, 60)
+EDGES = frequency_edges(*FREQUENCY_BINS)
 
 
 def _bimodal(rng, low, high, n_low, n_high):

@@ -10,10 +10,9 @@ import numpy as np
 import pytest
 
 from fricjam import geometry, minimize, particles
-from fricjam.models import cs, ga
+from fricjam.models import KT_RATIO, cs, ga
 
 BOX = 1.0
-KT_RATIO = 1.0 / 3.0
 
 
 class Pair:

@@ -19,7 +19,7 @@ def dense(offset, seed, n=N, phi_outer=1.1):
     g = np.random.default_rng([seed, 11])
     p = particles.smooth_disks(n)
     s = p.outer_radius * np.sqrt(phi_outer * BOX**2 / np.sum(p.area))
-    geometry.check_minimum_image(s, BOX)
+    assert 2 * s.max() < 0.5 * BOX  # the minimum image is exact
     x = g.uniform(0.0, BOX, n)
     y = g.uniform(0.0, BOX, n)
     pi, pj = geometry.candidate_pairs(x, y, s, BOX, offset, 0.1 * s.min())

@@ -113,14 +113,15 @@ def test_figure_from_aggregate_stage(tmp_path):
     """End to end: contacts-layout inputs -> aggregate() -> written file -> figure."""
     from helpers import contacts_ds
 
-    from fricjam.stages.aggregate import aggregate, write_aggregate
+    from fricjam.io import write_dataset
+    from fricjam.stages.aggregate import aggregate
 
     paths = []
     for model, na in (("ga", 16), ("cs", 0)):
         agg = aggregate([contacts_ds(model=model, na=na, mu=mu, seed=s)
                          for mu in (0.001, 0.1, 1.0) for s in (0, 1)])
         paths.append(tmp_path / f"{model}.nc")
-        write_aggregate(paths[-1], agg)
+        write_dataset(paths[-1], agg)
     loaded = []
     for p in paths:
         with xr.open_dataset(p) as ds:

@@ -30,7 +30,7 @@ class Config:
         self.nasp = p.n_asperities
         self.offset = offset
         self.n = len(x)
-        geometry.check_minimum_image(self.s, BOX)
+        assert 2 * self.s.max() < 0.5 * BOX  # the minimum image is exact
         self.pi, self.pj = geometry.candidate_pairs(x, y, self.s, BOX, offset, 0.1 * self.s.min())
         self.buf = ga.scratch_buffer(self.nasp)
 

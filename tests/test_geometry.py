@@ -178,10 +178,3 @@ def test_small_system_pairs_match_reference(rng):
     for offset in (0.0, 0.29):
         got = _as_set(*geometry.candidate_pairs(x, y, s, BOX, offset, 0.01))
         assert got == ref.pairs_brute(x, y, s, BOX, offset, 0.01)
-
-
-def test_check_minimum_image():
-    """Contact distances reaching L/2 are refused; smaller ones accepted."""
-    geometry.check_minimum_image(np.array([0.1, 0.2]), 1.0)
-    with pytest.raises(ValueError, match="half the box"):
-        geometry.check_minimum_image(np.array([0.1, 0.25]), 1.0)

@@ -43,3 +43,19 @@ def test_analysis_defaults_are_the_stages_defaults():
     assert schema["xi_split"] == inspect.signature(contact_dataset).parameters[
         "xi_split"].default
     assert schema["xi_bins"] == inspect.signature(aggregate).parameters["xi_bins"].default
+
+
+def test_frequency_bins_have_one_default():
+    """The schema's modes section and the help of fricjam aggregate state the stage's
+    FREQUENCY_BINS (the parser cannot import it: no numpy at start-up)."""
+    from fricjam.cli import build_parser
+    from fricjam.stages.aggregate_modes import FREQUENCY_BINS
+
+    modes = PROPERTIES["modes"]["properties"]
+    assert tuple(modes[k]["default"] for k in ("omega_min", "omega_max", "omega_bins")) == \
+        FREQUENCY_BINS
+    parser = build_parser()
+    verbs = next(a for a in parser._actions if a.dest == "verb").choices
+    helps = {a.dest: a.help for a in verbs["aggregate"]._actions}
+    for name, value in zip(("omega_min", "omega_max", "omega_bins"), FREQUENCY_BINS):
+        assert float(helps[name].rsplit(", ", 1)[1].rstrip(")")) == value, name

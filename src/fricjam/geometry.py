@@ -151,13 +151,3 @@ def candidate_pairs(x, y, s, box, offset, skin):
     if x.shape[0] < CELL_LIST_MIN_N:
         return _pairs_all(x, y, s, box, offset, skin)
     return _pairs_cells(x, y, s, box, offset, skin)
-
-
-def check_minimum_image(outer_radius: np.ndarray, box: float) -> None:
-    """Fail clearly when a pair could interact with two images at once (sigma_ij >= L/2)."""
-    sigma_max = 2.0 * float(np.max(outer_radius))
-    if sigma_max >= 0.5 * box:
-        raise ValueError(
-            f"largest contact distance {sigma_max:.4g} reaches half the box ({0.5 * box:.4g}): "
-            "minimum image is not exact; use more particles"
-        )

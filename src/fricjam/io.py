@@ -61,7 +61,7 @@ from typing import TYPE_CHECKING, Any, Mapping, Sequence
 
 import numpy as np
 
-from .models import MODELS
+from .models import KT_RATIO, MODELS
 
 if TYPE_CHECKING:  # pragma: no cover
     import xarray
@@ -570,7 +570,7 @@ class PackingState:
     asperity_radius: np.ndarray
     n_asperities: np.ndarray
     ut: np.ndarray | None  # (N, N), upper triangle; CS only
-    kt_ratio: float = 1.0 / 3.0
+    kt_ratio: float = KT_RATIO
 
     @property
     def n(self) -> int:
@@ -607,7 +607,7 @@ def packing_state(ds, k: int) -> PackingState:
         sel = np.asarray(ds["contact_packing"].values) == k
         ut[np.asarray(ds["contact_i"].values)[sel], np.asarray(ds["contact_j"].values)[sel]] = \
             np.asarray(ds["ut"].values)[sel]
-    kt_ratio = float(ds.attrs.get("protocol_kt_ratio", 1.0 / 3.0))
+    kt_ratio = float(ds.attrs.get("protocol_kt_ratio", KT_RATIO))
     return PackingState(model=model.name, mu=float(ds.attrs["mu"]),
                         box_length=float(ds.attrs["box_length"]), x=x, y=y, theta=theta,
                         outer_radius=outer, rim_radius=rim, asperity_radius=asp,

@@ -43,7 +43,7 @@ from .minimize import (
     P_PROJECTIVE, P_SKIN, P_VTOL, empty_neighbours, empty_reference, evaluate,
     relax_with_pairs, rotational_masses,
 )
-from .models import cs, disks, ga, get_model
+from .models import KT_RATIO, cs, disks, ga, get_model
 from .particles import Particles, ga_disks, smooth_disks, validate_size
 from .status import STATUSES
 
@@ -74,7 +74,7 @@ class QuenchParameters:
     damping: float = 0.3
     dt_damped: float = 0.5  # original engine: 0.2 with max_steps 1e6, projective 0 (docs/performance.md)
     skin: float = 0.1
-    kt_ratio: float = 1.0 / 3.0
+    kt_ratio: float = KT_RATIO
     large_asperities: str = "similar"
     asperity_skin: float = 0.05  # GA asperity-level neighbour list; 0: windows (previous)
     projective: float = 1e5  # damped dynamics: longest projective step, in steps; 0: off
@@ -152,7 +152,7 @@ class Packing:
     box_length: float = 1.0
     model: str = ""
     mu: float | None = None  # mu_eff for GA, Coulomb coefficient for CS, 0 frictionless
-    kt_ratio: float = 1.0 / 3.0
+    kt_ratio: float = KT_RATIO
     ut: np.ndarray | None = None  # CS history, shape (N, N), read at [i, j] with i < j
     extra: dict = field(default_factory=dict)
 
@@ -388,7 +388,7 @@ class ContactTable(NamedTuple):
 
 
 def contact_table(model, shapes, x, y, theta, box: float, offset: float = 0.0, ut=None,
-                  kt_ratio: float = 1.0 / 3.0, mu: float = 0.0) -> ContactTable:
+                  kt_ratio: float = KT_RATIO, mu: float = 0.0) -> ContactTable:
     """The ``ContactTable`` of a state as given (positions are not wrapped, the CS history
     ``ut`` is read, not advanced).
 
@@ -443,16 +443,8 @@ def contact_table(model, shapes, x, y, theta, box: float, offset: float = 0.0, u
                         sliding=sliding, overlap=overlap)
 
 
-def contact_forces(model, particles: Particles, x, y, theta, box: float, ut=None,
-                   mu: float = 0.0, kt_ratio: float = 1.0 / 3.0, offset: float = 0.0):
-    """Contacting pairs ``i, j`` and the total force ``(fx, fy)`` on ``j`` from ``i``
-    (``contact_table``)."""
-    tab = contact_table(model, particles, x, y, theta, box, offset, ut, kt_ratio, mu)
-    return tab.i, tab.j, tab.fx, tab.fy
-
-
 def potential_energy(model, particles: Particles, x, y, theta, box: float, ut=None,
-                     mu: float = 0.0, kt_ratio: float = 1.0 / 3.0, offset: float = 0.0
+                     mu: float = 0.0, kt_ratio: float = KT_RATIO, offset: float = 0.0
                      ) -> float:
     """Total potential energy ``V`` of a state as stored: no relaxation, and the CS history
     ``ut`` is read, not advanced."""
@@ -471,7 +463,7 @@ def potential_energy(model, particles: Particles, x, y, theta, box: float, ut=No
 
 
 def virial_pressure(model, particles: Particles, x, y, theta, box: float, ut=None,
-                    mu: float = 0.0, kt_ratio: float = 1.0 / 3.0) -> float:
+                    mu: float = 0.0, kt_ratio: float = KT_RATIO) -> float:
     """``P = sum_pairs (r_j - r_i) . F_ij / (2 L**2)`` with ``F_ij`` the force on ``j``."""
     tab = contact_table(model, particles, x, y, theta, box, 0.0, ut, kt_ratio, mu)
     return float(np.sum(tab.dx * tab.fx + tab.dy * tab.fy) / (2.0 * box * box))

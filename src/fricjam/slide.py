@@ -19,7 +19,7 @@ import math
 
 import numpy as np
 
-from .models import get_model
+from .models import KT_RATIO, get_model
 
 PAIRS = ("small-small", "small-large", "large-large")
 _BOX = 100.0
@@ -113,7 +113,7 @@ def sliding_curve(model, pair="small-small", mu=0.1, n_asperities=16, overlap=1e
     raise ValueError(f"model must be 'ga' or 'cs', got {model!r}")
 
 
-def _cs_curve(pair, mu, overlap, n_points, kt_ratio=1.0 / 3.0):
+def _cs_curve(pair, mu, overlap, n_points, kt_ratio=KT_RATIO):
     from .protocol import contact_table
     from .models import cs
     from .particles import smooth_disks

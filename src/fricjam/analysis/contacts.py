@@ -34,7 +34,7 @@ from dataclasses import dataclass, fields
 import numpy as np
 
 from ..geometry import wrap_positions
-from ..models import get_model
+from ..models import KT_RATIO, get_model
 from ..particles import mu_eff_from_rho
 from ..protocol import contact_table
 from .rattlers import RULES, rattlers_by_rule
@@ -42,7 +42,6 @@ from .rattlers import RULES, rattlers_by_rule
 #: Mobilization threshold between low (``xi < XI_C``) and high (``xi >= XI_C``) contacts.
 XI_C = 0.5
 #: Default ``k_t / k_n`` of the CS model (``QuenchParameters.kt_ratio``).
-KT_RATIO = 1.0 / 3.0
 
 
 @dataclass

@@ -48,7 +48,7 @@ import math
 
 import numpy as np
 
-from ..models import get_model
+from ..models import KT_RATIO, get_model
 
 #: Relative eigenvalue threshold of a positive mode (as in the stability stage).
 EIGEN_TOLERANCE = 1e-12
@@ -170,7 +170,7 @@ def dynamical_matrix(model, packing, rattler, offset: float = 0.0, mu=None,
     x, y, s, box, pi, pj = positions_and_pairs(packing, offset)
     if not m.hessian:
         mu = float(packing.mu if mu is None else mu)
-        kt_ratio = float(getattr(packing, "kt_ratio", 1.0 / 3.0) if kt_ratio is None
+        kt_ratio = float(getattr(packing, "kt_ratio", KT_RATIO) if kt_ratio is None
                          else kt_ratio)
         return cs.stiffness(x, y, s, box, offset, pi, pj, np.ascontiguousarray(packing.ut),
                             kt_ratio, mu, index)

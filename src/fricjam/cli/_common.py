@@ -85,6 +85,43 @@ def named(err: ValueError, names) -> CLIError:
     return CLIError(message)
 
 
+def add_report_action(actions, summary: str, what: str, block: str, brief: str):
+    """The ``report`` action of a side-study verb: prints ``what`` or, with ``--into``,
+    puts it between the ``block`` markers of a Markdown file (``report_text``); also
+    ``--brief`` (help ``brief``) and ``--source``."""
+    parser = actions.add_parser(
+        "report", help=summary,
+        description=f"Print {what}; with --into, put it between the markers "
+                    f"'<!-- {block}:begin -->' and '<!-- {block}:end -->' of a Markdown file.")
+    parser.add_argument("--brief", action="store_true", help=brief)
+    parser.add_argument("--into", metavar="MD", default=None,
+                        help="Markdown file whose marked block is replaced")
+    parser.add_argument("--source", default=None,
+                        help="one line naming the run (date, commit, machine) written above "
+                             "the summary")
+    return parser
+
+
+def report_text(text: str, source: str | None, into: str | None, block: str,
+                verb: str) -> int:
+    """A report action's end: ``text`` (under the ``source`` line, if any) printed, or
+    put between the ``block`` markers of the Markdown file ``into``
+    (``io.replace_block``)."""
+    from ..io import replace_block
+
+    if source:
+        text = f"{source}\n\n{text}"
+    if into is None:
+        print(text)
+        return 0
+    try:
+        replace_block(into, block, text)
+    except (OSError, ValueError) as err:
+        raise CLIError(f"argument --into: {err}") from None
+    log(f"fricjam {verb}: updated {into}")
+    return 0
+
+
 def log(message: str) -> None:
     print(message, file=sys.stderr, flush=True)
 

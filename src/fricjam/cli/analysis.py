@@ -57,12 +57,13 @@ def add_parsers(verbs, verb) -> None:
     aggregate.add_argument("--xi-bins", type=at_least(1), default=50,
                            help="contacts: bins of the mobilization distribution A(xi) in "
                                 "(0, 1], >= 1 (default: %(default)s)")
-    aggregate.add_argument("--omega-min", type=float, default=1e-4,
-                           help="modes: lowest frequency bin edge (default: %(default)g)")
-    aggregate.add_argument("--omega-max", type=float, default=1e2,
-                           help="modes: highest frequency bin edge (default: %(default)g)")
-    aggregate.add_argument("--omega-bins", type=integer, default=60,
-                           help="modes: logarithmic frequency bins (default: %(default)s)")
+    # defaults: stages.aggregate_modes.FREQUENCY_BINS (read in the verb: no numpy here)
+    aggregate.add_argument("--omega-min", type=float, default=None,
+                           help="modes: lowest frequency bin edge (default: the stage's, 1e-4)")
+    aggregate.add_argument("--omega-max", type=float, default=None,
+                           help="modes: highest frequency bin edge (default: the stage's, 1e2)")
+    aggregate.add_argument("--omega-bins", type=integer, default=None,
+                           help="modes: logarithmic frequency bins (default: the stage's, 60)")
     add_output(aggregate, what="aggregate netCDF file to write")
 
 
@@ -204,10 +205,12 @@ def aggregate_verb(args, argv) -> int:
 def _aggregate_modes(args, datasets) -> int:
     output = check_output(args.output)
     from .. import io
-    from ..stages.aggregate_modes import aggregate_modes, frequency_edges
+    from ..stages.aggregate_modes import FREQUENCY_BINS, aggregate_modes, frequency_edges
 
+    given = (args.omega_min, args.omega_max, args.omega_bins)
     try:
-        edges = frequency_edges(args.omega_min, args.omega_max, args.omega_bins)
+        edges = frequency_edges(*(default if value is None else value
+                                  for value, default in zip(given, FREQUENCY_BINS)))
     except ValueError as err:
         raise CLIError(f"argument --omega-min/--omega-max/--omega-bins: {err}") from None
     modes = [ds for ds in datasets if stage_of(ds) == "modes"]

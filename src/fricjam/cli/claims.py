@@ -46,12 +46,7 @@ def results_verb(args, argv) -> int:
     from ..io import write_text
     from ..stages import claims
 
-    if not os.path.isfile(args.claims):
-        raise CLIError(f"argument CLAIMS: no such file: {args.claims}")
-    try:
-        rows = claims.read_csv(args.claims)
-    except ValueError as err:
-        raise CLIError(f"argument CLAIMS: {err}") from None
+    rows = _read_claims(args.claims, "CLAIMS")
     datasets = [read_dataset(path, "AGGREGATE") for path in args.aggregates]
     output = check_output(args.output)
     write_text(output, claims.results_markdown(rows, datasets, args.source))
@@ -59,17 +54,24 @@ def results_verb(args, argv) -> int:
     return 0
 
 
+def _read_claims(path: str, label: str) -> list[dict]:
+    """The rows of a claims CSV, or a ``CLIError`` naming the argument ``label``."""
+    from ..stages import claims
+
+    if not os.path.isfile(path):
+        raise CLIError(f"argument {label}: no such file: {path}")
+    try:
+        return claims.read_csv(path)
+    except ValueError as err:
+        raise CLIError(f"argument {label}: {err}") from None
+
+
 def _markdown(args) -> int:
     from ..stages import claims
 
     if args.inputs or args.output or args.html_output:
         raise CLIError("argument --markdown: takes no INPUT, -o or --html-output")
-    if not os.path.isfile(args.markdown):
-        raise CLIError(f"argument --markdown: no such file: {args.markdown}")
-    try:
-        rows = claims.read_csv(args.markdown)
-    except ValueError as err:
-        raise CLIError(f"argument --markdown: {err}") from None
+    rows = _read_claims(args.markdown, "--markdown")
     if args.select:
         rows = [r for r in rows if any(text in r["claim"] for text in args.select)]
         if not rows:

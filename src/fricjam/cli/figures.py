@@ -7,8 +7,8 @@ import datetime
 import math
 import os
 
-from ._common import (CLIError, add_actions, add_output, add_verb, at_least, check_output, log,
-                      read_dataset, read_stage_file, stage_of)
+from ._common import (CLIError, add_actions, add_output, add_report_action, add_verb, at_least,
+                      check_output, log, read_dataset, read_stage_file, report_text, stage_of)
 
 FIGURES = ("fig1", "fig2", "fig3", "fig4", "fig5", "fig5_cs", "fig3_measured")
 
@@ -53,21 +53,13 @@ def _add_speed_accuracy_parser(verbs) -> None:
                           help="compare only the arms whose files exist (a study still "
                                "running); the summary says how many were left out")
     add_output(ensemble, metavar="CSV", what="ensemble table to write")
-    report = actions.add_parser(
-        "report", help="the Markdown summary of an ensemble table",
-        description="Print the summary of an ensemble table (which settings and models are "
-                    "'same' for which observable, and what they save); with --into, put "
-                    "it between the markers '<!-- speed-accuracy:begin -->' and "
-                    "'<!-- speed-accuracy:end -->' of a Markdown file.")
+    report = add_report_action(
+        actions, "the Markdown summary of an ensemble table",
+        "the summary of an ensemble table (which settings and models are 'same' for which "
+        "observable, and what they save)", "speed-accuracy",
+        "only the verdicts of the null controls and the strict arm and one line per "
+        "observable (for a README)")
     report.add_argument("table", metavar="CSV", help="ensemble table (speed-accuracy ensemble)")
-    report.add_argument("--into", metavar="MD", default=None,
-                        help="Markdown file whose marked block is replaced")
-    report.add_argument("--brief", action="store_true",
-                        help="only the verdicts of the null controls and the strict arm and "
-                             "one line per observable (for a README)")
-    report.add_argument("--source", default=None,
-                        help="one line naming the run (date, commit, machine) written above "
-                             "the summary")
     draw = actions.add_parser("figure", help="draw the speed-accuracy figure",
                               description="Draw every ensemble difference with 2-SE bars "
                                           "against CPU seconds per packing: one column per "
@@ -213,17 +205,7 @@ def speed_accuracy_verb(args, argv) -> int:
     if args.action == "report":
         rows = _read_ensemble(args.table)
         text = sa.brief_markdown(rows) if args.brief else sa.summary_markdown(rows)
-        if args.source:
-            text = f"{args.source}\n\n{text}"
-        if args.into is None:
-            print(text)
-            return 0
-        try:
-            io.replace_block(args.into, "speed-accuracy", text)
-        except (OSError, ValueError) as err:
-            raise CLIError(f"argument --into: {err}") from None
-        log(f"fricjam speed-accuracy: updated {args.into}")
-        return 0
+        return report_text(text, args.source, args.into, "speed-accuracy", "speed-accuracy")
     study = _study(args.study)
     output = check_output(args.output)
     summary = check_output(args.summary, "--summary") if args.summary else None

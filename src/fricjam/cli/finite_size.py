@@ -5,8 +5,8 @@ from __future__ import annotations
 
 import math
 
-from ._common import (CLIError, add_actions, add_output, add_verb, at_least, check_output, log,
-                      read_stage_file)
+from ._common import (CLIError, add_actions, add_output, add_report_action, add_verb, at_least,
+                      check_output, log, read_stage_file, report_text)
 
 #: Text columns of the study's tables.
 TEXT = ("model", "observable", "fit", "lost_statuses", "status")
@@ -49,23 +49,14 @@ def add_parsers(verbs, verb) -> None:
                         help="which fit gives the limit (default: %(default)s)")
     claims.add_argument("--study", default="", help="study label written in every row")
     add_output(claims, metavar="CSV", what="claims table to write")
-    report = actions.add_parser(
-        "report", help="the Markdown summary of the study's tables",
-        description="Print the limits, the paper's values against N and at N -> inf, the "
-                    "lost packings and GA minus CS; with --into, put it between the markers "
-                    "'<!-- finite-size:begin -->' and '<!-- finite-size:end -->' of a "
-                    "Markdown file.")
+    report = add_report_action(
+        actions, "the Markdown summary of the study's tables",
+        "the limits, the paper's values against N and at N -> inf, the lost packings, GA "
+        "minus CS and the cost", "finite-size",
+        "only the paper's values at --main-N and at N -> inf, one line each (for a README)")
     _add_tables(report, ("points", "fits", "differences"))
     report.add_argument("--main-N", type=at_least(2), default=48,
                         help="the size of the default study's claims (default: %(default)s)")
-    report.add_argument("--brief", action="store_true",
-                        help="only the paper's values at --main-N and at N -> inf, one line "
-                             "each (for a README)")
-    report.add_argument("--into", metavar="MD", default=None,
-                        help="Markdown file whose marked block is replaced")
-    report.add_argument("--source", default=None,
-                        help="one line naming the run (date, commit, machine) written above "
-                             "the summary")
     draw = actions.add_parser("figure", help="draw figs/finite_size.pdf",
                               description="The observables against N^-w with the fits, the "
                                           "lost packings and GA minus CS against N.")
@@ -139,17 +130,7 @@ def finite_size_verb(args, argv) -> int:
         text = (fs.brief_markdown(tables["points"], tables["fits"], args.main_N) if args.brief
                 else fs.report_markdown(tables["points"], tables["fits"],
                                         tables["differences"], args.main_N))
-        if args.source:
-            text = f"{args.source}\n\n{text}"
-        if args.into is None:
-            print(text)
-            return 0
-        try:
-            io.replace_block(args.into, "finite-size", text)
-        except (OSError, ValueError) as err:
-            raise CLIError(f"argument --into: {err}") from None
-        log(f"fricjam finite-size: updated {args.into}")
-        return 0
+        return report_text(text, args.source, args.into, "finite-size", "finite-size")
     if args.action == "figure":
         tables = _tables(args, ("points", "table", "fits", "differences"))
         output = check_output(args.output)

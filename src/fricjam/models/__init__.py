@@ -11,6 +11,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 MODELS = ("frictionless", "ga", "cs")
+#: CS tangential-to-normal stiffness ratio ``k_t / k_n``, the default of every record and
+#: function that takes one (docs/model.md#cs-model).
+KT_RATIO = 1.0 / 3.0
 
 
 @dataclass(frozen=True)

@@ -394,10 +394,3 @@ def aggregate(contact_datasets: Sequence["xarray.Dataset"], xi_bins: int = 50
             attrs[name] = datasets[0].attrs[name]
     ds_out.attrs.update(attrs)
     return ds_out
-
-
-def write_aggregate(path, ds) -> None:
-    """Write an aggregate dataset to ``path`` atomically (``fricjam.io.write_dataset``)."""
-    from ..io import write_dataset
-
-    write_dataset(path, ds)

@@ -60,6 +60,8 @@ from ..statistics import mean_sem
 SLOPE_MU_MAX = 0.1
 SLOPE_MIN_POINTS = 4
 SLOPE_MIN_DECADES = 2.0
+#: Default logarithmic frequency bins of D(omega): lowest edge, highest edge, bins.
+FREQUENCY_BINS = (1e-4, 1e2, 60)
 #: Largest dip-to-peak ratio of ``omega D(omega)`` that separates a low-frequency peak.
 PEAK_DIP = 0.5
 #: Smallest share of the modes a low-frequency peak holds.
@@ -199,7 +201,7 @@ def aggregate_modes(mode_datasets: Sequence, response_datasets: Sequence = (),
     responses = list(response_datasets)
     if not modes:
         raise ValueError("aggregate needs at least one modes dataset")
-    edges = frequency_edges(1e-4, 1e2, 60) if edges is None else np.asarray(edges, float)
+    edges = frequency_edges(*FREQUENCY_BINS) if edges is None else np.asarray(edges, float)
     keys = {_key(ds) for ds in modes + responses}
     if len(keys) > 1:
         raise ValueError("aggregate takes datasets of one (model, N, Na); got "
