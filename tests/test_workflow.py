@@ -77,7 +77,7 @@ def test_shipped_configs_validate(tmp_path, configfile):
         return
     stats = dry_run(tmp_path, configfile)
     assert set(stats) == (STAGE_RULES | FIGURE_RULES | MODE_RULES | FIG1_RULES
-                          | {"response", "claims", "all"}), stats
+                          | {"response", "claims", "results_document", "all"}), stats
     assert stats["pack"] == stats["validate"] == stats["contacts"]
 
 
@@ -411,7 +411,8 @@ def test_adding_a_mu_builds_only_the_new_point(tmp_path, fake_fricjam):
     assert stats["aggregate"] == len(base["studies"][1]["N"])  # the two ga groups
     # the figures plotting a ga group are redrawn, the modes of the new point at the
     # main size (12) feed Fig. 5; nothing else runs (0.1 gets no response stage)
-    assert set(stats) == STAGE_RULES | FIGURE_RULES | MODE_RULES | {"claims", "all"}, stats
+    assert set(stats) == (STAGE_RULES | FIGURE_RULES | MODE_RULES
+                          | {"claims", "results_document", "all"}), stats
     assert stats["modes"] == base["seeds"] and stats["aggregate_modes"] == 1
 
     result = run_snakemake(tmp_path, extended_file, "-n", "-p", env=fake_fricjam)
