@@ -1,6 +1,7 @@
 # Default study: the paper's parameter points for Figs. 1-5 at workstation statistics:
-# 32 packings per point at N = 48 (GA and frictionless disks; 36 for CS, which loses up to
-# 5 of 64 at mu = 10), 8 elsewhere (config/README.md: Cost of the default study).
+# 32 packings per point at N = 48 (GA and frictionless disks, fewer for GA Na = 32 below
+# mu_eff = 1e-3; 36 for CS, which loses up to 5 of 64 at mu = 10), 8 elsewhere
+# (config/README.md: Cost of the default study).
 packings_per_seed: 8
 seeds: 1
 protocol: {}
@@ -23,13 +24,24 @@ studies:
     mu: [0.001, 0.01, 0.1, 1, 10]
     packings_per_seed: 36
   # Na dependence at the main size; Fig. 5 (mu_eff = 10**0.5 written 3.16228) and the
-  # omega_max, D(omega_max) scaling at Na = 32: the low-frequency peak exists up to about
-  # mu_eff = 0.03, so the slopes rest on the half decades from 1e-4 (six points, 2.5 decades)
+  # omega_max, D(omega_max) scaling at Na = 32 over the half decades from 1e-4 to 0.03
+  # (where the low-frequency peak exists), at least four points over two decades
   - model: ga
     N: [48]
     Na: [32]
-    mu: [0.0001, 0.000316228, 0.001, 0.00316228, 0.01, 0.0316228, 0.1, 1, 3.16228]
+    mu: [0.001, 0.00316228, 0.01, 0.0316228, 0.1, 1, 3.16228]
     packings_per_seed: 32
+  # below 1e-3 a packing costs 20-40 CPU s (1e-3: 11 s): fewer packings
+  - model: ga
+    N: [48]
+    Na: [32]
+    mu: [0.000316228]
+    packings_per_seed: 16
+  - model: ga
+    N: [48]
+    Na: [32]
+    mu: [0.0001]
+    packings_per_seed: 8
   # size and Na dependence (insets, Fig. 4)
   - model: ga
     N: [6, 12, 24]

@@ -13,8 +13,8 @@
 # Cost. Estimated before the run from CPU seconds per packing at N <= 384 (one thread):
 # frictionless N 96: 1.4, 384: 8, 768: 18; GA (Na = 16) N 96: 3, 192: 8-13, 384: 20-25;
 # CS N 48: 2-9, N 96: 3-25, N 192: 15-100 (mu 1e-3 to 10): about 11,400 CPU s. The first
-# jobs measured more at large N: GA N = 384 took 45 s per packing at mu_eff = 10 and 75 s
-# at 1e-3, GA N = 768 at 1e-3 about 270 s, CS N = 192 at mu = 1 56 s, which put the study
+# jobs measured more at large N (CPU s per packing, means): GA N = 384 43-67 at mu_eff = 10,
+# 67 at 1e-3, GA N = 768 at 1e-3 175, CS N = 192 51 at mu = 1, 165 at 10, which put the study
 # near 17,000 CPU s; with job start-up and the analysis stages the first 80 minutes
 # showed that it would take over 3 hours. To fit about 2 hours on 2 cores the budget
 # forced, at the points that were still to do: GA N = 768 8 packings (not 16), GA N = 384
@@ -63,7 +63,7 @@ points:
     Na: [16]
     mu: [1, 10]
     packings: 16
-  - model: ga  # 8 packings, not 16: about 175 CPU s each
+  - model: ga  # 8 packings, not 16: 175 CPU s each
     N: [768]
     Na: [16]
     mu: [0.001]
