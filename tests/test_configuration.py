@@ -65,7 +65,7 @@ MAIN_ERRORS = [
     ("unknown-key-no-close-name", {"bogus": 1},
      ["Invalid config: bogus = 1",
       "  unknown key; allowed keys: packings_per_seed, seeds, protocol, analysis, figures, "
-      "modes, response,", "    fig1, speed_accuracy, stability, studies"]),
+      "modes, response,", "    fig1, finite_size, speed_accuracy, stability, studies"]),
     ("if-ga-then-required", {"studies": [{"model": "ga", "N": [6], "Na": [16]}]},
      ["Invalid config: studies[0].mu is missing", "  required when model is 'ga'"]),
     ("if-cs-then-no-Na", {"studies": [{"model": "cs", "N": [6], "Na": [16], "mu": [1]}]},
