@@ -92,16 +92,15 @@ def make_finite_size_figure(points: Sequence[dict], packings: Sequence[dict],
             ax.set_xlabel(rf"$N^{{-{w:.2f}}}$")
             ax.set_ylabel(style.SYMBOLS[q])
             ax.set_xlim(left=-0.004)
-        axes[0, 0].legend(loc="lower left", fontsize=5.5, ncol=1)
 
         ax = axes[1, 0]
         for key in keys:
             rows = sorted((r for r in points if _curve_key(r) == key), key=lambda r: r["N"])
             ax.plot([r["N"] for r in rows], [r["lost"] / r["packings"] for r in rows],
-                    **look[key], linewidth=0.9)
-        ax.set_xscale("log")
-        ax.set_xlabel(r"$N$")
+                    **look[key], linewidth=0.9, label=_label(*key))
+        _log_n_axis(ax)
         ax.set_ylabel("lost share (not ok or unstable)")
+        ax.legend(loc="upper left", fontsize=5, ncol=1)
 
         ax = axes[1, 1]
         means = {(_curve_key(r), int(r["N"])): r["phi_mean"] for r in points}
@@ -113,8 +112,7 @@ def make_finite_size_figure(points: Sequence[dict], packings: Sequence[dict],
                         color=look[key]["color"], marker=look[key]["marker"],
                         linestyle="none", markerfacecolor="none")
         ax.axhline(0.0, color="0.5", linewidth=0.6)
-        ax.set_xscale("log")
-        ax.set_xlabel(r"$N$")
+        _log_n_axis(ax)
         ax.set_ylabel(r"lost: $\phi$ at stop $-\ \langle\phi_J\rangle$")
 
         ax = axes[1, 2]
@@ -132,3 +130,12 @@ def make_finite_size_figure(points: Sequence[dict], packings: Sequence[dict],
             ax.legend(loc="best")
         fig.tight_layout()
         style.write_figure(fig, output_path)
+
+
+def _log_n_axis(ax) -> None:
+    """A log ``N`` axis labelled at the sizes' decades only."""
+    from matplotlib.ticker import NullFormatter
+
+    ax.set_xscale("log")
+    ax.xaxis.set_minor_formatter(NullFormatter())
+    ax.set_xlabel(r"$N$")

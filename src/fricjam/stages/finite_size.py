@@ -344,15 +344,19 @@ def _pm(value, se, digits=4) -> str:
 
 def brief_markdown(points: Sequence[dict], fits: Sequence[dict], main_n: int = 48,
                    fit: str = "fixed") -> str:
-    """The value claims at ``main_n`` and at ``N -> inf`` with their reading, one line
-    each (for a README)."""
+    """The value claims at ``N -> inf`` with, where the study has it, the value at
+    ``main_n`` and the reading of the two verdicts; one line each (for a README)."""
     lines = []
     for claim, row in claims_by_size(points, fits, fit).items():
         main, limit = row.get(main_n), row.get(math.inf)
-        if main and limit:
+        if limit is None:
+            continue
+        at_limit = f"{_pm(limit['measured'], limit['sem'])} at N -> inf ({limit['verdict']})"
+        if main is None:
+            lines.append(f"- `{claim}`: {at_limit}; no N = {main_n} point in this run.")
+        else:
             lines.append(f"- `{claim}`: {_pm(main['measured'], main['sem'])} at N = {main_n} "
-                         f"({main['verdict']}), {_pm(limit['measured'], limit['sem'])} at "
-                         f"N -> inf ({limit['verdict']}): "
+                         f"({main['verdict']}), {at_limit}: "
                          f"{reading(main['verdict'], limit['verdict'], main_n)}.")
     return "\n".join(lines)
 
