@@ -204,21 +204,20 @@ def fit_rows(values: Mapping[tuple, dict], bootstrap: int = 1000, seed: int = 0,
     rows = []
     for index, observable in enumerate(OBSERVABLES):
         curves = _curves(values, observable)
-        fitted = {}
+        fitted = []  # (PowerFit, means, bootstrap means) of each curve, in order
         for number, curve in enumerate(curves):
             rng = np.random.default_rng([seed, index, number])
             means = np.array([s.mean() for s in curve.samples])
             se = np.array([statistics.mean_sem(s)[1] for s in curve.samples])
-            fitted[id(curve)] = (PowerFit(curve.n, se), means,
-                                 _replicates(curve.samples, bootstrap, rng))
-        ref = [c for c in curves if c.model == reference and c.n.size >= 4]
+            fitted.append((PowerFit(curve.n, se), means,
+                           _replicates(curve.samples, bootstrap, rng)))
+        ref = [k for k, c in enumerate(curves) if c.model == reference and c.n.size >= 4]
         ref_w = ref_w_boot = None
         if ref:
-            power, means, boot = fitted[id(ref[0])]
+            power, means, boot = fitted[ref[0]]
             ref_w = float(power.fit(means)[2])
             ref_w_boot = power.fit(boot)[2]
-        for curve in curves:
-            power, means, boot = fitted[id(curve)]
+        for curve, (power, means, boot) in zip(curves, fitted):
             for kind in FITS:
                 if kind == "free":
                     if curve.n.size < 4:
