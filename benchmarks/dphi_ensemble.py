@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from pack_speed import machine  # noqa: E402  (same folder)
+from _common import publish  # noqa: E402  (same folder)
 
 RESULTS = Path(__file__).parent / "results" / "dphi_ensemble.md"
 STEPS = (1e-4, 1e-3)
@@ -86,11 +86,7 @@ def main():
     lines += ["", f"phi_J difference of means {np.mean(b) - np.mean(a):+.5f}; KS D = "
               f"{test.statistic:.3f}, p = {test.pvalue:.3f}; same phi_J seed by seed: "
               f"{same} of {min(len(a), len(b))}"]
-    text = "\n".join(lines)
-    print(text)
-    if not args.no_record:
-        with RESULTS.open("a") as out:
-            out.write(f"\n## {machine()}\n\n{text}\n")
+    publish(RESULTS, "\n".join(lines) + "\n", keep=not args.no_record)
 
 
 if __name__ == "__main__":

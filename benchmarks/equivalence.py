@@ -37,7 +37,8 @@ from pathlib import Path
 
 import numpy as np
 
-from pack_speed import record  # noqa: E402  (same folder)
+from fricjam.statistics import mean_sem
+from _common import record  # noqa: E402  (same folder)
 
 RESULTS = Path(__file__).parent / "results" / "equivalence.md"
 ROWS = Path(__file__).parent / "results" / "equivalence_rows.csv"
@@ -97,14 +98,6 @@ def overrides(items):
     return out
 
 
-def mean_sem(values):
-    values = np.asarray(values, dtype=float)
-    values = values[np.isfinite(values)]
-    if values.size < 2:
-        return math.nan, math.nan
-    return float(values.mean()), float(values.std(ddof=1) / math.sqrt(values.size))
-
-
 def compare(rows_a, rows_b, subset="ok", max_phi_shift=1e-3):
     """Per metric ``(mean a, sem a, mean b, sem b, difference / combined sem)``, the KS
     test on phi_J, stable shares and the verdict, over the status-ok packings of each arm
@@ -121,8 +114,8 @@ def compare(rows_a, rows_b, subset="ok", max_phi_shift=1e-3):
     ok_b = [r for r in rows_b if r["status"] == "ok"]
     out = {}
     for name in METRICS:
-        ma, sa = mean_sem([r[name] for r in ok_a])
-        mb, sb = mean_sem([r[name] for r in ok_b])
+        ma, sa = mean_sem([r[name] for r in ok_a])[:2]
+        mb, sb = mean_sem([r[name] for r in ok_b])[:2]
         combined = math.hypot(sa, sb)
         out[name] = (ma, sa, mb, sb, (mb - ma) / combined if combined > 0 else 0.0)
     ks = ks_2samp([r["phi"] for r in ok_a], [r["phi"] for r in ok_b])
@@ -159,7 +152,7 @@ def stored_rows(arm, model, n, mu, na):
 def _append_rows(results):
     import csv
 
-    from pack_speed import commit
+    from _common import commit
 
     fields = ["commit"] + list(results[0])
     old = []

@@ -36,7 +36,8 @@ from pathlib import Path
 
 import numpy as np
 
-from pack_speed import machine  # noqa: E402  (same folder)
+from fricjam.statistics import mean_sem
+from _common import publish  # noqa: E402  (same folder)
 
 RESULTS = Path(__file__).parent / "results" / "ga_cs_phi.md"
 AREAS = ("union", "outer", "core", "core_half", "core_full")
@@ -70,14 +71,6 @@ def one(job):
     box = packing.box_length**2
     phi = {name: value / box for name, value in sums.items()}
     return job, packing.status, phi, cpu
-
-
-def mean_sem(values):
-    values = np.asarray(values, dtype=float)
-    if values.size == 0:
-        return math.nan, math.nan
-    sem = values.std(ddof=1) / math.sqrt(values.size) if values.size > 1 else math.nan
-    return float(values.mean()), float(sem)
 
 
 def friction_caps(mus, nas, conventions):
@@ -142,7 +135,7 @@ def main():
         names = AREAS if model == "ga" else ("union",)
         table[(model, mu, na, conv)] = {
             "ok": len(ok), "cpu": float(np.mean([r[3] for r in rows])),
-            **{a: mean_sem([r[2][a] for r in ok]) for a in names}}
+            **{a: mean_sem([r[2][a] for r in ok])[:2] for a in names}}
 
     lines = [f"N = {args.N}, packings 0..{args.packings - 1} of seed {args.seed} per point, "
              f"{args.workers} workers, {wall:.0f} s wall; phi_J mean +- sem over status-ok "
@@ -179,13 +172,7 @@ def main():
                                  + " | ".join(cells) + " |")
     lines += ["", "Combinations that agree with the paper's +1%: "
               + ("; ".join(agreeing) if agreeing else "none")]
-    text = "\n".join(lines)
-    print(text)
-    if not args.no_record:
-        RESULTS.parent.mkdir(parents=True, exist_ok=True)
-        with RESULTS.open("a") as out:
-            out.write(f"\n## {machine()}\n\n{text}\n")
-        print(f"recorded in {RESULTS}")
+    publish(RESULTS, "\n".join(lines) + "\n", keep=not args.no_record)
 
 
 if __name__ == "__main__":

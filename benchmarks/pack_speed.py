@@ -17,16 +17,13 @@ explicit steps without projective steps, and the original engine (time step
 """
 
 import argparse
-import datetime
 import math
-import platform
-import subprocess
 import time
 from pathlib import Path
 
 import numpy as np
 
-from fricjam import __version__
+from _common import record  # noqa: E402  (same folder)
 from fricjam._numeric import set_threads
 from fricjam.geometry import candidate_pairs
 from fricjam.minimize import evaluate
@@ -83,36 +80,6 @@ def time_evaluation(model, n, mu, asperity_skin, repeats=200):
     for _ in range(repeats):
         kernel(*args)
     return 1e6 * (time.perf_counter() - start) / repeats
-
-
-def commit():
-    """Short hash of the checked-out commit, or 'unknown'."""
-    try:
-        return subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
-                              text=True, check=True).stdout.strip()
-    except (OSError, subprocess.CalledProcessError):
-        return "unknown"
-
-
-def record(path, text):
-    """Append ``text`` under a heading naming the machine, date and commit."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    with path.open("a") as out:
-        out.write(f"\n## {machine()}\n\n{text}")
-    print(f"recorded in {path}")
-
-
-def publish(path, text, keep=True):
-    """Print ``text`` and, when ``keep``, ``record`` it in ``path``."""
-    print(text)
-    if keep:
-        record(path, text)
-
-
-def machine():
-    cpu = platform.processor() or platform.machine()
-    return (f"{datetime.datetime.now().isoformat(timespec='seconds')}, fricjam {__version__}, "
-            f"commit {commit()}, {platform.node()} ({cpu}, Python {platform.python_version()})")
 
 
 def _engine(model, asperity_skin, cs_engine="default"):

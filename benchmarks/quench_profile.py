@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from pack_speed import record  # noqa: E402  (same folder)
+from _common import record  # noqa: E402  (same folder)
 
 RESULTS = Path(__file__).parent / "results" / "quench_profile.md"
 EDGES = (0.0, 0.5, 0.8, 0.95, 0.99, 1.0 + 1e-12)

@@ -23,7 +23,8 @@ from pathlib import Path
 
 import numpy as np
 
-from pack_speed import publish, time_evaluation  # noqa: E402  (same folder)
+from _common import publish  # noqa: E402  (same folder)
+from pack_speed import time_evaluation  # noqa: E402
 
 RESULTS = Path(__file__).parent / "results" / "scaling.md"
 #: (model, N, mu, target CPU s per packing) of the engine's targets (issue 20).

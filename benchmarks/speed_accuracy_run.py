@@ -22,7 +22,7 @@ import subprocess
 import time
 from pathlib import Path
 
-from pack_speed import publish  # noqa: E402  (same folder)
+from _common import publish  # noqa: E402  (same folder)
 
 RESULTS = Path(__file__).parent / "results" / "speed_accuracy.md"
 

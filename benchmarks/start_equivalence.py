@@ -15,7 +15,7 @@ import numpy as np
 from fricjam._numeric import set_threads
 from fricjam.protocol import QuenchParameters, quench
 
-from pack_speed import machine  # noqa: E402  (same folder)
+from _common import record  # noqa: E402  (same folder)
 
 RESULTS = Path(__file__).parent / "results" / "start_equivalence.md"
 
@@ -49,8 +49,7 @@ def main():
         lines.append(row)
         print(row, flush=True)
     if not args.no_record:
-        with RESULTS.open("a") as out:
-            out.write(f"\n## {machine()}\n\n" + "\n".join(lines) + "\n")
+        record(RESULTS, "\n".join(lines) + "\n")
 
 
 if __name__ == "__main__":

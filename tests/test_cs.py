@@ -11,6 +11,7 @@ import pytest
 
 from fricjam import geometry, minimize, particles
 from fricjam.models import KT_RATIO, cs, ga
+from fricjam.protocol import QuenchParameters, parameter_vector
 
 BOX = 1.0
 
@@ -267,18 +268,10 @@ def test_forget_unlisted_keeps_only_listed_history():
 
 
 def _cs_params(max_steps, mu):
-    vec = np.zeros(minimize.N_PARAMS)
-    vec[minimize.P_VTOL] = 1e-14
-    vec[minimize.P_FTOL] = 1e-6
-    vec[minimize.P_MAX_STEPS] = max_steps
-    vec[minimize.P_DT_MAX] = 0.7
-    vec[minimize.P_DT_START] = 0.1
-    vec[minimize.P_DAMPING] = 1.0
-    vec[minimize.P_DT_DAMPED] = 0.05
-    vec[minimize.P_SKIN] = 0.1
-    vec[minimize.P_KT_RATIO] = KT_RATIO
-    vec[minimize.P_MU] = mu
-    return vec
+    """Every slot of the relaxation's settings (short FIRE start, strong damping)."""
+    params = QuenchParameters(max_steps=max_steps, dt_max=0.7, dt_start=0.1, damping=1.0,
+                              dt_damped=0.05)
+    return parameter_vector(params, mu)
 
 
 @pytest.mark.parametrize("method", [minimize.FIRE, minimize.DAMPED])

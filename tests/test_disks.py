@@ -1,4 +1,4 @@
-"""Frictionless disks kernel (models/disks.py) and the relaxation (minimize.relax)."""
+"""Frictionless disks kernel (models/disks.py); their relaxation: tests/test_minimize.py."""
 
 import functools
 
@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 import reference as ref
-from fricjam import geometry, minimize, particles
-from fricjam.models import disks, ga
+from fricjam import geometry, particles
+from fricjam.models import disks
 
 BOX = 1.0
 N = 12
@@ -118,78 +118,3 @@ def test_hessian_matches_fd(offset, seed):
         t = np.zeros(2 * N)
         t[comp::2] = 1.0
         assert np.max(np.abs(hess @ t)) < 1e-12 * scale * N
-
-
-# --- relaxation ----------------------------------------------------------------------------
-
-
-def relax_params(max_steps=200_000):
-    vec = np.zeros(minimize.N_PARAMS)
-    vec[minimize.P_VTOL] = 1e-14
-    vec[minimize.P_FTOL] = 1e-6
-    vec[minimize.P_MAX_STEPS] = max_steps
-    vec[minimize.P_DT_MAX] = 0.7
-    vec[minimize.P_DT_START] = 0.7
-    vec[minimize.P_DAMPING] = 1.0
-    vec[minimize.P_DT_DAMPED] = 0.05
-    vec[minimize.P_SKIN] = 0.1
-    vec[minimize.P_KT_RATIO] = 1.0 / 3.0
-    vec[minimize.P_MU] = 0.0
-    return vec
-
-
-def _relax_frictionless(method, phi, seed, n=16):
-    g = np.random.default_rng([seed, 5])
-    p = particles.smooth_disks(n)
-    s = p.outer_radius * np.sqrt(phi * BOX**2 / np.sum(p.area))
-    x, y = g.uniform(0, BOX, n), g.uniform(0, BOX, n)
-    th = np.zeros(n)
-    pi, pj = geometry.candidate_pairs(x, y, s, BOX, 0.0, 0.0)
-    e0 = forces(x, y, s, 0.0, pi, pj)[0]
-    nasp = np.zeros(n, np.int64)
-    e, outcome, evals = minimize.relax(
-        method, 0, x, y, th, s, s.copy(), np.zeros(n), nasp, BOX, 0.0, np.zeros((1, 1)),
-        np.ones(n), np.full(n, 0.5), relax_params(), ga.scratch_buffer(nasp))
-    return e0, e, outcome, evals, x, y, s
-
-
-@pytest.mark.parametrize("method", [minimize.FIRE, minimize.DAMPED])
-def test_relax_below_jamming_reaches_zero_energy(method):
-    """Below jamming (phi = 0.6) relaxation removes every overlap: ZERO_ENERGY."""
-    e0, e, outcome, evals, x, y, s = _relax_frictionless(method, 0.6, 1)
-    assert e0 > 1e-6
-    assert outcome == minimize.ZERO_ENERGY
-    assert e < e0 and e / len(x) < 1e-14
-    assert 1 < evals <= 200_001
-
-
-@pytest.mark.parametrize("method", [minimize.FIRE, minimize.DAMPED])
-def test_relax_above_jamming_converges_to_a_minimum(method):
-    """Above jamming (phi = 0.95): CONVERGED, lower energy, small forces, stable Hessian."""
-    e0, e, outcome, evals, x, y, s = _relax_frictionless(method, 0.95, 2)
-    assert outcome == minimize.CONVERGED, (outcome, evals)
-    assert 0 < e < e0
-    xw, yw = x.copy(), y.copy()
-    geometry.wrap_positions(xw, yw, BOX, 0.0)
-    pi, pj = geometry.candidate_pairs(xw, yw, s, BOX, 0.0, 0.0)
-    e1, fx, fy, _ = forces(xw, yw, s, 0.0, pi, pj)
-    assert e1 == pytest.approx(e, rel=1e-9)
-    f0 = np.sqrt(2 * e / len(x)) / (2 * np.mean(s))
-    assert max(np.max(np.abs(fx)), np.max(np.abs(fy))) < 1e-6 * f0
-    eig = np.linalg.eigvalsh(disks.hessian(xw, yw, s, BOX, 0.0, pi, pj, np.arange(len(x))))
-    assert eig.min() > -1e-8 * eig.max()
-
-
-def test_relax_max_steps_is_reported():
-    """A relaxation cut short reports MAX_STEPS instead of claiming convergence."""
-    n = 16
-    g = np.random.default_rng(9)
-    p = particles.smooth_disks(n)
-    s = p.outer_radius * np.sqrt(0.95 / np.sum(p.area))
-    x, y = g.uniform(0, 1, n), g.uniform(0, 1, n)
-    nasp = np.zeros(n, np.int64)
-    _, outcome, evals = minimize.relax(
-        minimize.FIRE, 0, x, y, np.zeros(n), s, s.copy(), np.zeros(n), nasp, BOX, 0.0,
-        np.zeros((1, 1)), np.ones(n), np.full(n, 0.5), relax_params(max_steps=5),
-        ga.scratch_buffer(nasp))
-    assert outcome == minimize.MAX_STEPS

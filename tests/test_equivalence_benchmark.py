@@ -114,7 +114,7 @@ def test_rows_are_stored_and_reused_typed(tmp_path, monkeypatch):
     rows = tmp_path / "rows.csv"
     rows.write_text("commit,arm,model,mu,k,status,phi\nabc,old,cs,1.0,0,ok,0.7\n")
     monkeypatch.setattr(equivalence, "ROWS", rows)
-    monkeypatch.setattr("pack_speed.commit", lambda: "def")
+    monkeypatch.setattr("_common.commit", lambda: "def")
     row = {"arm": "previous x=1", "model": "cs", "N": 48, "Na": 0, "mu": 1.0, "k": 3,
            "status": "ok", "phi": 0.76, "z_pp": 4.1, "nu": float("nan"),
            "rattler_share": 0.1, "high_xi_share": 0.2, "max_xi": 1.0, "stable": True,

@@ -59,3 +59,28 @@ def test_frequency_bins_have_one_default():
     helps = {a.dest: a.help for a in verbs["aggregate"]._actions}
     for name, value in zip(("omega_min", "omega_max", "omega_bins"), FREQUENCY_BINS):
         assert float(helps[name].rsplit(", ", 1)[1].rstrip(")")) == value, name
+
+
+def model_enums(node):
+    """Every ``enum`` of a ``model`` property anywhere in a loaded schema."""
+    if isinstance(node, dict):
+        rule = node.get("model")
+        if isinstance(rule, dict) and "enum" in rule:
+            yield rule["enum"]
+        for value in node.values():
+            yield from model_enums(value)
+    elif isinstance(node, list):
+        for value in node:
+            yield from model_enums(value)
+
+
+def test_every_schema_names_the_descriptors_models():
+    """``model`` choices in every schema are model descriptors' names, and a study entry of
+    the workflow config may name any of them."""
+    from fricjam.models import MODELS
+
+    for path in sorted((ROOT / "workflow" / "schemas").glob("*.schema.yaml")):
+        for enum in model_enums(yaml.safe_load(path.read_text())):
+            assert set(enum) <= set(MODELS), path.name
+    studies = PROPERTIES["studies"]["items"]["properties"]["model"]["enum"]
+    assert sorted(studies) == sorted(MODELS)

@@ -36,7 +36,7 @@ positions (a deep quench: chaotic, so codes end in different minima of similar e
     python benchmarks/peers/fire_frictionless.py --seeds 3 --codes fricjam lammps
 """
 
-import _common  # noqa: F401  (sets one thread before numerical libraries load)
+import _one_thread  # noqa: F401  (one thread before numerical libraries load)
 
 import argparse
 import ctypes
@@ -55,6 +55,10 @@ from fricjam.minimize import FIRE, P_FTOL, P_VTOL, ZERO_ENERGY, relax
 from fricjam.models import disks, ga
 from fricjam.particles import smooth_disks
 from fricjam.protocol import QuenchParameters, parameter_vector
+
+from _common import REPO, record  # noqa: E402  (benchmarks/, on the path by _one_thread)
+
+RESULTS = REPO / "benchmarks" / "results" / "peers.md"
 
 CODES = ("fricjam", "lammps", "jax-md")  # the order they run in
 
@@ -348,7 +352,8 @@ def main():
             pass
     lines += ["", "Versions: " + ", ".join(versions) + "."]
     if not args.no_record:
-        _common.record("Frictionless FIRE: fricjam, LAMMPS, jax-md", lines)
+        record(RESULTS, "Frictionless FIRE: fricjam, LAMMPS, jax-md\n\n"
+               + "\n".join(lines) + "\n")
 
 
 if __name__ == "__main__":

@@ -32,7 +32,7 @@ within one run.
     python benchmarks/peers/numpy_quench.py --N 48 --fricjam-packings 40 --budget 3600
 """
 
-import _common  # noqa: F401  (sets one thread before numerical libraries load)
+import _one_thread  # noqa: F401  (one thread before numerical libraries load)
 
 import argparse
 import math
@@ -45,6 +45,10 @@ from fricjam.geometry import candidate_pairs
 from fricjam.models import ga
 from fricjam.particles import ga_disks
 from fricjam.protocol import QuenchParameters, initial_state, quench
+
+from _common import REPO, record  # noqa: E402  (benchmarks/, on the path by _one_thread)
+
+RESULTS = REPO / "benchmarks" / "results" / "peers.md"
 
 VTOL, WINDOW, MAX_OVERLAP, DPHI, FTOL = 1e-14, 1.01, 1e-7, 1e-4, 1e-6
 DAMPING, DT = 0.3, 0.2
@@ -352,8 +356,8 @@ def main():
             lines.append(summary_row(args.N, label, runs, defaults, paired_with))
     print("\n".join(lines), flush=True)
     if not args.no_record:
-        _common.record(f"GA quench: plain numpy protocol against fricjam, N = {args.N}",
-                       lines)
+        record(RESULTS, f"GA quench: plain numpy protocol against fricjam, N = {args.N}\n\n"
+               + "\n".join(lines) + "\n")
 
 
 if __name__ == "__main__":

@@ -11,10 +11,9 @@ import sys
 
 from snakemake.exceptions import WorkflowError
 
+from fricjam.models import MODELS, get_model
 from fricjam.plots import REQUIRED_MODELS
 from fricjam.protocol import QuenchParameters
-
-MODELS = ("ga", "cs", "frictionless")
 
 
 wildcard_constraints:
@@ -70,8 +69,9 @@ def expand_studies(studies):
     points = set()
     for entry in studies:
         model = entry["model"]
-        Na = entry["Na"] if model == "ga" else [0]
-        mu = [format_mu(m) for m in entry["mu"]] if model != "frictionless" else ["0"]
+        descriptor = get_model(model)
+        Na = entry["Na"] if descriptor.asperities else [0]
+        mu = [format_mu(m) for m in entry["mu"]] if descriptor.friction else ["0"]
         for N, na, m in itertools.product(entry["N"], Na, mu):
             points.add((model, int(N), int(na), m))
     return sorted(points, key=lambda p: (MODELS.index(p[0]), p[1], p[2], float(p[3])))

@@ -1,0 +1,55 @@
+"""What every benchmark records with its table: the machine, date and commit, and the
+append-to-results helpers (``benchmarks/*.py`` and ``benchmarks/peers/*.py``)."""
+
+import datetime
+import os
+import platform
+import subprocess
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def commit() -> str:
+    """Short hash of the repository's checked-out commit, or 'unknown'."""
+    try:
+        return subprocess.run(["git", "-C", str(REPO), "rev-parse", "--short", "HEAD"],
+                              capture_output=True, text=True, check=True).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+
+
+def cpu_model() -> str:
+    """The processor's model name (``/proc/cpuinfo``), else what ``platform`` knows."""
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or platform.machine()
+
+
+def machine() -> str:
+    """Date, fricjam version, commit and machine, for the heading of a recorded table."""
+    from fricjam import __version__
+
+    return (f"{datetime.datetime.now().isoformat(timespec='seconds')}, fricjam {__version__}, "
+            f"commit {commit()}, {platform.node()} ({cpu_model()}, {os.cpu_count()} cores, "
+            f"Python {platform.python_version()})")
+
+
+def record(path, text: str) -> None:
+    """Append ``text`` to ``path`` under a heading naming the machine, date and commit."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with path.open("a") as out:
+        out.write(f"\n## {machine()}\n\n{text}")
+    print(f"recorded in {path}")
+
+
+def publish(path, text: str, keep: bool = True) -> None:
+    """Print ``text`` and, when ``keep``, ``record`` it in ``path``."""
+    print(text)
+    if keep:
+        record(path, text)
