@@ -10,6 +10,7 @@ option (``named``).
 from __future__ import annotations
 
 import argparse
+import contextlib
 import inspect
 import os
 import shlex
@@ -19,6 +20,16 @@ import tempfile
 
 class CLIError(Exception):
     """Bad input: reported as one line ``fricjam: error: ...`` with exit status 2."""
+
+
+@contextlib.contextmanager
+def blamed(label: str):
+    """Turn a ``ValueError`` of the block (a stage refusing its inputs) into the one-line
+    CLI error ``argument LABEL: message``."""
+    try:
+        yield
+    except ValueError as err:
+        raise CLIError(f"argument {label}: {err}") from None
 
 
 class Parser(argparse.ArgumentParser):

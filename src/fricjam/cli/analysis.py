@@ -6,8 +6,8 @@ from __future__ import annotations
 import dataclasses
 import time
 
-from ._common import (CLIError, add_eigen_tolerance, add_output, add_packings_and_stability,
-                      add_rattler_rule, add_verb, at_least, check_output, command_line,
+from ._common import (add_eigen_tolerance, add_output, add_packings_and_stability,
+                      add_rattler_rule, add_verb, at_least, blamed, check_output, command_line,
                       duration, integer, log, named, option, read_dataset,
                       read_packings_and_stability, read_stage_file, stage_of)
 
@@ -110,11 +110,9 @@ def contacts_verb(args, argv) -> int:
     from ..stages.contacts import contact_dataset
 
     start = time.perf_counter()
-    try:
+    with blamed("STABILITY"):  # rattlers disagree: a stale or foreign stability file
         ds = contact_dataset(packings, stability, xi_split=args.xi_split,
                              command=command_line(argv))
-    except ValueError as err:  # rattlers disagree: a stale or foreign stability file
-        raise CLIError(f"argument STABILITY: {err}") from None
     io.write_dataset(output, ds)
     log(f"fricjam contacts: wrote {output}: {ds.sizes['packing']} packings, "
         f"{ds.sizes['contact']} contacts, {duration(time.perf_counter() - start)}")
@@ -126,11 +124,9 @@ def _per_packing(verb: str, packings, make):
     ``ValueError`` of the stage (inputs that do not fit) names STABILITY."""
     from ..progress import Progress
 
-    try:
+    with blamed("STABILITY"):
         with Progress(packings.sizes["packing"], f"fricjam {verb}") as progress:
             return make(lambda k: progress.update())
-    except ValueError as err:
-        raise CLIError(f"argument STABILITY: {err}") from None
 
 
 def modes_verb(args, argv) -> int:
@@ -164,10 +160,8 @@ def response_verb(args, argv) -> int:
     except ValueError as err:
         raise named(err, [name for name, _, _ in RESPONSE_OPTIONS]) from None
     packings, stability = read_packings_and_stability(args)
-    try:
+    with blamed("PACKINGS"):
         check_model(packings)
-    except ValueError as err:
-        raise CLIError(f"argument PACKINGS: {err}") from None
     output = check_output(args.output)
     from .. import io
     from ..stages.response import response_dataset
@@ -193,10 +187,8 @@ def aggregate_verb(args, argv) -> int:
     from .. import io
     from ..stages.aggregate import aggregate
 
-    try:
+    with blamed("INPUT"):  # inputs that do not go together (model, N, Na, ...)
         ds = aggregate(datasets, xi_bins=args.xi_bins)
-    except ValueError as err:  # inputs that do not go together (model, N, Na, ...)
-        raise CLIError(f"argument INPUT: {err}") from None
     io.write_dataset(output, ds)
     log(f"fricjam aggregate: wrote {output} from {len(datasets)} contacts files")
     return 0
@@ -208,17 +200,13 @@ def _aggregate_modes(args, datasets) -> int:
     from ..stages.aggregate_modes import FREQUENCY_BINS, aggregate_modes, frequency_edges
 
     given = (args.omega_min, args.omega_max, args.omega_bins)
-    try:
+    with blamed("--omega-min/--omega-max/--omega-bins"):
         edges = frequency_edges(*(default if value is None else value
                                   for value, default in zip(given, FREQUENCY_BINS)))
-    except ValueError as err:
-        raise CLIError(f"argument --omega-min/--omega-max/--omega-bins: {err}") from None
     modes = [ds for ds in datasets if stage_of(ds) == "modes"]
     responses = [ds for ds in datasets if stage_of(ds) == "response"]
-    try:
+    with blamed("INPUT"):
         ds = aggregate_modes(modes, responses, edges)
-    except ValueError as err:
-        raise CLIError(f"argument INPUT: {err}") from None
     io.write_dataset(output, ds)
     log(f"fricjam aggregate: wrote {output} from {len(modes)} modes and {len(responses)} "
         "response files")

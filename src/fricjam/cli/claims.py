@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import os
 
-from ._common import CLIError, add_verb, at_least, check_output, log, read_dataset
+from ._common import CLIError, add_verb, at_least, blamed, check_output, log, read_dataset
 
 
 def add_parsers(verbs, verb) -> None:
@@ -100,10 +100,8 @@ def claims_verb(args, argv) -> int:
     from ..io import write_text
     from ..stages import claims
 
-    try:
+    with blamed("INPUT"):
         rows = claims.claim_rows(datasets, main_n=args.main_N, study=args.study)
-    except ValueError as err:
-        raise CLIError(f"argument INPUT: {err}") from None
     for path, text in zip(outputs, (claims.to_csv(rows), claims.to_html(rows))):
         write_text(path, text)
     counts = ", ".join(f"{sum(r['verdict'] == v for r in rows)} {v}" for v in claims.VERDICTS)

@@ -3,7 +3,7 @@
 
 from __future__ import annotations
 
-from ._common import (CLIError, add_output, add_verb, at_least, check_output, log, named,
+from ._common import (CLIError, add_output, add_verb, at_least, blamed, check_output, log, named,
                       read_stage_file)
 
 #: The first word of a ``plots.packing.packing_inputs`` error and the option it names.
@@ -38,10 +38,8 @@ def draw_verb(args, argv) -> int:
                                  packing_inputs)
     from ..stages._common import stability_mismatch
 
-    try:
+    with blamed("-o/--output"):
         figure_format(args.output)
-    except ValueError as err:
-        raise CLIError(f"argument -o/--output: {err}") from None
     packings = read_stage_file(args.file, "FILE", "packing")
     count = packings.sizes["packing"]
     if args.packing >= count:

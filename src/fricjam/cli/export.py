@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import os
 
-from ._common import CLIError, add_output, add_verb, at_least, check_output, log, read_stage_file
+from ._common import (CLIError, add_output, add_verb, at_least, blamed, check_output, log,
+                      read_stage_file)
 
 # the names of stages.export.FORMATS, spelt out so --help loads no numpy
 FORMATS = ("extxyz", "lammps")
@@ -39,10 +40,8 @@ def export_verb(args, argv) -> int:
     from ..io import write_text
     from ..stages.export import FORMATS as WRITERS
 
-    try:
+    with blamed("--packing"):
         text = WRITERS[args.format](ds, args.packing)
-    except ValueError as err:
-        raise CLIError(f"argument --packing: {err}") from None
     output = check_output(args.output)
     write_text(output, text)
     log(f"fricjam export: wrote {output}: packing {args.packing} of {args.file}, "

@@ -8,7 +8,8 @@ import math
 import os
 
 from ._common import (CLIError, add_actions, add_output, add_report_action, add_verb, at_least,
-                      check_output, log, read_dataset, read_stage_file, report_text, stage_of)
+                      blamed, check_output, log, read_dataset, read_stage_file, report_text,
+                      stage_of)
 
 FIGURES = ("fig1", "fig2", "fig3", "fig4", "fig5", "fig5_cs", "fig3_measured")
 
@@ -196,10 +197,8 @@ def speed_accuracy_verb(args, argv) -> int:
         output = check_output(args.output)
         from ..plots.speed_accuracy import make_speed_accuracy_figure
 
-        try:
+        with blamed("CSV"):
             make_speed_accuracy_figure(rows, output)
-        except ValueError as err:
-            raise CLIError(f"argument CSV: {err}") from None
         log(f"fricjam speed-accuracy: wrote {output}")
         return 0
     if args.action == "report":
@@ -288,19 +287,15 @@ def stability_study_verb(args, argv) -> int:
     for path in args.friction:
         if not os.path.isfile(path):
             raise CLIError(f"argument --friction: no such file: {path}")
-        try:
+        with blamed("--friction"):
             friction += study.read_friction(path)
-        except ValueError as err:
-            raise CLIError(f"argument --friction: {err}") from None
     lost = []
     if args.ensemble:
         from ..stages.speed_accuracy import lost_shares
 
         lost = lost_shares(_read_ensemble(args.ensemble, "--ensemble"))
-    try:
+    with blamed("--stability"):
         rows = study.packing_table(packings, stability)
-    except ValueError as err:
-        raise CLIError(f"argument --stability: {err}") from None
     if table:
         io.write_rows(table, rows, study.TABLE_COLUMNS)
     from ..plots.stability import draw

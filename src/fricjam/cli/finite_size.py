@@ -6,7 +6,7 @@ from __future__ import annotations
 import math
 
 from ._common import (CLIError, add_actions, add_output, add_report_action, add_verb, at_least,
-                      check_output, log, read_stage_file, report_text)
+                      blamed, check_output, log, read_stage_file, report_text)
 
 #: Text columns of the study's tables.
 TEXT = ("model", "observable", "fit", "lost_statuses", "status")
@@ -136,11 +136,9 @@ def finite_size_verb(args, argv) -> int:
         output = check_output(args.output)
         from ..plots.finite_size import make_finite_size_figure
 
-        try:
+        with blamed("--fits"):
             make_finite_size_figure(tables["points"], tables["table"], tables["fits"],
                                     tables["differences"], output)
-        except ValueError as err:
-            raise CLIError(f"argument --fits: {err}") from None
         log(f"fricjam finite-size: wrote {output}")
         return 0
     if args.action == "claims":
