@@ -14,6 +14,13 @@ Start: ``"zero"`` steps from ``phi = dphi``; ``"contact"`` jumps to the last gri
 sequence of relaxations; they agree to rounding (most seeds give the same ``phi_J`` to the
 last digit; rarely, rounding-level differences tip a packing into a neighbouring minimum).
 
+Approach (``approach = m > 1``; off by default): before the first overshoot the quench
+steps by ``m`` grid points, ``m dphi``, and keeps a copy of the latest empty state (CS
+history included). Its first overshoot is not searched: the quench goes back to that copy
+and walks on from the next grid point by single steps, as the default protocol does, so
+only the path below the last ``m dphi`` before onset is coarser. The search then starts
+at the first single-step overshoot.
+
 Search (after the first overshoot, the first relaxed state with ``V/N >= vtol``):
 ``"bisection"`` halves ``dphi`` at each change of direction (docs/model.md#search).
 ``"secant"`` is the same loop, except that a decompression from a jammed state uses that
@@ -78,6 +85,7 @@ class QuenchParameters:
     large_asperities: str = "similar"
     asperity_skin: float = 0.05  # GA asperity-level neighbour list; 0: windows (previous)
     projective: float = 1e5  # damped dynamics: longest projective step, in steps; 0: off
+    approach: int = 1  # steps of dphi per compression before the first overshoot; 1: off
 
     def resolved_minimizer(self, model) -> str:
         """The minimizer name; by default damped dynamics for a model with history, whose
@@ -98,7 +106,7 @@ class QuenchParameters:
                 raise ValueError(f"{name} must be a number >= 0, got {value!r}")
         if not self.window > 1:
             raise ValueError(f"window must be > 1, got {self.window!r}")
-        for name in ("max_steps", "max_minimizations", "max_force_evaluations"):
+        for name in ("max_steps", "max_minimizations", "max_force_evaluations", "approach"):
             if int(getattr(self, name)) < 1:
                 raise ValueError(f"{name} must be >= 1, got {getattr(self, name)!r}")
         if self.start not in STARTS:
@@ -132,6 +140,7 @@ class SearchSettings(NamedTuple):
     max_minimizations: int
     max_force_evaluations: int
     secant: bool
+    approach: int
 
 
 @dataclass
@@ -247,7 +256,7 @@ def _quench(method, model, x, y, th, ut, shapes, box, mass_t, mass_r, params, se
     the first decompression (the search).
     """
     s_unit, rim_unit, asp_unit, nasp, area_unit = shapes
-    dphi0, window, max_overlap, start_zero, max_min, max_eval, secant = search
+    dphi0, window, max_overlap, start_zero, max_min, max_eval, secant, approach = search
     n = x.shape[0]
     vtol = params[P_VTOL]
     buf = ga.scratch_buffer(nasp)
@@ -274,6 +283,14 @@ def _quench(method, model, x, y, th, ut, shapes, box, mass_t, mass_r, params, se
     lo = 0.0
     p1 = g1 = p2 = g2 = 0.0
     n_jammed = 0
+    # the approach: the latest empty state (at grid point k_empty), to go back to at its
+    # first overshoot; the start counts as empty at the grid point below it
+    coarse = approach > 1
+    k_empty = k - 1
+    x_empty = x.copy()
+    y_empty = y.copy()
+    th_empty = th.copy()
+    ut_empty = ut.copy() if coarse else ut[:0, :0].copy()
     while True:
         scale = math.sqrt(phi * box * box / area_unit)
         if 2.0 * smax * scale >= 0.5 * box:
@@ -313,9 +330,28 @@ def _quench(method, model, x, y, th, ut, shapes, box, mass_t, mass_r, params, se
                 direction = 1
             if halved:
                 phi += dphi
+            elif coarse:
+                k_empty = k
+                x_empty[:] = x
+                y_empty[:] = y
+                th_empty[:] = th
+                ut_empty[:] = ut
+                k += approach
+                phi = k * dphi0
             else:
                 k += 1
                 phi = k * dphi0
+        elif coarse:  # the approach overshot: back to its latest empty state, single steps
+            coarse = False
+            x[:] = x_empty
+            y[:] = y_empty
+            th[:] = th_empty
+            ut[:] = ut_empty
+            neighbours = empty_neighbours()
+            ref = empty_reference(n)
+            k = k_empty + 1
+            phi = k * dphi0
+            phi_relaxed = k_empty * dphi0
         else:
             if direction > 0:
                 dphi *= 0.5
@@ -519,7 +555,7 @@ def quench(model, n_particles: int, mu: float, n_asperities: int,
     search = SearchSettings(float(params.dphi), float(params.window),
                             float(params.max_overlap), params.start == "zero",
                             int(params.max_minimizations), int(params.max_force_evaluations),
-                            params.search == "secant")
+                            params.search == "secant", int(params.approach))
     start = time.perf_counter()
     cpu_start = time.process_time()
     phi, energy, status, n_min, n_eval, overlap, n_search = _quench(

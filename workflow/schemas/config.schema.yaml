@@ -46,6 +46,7 @@ properties:
       large_asperities: {type: string, enum: [similar, same_count]}
       asperity_skin: {type: number, minimum: 0}
       projective: {type: number, minimum: 0}
+      approach: {type: integer, minimum: 1}
   analysis:
     description: options of the validate, contacts and aggregate stages
     type: object

@@ -192,6 +192,8 @@ PROTOCOL_HELP = {
                      "of the smallest disk (capped at the pair skin); 0 searches asperity "
                      "windows at every force evaluation (the engine before the list; the "
                      "same forces to rounding)",
+    "approach": "grid steps of dphi per compression before the first overshoot, which "
+                "returns to the latest empty state and steps on by dphi; 1 = off",
     "projective": "damped dynamics: longest projective step along a steady drift, in time "
                   "steps; 0 integrates every step explicitly",
 }
