@@ -238,21 +238,37 @@ def aggregate(contact_datasets: Sequence["xarray.Dataset"], xi_bins: int = 50
     Na)``, a repeated ``(mu, seed)``, inconsistent ``xi_split`` or missing variables."""
     import xarray as xr
 
-    from .. import __version__
-
     datasets = list(contact_datasets)
-    if not datasets:
-        raise ValueError("aggregate needs at least one contacts dataset")
     if int(xi_bins) != xi_bins or xi_bins < 1:
         raise ValueError(f"xi_bins must be a positive integer, got {xi_bins!r}")
     xi_bins = int(xi_bins)
+    (model, n_particles, na), groups, xi_split = _checked_inputs(datasets)
+    mus = sorted(groups)
+    pooled = _pooled(groups, mus, _status_order(datasets), n_particles, xi_bins)
+    coords = {
+        "mu": ("mu", np.asarray(mus, dtype=np.float64), {
+            "long_name": "friction coefficient mu (CS), mu_eff (GA), 0 (frictionless)",
+            "units": "1"}),
+        "xi": ("xi", xi_edges(xi_bins), {"long_name": "upper edge of the mobilization bin "
+                                                     "(the last bin holds every xi >= 1)",
+                                        "units": "1"}),
+    }
+    ds_out = xr.Dataset(_data_variables(*pooled), coords=coords)
+    ds_out.attrs.update(_attributes(datasets, model, n_particles, na, xi_bins, xi_split))
+    return ds_out
+
+
+def _checked_inputs(datasets):
+    """``((model, N, Na), {mu: [datasets]}, xi_split or None)`` of inputs that go together:
+    one ``(model, N, Na)``, every required variable, no ``(mu, seed)`` twice, one
+    ``xi_split``."""
+    if not datasets:
+        raise ValueError("aggregate needs at least one contacts dataset")
     keys = [_key(ds) for ds in datasets]
     if len(set(keys)) > 1:
         listing = ", ".join(sorted({f"(model={m}, N={n}, Na={a})" for m, n, a in keys}))
         raise ValueError("aggregate takes contacts datasets of one (model, N, Na); got a mix "
                          f"of {listing}")
-    model, n_particles, na = keys[0]
-
     seen: dict[tuple[float, int], int] = {}
     groups: dict[float, list] = {}
     split_values = set()
@@ -274,32 +290,29 @@ def aggregate(contact_datasets: Sequence["xarray.Dataset"], xi_bins: int = 50
             split_values.add(float(ds.attrs["xi_split"]))
     if len(split_values) > 1:
         raise ValueError(f"contacts datasets disagree on xi_split: {sorted(split_values)}")
+    return keys[0], groups, split_values.pop() if split_values else None
 
-    status_order: list[str] = []
+
+def _status_order(datasets) -> list[str]:
+    """The statuses other than ok that the inputs' flags define, in order of appearance."""
+    order: list[str] = []
     for ds in datasets:
         for name in str(ds["status"].attrs.get("flag_meanings", "")).split():
-            if name != "ok" and name not in status_order:
-                status_order.append(name)
+            if name != "ok" and name not in order:
+                order.append(name)
+    return order
 
-    mus = sorted(groups)
+
+def _pooled(groups, mus, status_order, n_particles, xi_bins):
+    """Per ``mu`` (arrays of shape ``(n_mu,)``, ``A(xi)`` ``(n_mu, xi_bins)``): packing
+    counts (read, included, unstable, excluded per status), mean and standard error of
+    every quantity over the included packings, and ``A(xi)`` with its contact counts."""
     n_mu = len(mus)
-    edges = xi_edges(xi_bins)
     out = {q: (np.full(n_mu, np.nan), np.full(n_mu, np.nan)) for q in QUANTITIES}
-    n_packings = np.zeros(n_mu, np.int64)
-    n_included = np.zeros(n_mu, np.int64)
-    n_unstable = np.zeros(n_mu, np.int64)
-    n_excluded: dict[str, np.ndarray] = {}
+    counts = {name: np.zeros(n_mu, np.int64) for name in ("read", "included", "unstable")}
+    n_excluded = {name: np.zeros(n_mu, np.int64) for name in status_order}
     a_xi = {suffix: np.full((n_mu, xi_bins), np.nan) for suffix in XI_COLUMNS}
     n_xi = {suffix: np.zeros(n_mu, np.int64) for suffix in XI_COLUMNS}
-
-    def excluded(name):
-        if name not in n_excluded:
-            n_excluded[name] = np.zeros(n_mu, np.int64)
-        return n_excluded[name]
-
-    for name in status_order:
-        excluded(name)
-
     for m, mu in enumerate(mus):
         pooled = {q: [] for q in QUANTITIES}
         xi_values = {suffix: [] for suffix in XI_COLUMNS}
@@ -308,11 +321,12 @@ def aggregate(contact_datasets: Sequence["xarray.Dataset"], xi_bins: int = 50
             ok = names == "ok"
             stable = np.asarray(ds["mechanically_stable"].values) == 1
             include = ok & stable
-            n_packings[m] += len(names)
-            n_included[m] += int(include.sum())
-            n_unstable[m] += int((ok & ~stable).sum())
+            counts["read"][m] += len(names)
+            counts["included"][m] += int(include.sum())
+            counts["unstable"][m] += int((ok & ~stable).sum())
             for name in np.unique(names[~ok]):
-                excluded(str(name))[m] += int(np.sum(names == name))
+                n_excluded.setdefault(str(name), np.zeros(n_mu, np.int64))[m] += int(
+                    np.sum(names == name))
             values = packing_values(ds, n_particles, xi_bins)
             for q in QUANTITIES:
                 pooled[q].append(values[q][include])
@@ -329,17 +343,21 @@ def aggregate(contact_datasets: Sequence["xarray.Dataset"], xi_bins: int = 50
             xi_all = np.concatenate(parts) if parts else np.zeros(0)
             n_xi[suffix][m] = int(np.isfinite(xi_all).sum())
             a_xi[suffix][m] = cumulative_xi(xi_all, xi_bins)
+    return counts, n_excluded, out, a_xi, n_xi
 
+
+def _data_variables(counts, n_excluded, out, a_xi, n_xi) -> dict:
+    """The output variables of ``_pooled``'s arrays, with their CF attributes."""
     count = {"units": "1"}
     data_vars = {
-        "n_packings": (("mu",), n_packings, {"long_name": "packings read", **count}),
-        "n_included": (("mu",), n_included, {
+        "n_packings": (("mu",), counts["read"], {"long_name": "packings read", **count}),
+        "n_included": (("mu",), counts["included"], {
             "long_name": "packings included: status ok and mechanically stable", **count}),
     }
     for name, values in n_excluded.items():
         data_vars[f"n_excluded_{name}"] = (("mu",), values, {
             "long_name": f"packings excluded for protocol status {name}", **count})
-    data_vars["n_excluded_unstable"] = (("mu",), n_unstable, {
+    data_vars["n_excluded_unstable"] = (("mu",), counts["unstable"], {
         "long_name": "packings excluded as not mechanically stable (status ok)", **count})
     for q in QUANTITIES:
         mean, sem = out[q]
@@ -357,15 +375,12 @@ def aggregate(contact_datasets: Sequence["xarray.Dataset"], xi_bins: int = 50
         data_vars[f"n_xi{suffix}_contacts"] = (("mu",), n_xi[suffix], {
             "long_name": f"contacts of included packings with a finite xi{suffix} (used in "
                          f"A_xi{suffix})", **count})
+    return data_vars
 
-    coords = {
-        "mu": ("mu", np.asarray(mus, dtype=np.float64), {
-            "long_name": "friction coefficient mu (CS), mu_eff (GA), 0 (frictionless)",
-            "units": "1"}),
-        "xi": ("xi", edges, {"long_name": "upper edge of the mobilization bin "
-                                         "(the last bin holds every xi >= 1)", "units": "1"}),
-    }
-    ds_out = xr.Dataset(data_vars, coords=coords)
+
+def _attributes(datasets, model, n_particles, na, xi_bins, xi_split) -> dict:
+    """Global attributes: the key, provenance of every input, the analysis options."""
+    from .. import __version__
 
     hashes = [str(ds.attrs.get("config_hash", "")) for ds in datasets]
     inputs = [f"mu={float(ds.attrs['mu']):g},seed={ds.attrs.get('seed', '')}"
@@ -384,7 +399,7 @@ def aggregate(contact_datasets: Sequence["xarray.Dataset"], xi_bins: int = 50
         "inputs": " ".join(inputs),
         "n_inputs": len(datasets),
         "xi_bins": xi_bins,
-        "xi_split": split_values.pop() if split_values else 0.5,
+        "xi_split": 0.5 if xi_split is None else xi_split,
         "inclusion": "status ok (flag 0) and mechanically_stable == 1",
         "history": f"{stamp}: fricjam.stages.aggregate.aggregate ({len(datasets)} inputs)",
     }
@@ -392,5 +407,4 @@ def aggregate(contact_datasets: Sequence["xarray.Dataset"], xi_bins: int = 50
         values = {str(ds.attrs[name]) for ds in datasets if name in ds.attrs}
         if len(values) == 1:
             attrs[name] = datasets[0].attrs[name]
-    ds_out.attrs.update(attrs)
-    return ds_out
+    return attrs
