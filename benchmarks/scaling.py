@@ -10,10 +10,14 @@ benchmarks/results/scaling.md:
 - ``--measure``: the engine's targets measured directly (one thread, ``--packings`` each,
   means): GA ``Na = 16`` at ``N = 384``, ``mu_eff = 0.1`` (target 10 s), frictionless
   ``N = 384`` (4 s), CS ``N = 192``, ``mu = 1`` (20 s), and the cost of one force
-  evaluation on random configurations at ``phi = 0.8`` from ``N = 48`` to 1024.
+  evaluation on random configurations at ``phi = 0.8`` from ``N = 48`` to 1024. Each
+  ``--candidate KEY=VALUE ...`` (``QuenchParameters`` fields) is timed on the same seeds in
+  the same run, with its cost as a ratio to the default's: a lever's speed. Whether it
+  keeps the physics is the ensemble gate's question (``benchmarks/equivalence.py``).
 
     python benchmarks/scaling.py                        # the study's table
     python benchmarks/scaling.py --measure --packings 2 # also the targets
+    python benchmarks/scaling.py --points '' --measure --candidate approach=10
 """
 
 import argparse
@@ -23,7 +27,8 @@ from pathlib import Path
 
 import numpy as np
 
-from pack_speed import publish, time_evaluation  # noqa: E402  (same folder)
+from equivalence import overrides  # noqa: E402  (same folder)
+from pack_speed import publish, time_evaluation  # noqa: E402
 
 RESULTS = Path(__file__).parent / "results" / "scaling.md"
 #: (model, N, mu, target CPU s per packing) of the engine's targets (issue 20).
@@ -82,32 +87,41 @@ def study_table(points, low, high):
     return "\n".join(lines) + "\n"
 
 
-def measured_targets(packings):
-    """The targets, measured: mean CPU s, evaluations, statuses."""
+def measured_targets(packings, candidates=()):
+    """The targets, measured under the default protocol and each candidate (a list of
+    ``KEY=VALUE`` words) on the same seeds: mean CPU s, evaluations, statuses, and each
+    candidate's CPU and evaluations as ratios to the default's."""
     from fricjam._numeric import set_threads
     from fricjam.protocol import QuenchParameters, quench
 
     set_threads(1)
-    params = QuenchParameters()
-    quench("ga", 6, 0.1, 16, np.random.default_rng(0), params)  # load the kernels
-    lines = ["Targets, one thread, default protocol (means over the packings):", "",
-             "| model | N | mu | packings | CPU s/packing | target | force evaluations | "
-             "us/eval | statuses |", "|---|---|---|---|---|---|---|---|---|"]
+    arms = [("default", QuenchParameters())] + [
+        (" ".join(words), QuenchParameters(**overrides(words))) for words in candidates]
+    quench("ga", 6, 0.1, 16, np.random.default_rng(0), arms[0][1])  # load the kernels
+    lines = ["Targets, one thread (means over the packings, the same seeds in every "
+             "setting; ratios to the default):", "",
+             "| model | N | mu | setting | packings | CPU s/packing | target | "
+             "force evaluations | us/eval | CPU ratio | evaluations ratio | statuses |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for model, n, mu, target in TARGETS:
-        cpu, evals, statuses = [], [], []
-        for seed in range(packings):
-            p = quench(model, n, mu or 1.0, 16, np.random.default_rng(seed), params)
-            cpu.append(p.extra["cpu_time_s"])
-            evals.append(p.n_force_evaluations)
-            statuses.append(p.status)
-            print(f"{model} N={n} mu={mu:g} seed {seed}: {cpu[-1]:.1f} s, {p.status}",
-                  flush=True)
-        mean = float(np.mean(cpu))
-        verdict = "met" if mean <= target else "missed"
-        counts = {s: statuses.count(s) for s in sorted(set(statuses))}
-        lines.append(f"| {model} | {n} | {mu:g} | {packings} | {mean:.2f} | {target:g} s: "
-                     f"{verdict} | {np.mean(evals):.3g} | {1e6 * mean / np.mean(evals):.3g} | "
-                     f"{counts} |")
+        base = None
+        for name, params in arms:
+            cpu, evals, statuses = [], [], []
+            for seed in range(packings):
+                p = quench(model, n, mu or 1.0, 16, np.random.default_rng(seed), params)
+                cpu.append(p.extra["cpu_time_s"])
+                evals.append(p.n_force_evaluations)
+                statuses.append(p.status)
+                print(f"{model} N={n} mu={mu:g} {name} seed {seed}: {cpu[-1]:.1f} s, "
+                      f"{p.status}", flush=True)
+            mean, mean_evals = float(np.mean(cpu)), float(np.mean(evals))
+            base = base or (mean, mean_evals)
+            verdict = "met" if mean <= target else "missed"
+            counts = {s: statuses.count(s) for s in sorted(set(statuses))}
+            lines.append(f"| {model} | {n} | {mu:g} | {name} | {packings} | {mean:.2f} | "
+                         f"{target:g} s: {verdict} | {mean_evals:.3g} | "
+                         f"{1e6 * mean / mean_evals:.3g} | {mean / base[0]:.2f} | "
+                         f"{mean_evals / base[1]:.2f} | {counts} |")
     lines += ["", "One force evaluation on random configurations at phi = 0.8:", "",
               "| model | N | us/eval | us/eval/particle |", "|---|---|---|---|"]
     for model, mu in (("ga", 0.1), ("frictionless", 1.0)):
@@ -129,6 +143,9 @@ def main():
                         metavar=("LOW", "HIGH"), help="sizes of the exponent fits")
     parser.add_argument("--measure", action="store_true", help="also measure the targets")
     parser.add_argument("--packings", type=int, default=2, help="packings per target")
+    parser.add_argument("--candidate", nargs="+", action="append", default=[],
+                        metavar="KEY=VALUE", help="a setting to time beside the default "
+                        "(QuenchParameters fields; repeat for several settings)")
     parser.add_argument("--no-record", action="store_true", help="do not append results")
     args = parser.parse_args()
     parts = []
@@ -136,7 +153,7 @@ def main():
         parts.append(f"From `{args.points}`. " + study_table(read_points(args.points),
                                                              *args.fit_range))
     if args.measure:
-        parts.append(measured_targets(args.packings))
+        parts.append(measured_targets(args.packings, args.candidate))
     if not parts:
         parser.error("nothing to do: give --points or --measure")
     publish(RESULTS, "\n".join(parts), keep=not args.no_record)
