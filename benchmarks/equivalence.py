@@ -222,8 +222,10 @@ def main():
         label = f"{model} N = {args.N}" + (f", Na = {na}, mu_eff = {mu:g}" if na else "")
         if not args.no_record and computed:
             _append_rows(computed)
+        how = (f"{wall:.0f} s wall on {args.workers} workers" if computed else
+               "every row reused from benchmarks/results/equivalence_rows.csv")
         lines += [f"### {label}: packings {packings.start}..{packings.stop - 1} per arm, "
-                  f"{wall:.0f} s wall on {args.workers} workers", "",
+                  f"{how}", "",
                   "| quantity | " + " | ".join(names) + " | difference / combined sem |",
                   "|---|---|---|---|"]
         for name in METRICS:
