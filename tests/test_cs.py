@@ -11,7 +11,7 @@ import pytest
 
 from fricjam import geometry, minimize, particles
 from fricjam.models import KT_RATIO, cs, ga
-from fricjam.protocol import QuenchParameters, parameter_vector
+from fricjam.protocol import QuenchParameters, relaxation_settings
 
 BOX = 1.0
 
@@ -271,7 +271,7 @@ def _cs_params(max_steps, mu):
     """Every slot of the relaxation's settings (short FIRE start, strong damping)."""
     params = QuenchParameters(max_steps=max_steps, dt_max=0.7, dt_start=0.1, damping=1.0,
                               dt_damped=0.05)
-    return parameter_vector(params, mu)
+    return relaxation_settings(params, mu)
 
 
 @pytest.mark.parametrize("method", [minimize.FIRE, minimize.DAMPED])

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from fricjam import geometry, minimize, particles
-from fricjam.models import disks, ga
-from fricjam.protocol import QuenchParameters, parameter_vector, quench
+from fricjam.models import MODEL_ID, disks, ga
+from fricjam.protocol import QuenchParameters, quench, relaxation_settings
 from fricjam.stages.validate import validate_packings
 
 BOX = 1.0
@@ -18,7 +18,13 @@ def relax_params(max_steps=200_000):
     steps and stronger damping than the defaults, for small test systems)."""
     params = QuenchParameters(max_steps=max_steps, dt_max=0.7, dt_start=0.7, damping=1.0,
                               dt_damped=0.05)
-    return parameter_vector(params, 0.0)
+    return relaxation_settings(params, 0.0)
+
+
+def smooth(s):
+    """``minimize.Shapes`` of smooth disks of outer radii ``s``."""
+    n = len(s)
+    return minimize.Shapes(s, s.copy(), np.zeros(n), np.zeros(n, np.int64))
 
 
 def energy(x, y, s, pi, pj):
@@ -35,10 +41,8 @@ def _relax_frictionless(method, phi, seed, n=16):
     th = np.zeros(n)
     pi, pj = geometry.candidate_pairs(x, y, s, BOX, 0.0, 0.0)
     e0 = energy(x, y, s, pi, pj)
-    nasp = np.zeros(n, np.int64)
-    e, outcome, evals = minimize.relax(
-        method, 0, x, y, th, s, s.copy(), np.zeros(n), nasp, BOX, 0.0, np.zeros((1, 1)),
-        np.ones(n), np.full(n, 0.5), relax_params(), ga.scratch_buffer(nasp))
+    e, outcome, evals = minimize.relax_state("frictionless", smooth(s), x, y, th,
+                                             relax_params(), np.full(n, 0.5), method=method)
     return e0, e, outcome, evals, x, y, s
 
 
@@ -77,11 +81,8 @@ def test_relax_max_steps_is_reported():
     p = particles.smooth_disks(n)
     s = p.outer_radius * np.sqrt(0.95 / np.sum(p.area))
     x, y = g.uniform(0, 1, n), g.uniform(0, 1, n)
-    nasp = np.zeros(n, np.int64)
-    _, outcome, evals = minimize.relax(
-        minimize.FIRE, 0, x, y, np.zeros(n), s, s.copy(), np.zeros(n), nasp, BOX, 0.0,
-        np.zeros((1, 1)), np.ones(n), np.full(n, 0.5), relax_params(max_steps=5),
-        ga.scratch_buffer(nasp))
+    _, outcome, evals = minimize.relax_state("frictionless", smooth(s), x, y, np.zeros(n),
+                                             relax_params(max_steps=5), np.full(n, 0.5))
     assert outcome == minimize.MAX_STEPS
 
 
@@ -127,11 +128,9 @@ def _dense_cs(seed, n=16, phi=0.9):
 def _relax_cs(x, y, th, s, mu, projective):
     n = x.size
     ut = np.zeros((n, n))
-    nasp = np.zeros(n, np.int64)
-    vec = parameter_vector(QuenchParameters(projective=projective), mu)
-    e, outcome, evals = minimize.relax(
-        minimize.DAMPED, 2, x, y, th, s, s.copy(), np.zeros(n), nasp, BOX, 0.0, ut,
-        np.ones(n), np.full(n, 0.5), vec, ga.scratch_buffer(nasp))
+    settings = relaxation_settings(QuenchParameters(projective=projective), mu)
+    e, outcome, evals = minimize.relax_state("cs", smooth(s), x, y, th, settings,
+                                             np.full(n, 0.5), ut=ut)
     return e, outcome, evals, ut
 
 
@@ -223,3 +222,32 @@ def test_rotational_masses_follow_their_formula():
                                    rtol=1e-15)
     p = particles.smooth_disks(8)
     np.testing.assert_array_equal(minimize.rotational_masses(p, "cs", 1.0), np.full(8, 0.5))
+
+
+@pytest.mark.parametrize("model,mu", [("ga", 0.1), ("cs", 0.5)])
+def test_relax_state_is_relax_with_the_models_defaults(model, mu):
+    """``relax_state`` runs the model's default method (FIRE for GA, damped dynamics for CS)
+    on the kernels' flat arrays: the same state bit for bit as ``relax`` called by hand."""
+    n = 10
+    g = np.random.default_rng(4)
+    p = particles.ga_disks(n, mu, 16) if model == "ga" else particles.smooth_disks(n)
+    scale = np.sqrt(0.9 / np.sum(p.area))
+    shapes = minimize.Shapes(p.outer_radius * scale, p.rim_radius * scale,
+                             p.asperity_radius * scale, p.n_asperities)
+    start = g.uniform(0, 1, n), g.uniform(0, 1, n), g.uniform(0, 6, n)
+    settings = relaxation_settings(QuenchParameters(), mu if model == "cs" else 0.0)
+    masses = minimize.rotational_masses(p, model, mu)
+    history = model == "cs"
+    a = [v.copy() for v in start]
+    ut_a = np.zeros((n, n)) if history else None
+    got = minimize.relax_state(model, shapes, *a, settings, masses, ut=ut_a)
+    b = [v.copy() for v in start]
+    ut_b = np.zeros((n, n)) if history else np.zeros((1, 1))
+    method = minimize.DAMPED if history else minimize.FIRE
+    want = minimize.relax(method, MODEL_ID[model], *b, *shapes, 1.0, 0.0, ut_b,
+                          np.ones(n), masses, settings, ga.scratch_buffer(p.n_asperities))
+    assert got == want
+    for u, v in zip(a, b):
+        np.testing.assert_array_equal(u, v)
+    if history:
+        np.testing.assert_array_equal(ut_a, ut_b)

@@ -107,19 +107,16 @@ def test_touch_scale_is_the_first_contact():
 def test_capped_packing_reports_the_fraction_it_was_relaxed_at():
     """Whatever the status, phi describes the returned positions: rerelaxing them at that
     phi changes nothing (they are a relaxed state there)."""
-    from fricjam.minimize import FIRE, ZERO_ENERGY, relax
-    from fricjam.models import ga
-    from fricjam.protocol import parameter_vector
+    from fricjam.minimize import ZERO_ENERGY, relax_state
+    from fricjam.protocol import relaxation_settings
 
     p = make("frictionless", max_minimizations=4000)
     assert p.status == "max_minimizations"
     s = p.particles
     x, y = p.x.copy(), p.y.copy()
-    _, outcome, evaluations = relax(FIRE, 0, x, y, p.theta.copy(), s.outer_radius,
-                                    s.rim_radius, s.asperity_radius, s.n_asperities, 1.0, 0.0,
-                                    np.zeros((1, 1)), np.ones(12), np.ones(12),
-                                    parameter_vector(QuenchParameters(), 0.0),
-                                    ga.scratch_buffer(s.n_asperities))
+    _, outcome, evaluations = relax_state("frictionless", s, x, y, p.theta.copy(),
+                                          relaxation_settings(QuenchParameters(), 0.0),
+                                          np.ones(12))
     assert outcome == ZERO_ENERGY and evaluations == 1
 
 

@@ -16,19 +16,18 @@ def make(model, n=12, mu=0.1, seed=0, **kwargs):
 def onset_slope(packing, model, mu, delta=1e-9):
     """``c = d sqrt(V/N) / d phi`` of a jammed packing: relax it once more at
     ``phi + delta`` (FIRE, the protocol's own relaxation) and difference ``sqrt(V/N)``."""
-    from fricjam.minimize import FIRE, CONVERGED, relax, rotational_masses
-    from fricjam.models import MODEL_ID, ga
-    from fricjam.protocol import parameter_vector
+    from fricjam.minimize import CONVERGED, FIRE, Shapes, relax_state, rotational_masses
+    from fricjam.protocol import relaxation_settings
 
     s = packing.particles
     n = len(packing.x)
     grow = math.sqrt((packing.phi + delta) / packing.phi)
     x, y, th = packing.x.copy(), packing.y.copy(), packing.theta.copy()
-    energy, outcome, _ = relax(
-        FIRE, MODEL_ID[model], x, y, th, s.outer_radius * grow, s.rim_radius * grow,
-        s.asperity_radius * grow, s.n_asperities, 1.0, 0.0, np.zeros((1, 1)), np.ones(n),
-        rotational_masses(s, model, mu), parameter_vector(QuenchParameters(), mu),
-        ga.scratch_buffer(s.n_asperities))
+    grown = Shapes(s.outer_radius * grow, s.rim_radius * grow, s.asperity_radius * grow,
+                   s.n_asperities)
+    energy, outcome, _ = relax_state(model, grown, x, y, th,
+                                     relaxation_settings(QuenchParameters(), mu),
+                                     rotational_masses(s, model, mu), method=FIRE)
     assert outcome == CONVERGED
     return (math.sqrt(energy / n) - math.sqrt(packing.energy / n)) / delta
 

@@ -12,7 +12,6 @@ import pytest
 
 from fricjam import io, minimize, protocol, slide
 from fricjam.stages import validate
-from fricjam.models import MODEL_ID, ga
 
 P = protocol.QuenchParameters
 SMALL = {"ga": ("ga", 0.1, 16), "cs": ("cs", 0.1, 0), "frictionless": ("frictionless", 0.0, 0)}
@@ -28,15 +27,11 @@ def dataset(packings, model, mu, na):
 
 
 def relax(model, mu, particles, x, y, theta, ut=None, **params):
-    """``minimize.relax`` with the model's default method; returns (energy, outcome, evals)."""
-    p = P(**params)
-    ut = np.zeros((1, 1)) if ut is None else ut
-    return minimize.relax(
-        minimize.METHODS[p.resolved_minimizer(model)], MODEL_ID[model], x, y, theta,
-        particles.outer_radius, particles.rim_radius, particles.asperity_radius,
-        particles.n_asperities, 1.0, 0.0, ut, np.ones(particles.n),
-        minimize.rotational_masses(particles, model, mu), protocol.parameter_vector(p, mu),
-        ga.scratch_buffer(particles.n_asperities))
+    """``minimize.relax_state`` with the model's default method; returns (energy, outcome,
+    evals)."""
+    return minimize.relax_state(model, particles, x, y, theta,
+                                protocol.relaxation_settings(P(**params), mu),
+                                minimize.rotational_masses(particles, model, mu), ut=ut)
 
 
 def assert_finite_state(packing):

@@ -51,10 +51,10 @@ import numpy as np
 
 from fricjam.analysis.rattlers import find_rattlers
 from fricjam.geometry import candidate_pairs
-from fricjam.minimize import FIRE, P_FTOL, P_VTOL, ZERO_ENERGY, relax
+from fricjam.minimize import FIRE, ZERO_ENERGY, relax
 from fricjam.models import disks, ga
 from fricjam.particles import smooth_disks
-from fricjam.protocol import QuenchParameters, parameter_vector
+from fricjam.protocol import QuenchParameters, relaxation_settings
 
 from _common import REPO, record  # noqa: E402  (benchmarks/, on the path by _one_thread)
 
@@ -87,18 +87,19 @@ def energy_and_fmax(x, y, s):
 class Fricjam:
     def __init__(self, s, ftol, max_steps):
         self.s, self.ftol, self.n = s, ftol, s.shape[0]
-        self.vec = parameter_vector(QuenchParameters(max_steps=max_steps), 0.0)
-        self.vec[P_VTOL] = 1e-300  # stop on V = 0 only: an unjammed state
+        # vtol 1e-300: stop on V = 0 only, an unjammed state
+        self.settings = relaxation_settings(QuenchParameters(max_steps=max_steps, vtol=1e-300),
+                                            0.0)
         self.buf = ga.scratch_buffer(np.zeros(self.n, np.int64))
 
     def _relax(self, x, y, ftol_rel):
         n = self.n
         x, y = x.copy(), y.copy()
-        self.vec[P_FTOL] = ftol_rel
         start = time.process_time()
         energy, outcome, evals = relax(
             FIRE, 0, x, y, np.zeros(n), self.s, self.s, np.zeros(n), np.zeros(n, np.int64),
-            1.0, 0.0, np.zeros((1, 1)), np.ones(n), np.ones(n), self.vec, self.buf)
+            1.0, 0.0, np.zeros((1, 1)), np.ones(n), np.ones(n),
+            self.settings._replace(ftol=ftol_rel), self.buf)
         return x, y, evals, time.process_time() - start, energy, outcome
 
     def calibrate(self, x, y):

@@ -10,7 +10,7 @@ masses ``mass_r``. Minima do not depend on the masses, so for GA they preconditi
 - ``DAMPED``: the paper's dissipative dynamics, damping proportional to translational and
   angular velocities, ``gamma_q = damping * m_q / sigma_min``; integrated with the exact
   decay factor ``exp(-damping dt / sigma_min)`` each step.
-- Projective steps of the damped dynamics (``P_PROJECTIVE`` > 0; the projective forward
+- Projective steps of the damped dynamics (``projective`` > 0; the projective forward
   Euler of Gear and Kevrekidis, SIAM J. Sci. Comput. 24, 1091 (2003)): in a creep only slow,
   overdamped directions still move, far below the explicit step's stability limit. After
   every ``SETTLE`` ordinary steps the mean displacement per step of the window's second half
@@ -32,6 +32,7 @@ CS history advances with the displacement of every step.
 """
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 
@@ -55,15 +56,45 @@ FIRE_F_ALPHA = 0.99  # alpha decay factor while the time step grows
 
 ZERO_ENERGY, CONVERGED, MAX_STEPS, NON_FINITE = 0, 1, 2, 3
 
-# Indices of the float parameter vector passed to ``relax``. ``P_ASPERITY_SKIN`` > 0 makes
-# GA use the asperity-level neighbour list with that skin (in units of
-# ``_asperity_skin_unit``, capped at the pair skin); 0 searches asperity windows at every
-# evaluation.
-(P_VTOL, P_FTOL, P_MAX_STEPS, P_DT_MAX, P_DT_START, P_DAMPING, P_DT_DAMPED,
- P_SKIN, P_KT_RATIO, P_MU, P_ASPERITY_SKIN, P_PROJECTIVE) = range(12)
-N_PARAMS = 12
 
-# Projective steps of the damped dynamics (``P_PROJECTIVE`` > 0): the window of ordinary
+
+class Shapes(NamedTuple):
+    """Particle sizes as the kernels read them, arrays of shape ``(N,)``: outer radii
+    ``s``, rim (core) radii ``R``, asperity radii ``a`` and asperity counts (int64; zeros
+    for smooth disks)."""
+
+    outer_radius: np.ndarray
+    rim_radius: np.ndarray
+    asperity_radius: np.ndarray
+    n_asperities: np.ndarray
+
+
+class RelaxSettings(NamedTuple):
+    """The settings of one relaxation, as the kernels read them (``protocol.
+    relaxation_settings`` builds them from a ``QuenchParameters``): the stopping rules
+    ``vtol``, ``ftol`` and ``max_steps``; FIRE's ``dt_max`` and ``dt_start`` and the damped
+    dynamics' ``damping`` and ``dt_damped`` (time steps in units of ``sigma_min``); the pair
+    list ``skin`` (units of the smallest outer radius); CS ``kt_ratio`` and Coulomb ``mu``;
+    ``asperity_skin`` > 0 makes GA use the asperity-level neighbour list with that skin (in
+    units of ``_asperity_skin_unit``, capped at the pair skin), 0 searches asperity windows
+    at every evaluation; ``projective`` > 0, the longest projective step of the damped
+    dynamics, in steps."""
+
+    vtol: float
+    ftol: float
+    max_steps: int
+    dt_max: float
+    dt_start: float
+    damping: float
+    dt_damped: float
+    skin: float
+    kt_ratio: float
+    mu: float
+    asperity_skin: float
+    projective: float
+
+
+# Projective steps of the damped dynamics (``projective`` > 0): the window of ordinary
 # steps between jumps, the largest relative change of the drift over one jump, and the
 # longest jump of one particle in units of sigma_min (``_drift_steps``).
 SETTLE = 128
@@ -87,10 +118,10 @@ def evaluate(model, x, y, th, s, rim, asp, nasp, box, offset, pi, pj, ut, kt_rat
 
 @jit
 def relax(method, model, x, y, th, s, rim, asp, nasp, box, offset, ut, mass_t, mass_r,
-          params, buf):
+          settings, buf):
     """Relax in place. Returns ``(energy, outcome, force_evaluations)``."""
     energy, outcome, evaluations, _ = relax_with_pairs(
-        method, model, x, y, th, s, rim, asp, nasp, box, offset, ut, mass_t, mass_r, params,
+        method, model, x, y, th, s, rim, asp, nasp, box, offset, ut, mass_t, mass_r, settings,
         buf, empty_neighbours(), empty_reference(x.shape[0]))
     return energy, outcome, evaluations
 
@@ -112,7 +143,7 @@ def _asperity_skin_unit(rim, asp):
 @jit
 def empty_neighbours():
     """Neighbour lists ``(pi, pj, first, kind, lever)`` that the first relaxation rebuilds:
-    candidate pairs (``geometry.candidate_pairs``) and, for GA with ``P_ASPERITY_SKIN``,
+    candidate pairs (``geometry.candidate_pairs``) and, for GA with ``asperity_skin`` > 0,
     their asperity-level list (``models.ga.interaction_list``)."""
     return (np.empty(0, np.int64), np.empty(0, np.int64), np.zeros(1, np.int64),
             np.empty(0, np.int64), np.empty((0, 4)))
@@ -238,11 +269,11 @@ def _drift_steps(d1x, d1y, d1u, d2x, d2y, d2u, sigma_min, most):
 
 @jit
 def relax_with_pairs(method, model, x, y, th, s, rim, asp, nasp, box, offset, ut, mass_t,
-                     mass_r, params, buf, neighbours, ref):
+                     mass_r, settings, buf, neighbours, ref):
     """``relax`` reusing ``neighbours`` (see ``empty_neighbours``) built at the state
     ``ref`` (see ``empty_reference``; updated in place on rebuild).
 
-    Without the asperity list (``P_ASPERITY_SKIN = 0``) the pair list is rebuilt when twice
+    Without the asperity list (``asperity_skin = 0``) the pair list is rebuilt when twice
     the largest displacement plus twice the largest radius growth exceeds the skin; with it,
     whenever ``_stale`` says so. Returns ``(energy, outcome, force_evaluations,
     neighbours)``.
@@ -250,12 +281,12 @@ def relax_with_pairs(method, model, x, y, th, s, rim, asp, nasp, box, offset, ut
     pi, pj, first, kind, lever = neighbours
     xref, yref, thref, sref = ref
     n = x.shape[0]
-    vtol = params[P_VTOL]
-    ftol = params[P_FTOL]
-    max_steps = int(params[P_MAX_STEPS])
-    skin = params[P_SKIN] * np.min(s)  # in units of the smallest outer radius
-    kt_ratio = params[P_KT_RATIO]
-    mu = params[P_MU]
+    vtol = settings.vtol
+    ftol = settings.ftol
+    max_steps = settings.max_steps
+    skin = settings.skin * np.min(s)  # in units of the smallest outer radius
+    kt_ratio = settings.kt_ratio
+    mu = settings.mu
     sigma_min = 2.0 * np.min(s)
     sigma_mean = 2.0 * np.mean(s)
     rotates = model != FRICTIONLESS_ID
@@ -269,8 +300,8 @@ def relax_with_pairs(method, model, x, y, th, s, rim, asp, nasp, box, offset, ut
     ddx = np.zeros(n)
     ddy = np.zeros(n)
     ddu = np.zeros(n)
-    listed = model == GA_ID and params[P_ASPERITY_SKIN] > 0.0
-    asperity_skin = min(params[P_ASPERITY_SKIN] * _asperity_skin_unit(rim, asp), skin)
+    listed = model == GA_ID and settings.asperity_skin > 0.0
+    asperity_skin = min(settings.asperity_skin * _asperity_skin_unit(rim, asp), skin)
     # a non-finite coordinate would never enter a pair and pass for an empty state
     for i in range(n):
         if not (math.isfinite(x[i]) and math.isfinite(y[i]) and math.isfinite(th[i])):
@@ -290,12 +321,12 @@ def relax_with_pairs(method, model, x, y, th, s, rim, asp, nasp, box, offset, ut
         growth = 0.0
         pi, pj = _rebuild_pairs(model, x, y, s, box, offset, skin, ut, ref)
 
-    dt_max = params[P_DT_MAX] * sigma_min
-    dt = params[P_DT_START] * sigma_min if method == FIRE else params[P_DT_DAMPED] * sigma_min
-    decay = math.exp(-params[P_DAMPING] * dt / sigma_min)
+    dt_max = settings.dt_max * sigma_min
+    dt = (settings.dt_start if method == FIRE else settings.dt_damped) * sigma_min
+    decay = math.exp(-settings.damping * dt / sigma_min)
     alpha = FIRE_ALPHA_START
     n_positive = 0
-    projective = params[P_PROJECTIVE] if method == DAMPED else 0.0
+    projective = settings.projective if method == DAMPED else 0.0
     since_jump = 0
     jump_scale = 1.0
     energy_before_jump = math.inf
@@ -418,6 +449,35 @@ def relax_with_pairs(method, model, x, y, th, s, rim, asp, nasp, box, offset, ut
             energy = evaluate(model, x, y, th, s, rim, asp, nasp, box, offset, pi, pj, ut,
                               kt_ratio, mu, fx, fy, fu, ddx, ddy, ddu, True, buf)
         evaluations += 1
+
+
+def default_method(model) -> int:
+    """``DAMPED`` for a model with history, whose path matters (CS), else ``FIRE``.
+    ``model``: a name or a ``models.Model``."""
+    return DAMPED if get_model(model).history else FIRE
+
+
+def relax_state(model, shapes, x, y, theta, settings: RelaxSettings, rotational_mass,
+                box: float = 1.0, offset: float = 0.0, ut=None, method: int | None = None):
+    """Relax one state in place (``x``, ``y``, ``theta``: float64 arrays of shape ``(N,)``;
+    ``ut``: the CS history, shape ``(N, N)``, advanced in place) and return ``(energy,
+    outcome, force_evaluations)``; for callers outside the quench loop.
+
+    ``model``: a name or a ``models.Model``; ``shapes``: a ``Shapes`` or anything with its
+    fields (a ``particles.Particles``, an ``io.PackingState``); ``rotational_mass``: shape ``(N,)`` (``rotational_masses``);
+    translational masses are 1; ``method``: ``FIRE`` or ``DAMPED``, by default the model's
+    (``default_method``); ``offset``: Lees-Edwards shift.
+    """
+    m = get_model(model)
+    nasp = np.ascontiguousarray(shapes.n_asperities, dtype=np.int64)
+    history = np.zeros((1, 1)) if ut is None else ut
+    return relax(default_method(m) if method is None else method, m.id, x, y, theta,
+                 np.asarray(shapes.outer_radius, dtype=np.float64),
+                 np.asarray(shapes.rim_radius, dtype=np.float64),
+                 np.asarray(shapes.asperity_radius, dtype=np.float64), nasp, float(box),
+                 float(offset), history, np.ones(len(x)),
+                 np.asarray(rotational_mass, dtype=np.float64), settings,
+                 ga.scratch_buffer(nasp))
 
 
 def rotational_masses(particles, model, mu: float) -> np.ndarray:

@@ -45,10 +45,8 @@ import numpy as np
 from ._numeric import jit
 from .geometry import candidate_pairs, minimum_image, minimum_image_array, wrap_positions
 from .minimize import (
-    FRICTIONLESS_ID, GA_ID, MAX_STEPS, METHODS, N_PARAMS, NON_FINITE, P_ASPERITY_SKIN,
-    P_DAMPING, P_DT_DAMPED, P_DT_MAX, P_DT_START, P_FTOL, P_KT_RATIO, P_MAX_STEPS, P_MU,
-    P_PROJECTIVE, P_SKIN, P_VTOL, empty_neighbours, empty_reference, evaluate,
-    relax_with_pairs, rotational_masses,
+    FRICTIONLESS_ID, GA_ID, MAX_STEPS, METHODS, NON_FINITE, RelaxSettings, default_method,
+    empty_neighbours, empty_reference, evaluate, relax_with_pairs, rotational_masses,
 )
 from .models import KT_RATIO, cs, disks, ga, get_model
 from .particles import Particles, ga_disks, smooth_disks, validate_size
@@ -90,7 +88,9 @@ class QuenchParameters:
     def resolved_minimizer(self, model) -> str:
         """The minimizer name; by default damped dynamics for a model with history, whose
         path matters, else FIRE."""
-        return self.minimizer or ("damped" if get_model(model).history else "fire")
+        if self.minimizer:
+            return self.minimizer
+        return {code: name for name, code in METHODS.items()}[default_method(model)]
 
     def validate(self) -> None:
         """One-line errors naming the bad parameter."""
@@ -245,7 +245,8 @@ def _secant_guess(p1, g1, p2, g2, n_jammed, target):
 
 
 @jit
-def _quench(method, model, x, y, th, ut, shapes, box, mass_t, mass_r, params, search, trace):
+def _quench(method, model, x, y, th, ut, shapes, box, mass_t, mass_r, settings, search,
+            trace):
     """The quench loop of the particles ``shapes`` (``UnitShapes``) under the
     ``SearchSettings`` ``search`` (``secant``: the secant search after the first overshoot,
     else bisection; module docstring). Row ``m`` of ``trace`` (shape ``(rows, 3)``, may have
@@ -258,7 +259,7 @@ def _quench(method, model, x, y, th, ut, shapes, box, mass_t, mass_r, params, se
     s_unit, rim_unit, asp_unit, nasp, area_unit = shapes
     dphi0, window, max_overlap, start_zero, max_min, max_eval, secant, approach = search
     n = x.shape[0]
-    vtol = params[P_VTOL]
+    vtol = settings.vtol
     buf = ga.scratch_buffer(nasp)
     if start_zero:
         k = 1
@@ -300,8 +301,8 @@ def _quench(method, model, x, y, th, ut, shapes, box, mass_t, mass_r, params, se
         rim = rim_unit * scale
         asp = asp_unit * scale
         energy, outcome, evals, neighbours = relax_with_pairs(
-            method, model, x, y, th, s, rim, asp, nasp, box, 0.0, ut, mass_t, mass_r, params,
-            buf, neighbours, ref)
+            method, model, x, y, th, s, rim, asp, nasp, box, 0.0, ut, mass_t, mass_r,
+            settings, buf, neighbours, ref)
         if n_min < trace.shape[0]:
             trace[n_min, 0] = phi
             trace[n_min, 1] = energy / n
@@ -319,7 +320,7 @@ def _quench(method, model, x, y, th, ut, shapes, box, mass_t, mass_r, params, se
         if vtol < per_particle < window * vtol:
             overlap = mean_overlap(model, x, y, th, s, rim, asp, nasp, box, 0.0,
                                    neighbours[0], neighbours[1], ut,
-                                   params[P_KT_RATIO], params[P_MU], buf)
+                                   settings.kt_ratio, settings.mu, buf)
             if overlap < max_overlap:
                 return (phi_relaxed, energy, OK, n_min, n_eval, overlap,
                         _search(n_eval, eval_at_overshoot))
@@ -505,22 +506,15 @@ def virial_pressure(model, particles: Particles, x, y, theta, box: float, ut=Non
     return float(np.sum(tab.dx * tab.fx + tab.dy * tab.fy) / (2.0 * box * box))
 
 
-def parameter_vector(params: QuenchParameters, mu: float) -> np.ndarray:
-    """The float parameter vector that ``minimize.relax`` reads."""
-    vec = np.zeros(N_PARAMS)
-    vec[P_VTOL] = params.vtol
-    vec[P_FTOL] = params.ftol
-    vec[P_MAX_STEPS] = params.max_steps
-    vec[P_DT_MAX] = params.dt_max
-    vec[P_DT_START] = params.dt_start
-    vec[P_DAMPING] = params.damping
-    vec[P_DT_DAMPED] = params.dt_damped
-    vec[P_SKIN] = params.skin
-    vec[P_KT_RATIO] = params.kt_ratio
-    vec[P_MU] = mu
-    vec[P_ASPERITY_SKIN] = params.asperity_skin
-    vec[P_PROJECTIVE] = params.projective
-    return vec
+def relaxation_settings(params: QuenchParameters, mu: float) -> RelaxSettings:
+    """The ``minimize.RelaxSettings`` of ``params`` at friction ``mu`` (CS Coulomb
+    coefficient; 0 for the other models)."""
+    return RelaxSettings(
+        vtol=float(params.vtol), ftol=float(params.ftol), max_steps=int(params.max_steps),
+        dt_max=float(params.dt_max), dt_start=float(params.dt_start),
+        damping=float(params.damping), dt_damped=float(params.dt_damped),
+        skin=float(params.skin), kt_ratio=float(params.kt_ratio), mu=float(mu),
+        asperity_skin=float(params.asperity_skin), projective=float(params.projective))
 
 
 def quench(model, n_particles: int, mu: float, n_asperities: int,
@@ -542,7 +536,7 @@ def quench(model, n_particles: int, mu: float, n_asperities: int,
     mass_t = np.ones(n_particles)
     mass_r = rotational_masses(unit, m, mu)
     mu = mu if m.friction is not None else 0.0
-    vec = parameter_vector(params, mu)
+    settings = relaxation_settings(params, mu)
     if not all(np.all(np.isfinite(a)) for a in (x, y, theta)):
         return Packing(
             particles=unit, x=x, y=y, theta=theta, phi=math.nan, energy=math.nan,
@@ -559,7 +553,7 @@ def quench(model, n_particles: int, mu: float, n_asperities: int,
     start = time.perf_counter()
     cpu_start = time.process_time()
     phi, energy, status, n_min, n_eval, overlap, n_search = _quench(
-        method, m.id, x, y, theta, ut, shapes, box, mass_t, mass_r, vec, search,
+        method, m.id, x, y, theta, ut, shapes, box, mass_t, mass_r, settings, search,
         np.zeros((0, 3)) if trace is None else trace)
     wall = time.perf_counter() - start
     cpu = time.process_time() - cpu_start  # unlike wall time, not stretched by other load

@@ -66,11 +66,11 @@ class _Relaxer:
     """Relaxation of one packing state in place, tracking unwrapped displacements."""
 
     def __init__(self, model: str, state, params: ResponseParameters):
-        from ..minimize import METHODS, rotational_masses
-        from ..models import MODEL_ID, ga, get_model
-        from ..protocol import QuenchParameters, parameter_vector
+        from ..minimize import rotational_masses
+        from ..models import get_model
+        from ..protocol import QuenchParameters, relaxation_settings
 
-        self.model_id = MODEL_ID[model]
+        self.model = model
         self.box = float(state.box_length)
         self.x = np.array(state.x, dtype=float)
         self.y = np.array(state.y, dtype=float)
@@ -80,15 +80,11 @@ class _Relaxer:
         self.asp = np.array(state.asperity_radius, dtype=float)
         self.nasp = np.ascontiguousarray(state.n_asperities, dtype=np.int64)
         self.offset = 0.0
-        self.buf = ga.scratch_buffer(self.nasp)
-        self.method = METHODS[QuenchParameters().resolved_minimizer(model)]
         mu = float(state.mu) if get_model(model).asperities else 0.0
         # vtol far below any state: only the force criterion stops a relaxation
-        self.vec = parameter_vector(QuenchParameters(ftol=params.ftol, vtol=1e-300,
-                                                     max_steps=params.max_steps), mu)
-        self.mass_t = np.ones(self.x.size)
+        self.settings = relaxation_settings(QuenchParameters(
+            ftol=params.ftol, vtol=1e-300, max_steps=params.max_steps), 0.0)
         self.mass_r = rotational_masses(state_particles(state), model, mu)
-        self.ut = np.zeros((1, 1))
         n = self.x.size
         self.disp = np.zeros((3, n))  # unwrapped dx, dy, s dtheta since the start
 
@@ -108,12 +104,12 @@ class _Relaxer:
     def relax(self) -> bool:
         """Relax in place; False when the relaxation hit its cap or left non-finite values."""
         from ..geometry import minimum_image_array
-        from ..minimize import CONVERGED, ZERO_ENERGY, relax
+        from ..minimize import CONVERGED, ZERO_ENERGY, Shapes, relax_state
 
         x0, y0, th0 = self.x.copy(), self.y.copy(), self.th.copy()
-        _, outcome, _ = relax(self.method, self.model_id, self.x, self.y, self.th, self.s,
-                              self.rim, self.asp, self.nasp, self.box, self.offset, self.ut,
-                              self.mass_t, self.mass_r, self.vec, self.buf)
+        shapes = Shapes(self.s, self.rim, self.asp, self.nasp)
+        _, outcome, _ = relax_state(self.model, shapes, self.x, self.y, self.th,
+                                    self.settings, self.mass_r, self.box, self.offset)
         dx, dy = minimum_image_array(self.x - x0, self.y - y0, self.box, self.offset)
         self.disp[0] += dx
         self.disp[1] += dy
