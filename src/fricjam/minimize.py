@@ -57,7 +57,6 @@ FIRE_F_ALPHA = 0.99  # alpha decay factor while the time step grows
 ZERO_ENERGY, CONVERGED, MAX_STEPS, NON_FINITE = 0, 1, 2, 3
 
 
-
 class Shapes(NamedTuple):
     """Particle sizes as the kernels read them, arrays of shape ``(N,)``: outer radii
     ``s``, rim (core) radii ``R``, asperity radii ``a`` and asperity counts (int64; zeros
@@ -464,9 +463,10 @@ def relax_state(model, shapes, x, y, theta, settings: RelaxSettings, rotational_
     outcome, force_evaluations)``; for callers outside the quench loop.
 
     ``model``: a name or a ``models.Model``; ``shapes``: a ``Shapes`` or anything with its
-    fields (a ``particles.Particles``, an ``io.PackingState``); ``rotational_mass``: shape ``(N,)`` (``rotational_masses``);
-    translational masses are 1; ``method``: ``FIRE`` or ``DAMPED``, by default the model's
-    (``default_method``); ``offset``: Lees-Edwards shift.
+    fields (a ``particles.Particles``, an ``io.PackingState``); ``rotational_mass``: shape
+    ``(N,)`` (``rotational_masses``); translational masses are 1; ``method``: ``FIRE`` or
+    ``DAMPED``, by default the model's (``default_method``); ``offset``: Lees-Edwards
+    shift.
     """
     m = get_model(model)
     nasp = np.ascontiguousarray(shapes.n_asperities, dtype=np.int64)
