@@ -192,11 +192,6 @@ def aggregate_modes(mode_datasets: Sequence, response_datasets: Sequence = (),
     """The vibrations aggregate dataset (module docstring)."""
     import xarray as xr
 
-    from .. import __version__
-    from ..analysis.modes import Q_READINGS, cumulative_overlap, density_of_states
-
-    character_names = CONTENT + tuple(Q_READINGS)
-
     modes = list(mode_datasets)
     responses = list(response_datasets)
     if not modes:
@@ -213,24 +208,52 @@ def aggregate_modes(mode_datasets: Sequence, response_datasets: Sequence = (),
     if extra:
         raise ValueError(f"response datasets at mu={sorted(extra)} have no modes dataset")
     mus = sorted(mode_groups)
-    n_mu, n_bins = len(mus), len(edges) - 1
-    centres = np.sqrt(edges[:-1] * edges[1:])
+    spectra = _spectra(mode_groups, mus, edges)
+    overlaps = _overlaps(response_groups, mus, edges, spectra["peak"]["omega_dip"])
+    data_vars = {**_spectrum_variables(spectra), **_overlap_variables(overlaps),
+                 **_summary_variables(spectra), **_peak_variables(spectra["peak"])}
+    counts = {**spectra["counts"], "n_response": overlaps["n_response"]}
+    counts = {name: counts[name] for name in
+              ("n_packings", "n_analysed", "n_response", "n_out_of_range")}
+    data_vars.update(_count_variables(counts))
+    unit = {"units": "1"}
+    coords = {
+        "mu": ("mu", np.asarray(mus), {"long_name": "friction coefficient mu (CS), mu_eff "
+                                                    "(GA), 0 (frictionless)", **unit}),
+        "omega": ("omega", np.sqrt(edges[:-1] * edges[1:]), {
+            "long_name": "geometric centre of the frequency bin", "units": "1",
+            "reduced_units": "eps^1/2 L-1"}),
+        "omega_lower": ("omega", edges[:-1], {"long_name": "lower bin edge", "units": "1"}),
+        "omega_upper": ("omega", edges[1:], {"long_name": "upper bin edge", "units": "1"}),
+    }
+    out = xr.Dataset(data_vars, coords=coords)
+    out.attrs.update(_attributes(modes, responses, model, n_particles, na))
+    return out
 
+
+def _character_names() -> tuple:
+    from ..analysis.modes import Q_READINGS
+
+    return CONTENT + tuple(Q_READINGS)
+
+
+def _spectra(mode_groups, mus, edges) -> dict:
+    """Per ``mu`` from the modes files: the mean ``D(omega)``, the mean mode character per
+    bin, the low-frequency peak and its ``log10`` errors, the packing summaries (mean and
+    standard error, shape ``(n_mu, 2)``) and the counts."""
+    from ..analysis.modes import Q_READINGS, density_of_states
+
+    character_names = _character_names()
+    n_mu, n_bins = len(mus), len(edges) - 1
     dos = np.full((n_mu, n_bins), math.nan)
     character = {name: np.full((n_mu, n_bins), math.nan) for name in character_names}
-    otilde = {kind: np.full((n_mu, n_bins), math.nan) for kind in KINDS}
-    rot_overlap = {kind: np.full(n_mu, math.nan) for kind in KINDS}
     peak = {name: np.full(n_mu, math.nan) for name in
             ("omega_max", "dos_max", "omega_dip", "peak_fraction")}
-    otilde_peak = {kind: np.full(n_mu, math.nan) for kind in KINDS}
-    otilde_peak_sem = {kind: np.full(n_mu, math.nan) for kind in KINDS}
-    rot_overlap_sem = {kind: np.full(n_mu, math.nan) for kind in KINDS}
     counts = {name: np.zeros(n_mu, np.int64) for name in
-              ("n_packings", "n_analysed", "n_response", "n_out_of_range")}
+              ("n_packings", "n_analysed", "n_out_of_range")}
     nonzero = np.full(n_mu, math.nan)
     summaries: dict[str, np.ndarray] = {}  # name -> (n_mu, 2): mean, sem
     log10_sem = {name: np.full(n_mu, math.nan) for name in ("omega_max", "dos_max")}
-
     for m, mu in enumerate(mus):
         per_packing_dos, n_modes = [], []
         sums = {name: np.zeros(n_bins) for name in character_names}
@@ -271,11 +294,28 @@ def aggregate_modes(mode_datasets: Sequence, response_datasets: Sequence = (),
                 [row.get(name, math.nan) for row in rows])[:2]
         for name in character_names:
             character[name][m] = _mode_means(sums[name], hits[name])
+    return {"dos": dos, "nonzero": nonzero, "character": character, "peak": peak,
+            "log10_sem": log10_sem, "summaries": summaries, "counts": counts}
 
+
+def _overlaps(response_groups, mus, edges, omega_dip) -> dict:
+    """Per ``mu`` from the response files: the mean cumulative overlap ``Otilde`` per bin,
+    its value at ``omega_dip`` and the share on rotational modes (means and standard
+    errors over packings), and the packings with a converged response."""
+    from ..analysis.modes import cumulative_overlap
+
+    n_mu, n_bins = len(mus), len(edges) - 1
+    otilde = {kind: np.full((n_mu, n_bins), math.nan) for kind in KINDS}
+    rot_overlap = {kind: np.full(n_mu, math.nan) for kind in KINDS}
+    otilde_peak = {kind: np.full(n_mu, math.nan) for kind in KINDS}
+    otilde_peak_sem = {kind: np.full(n_mu, math.nan) for kind in KINDS}
+    rot_overlap_sem = {kind: np.full(n_mu, math.nan) for kind in KINDS}
+    n_response = np.zeros(n_mu, np.int64)
+    for m, mu in enumerate(mus):
         curves = {kind: [] for kind in KINDS}
         rotational = {kind: [] for kind in KINDS}
-        dip_bin = (int(np.argmin(np.abs(edges[1:] - peak["omega_dip"][m])))
-                   if math.isfinite(peak["omega_dip"][m]) else None)
+        dip_bin = (int(np.argmin(np.abs(edges[1:] - omega_dip[m])))
+                   if math.isfinite(omega_dip[m]) else None)
         for ds in response_groups.get(mu, []):
             owner = np.asarray(ds["mode_packing"].values)
             omega = np.asarray(ds["omega"].values)
@@ -286,7 +326,7 @@ def aggregate_modes(mode_datasets: Sequence, response_datasets: Sequence = (),
                     o = np.asarray(ds[f"overlap_{kind}"].values)[sel]
                     curves[kind].append(cumulative_overlap(omega[sel], o, edges))
                     rotational[kind].append(float(o[rot[sel] > 0.5].sum() / o.sum()))
-        counts["n_response"][m] = len(curves["shear"])
+        n_response[m] = len(curves["shear"])
         for kind in KINDS:
             if curves[kind]:
                 otilde[kind][m] = np.nanmean(curves[kind], axis=0)
@@ -294,35 +334,54 @@ def aggregate_modes(mode_datasets: Sequence, response_datasets: Sequence = (),
                 if dip_bin is not None:
                     otilde_peak[kind][m], otilde_peak_sem[kind][m], _ = mean_sem(
                         [curve[dip_bin] for curve in curves[kind]])
+    return {"otilde": otilde, "otilde_peak": otilde_peak, "otilde_peak_sem": otilde_peak_sem,
+            "rot_overlap": rot_overlap, "rot_overlap_sem": rot_overlap_sem,
+            "n_response": n_response}
 
-    mo = ("mu", "omega")
-    unit = {"units": "1"}
+
+_MO = ("mu", "omega")
+_UNIT = {"units": "1"}
+
+
+def _spectrum_variables(spectra) -> dict:
     data_vars = {
-        "dos": (mo, dos, {"long_name": "density of vibrational states D(omega), mean over "
-                                       "analysed packings (area: non-zero modes)",
-                          "units": "1", "reduced_units": "L eps^-1/2"}),
-        "n_nonzero_modes": (("mu",), nonzero, {"long_name": "mean number of positive modes "
-                                                            "per packing", **unit}),
+        "dos": (_MO, spectra["dos"], {"long_name": "density of vibrational states D(omega), "
+                                                   "mean over analysed packings (area: "
+                                                   "non-zero modes)",
+                                      "units": "1", "reduced_units": "L eps^-1/2"}),
+        "n_nonzero_modes": (("mu",), spectra["nonzero"], {
+            "long_name": "mean number of positive modes per packing", **_UNIT}),
     }
-    for name in character_names:
-        data_vars[name] = (mo, character[name], {"long_name": f"mean {name} of the positive "
-                                                              "modes in the bin", **unit})
+    for name in _character_names():
+        data_vars[name] = (_MO, spectra["character"][name], {
+            "long_name": f"mean {name} of the positive modes in the bin", **_UNIT})
+    return data_vars
+
+
+def _overlap_variables(overlaps) -> dict:
+    data_vars = {}
     for kind in KINDS:
-        data_vars[f"otilde_{kind}"] = (mo, otilde[kind], {
+        data_vars[f"otilde_{kind}"] = (_MO, overlaps["otilde"][kind], {
             "long_name": f"cumulative overlap Otilde after {kind} at the bin's upper edge, "
-                         "mean over packings", **unit})
-        data_vars[f"otilde_peak_{kind}"] = (("mu",), otilde_peak[kind], {
+                         "mean over packings", **_UNIT})
+        data_vars[f"otilde_peak_{kind}"] = (("mu",), overlaps["otilde_peak"][kind], {
             "long_name": f"Otilde after {kind} at omega_dip: share of the low-frequency "
-                         "peak", **unit})
-        data_vars[f"rotational_overlap_{kind}"] = (("mu",), rot_overlap[kind], {
+                         "peak", **_UNIT})
+        data_vars[f"rotational_overlap_{kind}"] = (("mu",), overlaps["rot_overlap"][kind], {
             "long_name": f"share of the {kind} overlap on modes with R > 1/2, mean over "
-                         "packings", **unit})
-        data_vars[f"otilde_peak_{kind}_sem"] = (("mu",), otilde_peak_sem[kind], {
-            "long_name": f"standard error over packings of otilde_peak_{kind}", **unit})
-        data_vars[f"rotational_overlap_{kind}_sem"] = (("mu",), rot_overlap_sem[kind], {
-            "long_name": f"standard error over packings of rotational_overlap_{kind}",
-            **unit})
-    for name, values in summaries.items():
+                         "packings", **_UNIT})
+        data_vars[f"otilde_peak_{kind}_sem"] = (("mu",), overlaps["otilde_peak_sem"][kind], {
+            "long_name": f"standard error over packings of otilde_peak_{kind}", **_UNIT})
+        data_vars[f"rotational_overlap_{kind}_sem"] = (
+            ("mu",), overlaps["rot_overlap_sem"][kind], {
+                "long_name": f"standard error over packings of rotational_overlap_{kind}",
+                **_UNIT})
+    return data_vars
+
+
+def _summary_variables(spectra) -> dict:
+    data_vars = {}
+    for name, values in spectra["summaries"].items():
         band, _, what = name.partition("_")
         where = {"peak": "below omega_dip (the low-frequency peak)",
                  "low": f"in the lowest {BAND_FRACTION:g} of the positive modes",
@@ -330,41 +389,50 @@ def aggregate_modes(mode_datasets: Sequence, response_datasets: Sequence = (),
         weighting = ", weighted by R" if what.endswith("_rweighted") else ""
         text = f"{what.removesuffix('_rweighted')} of a packing's positive modes {where}{weighting}"
         data_vars[f"{name}_mean"] = (("mu",), values[:, 0], {
-            "long_name": f"mean over packings of the mean {text}", **unit})
+            "long_name": f"mean over packings of the mean {text}", **_UNIT})
         data_vars[f"{name}_sem"] = (("mu",), values[:, 1], {
-            "long_name": f"standard error over packings of the mean {text}", **unit})
-    for name, values in log10_sem.items():
+            "long_name": f"standard error over packings of the mean {text}", **_UNIT})
+    for name, values in spectra["log10_sem"].items():
         data_vars[f"{name}_log10_sem"] = (("mu",), values, {
             "long_name": f"standard error of log10 {name}: jackknife over packings and bin "
-                         "resolution in quadrature", **unit})
-    data_vars["omega_max"] = (("mu",), peak["omega_max"], {
-        "long_name": "frequency of the low-frequency peak of D(omega) (NaN: no peak)",
-        "units": "1", "reduced_units": "eps^1/2 L-1"})
-    data_vars["dos_max"] = (("mu",), peak["dos_max"], {
-        "long_name": "D(omega_max)", "units": "1", "reduced_units": "L eps^-1/2"})
-    data_vars["omega_dip"] = (("mu",), peak["omega_dip"], {
-        "long_name": "upper frequency of the low-frequency peak (dip of omega D(omega))",
-        "units": "1", "reduced_units": "eps^1/2 L-1"})
-    data_vars["peak_fraction"] = (("mu",), peak["peak_fraction"], {
-        "long_name": "share of the positive modes in the low-frequency peak", **unit})
-    for name, values in counts.items():
-        data_vars[name] = (("mu",), values, {"long_name": {
-            "n_packings": "packings read from the modes files",
-            "n_analysed": "packings with modes (status ok, mechanically stable)",
-            "n_response": "packings with a converged response",
-            "n_out_of_range": "positive modes outside the frequency bins"}[name], **unit})
-    coords = {
-        "mu": ("mu", np.asarray(mus), {"long_name": "friction coefficient mu (CS), mu_eff "
-                                                    "(GA), 0 (frictionless)", **unit}),
-        "omega": ("omega", centres, {"long_name": "geometric centre of the frequency bin",
-                                     "units": "1", "reduced_units": "eps^1/2 L-1"}),
-        "omega_lower": ("omega", edges[:-1], {"long_name": "lower bin edge", "units": "1"}),
-        "omega_upper": ("omega", edges[1:], {"long_name": "upper bin edge", "units": "1"}),
+                         "resolution in quadrature", **_UNIT})
+    return data_vars
+
+
+def _peak_variables(peak) -> dict:
+    return {
+        "omega_max": (("mu",), peak["omega_max"], {
+            "long_name": "frequency of the low-frequency peak of D(omega) (NaN: no peak)",
+            "units": "1", "reduced_units": "eps^1/2 L-1"}),
+        "dos_max": (("mu",), peak["dos_max"], {
+            "long_name": "D(omega_max)", "units": "1", "reduced_units": "L eps^-1/2"}),
+        "omega_dip": (("mu",), peak["omega_dip"], {
+            "long_name": "upper frequency of the low-frequency peak (dip of omega D(omega))",
+            "units": "1", "reduced_units": "eps^1/2 L-1"}),
+        "peak_fraction": (("mu",), peak["peak_fraction"], {
+            "long_name": "share of the positive modes in the low-frequency peak", **_UNIT}),
     }
-    out = xr.Dataset(data_vars, coords=coords)
+
+
+_COUNT_NAMES = {
+    "n_packings": "packings read from the modes files",
+    "n_analysed": "packings with modes (status ok, mechanically stable)",
+    "n_response": "packings with a converged response",
+    "n_out_of_range": "positive modes outside the frequency bins",
+}
+
+
+def _count_variables(counts) -> dict:
+    return {name: (("mu",), values, {"long_name": _COUNT_NAMES[name], **_UNIT})
+            for name, values in counts.items()}
+
+
+def _attributes(modes, responses, model, n_particles, na) -> dict:
+    from .. import __version__
+
     everything = modes + responses
     stamp = datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
-    out.attrs.update({
+    return {
         "title": f"fricjam vibrations aggregate: {model} N={n_particles} Na={na}",
         "Conventions": "CF-1.10",
         "fricjam_schema": 1,
@@ -381,8 +449,7 @@ def aggregate_modes(mode_datasets: Sequence, response_datasets: Sequence = (),
         "band_fraction": BAND_FRACTION,
         "history": f"{stamp}: fricjam.stages.aggregate_modes.aggregate_modes "
                    f"({len(modes)} modes, {len(responses)} response inputs)",
-    })
-    return out
+    }
 
 
 class PeakSlope(NamedTuple):
