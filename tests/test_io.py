@@ -219,3 +219,13 @@ def test_file_alone_rebuilds_the_energy(tmp_path, model, mu, na):
                               state.box_length, state.ut, state.mu, state.kt_ratio)
     assert energy == pytest.approx(packing.energy, rel=1e-6)
     assert np.sum(particles.area) / state.box_length**2 == pytest.approx(packing.phi, rel=1e-12)
+
+
+def test_stage_of_reads_the_stage_attribute_and_defaults_to_packing():
+    """One rule for a file's stage: its ``stage`` attribute; none, or an empty one, is a
+    packing file."""
+    import xarray as xr
+
+    assert io.stage_of(xr.Dataset(attrs={"stage": "contacts"})) == "contacts"
+    assert io.stage_of(xr.Dataset()) == "packing"
+    assert io.stage_of(xr.Dataset(attrs={"stage": ""})) == "packing"

@@ -25,6 +25,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Sequence
 
+from .io import stage_of
+
 
 def _dataset(value, stage: str, name: str):
     """A dataset of ``stage`` from a dataset or a path; ``ValueError`` naming ``name``."""
@@ -34,7 +36,7 @@ def _dataset(value, stage: str, name: str):
         if not os.path.isfile(value):
             raise ValueError(f"{name}: no such file: {value}")
         value = io.read_packings(value)
-    found = str(value.attrs.get("stage", "packing") or "packing")
+    found = stage_of(value)
     if found != stage:
         raise ValueError(f"{name}: a {found} dataset, not a {stage} dataset")
     return value

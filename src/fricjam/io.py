@@ -544,6 +544,12 @@ def read_packings(path) -> "xarray.Dataset":
     return ds
 
 
+def stage_of(ds) -> str:
+    """The stage that wrote a dataset: its ``stage`` attribute; a file without one (or
+    with an empty one) is a packing file."""
+    return str(ds.attrs.get("stage", "packing") or "packing")
+
+
 def status_names(ds) -> np.ndarray:
     """The ``status`` of each packing as strings (decoded with ``flag_meanings``)."""
     var = ds["status"]

@@ -293,7 +293,10 @@ def read_dataset(path: str, label: str):
 
 
 def stage_of(ds) -> str:
-    return str(ds.attrs.get("stage", "packing") or "packing")
+    """``io.stage_of``, imported when first needed (``--help`` loads no numpy)."""
+    from ..io import stage_of as read
+
+    return read(ds)
 
 
 def read_stage_file(path: str, label: str, stage: str):

@@ -29,6 +29,7 @@ import math
 import numpy as np
 
 from ..analysis.contacts import asperity_contact_points
+from ..io import stage_of
 from ..models import get_model
 from . import style
 from .packing import DISK_FILLS, contact_vectors, disk_images, image_shifts
@@ -71,7 +72,7 @@ class Selection:
 
         files = {(stage, model): [] for stage in ("packing", "contacts") for model in MODELS}
         for ds in datasets:
-            stage = str(ds.attrs.get("stage", "packing") or "packing")
+            stage = stage_of(ds)
             model = str(ds.attrs.get("model"))
             if (stage, model) not in files:
                 raise ValueError(f"fig1 reads cs and ga packing and contacts datasets, got a "

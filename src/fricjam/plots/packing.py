@@ -38,6 +38,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from ..io import stage_of
 from ..models import get_model
 from . import style
 
@@ -167,7 +168,7 @@ def contacts_mismatch(packing_ds, contacts_ds) -> str | None:
     ``Na``, ``mu``, seed, the number of packings, ``config_hash``) and the statuses."""
     from ..stages._common import MATCH_KEYS, _differ
 
-    stage = str(contacts_ds.attrs.get("stage", "packing") or "packing")
+    stage = stage_of(contacts_ds)
     if stage != "contacts":
         return f"it is a {stage} file, not a contacts file"
     lacking = [name for name in CONTACT_VARIABLES if name not in contacts_ds]
@@ -206,7 +207,7 @@ def packing_inputs(packing_ds, k: int = 0, stability=None, contacts=None) -> Pac
     from ..stages.contacts import contact_dataset
     from ..stages.validate import validate_packings
 
-    stage = str(packing_ds.attrs.get("stage", "packing") or "packing")
+    stage = stage_of(packing_ds)
     if stage != "packing":
         raise ValueError(f"packing dataset expected, got a {stage} dataset")
     count = packing_ds.sizes["packing"]

@@ -12,6 +12,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..io import stage_of
+
 #: Attributes that must agree between a packing file and its stability file.
 MATCH_KEYS = ("model", "N", "Na", "mu", "seed", "packings", "config_hash")
 
@@ -61,7 +63,7 @@ def _differ(a, b) -> bool:
 
 def stability_mismatch(packing_ds, stability_ds) -> str | None:
     """Why ``stability_ds`` does not belong to ``packing_ds`` (None when it does)."""
-    stage = str(stability_ds.attrs.get("stage", "packing"))
+    stage = stage_of(stability_ds)
     if stage != "stability":
         return f"it is a {stage} file, not a stability file"
     if "rattler" not in stability_ds:
@@ -86,7 +88,7 @@ def stability_mismatch(packing_ds, stability_ds) -> str | None:
 def check_inputs(packing_ds, stability_ds) -> str:
     """The model of a packing dataset and the stability dataset that belongs to it;
     ``ValueError`` naming what does not fit."""
-    stage = str(packing_ds.attrs.get("stage", "packing"))
+    stage = stage_of(packing_ds)
     if stage != "packing":
         raise ValueError(f"the packing dataset is a {stage} file, not a packing file")
     why = stability_mismatch(packing_ds, stability_ds)

@@ -53,6 +53,7 @@ from typing import NamedTuple, Sequence
 
 import numpy as np
 
+from ..io import stage_of
 from ..statistics import mean_sem
 
 #: The power laws of the low-frequency peak (Fig. 5(d)): fitted over mu_eff <= SLOPE_MU_MAX
@@ -122,7 +123,7 @@ def _by_mu(datasets, stage):
     groups: dict[float, list] = {}
     seen = set()
     for ds in datasets:
-        if str(ds.attrs.get("stage")) != stage:
+        if stage_of(ds) != stage:
             raise ValueError(f"expected {stage} datasets, got a {ds.attrs.get('stage')} file")
         key = (_mu(ds), int(ds.attrs.get("seed", -1)))
         if key in seen:

@@ -42,6 +42,7 @@ from typing import Callable, Sequence
 
 import numpy as np
 
+from ..io import stage_of
 from ..models import get_model
 from .aggregate_modes import SLOPE_MU_MAX
 
@@ -168,7 +169,7 @@ class Study:
     def __init__(self, datasets: Sequence, main_n: int | None = None):
         self.contacts, self.modes, self.fig1 = {}, {}, {}
         for ds in datasets:
-            stage = str(ds.attrs.get("stage", ""))
+            stage = stage_of(ds)
             store = {"aggregate": self.contacts, "aggregate_modes": self.modes,
                      "contacts": self.fig1}.get(stage)
             if store is None:
@@ -787,7 +788,7 @@ def results_markdown(rows: Sequence[dict], aggregates: Sequence, source: str = "
         lines += [source, ""]
     lines += [f"Study: {study}. Verdicts: {counts}.", "", "## Main curves", ""]
     order = {"ga": 0, "cs": 1, "frictionless": 2}
-    main = [ds for ds in aggregates if str(ds.attrs.get("stage")) == "aggregate"]
+    main = [ds for ds in aggregates if stage_of(ds) == "aggregate"]
     sizes = [int(ds.attrs["N"]) for ds in main if str(ds.attrs["model"]) != "frictionless"]
     main_n = max(sizes) if sizes else None
     for ds in sorted(main, key=lambda d: (order.get(str(d.attrs["model"]), 3),

@@ -33,6 +33,8 @@ from typing import Iterator, Sequence
 
 import numpy as np
 
+from ..io import stage_of
+
 #: Why a candidate is not a twin, in the order the conditions are tested.
 REASONS = ("status", "unstable", "rattlers", "network")
 
@@ -72,7 +74,7 @@ def contact_pairs(contacts_ds, k: int) -> frozenset:
 def _by_seed(datasets: Sequence, model: str) -> dict:
     out = {}
     for ds in datasets:
-        if str(ds.attrs.get("stage", "")) != "contacts":
+        if stage_of(ds) != "contacts":
             raise ValueError(f"{model} input is a {ds.attrs.get('stage', 'packing')} dataset, "
                              "not a contacts dataset (fricjam contacts)")
         if str(ds.attrs.get("model")) != model:

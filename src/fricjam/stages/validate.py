@@ -40,6 +40,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..io import stage_of
 from ..models import get_model
 from ._common import packing_states, status_variable
 
@@ -184,7 +185,7 @@ def _check_packing_ds(packing_ds) -> str:
     for key in ("model", "N", "mu", "box_length"):
         if key not in packing_ds.attrs:
             raise ValueError(f"the packing dataset has no {key!r} attribute")
-    stage = str(packing_ds.attrs.get("stage", "packing"))
+    stage = stage_of(packing_ds)
     if stage != "packing":
         raise ValueError(f"the dataset is a {stage} file, not a packing file")
     return str(get_model(packing_ds.attrs["model"]).name)
