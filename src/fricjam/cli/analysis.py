@@ -51,7 +51,7 @@ def add_parsers(verbs, verb) -> None:
 
     aggregate = add_verb(verbs, "aggregate", "averages over the files of one (model, N, Na)",
                          aggregate_verb)
-    aggregate.add_argument("contacts", metavar="INPUT", nargs="+",
+    aggregate.add_argument("inputs", metavar="INPUT", nargs="+",
                            help="contacts files (fricjam contacts), or modes files (fricjam "
                                 "modes) and response files (fricjam response)")
     aggregate.add_argument("--xi-bins", type=at_least(1), default=50,
@@ -179,10 +179,10 @@ def aggregate_verb(args, argv) -> int:
     """Average the contacts files of one (model, N, Na) over packings, by mu; or its
     modes files, with response files where there are some (D(omega), mode character,
     Otilde, the low-frequency peak)."""
-    datasets = [read_dataset(path, "INPUT") for path in args.contacts]
+    datasets = [read_dataset(path, "INPUT") for path in args.inputs]
     if {stage_of(ds) for ds in datasets} <= {"modes", "response"}:
         return _aggregate_modes(args, datasets)
-    datasets = [read_stage_file(path, "INPUT", "contacts") for path in args.contacts]
+    datasets = [read_stage_file(path, "INPUT", "contacts") for path in args.inputs]
     output = check_output(args.output)
     from .. import io
     from ..stages.aggregate import aggregate

@@ -18,7 +18,7 @@ def add_parsers(verbs, verb) -> None:
     figure = add_verb(verbs, "figure", "draw one of the paper's figures", figure_verb)
     figure.add_argument("name", metavar="FIGURE", choices=FIGURES,
                         help="one of " + ", ".join(FIGURES))
-    figure.add_argument("aggregates", metavar="INPUT", nargs="+",
+    figure.add_argument("inputs", metavar="INPUT", nargs="+",
                         help="aggregate files (fricjam aggregate); fig1: packing files "
                              "(fricjam pack) and their contacts files (fricjam contacts)")
     figure.add_argument("--slide", metavar="MODEL=CSV", action="append", default=[],
@@ -143,11 +143,11 @@ def figure_verb(args, argv) -> int:
     options = _figure_options(args)
     if stages == ("aggregate",):
         label = "AGGREGATE"
-        datasets = [_read_aggregate(path) for path in args.aggregates]
+        datasets = [_read_aggregate(path) for path in args.inputs]
     else:
         label = "INPUT"
-        datasets = [read_dataset(path, label) for path in args.aggregates]
-        for path, ds in zip(args.aggregates, datasets):
+        datasets = [read_dataset(path, label) for path in args.inputs]
+        for path, ds in zip(args.inputs, datasets):
             if stage_of(ds) not in stages:
                 raise CLIError(f"argument INPUT: {path} is a {stage_of(ds)} file; "
                                f"{args.name} reads {' and '.join(stages)} files")
