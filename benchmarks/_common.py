@@ -1,10 +1,12 @@
-"""What every benchmark records with its table: the machine, date and commit, and the
-append-to-results helpers (``benchmarks/*.py`` and ``benchmarks/peers/*.py``)."""
+"""What the benchmarks share (``benchmarks/*.py`` and ``benchmarks/peers/*.py``): the
+machine, date and commit that head a recorded table, the append-to-results helpers, and
+the ``KEY=VALUE`` protocol overrides of their command lines."""
 
 import datetime
 import os
 import platform
 import subprocess
+import sys
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
@@ -37,6 +39,24 @@ def machine() -> str:
     return (f"{datetime.datetime.now().isoformat(timespec='seconds')}, fricjam {__version__}, "
             f"commit {commit()}, {platform.node()} ({cpu_model()}, {os.cpu_count()} cores, "
             f"Python {platform.python_version()})")
+
+
+def overrides(items):
+    """``QuenchParameters`` overrides from ``KEY=VALUE`` words, typed like the fields."""
+    import dataclasses
+
+    from fricjam.protocol import QuenchParameters
+
+    types = {f.name: type(f.default) for f in dataclasses.fields(QuenchParameters)}
+    out = {}
+    for item in items:
+        key, sep, value = item.partition("=")
+        if not sep or key not in types:
+            raise SystemExit(f"{Path(sys.argv[0]).name}: error: {item!r} is not KEY=VALUE "
+                             f"with KEY a QuenchParameters field ({', '.join(types)})")
+        out[key] = types[key](value)
+    QuenchParameters(**out).validate()
+    return out
 
 
 def record(path, text: str) -> None:

@@ -21,8 +21,8 @@ from pathlib import Path
 
 import numpy as np
 
-from equivalence import one, overrides  # noqa: E402  (same folder)
-from _common import publish  # noqa: E402
+from _common import overrides, publish  # noqa: E402  (same folder)
+from equivalence import one  # noqa: E402
 
 RESULTS = Path(__file__).parent / "results" / "cs_convergence.md"
 MUS = (1e-3, 0.01, 0.1, 1.0, 10.0)

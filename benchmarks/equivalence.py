@@ -38,7 +38,7 @@ from pathlib import Path
 import numpy as np
 
 from fricjam.statistics import mean_sem
-from _common import record  # noqa: E402  (same folder)
+from _common import overrides, record  # noqa: E402  (same folder)
 
 RESULTS = Path(__file__).parent / "results" / "equivalence.md"
 ROWS = Path(__file__).parent / "results" / "equivalence_rows.csv"
@@ -78,24 +78,6 @@ def one(job):
             "rattler_share": summary.n_rattlers / summary.n_particles,
             "high_xi_share": high, "max_xi": float(np.max(xi)) if xi.size else math.nan,
             "stable": bool(stable), "cpu": cpu, "evaluations": packing.n_force_evaluations}
-
-
-def overrides(items):
-    """``QuenchParameters`` overrides from ``KEY=VALUE`` words, typed like the fields."""
-    import dataclasses
-
-    from fricjam.protocol import QuenchParameters
-
-    types = {f.name: type(f.default) for f in dataclasses.fields(QuenchParameters)}
-    out = {}
-    for item in items:
-        key, sep, value = item.partition("=")
-        if not sep or key not in types:
-            raise SystemExit(f"equivalence.py: error: {item!r} is not KEY=VALUE with KEY a "
-                             f"QuenchParameters field ({', '.join(types)})")
-        out[key] = types[key](value)
-    QuenchParameters(**out).validate()
-    return out
 
 
 def compare(rows_a, rows_b, subset="ok", max_phi_shift=1e-3):

@@ -27,8 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
-from _common import publish  # noqa: E402  (same folder)
-from equivalence import overrides  # noqa: E402
+from _common import overrides, publish  # noqa: E402  (same folder)
 from pack_speed import time_evaluation  # noqa: E402
 
 RESULTS = Path(__file__).parent / "results" / "scaling.md"

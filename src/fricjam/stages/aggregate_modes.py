@@ -213,14 +213,11 @@ def aggregate_modes(mode_datasets: Sequence, response_datasets: Sequence = (),
     overlaps = _overlaps(response_groups, mus, edges, spectra["peak"]["omega_dip"])
     data_vars = {**_spectrum_variables(spectra), **_overlap_variables(overlaps),
                  **_summary_variables(spectra), **_peak_variables(spectra["peak"])}
-    counts = {**spectra["counts"], "n_response": overlaps["n_response"]}
-    counts = {name: counts[name] for name in
-              ("n_packings", "n_analysed", "n_response", "n_out_of_range")}
-    data_vars.update(_count_variables(counts))
-    unit = {"units": "1"}
+    data_vars.update(_count_variables({**spectra["counts"],
+                                       "n_response": overlaps["n_response"]}))
     coords = {
         "mu": ("mu", np.asarray(mus), {"long_name": "friction coefficient mu (CS), mu_eff "
-                                                    "(GA), 0 (frictionless)", **unit}),
+                                                    "(GA), 0 (frictionless)", **_UNIT}),
         "omega": ("omega", np.sqrt(edges[:-1] * edges[1:]), {
             "long_name": "geometric centre of the frequency bin", "units": "1",
             "reduced_units": "eps^1/2 L-1"}),
@@ -424,8 +421,9 @@ _COUNT_NAMES = {
 
 
 def _count_variables(counts) -> dict:
-    return {name: (("mu",), values, {"long_name": _COUNT_NAMES[name], **_UNIT})
-            for name, values in counts.items()}
+    """The count variables, in the order of ``_COUNT_NAMES``."""
+    return {name: (("mu",), counts[name], {"long_name": text, **_UNIT})
+            for name, text in _COUNT_NAMES.items()}
 
 
 def _attributes(modes, responses, model, n_particles, na) -> dict:
