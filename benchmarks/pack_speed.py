@@ -26,7 +26,7 @@ import numpy as np
 from _common import record  # noqa: E402  (same folder)
 from fricjam._numeric import set_threads
 from fricjam.geometry import candidate_pairs
-from fricjam.minimize import evaluate
+from fricjam.minimize import Shapes, evaluate, work_arrays
 from fricjam.models import MODEL_ID, ga
 from fricjam.protocol import QuenchParameters, initial_state, make_particles, quench
 
@@ -72,9 +72,9 @@ def time_evaluation(model, n, mu, asperity_skin, repeats=200):
     else:
         ut = np.zeros((n, n)) if model == "cs" else np.zeros((1, 1))
         kernel = evaluate
-        args = (MODEL_ID[model], x, y, theta, p.outer_radius, p.rim_radius,
-                p.asperity_radius, p.n_asperities, 1.0, 0.0, pi, pj, ut, 1.0 / 3.0, mu,
-                *arrays, False, buf)
+        shapes = Shapes(p.outer_radius, p.rim_radius, p.asperity_radius, p.n_asperities)
+        args = (MODEL_ID[model], x, y, theta, shapes, 1.0, 0.0, pi, pj, ut, 1.0 / 3.0, mu,
+                work_arrays(n), False, buf)
     kernel(*args)
     start = time.perf_counter()
     for _ in range(repeats):

@@ -211,7 +211,8 @@ def test_limit_claims_judge_the_fits_by_the_claims_rules():
     cs = next(f for f in fits if (f["model"], f["mu"], f["observable"], f["fit"])
               == ("cs", 10.0, "phi", "fixed"))
     assert ratio["measured"] == pytest.approx(ga["value_inf"] / cs["value_inf"] - 1)
-    assert len(rows) == 2 * len(claims.RANGE_TARGETS) + len(claims.GA_ABOVE_CS)
+    assert len(rows) == sum(entry.limit for entry in claims.entries())
+    assert set(rows) == {f"{e.claim}_N_inf" for e in claims.entries() if e.limit}
 
 
 # ------------------------------------------------------------------ the verb

@@ -103,7 +103,7 @@ def test_drift_steps_against_naive(seed):
     d2 = g.standard_normal((3, n)) * 10.0 ** g.uniform(-12, -6)
     d1 = d2 * (1 + 10.0 ** g.uniform(-6, 0) * g.standard_normal((3, n)))
     sigma_min, most = 0.05, 10.0 ** g.uniform(1, 6)
-    got = minimize._drift_steps(*d1, *d2, sigma_min, most)
+    got = minimize._drift_steps((*d1, *d2), sigma_min, most)
     assert got == pytest.approx(naive_drift_steps(d1, d2, sigma_min, most), rel=1e-12)
     # the jump never moves a particle further than JUMP_LENGTH sigma_min
     assert got * np.max(np.abs(d2)) / (minimize.SETTLE // 2) <= (
@@ -112,10 +112,10 @@ def test_drift_steps_against_naive(seed):
 
 def test_drift_steps_without_drift_or_change():
     zero = np.zeros(4)
-    assert minimize._drift_steps(zero, zero, zero, zero, zero, zero, 0.1, 1e5) == 0.0
+    assert minimize._drift_steps((zero,) * 6, 0.1, 1e5) == 0.0
     d = np.full(4, 1e-12)
     # a drift that does not change is limited only by `most` and the jump length
-    assert minimize._drift_steps(d, d, d, d, d, d, 0.1, 50.0) == 50.0
+    assert minimize._drift_steps((d,) * 6, 0.1, 50.0) == 50.0
 
 
 def _dense_cs(seed, n=16, phi=0.9):
@@ -244,10 +244,55 @@ def test_relax_state_is_relax_with_the_models_defaults(model, mu):
     b = [v.copy() for v in start]
     ut_b = np.zeros((n, n)) if history else np.zeros((1, 1))
     method = minimize.DAMPED if history else minimize.FIRE
-    want = minimize.relax(method, MODEL_ID[model], *b, *shapes, 1.0, 0.0, ut_b,
+    want = minimize.relax(method, MODEL_ID[model], *b, shapes, 1.0, 0.0, ut_b,
                           np.ones(n), masses, settings, ga.scratch_buffer(p.n_asperities))
     assert got == want
     for u, v in zip(a, b):
         np.testing.assert_array_equal(u, v)
     if history:
         np.testing.assert_array_equal(ut_a, ut_b)
+
+
+def naive_stop(energy, f, vtol, ftol, sigma_mean, evaluations, max_steps):
+    """The stopping rules of the module docstring, written out; ``f``: ``(3, N)`` forces
+    (finite or infinite: a NaN force is caught by the energy after it, see
+    ``test_coincident_disks_end_non_finite``)."""
+    n = f.shape[1]
+    if not np.isfinite(energy):
+        return minimize.NON_FINITE
+    if energy / n < vtol:
+        return minimize.ZERO_ENERGY
+    if not np.all(np.isfinite(f)):
+        return minimize.NON_FINITE
+    if np.max(np.abs(f)) < ftol * np.sqrt(2 * energy / n) / sigma_mean:
+        return minimize.CONVERGED
+    return minimize.MAX_STEPS if evaluations > max_steps else minimize.RUNNING
+
+
+@pytest.mark.parametrize("seed", range(8))
+def test_stop_against_naive(seed):
+    g = np.random.default_rng([seed, 11])
+    n = 12
+    work = minimize.work_arrays(n)
+    f = g.standard_normal((3, n)) * 10.0 ** g.uniform(-9, -3)
+    if seed == 7:
+        f[1, 3] = -np.inf
+    work.fx[:], work.fy[:], work.fu[:] = f
+    energy = [1e-20, 1e-10, np.inf, 1e-6][seed % 4] * n
+    evaluations = int(g.integers(1, 20))
+    args = (energy, 1e-16, float(10.0 ** g.uniform(-4, 0)), 0.1, evaluations, 10)
+    assert minimize._stop(args[0], work, *args[1:]) == naive_stop(args[0], f, *args[1:])
+
+
+@pytest.mark.parametrize("method", [minimize.FIRE, minimize.DAMPED])
+def test_coincident_disks_end_non_finite(method):
+    """Two disks at one point: their force is 0/0, and the relaxation ends NON_FINITE
+    instead of passing the NaN on as a converged state."""
+    n = 6
+    p = particles.smooth_disks(n)
+    s = p.outer_radius * np.sqrt(0.5 / np.sum(p.area))
+    x = np.array([0.3, 0.3, 0.8, 0.1, 0.6, 0.9])
+    y = np.array([0.3, 0.3, 0.8, 0.9, 0.1, 0.4])
+    _, outcome, _ = minimize.relax_state("frictionless", smooth(s), x, y, np.zeros(n),
+                                         relax_params(), np.ones(n), method=method)
+    assert outcome == minimize.NON_FINITE

@@ -51,7 +51,7 @@ import numpy as np
 
 from fricjam.analysis.rattlers import find_rattlers
 from fricjam.geometry import candidate_pairs
-from fricjam.minimize import FIRE, ZERO_ENERGY, relax
+from fricjam.minimize import FIRE, ZERO_ENERGY, Shapes, relax
 from fricjam.models import disks, ga
 from fricjam.particles import smooth_disks
 from fricjam.protocol import QuenchParameters, relaxation_settings
@@ -97,7 +97,8 @@ class Fricjam:
         x, y = x.copy(), y.copy()
         start = time.process_time()
         energy, outcome, evals = relax(
-            FIRE, 0, x, y, np.zeros(n), self.s, self.s, np.zeros(n), np.zeros(n, np.int64),
+            FIRE, 0, x, y, np.zeros(n), Shapes(self.s, self.s, np.zeros(n),
+                                               np.zeros(n, np.int64)),
             1.0, 0.0, np.zeros((1, 1)), np.ones(n), np.ones(n),
             self.settings._replace(ftol=ftol_rel), self.buf)
         return x, y, evals, time.process_time() - start, energy, outcome

@@ -29,6 +29,11 @@ Stopping rules (checked after every force evaluation):
   coordinates).
 
 CS history advances with the displacement of every step.
+
+The kernels take small records: ``Shapes`` (particle sizes), ``RelaxSettings``,
+``Neighbours`` (the lists a relaxation reuses) and ``Work`` (forces, velocities, the last
+step); ``relax_with_pairs`` returns a ``RelaxResult``. ``relax_state`` is the plain-Python
+entry for callers outside the quench loop.
 """
 
 import math
@@ -55,6 +60,7 @@ FIRE_ALPHA_START = 0.1  # initial (and reset) velocity mixing alpha
 FIRE_F_ALPHA = 0.99  # alpha decay factor while the time step grows
 
 ZERO_ENERGY, CONVERGED, MAX_STEPS, NON_FINITE = 0, 1, 2, 3
+RUNNING = -1  # no stopping rule met yet (``_stop``)
 
 
 class Shapes(NamedTuple):
@@ -93,6 +99,44 @@ class RelaxSettings(NamedTuple):
     projective: float
 
 
+class Neighbours(NamedTuple):
+    """Neighbour lists a relaxation reuses (``empty_neighbours``): candidate pairs ``pi <
+    pj`` (``geometry.candidate_pairs``) and, for GA with ``asperity_skin`` > 0, their
+    asperity-level list ``first``, ``kind``, ``lever`` (``models.ga.interaction_list``)."""
+
+    pi: np.ndarray
+    pj: np.ndarray
+    first: np.ndarray
+    kind: np.ndarray
+    lever: np.ndarray
+
+
+class Work(NamedTuple):
+    """Per-particle arrays of a force evaluation and a step, shape ``(N,)``: generalized
+    forces ``f*``, velocities ``v*`` and the last step's displacement ``dd*`` (which the CS
+    history advances by); ``work_arrays`` makes them."""
+
+    fx: np.ndarray
+    fy: np.ndarray
+    fu: np.ndarray
+    vx: np.ndarray
+    vy: np.ndarray
+    vu: np.ndarray
+    ddx: np.ndarray
+    ddy: np.ndarray
+    ddu: np.ndarray
+
+
+class RelaxResult(NamedTuple):
+    """What ``relax_with_pairs`` ends with: the energy, the stopping rule met (``outcome``),
+    the force evaluations and the neighbour lists for the next relaxation."""
+
+    energy: float
+    outcome: int
+    evaluations: int
+    neighbours: Neighbours
+
+
 # Projective steps of the damped dynamics (``projective`` > 0): the window of ordinary
 # steps between jumps, the largest relative change of the drift over one jump, and the
 # longest jump of one particle in units of sigma_min (``_drift_steps``).
@@ -102,27 +146,36 @@ JUMP_LENGTH = 1e-3
 
 
 @jit
-def evaluate(model, x, y, th, s, rim, asp, nasp, box, offset, pi, pj, ut, kt_ratio, mu,
-             fx, fy, fu, ddx, ddy, ddu, update, buf):
-    """Energy and generalized forces for the model ``Model.id`` ``model`` (``GA_ID``,
-    ``FRICTIONLESS_ID`` or ``CS_ID``)."""
+def work_arrays(n):
+    """A ``Work`` record of zeros for ``n`` particles."""
+    return Work(np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n),
+                np.zeros(n), np.zeros(n), np.zeros(n))
+
+
+@jit_inline
+def evaluate(model, x, y, th, shapes, box, offset, pi, pj, ut, kt_ratio, mu, work, update,
+             buf):
+    """Energy of the model ``Model.id`` ``model`` (``GA_ID``, ``FRICTIONLESS_ID`` or
+    ``CS_ID``) over the candidate pairs ``pi``, ``pj``, its generalized forces written to
+    ``work.f*``; ``shapes``: a ``Shapes``; CS reads the history ``ut`` and, when
+    ``update``, advances it by the step ``work.dd*``; ``buf``: ``models.ga.scratch_buffer``."""
+    s, rim, asp, nasp = shapes
     if model == GA_ID:
-        return ga.energy_forces(x, y, th, s, rim, asp, nasp, box, offset, pi, pj, fx, fy, fu,
-                                buf)
+        return ga.energy_forces(x, y, th, s, rim, asp, nasp, box, offset, pi, pj, work.fx,
+                                work.fy, work.fu, buf)
     if model == FRICTIONLESS_ID:
-        return disks.energy_forces(x, y, s, box, offset, pi, pj, fx, fy, fu)
-    return cs.energy_forces(x, y, s, box, offset, pi, pj, ut, kt_ratio, mu, fx, fy, fu,
-                            ddx, ddy, ddu, update)
+        return disks.energy_forces(x, y, s, box, offset, pi, pj, work.fx, work.fy, work.fu)
+    return cs.energy_forces(x, y, s, box, offset, pi, pj, ut, kt_ratio, mu, work.fx, work.fy,
+                            work.fu, work.ddx, work.ddy, work.ddu, update)
 
 
 @jit
-def relax(method, model, x, y, th, s, rim, asp, nasp, box, offset, ut, mass_t, mass_r,
-          settings, buf):
+def relax(method, model, x, y, th, shapes, box, offset, ut, mass_t, mass_r, settings, buf):
     """Relax in place. Returns ``(energy, outcome, force_evaluations)``."""
-    energy, outcome, evaluations, _ = relax_with_pairs(
-        method, model, x, y, th, s, rim, asp, nasp, box, offset, ut, mass_t, mass_r, settings,
-        buf, empty_neighbours(), empty_reference(x.shape[0]))
-    return energy, outcome, evaluations
+    result = relax_with_pairs(method, model, x, y, th, shapes, box, offset, ut, mass_t,
+                              mass_r, settings, buf, empty_neighbours(),
+                              empty_reference(x.shape[0]))
+    return result.energy, result.outcome, result.evaluations
 
 
 @jit
@@ -141,11 +194,9 @@ def _asperity_skin_unit(rim, asp):
 
 @jit
 def empty_neighbours():
-    """Neighbour lists ``(pi, pj, first, kind, lever)`` that the first relaxation rebuilds:
-    candidate pairs (``geometry.candidate_pairs``) and, for GA with ``asperity_skin`` > 0,
-    their asperity-level list (``models.ga.interaction_list``)."""
-    return (np.empty(0, np.int64), np.empty(0, np.int64), np.zeros(1, np.int64),
-            np.empty(0, np.int64), np.empty((0, 4)))
+    """Empty ``Neighbours``, which the first relaxation rebuilds."""
+    return Neighbours(np.empty(0, np.int64), np.empty(0, np.int64), np.zeros(1, np.int64),
+                      np.empty(0, np.int64), np.empty((0, 4)))
 
 
 @jit
@@ -156,8 +207,10 @@ def empty_reference(n):
 
 
 @jit
-def _rebuild(x, y, th, s, rim, asp, nasp, box, offset, skin, asperity_skin, buf, ref):
-    """Pair list and asperity-level list at the current state, which becomes ``ref``."""
+def _rebuild(x, y, th, shapes, box, offset, skin, asperity_skin, buf, ref):
+    """``Neighbours`` with the asperity-level list at the current state, which becomes
+    ``ref``."""
+    s, rim, asp, nasp = shapes
     xref, yref, thref, sref = ref
     xref[:] = x
     yref[:] = y
@@ -166,7 +219,7 @@ def _rebuild(x, y, th, s, rim, asp, nasp, box, offset, skin, asperity_skin, buf,
     pi, pj = candidate_pairs(x, y, s, box, offset, skin)
     first, kind, lever = ga.interaction_list(x, y, th, s, rim, asp, nasp, box, offset, pi, pj,
                                              asperity_skin, buf)
-    return pi, pj, first, kind, lever
+    return Neighbours(pi, pj, first, kind, lever)
 
 
 @jit
@@ -207,33 +260,33 @@ def _stale(x, y, th, rim, growth, skin, asperity_skin, ref):
 
 
 @jit_inline
-def _advance(i, dt, vx, vy, vu, ddx, ddy, ddu, x, y, th, s, xref, yref):
-    """Move particle ``i`` by ``dt`` times its velocity (the step is kept in ``dd*`` for
-    the CS history); returns its squared displacement since the pair list was built."""
-    ddx[i] = dt * vx[i]
-    ddy[i] = dt * vy[i]
-    ddu[i] = dt * vu[i]
-    x[i] += ddx[i]
-    y[i] += ddy[i]
-    th[i] += ddu[i] / s[i]
+def _advance(i, dt, work, x, y, th, s, xref, yref):
+    """Move particle ``i`` by ``dt`` times its velocity (the step is kept in ``work.dd*``
+    for the CS history); returns its squared displacement since the pair list was built."""
+    work.ddx[i] = dt * work.vx[i]
+    work.ddy[i] = dt * work.vy[i]
+    work.ddu[i] = dt * work.vu[i]
+    x[i] += work.ddx[i]
+    y[i] += work.ddy[i]
+    th[i] += work.ddu[i] / s[i]
     ex = x[i] - xref[i]
     ey = y[i] - yref[i]
     return ex * ex + ey * ey
 
 
 @jit
-def _drift_jump(i, steps, d1x, d1y, d1u, d2x, d2y, d2u, ddx, ddy, ddu, x, y, th, s,
-                xref, yref):
+def _drift_jump(i, steps, window, work, x, y, th, s, xref, yref):
     """Move particle ``i`` on by ``steps`` times its mean step of the second half window
-    ``d2* / (SETTLE / 2)``, adding to the step in ``dd*``; clears both half windows;
+    ``d2* / (SETTLE / 2)``, adding to the step in ``work.dd*``; clears both half windows;
     returns its squared displacement since the pair list was built."""
+    d1x, d1y, d1u, d2x, d2y, d2u = window
     f = steps / (SETTLE // 2)
     ex = f * d2x[i]
     ey = f * d2y[i]
     eu = f * d2u[i]
-    ddx[i] += ex
-    ddy[i] += ey
-    ddu[i] += eu
+    work.ddx[i] += ex
+    work.ddy[i] += ey
+    work.ddu[i] += eu
     x[i] += ex
     y[i] += ey
     th[i] += eu / s[i]
@@ -244,11 +297,13 @@ def _drift_jump(i, steps, d1x, d1y, d1u, d2x, d2y, d2u, ddx, ddy, ddu, x, y, th,
 
 
 @jit
-def _drift_steps(d1x, d1y, d1u, d2x, d2y, d2u, sigma_min, most):
+def _drift_steps(window, sigma_min, most):
     """Steps to extrapolate along the mean drift of the second half window ``d2*`` (the
-    displacements summed over ``SETTLE / 2`` steps; ``d1*`` the first half): at most
-    ``most``, few enough that the drift changes by ``DRIFT_BUDGET`` of itself at its rate
-    between the halves, and no particle moves more than ``JUMP_LENGTH * sigma_min``."""
+    displacements summed over ``SETTLE / 2`` steps; ``d1*`` the first half; ``window =
+    (d1x, d1y, d1u, d2x, d2y, d2u)``): at most ``most``, few enough that the drift changes
+    by ``DRIFT_BUDGET`` of itself at its rate between the halves, and no particle moves
+    more than ``JUMP_LENGTH * sigma_min``."""
+    d1x, d1y, d1u, d2x, d2y, d2u = window
     w2 = 0.0
     change2 = 0.0
     wmax = 0.0
@@ -266,45 +321,121 @@ def _drift_steps(d1x, d1y, d1u, d2x, d2y, d2u, sigma_min, most):
     return min(steps, JUMP_LENGTH * sigma_min * half / wmax)
 
 
-@jit
-def relax_with_pairs(method, model, x, y, th, s, rim, asp, nasp, box, offset, ut, mass_t,
-                     mass_r, settings, buf, neighbours, ref):
-    """``relax`` reusing ``neighbours`` (see ``empty_neighbours``) built at the state
-    ``ref`` (see ``empty_reference``; updated in place on rebuild).
+@jit_inline
+def _stop(energy, work, vtol, ftol, sigma_mean, evaluations, max_steps):
+    """The stopping rule met (module docstring), or ``RUNNING``."""
+    n = work.fx.shape[0]
+    if not math.isfinite(energy):
+        return NON_FINITE
+    if energy / n < vtol:
+        return ZERO_ENERGY
+    fmax = 0.0
+    for i in range(n):
+        fmax = max(fmax, abs(work.fx[i]), abs(work.fy[i]), abs(work.fu[i]))
+    if not math.isfinite(fmax):  # (max() passes a NaN over: it shows in the next energy)
+        return NON_FINITE
+    if fmax < ftol * math.sqrt(2.0 * energy / n) / sigma_mean:
+        return CONVERGED
+    if evaluations > max_steps:
+        return MAX_STEPS
+    return RUNNING
 
-    Without the asperity list (``asperity_skin = 0``) the pair list is rebuilt when twice
-    the largest displacement plus twice the largest radius growth exceeds the skin; with it,
-    whenever ``_stale`` says so. Returns ``(energy, outcome, force_evaluations,
-    neighbours)``.
+
+@jit_inline
+def _fire_step(work, x, y, th, s, mass_t, mass_r, rotates, dt, dt_max, alpha, n_positive,
+               xref, yref):
+    """One FIRE step (module docstring): time step and mixing adapted to the power
+    ``F . v``, velocities, positions. Returns ``(dt, alpha, n_positive, moved2)``, the last
+    the largest squared displacement since the pair list was built."""
+    fx, fy, fu, vx, vy, vu = work.fx, work.fy, work.fu, work.vx, work.vy, work.vu
+    n = fx.shape[0]
+    power = 0.0
+    for i in range(n):
+        power += fx[i] * vx[i] + fy[i] * vy[i] + fu[i] * vu[i]
+    if power > 0.0:
+        n_positive += 1
+        if n_positive > FIRE_N_MIN:
+            dt = min(FIRE_F_INC * dt, dt_max)
+            alpha *= FIRE_F_ALPHA
+    elif power < 0.0:  # (zero only at rest, at the start: nothing to undo)
+        n_positive = 0
+        dt *= FIRE_F_DEC
+        alpha = FIRE_ALPHA_START
+        vx[:] = 0.0
+        vy[:] = 0.0
+        vu[:] = 0.0
+    vnorm = 0.0
+    anorm = 0.0
+    for i in range(n):
+        vx[i] += dt * fx[i] / mass_t[i]
+        vy[i] += dt * fy[i] / mass_t[i]
+        vnorm += vx[i] * vx[i] + vy[i] * vy[i]
+        anorm += (fx[i] * fx[i] + fy[i] * fy[i]) / (mass_t[i] * mass_t[i])
+        if rotates:
+            vu[i] += dt * fu[i] / mass_r[i]
+            vnorm += vu[i] * vu[i]
+            anorm += fu[i] * fu[i] / (mass_r[i] * mass_r[i])
+    if anorm > 0.0:
+        mix = alpha * math.sqrt(vnorm / anorm)
+        for i in range(n):
+            vx[i] = (1.0 - alpha) * vx[i] + mix * fx[i] / mass_t[i]
+            vy[i] = (1.0 - alpha) * vy[i] + mix * fy[i] / mass_t[i]
+            if rotates:
+                vu[i] = (1.0 - alpha) * vu[i] + mix * fu[i] / mass_r[i]
+    moved2 = 0.0
+    for i in range(n):
+        moved2 = max(moved2, _advance(i, dt, work, x, y, th, s, xref, yref))
+    return dt, alpha, n_positive, moved2
+
+
+@jit
+def _projective_jump(window, work, x, y, th, s, sigma_min, most, xref, yref):
+    """The jump that ends a projective window: ``_drift_steps`` steps (at most ``most``;
+    none when fewer than one) along the mean drift, ``_drift_jump``, which clears the
+    window. Returns ``(steps, moved2)``, the largest squared displacement since the pair
+    list was built."""
+    steps = _drift_steps(window, sigma_min, most)
+    if steps < 1.0:
+        steps = 0.0
+    moved2 = 0.0
+    for i in range(x.shape[0]):
+        moved2 = max(moved2, _drift_jump(i, steps, window, work, x, y, th, s, xref, yref))
+    return steps, moved2
+
+
+@jit
+def relax_with_pairs(method, model, x, y, th, shapes, box, offset, ut, mass_t, mass_r,
+                     settings, buf, neighbours, ref):
+    """``relax`` reusing ``neighbours`` (``Neighbours``, see ``empty_neighbours``) built at
+    the state ``ref`` (see ``empty_reference``; updated in place on rebuild); returns a
+    ``RelaxResult``.
+
+    Each step: the stopping rules (``_stop``); a FIRE step (``_fire_step``) or a damped one,
+    with the projective steps (the window's sums, a jump every ``SETTLE`` steps:
+    ``_projective_jump``); the lists refreshed when they may miss an interaction (the
+    asperity-level list, GA with ``asperity_skin`` > 0, when ``_stale`` says so; else the
+    pair list once twice the largest displacement plus twice the largest radius growth
+    exceeds the skin); the forces evaluated. The damped step, the window's sums and the
+    refresh stay written out in this loop: as inlined helpers their arrays cost reference
+    counting at every step, 2-8 % of a step at N = 24 (benchmarks/relax_step.py,
+    benchmarks/results/relax_step.md).
     """
+    s, rim, asp, _ = shapes
     pi, pj, first, kind, lever = neighbours
-    xref, yref, thref, sref = ref
+    xref, yref, _, sref = ref
     n = x.shape[0]
-    vtol = settings.vtol
-    ftol = settings.ftol
-    max_steps = settings.max_steps
     skin = settings.skin * np.min(s)  # in units of the smallest outer radius
-    kt_ratio = settings.kt_ratio
-    mu = settings.mu
     sigma_min = 2.0 * np.min(s)
     sigma_mean = 2.0 * np.mean(s)
     rotates = model != FRICTIONLESS_ID
-
-    fx = np.zeros(n)
-    fy = np.zeros(n)
-    fu = np.zeros(n)
-    vx = np.zeros(n)
-    vy = np.zeros(n)
-    vu = np.zeros(n)
-    ddx = np.zeros(n)
-    ddy = np.zeros(n)
-    ddu = np.zeros(n)
+    work = work_arrays(n)
+    fx, fy, fu, vx, vy, vu, ddx, ddy, ddu = work
     listed = model == GA_ID and settings.asperity_skin > 0.0
     asperity_skin = min(settings.asperity_skin * _asperity_skin_unit(rim, asp), skin)
     # a non-finite coordinate would never enter a pair and pass for an empty state
     for i in range(n):
         if not (math.isfinite(x[i]) and math.isfinite(y[i]) and math.isfinite(th[i])):
-            return math.nan, NON_FINITE, 0, (pi, pj, first, kind, lever)
+            return RelaxResult(math.nan, NON_FINITE, 0, neighbours)
     # Wrapping only here, at a fixed point of the protocol, keeps rounding independent of
     # when the pair list happens to be rebuilt.
     wrap_positions(x, y, box, offset)
@@ -313,8 +444,8 @@ def relax_with_pairs(method, model, x, y, th, s, rim, asp, nasp, box, offset, ut
         growth = max(growth, s[i] - sref[i])
     if listed:
         if _stale(x, y, th, rim, growth, skin, asperity_skin, ref):
-            pi, pj, first, kind, lever = _rebuild(x, y, th, s, rim, asp, nasp, box, offset,
-                                                  skin, asperity_skin, buf, ref)
+            pi, pj, first, kind, lever = _rebuild(x, y, th, shapes, box, offset, skin,
+                                                  asperity_skin, buf, ref)
             growth = 0.0
     elif 2.0 * growth > skin:
         growth = 0.0
@@ -329,87 +460,40 @@ def relax_with_pairs(method, model, x, y, th, s, rim, asp, nasp, box, offset, ut
     since_jump = 0
     jump_scale = 1.0
     energy_before_jump = math.inf
-    d1x = np.zeros(n)  # displacements summed over the two halves of a projective window
-    d1y = np.zeros(n)
-    d1u = np.zeros(n)
-    d2x = np.zeros(n)
-    d2y = np.zeros(n)
-    d2u = np.zeros(n)
-
+    # displacements summed over the two halves of a projective window
+    window = (np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n))
+    d1x, d1y, d1u, d2x, d2y, d2u = window
     cth = np.empty(n)
     sth = np.empty(n)
     if listed:
         energy = ga.energy_forces_listed(x, y, th, s, rim, asp, box, offset, pi, pj, first,
                                          kind, lever, fx, fy, fu, cth, sth)
     else:
-        energy = evaluate(model, x, y, th, s, rim, asp, nasp, box, offset, pi, pj, ut,
-                          kt_ratio, mu, fx, fy, fu, ddx, ddy, ddu, False, buf)
+        energy = evaluate(model, x, y, th, shapes, box, offset, pi, pj, ut, settings.kt_ratio,
+                          settings.mu, work, False, buf)
     evaluations = 1
     while True:
-        if not math.isfinite(energy):
-            return energy, NON_FINITE, evaluations, (pi, pj, first, kind, lever)
-        if energy / n < vtol:
-            return energy, ZERO_ENERGY, evaluations, (pi, pj, first, kind, lever)
-        fmax = 0.0
-        power = 0.0  # for FIRE
-        for i in range(n):
-            fmax = max(fmax, abs(fx[i]), abs(fy[i]), abs(fu[i]))
-            power += fx[i] * vx[i] + fy[i] * vy[i] + fu[i] * vu[i]
-        if not math.isfinite(fmax):
-            return energy, NON_FINITE, evaluations, (pi, pj, first, kind, lever)
-        if fmax < ftol * math.sqrt(2.0 * energy / n) / sigma_mean:
-            return energy, CONVERGED, evaluations, (pi, pj, first, kind, lever)
-        if evaluations > max_steps:
-            return energy, MAX_STEPS, evaluations, (pi, pj, first, kind, lever)
-
+        outcome = _stop(energy, work, settings.vtol, settings.ftol, sigma_mean, evaluations,
+                        settings.max_steps)
+        if outcome != RUNNING:
+            return RelaxResult(energy, outcome, evaluations,
+                               Neighbours(pi, pj, first, kind, lever))
         if method == FIRE:
-            if power > 0.0:
-                n_positive += 1
-                if n_positive > FIRE_N_MIN:
-                    dt = min(FIRE_F_INC * dt, dt_max)
-                    alpha *= FIRE_F_ALPHA
-            elif power < 0.0:  # (zero only at rest, at the start: nothing to undo)
-                n_positive = 0
-                dt *= FIRE_F_DEC
-                alpha = FIRE_ALPHA_START
-                vx[:] = 0.0
-                vy[:] = 0.0
-                vu[:] = 0.0
-            vnorm = 0.0
-            anorm = 0.0
-            for i in range(n):
-                vx[i] += dt * fx[i] / mass_t[i]
-                vy[i] += dt * fy[i] / mass_t[i]
-                vnorm += vx[i] * vx[i] + vy[i] * vy[i]
-                anorm += (fx[i] * fx[i] + fy[i] * fy[i]) / (mass_t[i] * mass_t[i])
-                if rotates:
-                    vu[i] += dt * fu[i] / mass_r[i]
-                    vnorm += vu[i] * vu[i]
-                    anorm += fu[i] * fu[i] / (mass_r[i] * mass_r[i])
-            if anorm > 0.0:
-                mix = alpha * math.sqrt(vnorm / anorm)
-                for i in range(n):
-                    vx[i] = (1.0 - alpha) * vx[i] + mix * fx[i] / mass_t[i]
-                    vy[i] = (1.0 - alpha) * vy[i] + mix * fy[i] / mass_t[i]
-                    if rotates:
-                        vu[i] = (1.0 - alpha) * vu[i] + mix * fu[i] / mass_r[i]
-            moved2 = 0.0
-            for i in range(n):
-                moved2 = max(moved2, _advance(i, dt, vx, vy, vu, ddx, ddy, ddu, x, y, th, s,
-                                              xref, yref))
-        else:  # one pass: velocities and positions of a particle depend on it alone
+            dt, alpha, n_positive, moved2 = _fire_step(work, x, y, th, s, mass_t, mass_r,
+                                                       rotates, dt, dt_max, alpha,
+                                                       n_positive, xref, yref)
+        else:  # damped: one pass, a particle's velocities and position depend on it alone
             moved2 = 0.0
             for i in range(n):
                 vx[i] = decay * vx[i] + dt * fx[i] / mass_t[i]
                 vy[i] = decay * vy[i] + dt * fy[i] / mass_t[i]
                 if rotates:
                     vu[i] = decay * vu[i] + dt * fu[i] / mass_r[i]
-                moved2 = max(moved2, _advance(i, dt, vx, vy, vu, ddx, ddy, ddu, x, y, th, s,
-                                              xref, yref))
+                moved2 = max(moved2, _advance(i, dt, work, x, y, th, s, xref, yref))
             if projective > 0.0:
                 if energy_before_jump < math.inf:  # judge the previous jump
                     if energy > energy_before_jump:
-                        jump_scale *= 0.5
+                        jump_scale *= 0.5  # it raised the energy: halve the next one
                     else:
                         jump_scale = min(1.0, 2.0 * jump_scale)
                     energy_before_jump = math.inf
@@ -424,20 +508,16 @@ def relax_with_pairs(method, model, x, y, th, s, rim, asp, nasp, box, offset, ut
                     d2u += ddu
                 if since_jump == SETTLE:
                     since_jump = 0
-                    steps = _drift_steps(d1x, d1y, d1u, d2x, d2y, d2u, sigma_min,
-                                         projective * jump_scale)
+                    steps, jumped2 = _projective_jump(window, work, x, y, th, s, sigma_min,
+                                                      projective * jump_scale, xref, yref)
+                    moved2 = max(moved2, jumped2)
                     if steps >= 1.0:
                         energy_before_jump = energy
-                    else:
-                        steps = 0.0
-                    for i in range(n):
-                        moved2 = max(moved2, _drift_jump(i, steps, d1x, d1y, d1u, d2x, d2y,
-                                                         d2u, ddx, ddy, ddu, x, y, th, s,
-                                                         xref, yref))
+        # refresh the lists, evaluate the forces
         if listed:
             if _stale(x, y, th, rim, growth, skin, asperity_skin, ref):
-                pi, pj, first, kind, lever = _rebuild(x, y, th, s, rim, asp, nasp, box,
-                                                      offset, skin, asperity_skin, buf, ref)
+                pi, pj, first, kind, lever = _rebuild(x, y, th, shapes, box, offset, skin,
+                                                      asperity_skin, buf, ref)
                 growth = 0.0
             energy = ga.energy_forces_listed(x, y, th, s, rim, asp, box, offset, pi, pj,
                                              first, kind, lever, fx, fy, fu, cth, sth)
@@ -445,8 +525,8 @@ def relax_with_pairs(method, model, x, y, th, s, rim, asp, nasp, box, offset, ut
             if 2.0 * (math.sqrt(moved2) + growth) > skin:
                 growth = 0.0
                 pi, pj = _rebuild_pairs(model, x, y, s, box, offset, skin, ut, ref)
-            energy = evaluate(model, x, y, th, s, rim, asp, nasp, box, offset, pi, pj, ut,
-                              kt_ratio, mu, fx, fy, fu, ddx, ddy, ddu, True, buf)
+            energy = evaluate(model, x, y, th, shapes, box, offset, pi, pj, ut,
+                              settings.kt_ratio, settings.mu, work, True, buf)
         evaluations += 1
 
 
@@ -471,11 +551,11 @@ def relax_state(model, shapes, x, y, theta, settings: RelaxSettings, rotational_
     m = get_model(model)
     nasp = np.ascontiguousarray(shapes.n_asperities, dtype=np.int64)
     history = np.zeros((1, 1)) if ut is None else ut
+    kernel_shapes = Shapes(np.asarray(shapes.outer_radius, dtype=np.float64),
+                           np.asarray(shapes.rim_radius, dtype=np.float64),
+                           np.asarray(shapes.asperity_radius, dtype=np.float64), nasp)
     return relax(default_method(m) if method is None else method, m.id, x, y, theta,
-                 np.asarray(shapes.outer_radius, dtype=np.float64),
-                 np.asarray(shapes.rim_radius, dtype=np.float64),
-                 np.asarray(shapes.asperity_radius, dtype=np.float64), nasp, float(box),
-                 float(offset), history, np.ones(len(x)),
+                 kernel_shapes, float(box), float(offset), history, np.ones(len(x)),
                  np.asarray(rotational_mass, dtype=np.float64), settings,
                  ga.scratch_buffer(nasp))
 

@@ -45,8 +45,9 @@ import numpy as np
 from ._numeric import jit
 from .geometry import candidate_pairs, minimum_image, minimum_image_array, wrap_positions
 from .minimize import (
-    FRICTIONLESS_ID, GA_ID, MAX_STEPS, METHODS, NON_FINITE, RelaxSettings, default_method,
-    empty_neighbours, empty_reference, evaluate, relax_with_pairs, rotational_masses,
+    FRICTIONLESS_ID, GA_ID, MAX_STEPS, METHODS, NON_FINITE, RelaxSettings, Shapes,
+    default_method, empty_neighbours, empty_reference, evaluate, relax_with_pairs,
+    rotational_masses, work_arrays,
 )
 from .models import KT_RATIO, cs, disks, ga, get_model
 from .particles import Particles, ga_disks, smooth_disks, validate_size
@@ -301,7 +302,7 @@ def _quench(method, model, x, y, th, ut, shapes, box, mass_t, mass_r, settings, 
         rim = rim_unit * scale
         asp = asp_unit * scale
         energy, outcome, evals, neighbours = relax_with_pairs(
-            method, model, x, y, th, s, rim, asp, nasp, box, 0.0, ut, mass_t, mass_r,
+            method, model, x, y, th, Shapes(s, rim, asp, nasp), box, 0.0, ut, mass_t, mass_r,
             settings, buf, neighbours, ref)
         if n_min < trace.shape[0]:
             trace[n_min, 0] = phi
@@ -319,7 +320,7 @@ def _quench(method, model, x, y, th, ut, shapes, box, mass_t, mass_r, settings, 
         per_particle = energy / n
         if vtol < per_particle < window * vtol:
             overlap = mean_overlap(model, x, y, th, s, rim, asp, nasp, box, 0.0,
-                                   neighbours[0], neighbours[1], ut,
+                                   neighbours.pi, neighbours.pj, ut,
                                    settings.kt_ratio, settings.mu, buf)
             if overlap < max_overlap:
                 return (phi_relaxed, energy, OK, n_min, n_eval, overlap,
@@ -490,12 +491,11 @@ def potential_energy(model, particles: Particles, x, y, theta, box: float, ut=No
     n = len(x)
     pi, pj = candidate_pairs(x, y, p.outer_radius, box, offset, 0.0)
     history = np.array(ut, dtype=np.float64) if ut is not None else np.zeros((1, 1))
-    scratch = [np.zeros(n) for _ in range(6)]
+    shapes = Shapes(p.outer_radius, p.rim_radius, p.asperity_radius, p.n_asperities)
     return float(evaluate(m.id, np.array(x, dtype=np.float64),
                           np.array(y, dtype=np.float64), np.array(theta, dtype=np.float64),
-                          p.outer_radius, p.rim_radius, p.asperity_radius, p.n_asperities,
-                          box, offset, pi, pj, history, kt_ratio,
-                          mu if m.history else 0.0, *scratch, False,
+                          shapes, box, offset, pi, pj, history, kt_ratio,
+                          mu if m.history else 0.0, work_arrays(n), False,
                           ga.scratch_buffer(p.n_asperities)))
 
 
