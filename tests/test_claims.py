@@ -277,6 +277,13 @@ def test_cli_writes_the_table_and_prints_markdown(tmp_path):
     table = [line for line in result.stdout.splitlines() if line.startswith("| `")]
     assert len(table) == 4 and all("hyperstatic" in line for line in table)
     assert "4 " in result.stdout.splitlines()[0]  # the counts are of the rows shown
+    result = subprocess.run(run + ["--catalogue"], capture_output=True, text=True)
+    assert result.returncode == 0 and result.stdout == claims.catalogue_markdown() + "\n"
+    for wrong, message in (([str(out), "--catalogue"], "argument --catalogue: takes no INPUT"),
+                           (["--into", "x.md", "--markdown", str(out)],
+                            "argument --into: only with --catalogue")):
+        result = subprocess.run(run + wrong, capture_output=True, text=True)
+        assert result.returncode == 2 and message in result.stderr
     result = subprocess.run(run + ["--markdown", str(tmp_path / "none.csv")],
                             capture_output=True, text=True)
     assert result.returncode == 2
@@ -312,6 +319,6 @@ def test_the_results_document_reads_every_number_from_the_data(tmp_path, capsys)
     first = f"| 0.001 | 64 / 70 | {float(datasets[0]['phi_mean'][0]):.4g} ± 0.001 |"
     assert first in text
     rows = claims.read_csv(table)
-    assert f"Verdicts: {sum(r['verdict'] == 'agrees' for r in rows)} agrees" in text
+    assert f"{claims.summary(rows)}." in text
     assert main(["results", str(tmp_path / "none.csv"), "-o", str(out)]) == 2
     assert "CLAIMS" in capsys.readouterr().err

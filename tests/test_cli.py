@@ -244,3 +244,27 @@ def test_the_readme_names_every_verb():
     readme = (ROOT / "README.md").read_text()
     missing = [verb for verb in verbs if f"`fricjam {verb}" not in readme]
     assert not missing, missing
+
+
+def test_write_stage_blames_the_argument_writes_and_logs(tmp_path, capsys):
+    """The verbs' shared end: a stage's ValueError is the one-line error naming the
+    argument, and nothing is written; otherwise the dataset is written and one line says so."""
+    import xarray as xr
+
+    from fricjam.cli._common import CLIError, write_stage, wrote
+
+    out = tmp_path / "out.nc"
+
+    def refuse():
+        raise ValueError("files of two models")
+
+    with pytest.raises(CLIError, match="^argument INPUT: files of two models$"):
+        write_stage("aggregate", str(out), refuse, blame="INPUT")
+    assert not out.exists()
+    ds = xr.Dataset({"phi": ("packing", np.array([0.84]))}, attrs={"fricjam_schema": 1})
+    write_stage("aggregate", str(out), lambda: ds, lambda d: f"{d.sizes['packing']} packings")
+    assert xr.open_dataset(out)["phi"].values.tolist() == [0.84]
+    line = capsys.readouterr().err.strip()
+    assert line.startswith(f"fricjam aggregate: wrote {out}: 1 packings, ")
+    wrote("claims", ["a.csv", "b.html"], "61 claims")
+    assert capsys.readouterr().err == "fricjam claims: wrote a.csv and b.html: 61 claims\n"

@@ -137,6 +137,31 @@ def log(message: str) -> None:
     print(message, file=sys.stderr, flush=True)
 
 
+def wrote(verb: str, outputs, summary: str = "") -> None:
+    """Log ``fricjam VERB: wrote OUTPUTS: SUMMARY`` (``outputs``: a path or several)."""
+    paths = outputs if isinstance(outputs, str) else " and ".join(outputs)
+    log(f"fricjam {verb}: wrote {paths}" + (f": {summary}" if summary else ""))
+
+
+def write_stage(verb: str, output: str, make, describe=None, blame: str | None = None):
+    """Run a stage and write its dataset: ``make()`` (a ``ValueError`` it raises becomes the
+    CLI error ``argument BLAME: ...`` when ``blame`` is given), written to ``output``
+    (``io.write_dataset``) and logged by ``wrote`` with ``describe(dataset)`` and the time
+    taken. Returns the dataset."""
+    import time
+
+    from .. import io
+
+    start = time.perf_counter()
+    with blamed(blame) if blame else contextlib.nullcontext():
+        ds = make()
+    io.write_dataset(output, ds)
+    text = describe(ds) if describe is not None else ""
+    wrote(verb, output, ", ".join(t for t in (text, duration(time.perf_counter() - start))
+                                  if t))
+    return ds
+
+
 def duration(seconds: float) -> str:
     from ..progress import format_duration  # light: no numpy
 

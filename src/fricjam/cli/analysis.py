@@ -4,12 +4,11 @@ per-packing stages and their averages (``fricjam.stages``)."""
 from __future__ import annotations
 
 import dataclasses
-import time
 
 from ._common import (add_eigen_tolerance, add_output, add_packings_and_stability,
                       add_rattler_rule, add_verb, at_least, blamed, check_output, command_line,
-                      duration, integer, log, named, option, read_dataset,
-                      read_packings_and_stability, read_stage_file, stage_of)
+                      integer, named, option, read_dataset, read_packings_and_stability,
+                      read_stage_file, stage_of, write_stage)
 
 RESPONSE_OPTIONS = (
     ("dphi0", float, "compression of the reference state"),
@@ -83,14 +82,14 @@ def validate_verb(args, argv) -> int:
     from .. import io
     from ..stages.validate import validate_packings
 
-    start = time.perf_counter()
-    ds = validate_packings(packings, rattler_rule=args.rattler_rule,
-                           eigen_tolerance=args.eigen_tolerance, command=command_line(argv))
-    io.write_dataset(output, ds)
-    ok = int((io.status_names(ds) == "ok").sum())
-    stable = int(ds["mechanically_stable"].values.sum())
-    log(f"fricjam validate: wrote {output}: {ds.sizes['packing']} packings, {ok} ok, "
-        f"{stable} mechanically stable, {duration(time.perf_counter() - start)}")
+    def describe(ds):
+        ok = int((io.status_names(ds) == "ok").sum())
+        return (f"{ds.sizes['packing']} packings, {ok} ok, "
+                f"{int(ds['mechanically_stable'].values.sum())} mechanically stable")
+
+    write_stage("validate", output, lambda: validate_packings(
+        packings, rattler_rule=args.rattler_rule, eigen_tolerance=args.eigen_tolerance,
+        command=command_line(argv)), describe)
     return 0
 
 
@@ -106,16 +105,13 @@ def contacts_verb(args, argv) -> int:
     packings, stability = read_packings_and_stability(args)
     output = check_output(args.output)
 
-    from .. import io
     from ..stages.contacts import contact_dataset
 
-    start = time.perf_counter()
-    with blamed("STABILITY"):  # rattlers disagree: a stale or foreign stability file
-        ds = contact_dataset(packings, stability, xi_split=args.xi_split,
-                             command=command_line(argv))
-    io.write_dataset(output, ds)
-    log(f"fricjam contacts: wrote {output}: {ds.sizes['packing']} packings, "
-        f"{ds.sizes['contact']} contacts, {duration(time.perf_counter() - start)}")
+    # STABILITY: rattlers disagree, a stale or foreign stability file
+    write_stage("contacts", output, lambda: contact_dataset(
+        packings, stability, xi_split=args.xi_split, command=command_line(argv)),
+        lambda ds: f"{ds.sizes['packing']} packings, {ds.sizes['contact']} contacts",
+        blame="STABILITY")
     return 0
 
 
@@ -135,14 +131,13 @@ def modes_verb(args, argv) -> int:
     eigenvectors, translational and rotational content, participation ratios, Q_opt."""
     packings, stability = read_packings_and_stability(args)
     output = check_output(args.output)
-    from .. import io
     from ..stages.modes import mode_dataset
 
-    ds = _per_packing("modes", packings, lambda progress: mode_dataset(
-        packings, stability, command=command_line(argv), progress=progress))
-    io.write_dataset(output, ds)
-    log(f"fricjam modes: wrote {output}: {int(ds['analysed'].sum())} of "
-        f"{packings.sizes['packing']} packings analysed, {ds.sizes['mode']} modes")
+    write_stage("modes", output, lambda: _per_packing("modes", packings, lambda progress:
+                mode_dataset(packings, stability, command=command_line(argv),
+                             progress=progress)),
+                lambda ds: f"{int(ds['analysed'].sum())} of {packings.sizes['packing']} "
+                           f"packings analysed, {ds.sizes['mode']} modes")
     return 0
 
 
@@ -163,15 +158,13 @@ def response_verb(args, argv) -> int:
     with blamed("PACKINGS"):
         check_model(packings)
     output = check_output(args.output)
-    from .. import io
     from ..stages.response import response_dataset
 
-    ds = _per_packing("response", packings, lambda progress: response_dataset(
-        packings, stability, params, command=command_line(argv), progress=progress))
-    io.write_dataset(output, ds)
-    counts = ", ".join(f"{int((ds['response_status'].values == v).sum())} {name}"
-                       for v, name in enumerate(RESPONSE_STATUSES))
-    log(f"fricjam response: wrote {output}: {counts}")
+    write_stage("response", output, lambda: _per_packing("response", packings, lambda progress:
+                response_dataset(packings, stability, params, command=command_line(argv),
+                                 progress=progress)),
+                lambda ds: ", ".join(f"{int((ds['response_status'].values == v).sum())} "
+                                     f"{name}" for v, name in enumerate(RESPONSE_STATUSES)))
     return 0
 
 
@@ -184,19 +177,16 @@ def aggregate_verb(args, argv) -> int:
         return _aggregate_modes(args, datasets)
     datasets = [read_stage_file(path, "INPUT", "contacts") for path in args.inputs]
     output = check_output(args.output)
-    from .. import io
     from ..stages.aggregate import aggregate
 
-    with blamed("INPUT"):  # inputs that do not go together (model, N, Na, ...)
-        ds = aggregate(datasets, xi_bins=args.xi_bins)
-    io.write_dataset(output, ds)
-    log(f"fricjam aggregate: wrote {output} from {len(datasets)} contacts files")
+    # INPUT: files that do not go together (model, N, Na, ...)
+    write_stage("aggregate", output, lambda: aggregate(datasets, xi_bins=args.xi_bins),
+                lambda ds: f"from {len(datasets)} contacts files", blame="INPUT")
     return 0
 
 
 def _aggregate_modes(args, datasets) -> int:
     output = check_output(args.output)
-    from .. import io
     from ..stages.aggregate_modes import FREQUENCY_BINS, aggregate_modes, frequency_edges
 
     given = (args.omega_min, args.omega_max, args.omega_bins)
@@ -205,9 +195,7 @@ def _aggregate_modes(args, datasets) -> int:
                                   for value, default in zip(given, FREQUENCY_BINS)))
     modes = [ds for ds in datasets if stage_of(ds) == "modes"]
     responses = [ds for ds in datasets if stage_of(ds) == "response"]
-    with blamed("INPUT"):
-        ds = aggregate_modes(modes, responses, edges)
-    io.write_dataset(output, ds)
-    log(f"fricjam aggregate: wrote {output} from {len(modes)} modes and {len(responses)} "
-        "response files")
+    write_stage("aggregate", output, lambda: aggregate_modes(modes, responses, edges),
+                lambda ds: f"from {len(modes)} modes and {len(responses)} response files",
+                blame="INPUT")
     return 0

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import os
 
-from ._common import CLIError, add_verb, at_least, blamed, check_output, log, read_dataset
+from ._common import (CLIError, add_verb, at_least, blamed, check_output, read_dataset,
+                      report_text, wrote)
 
 
 def add_parsers(verbs, verb) -> None:
@@ -25,6 +26,13 @@ def add_parsers(verbs, verb) -> None:
     claims.add_argument("--select", metavar="TEXT", action="append", default=[],
                         help="with --markdown: only the claims whose name contains TEXT "
                              "(repeat for several)")
+    claims.add_argument("--catalogue", action="store_true",
+                        help="print the catalogue of claims (what is tested, not the "
+                             "verdicts) as a Markdown table (no INPUT)")
+    claims.add_argument("--into", metavar="MD",
+                        help="with --catalogue: put it between the markers "
+                             "'<!-- claims:begin -->' and '<!-- claims:end -->' of a "
+                             "Markdown file (docs/model.md)")
     add_results_parser(verbs)
 
 
@@ -50,7 +58,7 @@ def results_verb(args, argv) -> int:
     datasets = [read_dataset(path, "AGGREGATE") for path in args.aggregates]
     output = check_output(args.output)
     write_text(output, claims.results_markdown(rows, datasets, args.source))
-    log(f"fricjam results: wrote {output}: {len(rows)} claims, {len(datasets)} aggregates")
+    wrote("results", output, f"{claims.summary(rows)}; {len(datasets)} aggregates")
     return 0
 
 
@@ -66,11 +74,15 @@ def _read_claims(path: str, label: str) -> list[dict]:
         raise CLIError(f"argument {label}: {err}") from None
 
 
+def _no_study(args, option: str) -> None:
+    if args.inputs or args.output or args.html_output:
+        raise CLIError(f"argument {option}: takes no INPUT, -o or --html-output")
+
+
 def _markdown(args) -> int:
     from ..stages import claims
 
-    if args.inputs or args.output or args.html_output:
-        raise CLIError("argument --markdown: takes no INPUT, -o or --html-output")
+    _no_study(args, "--markdown")
     rows = _read_claims(args.markdown, "--markdown")
     if args.select:
         rows = [r for r in rows if any(text in r["claim"] for text in args.select)]
@@ -84,7 +96,17 @@ def claims_verb(args, argv) -> int:
     """One row per checkable statement of the paper's headline results
     (docs/model.md#headline-claims): the measured value, its standard error, the
     packings and points used and a verdict (agrees, disagrees, not resolved;
-    fricjam.stages.claims). Or, with --markdown, print a claims CSV as a Markdown table."""
+    fricjam.stages.claims). Or, with --markdown, print a claims CSV as a Markdown table; with
+    --catalogue, the catalogue of claims."""
+    if args.catalogue:
+        from ..stages.claims import catalogue_markdown
+
+        _no_study(args, "--catalogue")
+        if args.markdown is not None or args.select:
+            raise CLIError("argument --catalogue: not with --markdown or --select")
+        return report_text(catalogue_markdown(), None, args.into, "claims", "claims")
+    if args.into is not None:
+        raise CLIError("argument --into: only with --catalogue")
     if args.markdown is not None:
         return _markdown(args)
     if args.select:
@@ -104,6 +126,5 @@ def claims_verb(args, argv) -> int:
         rows = claims.claim_rows(datasets, main_n=args.main_N, study=args.study)
     for path, text in zip(outputs, (claims.to_csv(rows), claims.to_html(rows))):
         write_text(path, text)
-    counts = ", ".join(f"{sum(r['verdict'] == v for r in rows)} {v}" for v in claims.VERDICTS)
-    log(f"fricjam claims: wrote {' and '.join(outputs)}: {len(rows)} claims, {counts}")
+    wrote("claims", outputs, claims.summary(rows))
     return 0

@@ -3,8 +3,8 @@
 
 from __future__ import annotations
 
-from ._common import (CLIError, add_output, add_verb, at_least, blamed, check_output, log, named,
-                      read_stage_file)
+from ._common import (CLIError, add_output, add_verb, at_least, blamed, check_output, named,
+                      read_stage_file, wrote)
 
 #: The first word of a ``plots.packing.packing_inputs`` error and the option it names.
 INPUT_OPTIONS = {"packing": "--packing", "stability": "--stability", "contacts": "--contacts"}
@@ -63,7 +63,7 @@ def draw_verb(args, argv) -> int:
     make_packing_figure(inputs.packing, output, 0, inputs.stability, inputs.contacts)
     n_rattlers = int(inputs.stability["rattler"].values.sum())
     computed = [stage for stage in ("stability", "contacts") if stage not in given]
-    log(f"fricjam draw: wrote {output}: packing {args.packing} of {args.file}, "
-        f"{inputs.contacts.sizes['contact']} contacts, {n_rattlers} rattlers"
-        + (f"; {' and '.join(computed)} computed in memory" if computed else ""))
+    wrote("draw", output, f"packing {args.packing} of {args.file}, "
+          f"{inputs.contacts.sizes['contact']} contacts, {n_rattlers} rattlers"
+          + (f"; {' and '.join(computed)} computed in memory" if computed else ""))
     return 0

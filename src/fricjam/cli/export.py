@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import os
 
-from ._common import (CLIError, add_output, add_verb, at_least, blamed, check_output, log,
-                      read_stage_file)
+from ._common import (CLIError, add_output, add_verb, at_least, blamed, check_output,
+                      read_stage_file, wrote)
 
 # the names of stages.export.FORMATS, spelt out so --help loads no numpy
 FORMATS = ("extxyz", "lammps")
@@ -44,6 +44,6 @@ def export_verb(args, argv) -> int:
         text = WRITERS[args.format](ds, args.packing)
     output = check_output(args.output)
     write_text(output, text)
-    log(f"fricjam export: wrote {output}: packing {args.packing} of {args.file}, "
-        f"{args.format}, {ds.sizes['particle']} disks")
+    wrote("export", output, f"packing {args.packing} of {args.file}, {args.format}, "
+          f"{ds.sizes['particle']} disks")
     return 0

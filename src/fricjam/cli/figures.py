@@ -7,9 +7,9 @@ import datetime
 import math
 import os
 
-from ._common import (CLIError, add_actions, add_output, add_report_action, add_verb, at_least,
-                      blamed, check_output, log, read_dataset, read_stage_file, report_text,
-                      stage_of)
+from ._common import (CLIError, add_actions, add_output, add_report_action, add_verb,
+                      at_least, blamed, check_output, log, read_dataset, read_stage_file,
+                      report_text, stage_of, wrote)
 
 FIGURES = ("fig1", "fig2", "fig3", "fig4", "fig5", "fig5_cs", "fig3_measured")
 
@@ -156,8 +156,7 @@ def figure_verb(args, argv) -> int:
         summary = plots.make_figure(args.name, datasets, output, **options)
     except (ValueError, LookupError) as err:  # inputs that cannot make this figure
         raise CLIError(f"argument {label}: {err}") from None
-    log(f"fricjam figure: wrote {output} from {len(datasets)} files"
-        + (f": {summary}" if summary else ""))
+    wrote("figure", output, f"from {len(datasets)} files" + (f", {summary}" if summary else ""))
     return 0
 
 
@@ -199,7 +198,7 @@ def speed_accuracy_verb(args, argv) -> int:
 
         with blamed("CSV"):
             make_speed_accuracy_figure(rows, output)
-        log(f"fricjam speed-accuracy: wrote {output}")
+        wrote("speed-accuracy", output)
         return 0
     if args.action == "report":
         rows = _read_ensemble(args.table)
@@ -251,8 +250,8 @@ def speed_accuracy_verb(args, argv) -> int:
         text = "\n\n".join([head, sa.summary_markdown(rows), "## Every row",
                               sa.rows_markdown(rows)]) + "\n"
         io.write_text(summary, text)
-    log(f"fricjam speed-accuracy: wrote {output}: {len(rows)} rows, "
-        f"{len(plan.comparisons)} comparisons of {len(plan.arms)} arms")
+    wrote("speed-accuracy", output, f"{len(rows)} rows, {len(plan.comparisons)} comparisons "
+          f"of {len(plan.arms)} arms")
     return 0
 
 
@@ -274,7 +273,7 @@ def stability_study_verb(args, argv) -> int:
         output = check_output(args.output)
         rows = study.friction_rows(args.Na, args.mu, args.overlap, args.large_asperities)
         io.write_rows(output, rows, study.FRICTION_COLUMNS)
-        log(f"fricjam stability-study: wrote {output}: {len(rows)} rows")
+        wrote("stability-study", output, f"{len(rows)} rows")
         return 0
     if len(args.packings) != len(args.stability):
         raise CLIError(f"argument --stability: {len(args.stability)} files for "
@@ -305,5 +304,5 @@ def stability_study_verb(args, argv) -> int:
     with style_context():
         fig = draw(rows, friction, lost)
         io.atomic_write(output, lambda tmp: fig.savefig(tmp, format=suffix))
-    log(f"fricjam stability-study: wrote {output} from {len(packings)} packing files")
+    wrote("stability-study", output, f"from {len(packings)} packing files")
     return 0

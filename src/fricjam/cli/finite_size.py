@@ -5,8 +5,9 @@ from __future__ import annotations
 
 import math
 
-from ._common import (CLIError, add_actions, add_output, add_report_action, add_verb, at_least,
-                      blamed, check_output, log, read_stage_file, report_text)
+from ._common import (CLIError, add_actions, add_output, add_report_action, add_verb,
+                      at_least, blamed, check_output, log, read_stage_file, report_text,
+                      wrote)
 
 #: Text columns of the study's tables.
 TEXT = ("model", "observable", "fit", "lost_statuses", "status")
@@ -139,7 +140,7 @@ def finite_size_verb(args, argv) -> int:
         with blamed("--fits"):
             make_finite_size_figure(tables["points"], tables["table"], tables["fits"],
                                     tables["differences"], output)
-        log(f"fricjam finite-size: wrote {output}")
+        wrote("finite-size", output)
         return 0
     if args.action == "claims":
         from ..stages.claims import limit_rows, to_csv
@@ -148,7 +149,7 @@ def finite_size_verb(args, argv) -> int:
         output = check_output(args.output)
         rows = limit_rows(fits, args.fit, args.study)
         io.write_text(output, to_csv(rows))
-        log(f"fricjam finite-size: wrote {output}: {len(rows)} rows")
+        wrote("finite-size", output, f"{len(rows)} rows")
         return 0
     outputs = [check_output(path, label) for path, label in (
         (args.output, "-o"), (args.points, "--points"), (args.table, "--table"),
@@ -166,8 +167,8 @@ def finite_size_verb(args, argv) -> int:
                                     fs.DIFFERENCE_COLUMNS)):
         io.write_rows(path, rows, columns)
     lost = sum(r["lost"] for r in points)
-    log(f"fricjam finite-size: {len(points)} points, {len(table)} packings ({lost} lost), "
-        f"{len(fits)} fits; wrote {outputs[0]}")
+    wrote("finite-size", outputs, f"{len(points)} points, {len(table)} packings ({lost} "
+          f"lost), {len(fits)} fits")
     if any(not math.isfinite(r["se"]) for r in fits):
         log("fricjam finite-size: some fits have no standard error (too few replicates)")
     return 0

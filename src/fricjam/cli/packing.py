@@ -3,11 +3,10 @@
 from __future__ import annotations
 
 import math
-import time
 
 from ._common import (CLIError, add_output, add_protocol_arguments, add_verb, at_least,
-                      check_output, command_line, duration, integer, log, named,
-                      protocol_parameters, read_dataset)
+                      check_output, command_line, duration, integer, named, protocol_parameters,
+                      read_dataset, write_stage)
 
 PAIRS = ("small-small", "small-large", "large-large")
 POINT_OPTIONS = {"N": "--N", "Na": "--Na", "mu": "--mu"}
@@ -81,17 +80,16 @@ def pack_verb(args, argv) -> int:
     except ValueError as err:  # also a bad $FRICJAM_THREADS
         source = "--threads" if args.threads is not None else "$FRICJAM_THREADS"
         raise CLIError(f"argument {source}: {err}") from None
-    start = time.perf_counter()
-    with Progress(args.count, "fricjam pack") as progress:
-        ds = pack_batch(point.model, point.N, point.mu, point.Na, args.seed, args.count,
-                        params, command=command_line(argv),
-                        progress=lambda packing, seconds: progress.update(
-                            note=f"{packing.status} phi={packing.phi:.6f} "
-                                 f"time={duration(seconds)}"))
-    io.write_dataset(output, ds)
-    ok = int((io.status_names(ds) == "ok").sum())
-    log(f"fricjam pack: wrote {output}: {ds.sizes['packing']} packings, {ok} ok, "
-        f"{duration(time.perf_counter() - start)}")
+    def make():
+        with Progress(args.count, "fricjam pack") as progress:
+            return pack_batch(point.model, point.N, point.mu, point.Na, args.seed, args.count,
+                              params, command=command_line(argv),
+                              progress=lambda packing, seconds: progress.update(
+                                  note=f"{packing.status} phi={packing.phi:.6f} "
+                                       f"time={duration(seconds)}"))
+
+    write_stage("pack", output, make, lambda ds: f"{ds.sizes['packing']} packings, "
+                f"{int((io.status_names(ds) == 'ok').sum())} ok")
     return 0
 
 

@@ -8,7 +8,7 @@ import time
 
 from ._common import (CLIError, add_eigen_tolerance, add_protocol_arguments, add_rattler_rule,
                       add_verb, at_least, check_output, command_line, duration, integer, log,
-                      named, protocol_parameters)
+                      named, protocol_parameters, wrote)
 from .packing import POINT_OPTIONS
 
 
@@ -79,9 +79,10 @@ def twins_verb(args, argv) -> int:
         print(f"fricjam: error: {' '.join(str(err).split())}", file=sys.stderr)
         return 1
     cs, ga = (twins.packing_numbers(contacts[m], twin.packing) for m in ("cs", "ga"))
-    log(f"fricjam twins: wrote {outputs['cs']}, {outputs['ga']}: seed {twin.seed} after "
-        f"{twin.searched} seeds in {duration(time.perf_counter() - start)}; Npp {cs['n_pp']}, "
-        f"Nr cs {cs['n_rattlers']} ga {ga['n_rattlers']}; phi_J cs {cs['phi']:.4f}, ga "
-        f"{ga['phi']:.4f}; ga Ncaa {ga['n_caa']} (single {ga['n_single']}, double "
-        f"{ga['n_double']}, triple {ga['n_triple']})")
+    wrote("twins", [outputs["cs"], outputs["ga"]],
+          f"seed {twin.seed} after {twin.searched} seeds in "
+          f"{duration(time.perf_counter() - start)}; Npp {cs['n_pp']}, Nr cs "
+          f"{cs['n_rattlers']} ga {ga['n_rattlers']}; phi_J cs {cs['phi']:.4f}, ga "
+          f"{ga['phi']:.4f}; ga Ncaa {ga['n_caa']} (single {ga['n_single']}, double "
+          f"{ga['n_double']}, triple {ga['n_triple']})")
     return 0
