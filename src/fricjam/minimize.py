@@ -417,8 +417,7 @@ def relax_with_pairs(method, model, x, y, th, shapes, box, offset, ut, mass_t, m
     pair list once twice the largest displacement plus twice the largest radius growth
     exceeds the skin); the forces evaluated. The damped step, the window's sums and the
     refresh stay written out in this loop: as inlined helpers their arrays cost reference
-    counting at every step, 2-8 % of a step at N = 24 (benchmarks/relax_step.py,
-    benchmarks/results/relax_step.md).
+    counting at every step, which shows at small N (``benchmarks/relax_step.py``).
     """
     s, rim, asp, _ = shapes
     pi, pj, first, kind, lever = neighbours
