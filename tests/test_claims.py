@@ -289,6 +289,12 @@ def test_cli_writes_the_table_and_prints_markdown(tmp_path):
     assert result.returncode == 2
     assert result.stderr.strip() == (f"fricjam: error: argument --markdown: no such file: "
                                      f"{tmp_path / 'none.csv'}")
+    (tmp_path / "other.csv").write_text("a,b\n1,2\n")
+    result = subprocess.run(run + ["--markdown", str(tmp_path / "other.csv")],
+                            capture_output=True, text=True)
+    assert result.returncode == 2
+    assert result.stderr.startswith(f"fricjam: error: argument --markdown: "
+                                    f"{tmp_path / 'other.csv'} is not a claims table")
 
 
 def test_claims_do_not_import_matplotlib():

@@ -68,10 +68,8 @@ def _read_claims(path: str, label: str) -> list[dict]:
 
     if not os.path.isfile(path):
         raise CLIError(f"argument {label}: no such file: {path}")
-    try:
+    with blamed(label):
         return claims.read_csv(path)
-    except ValueError as err:
-        raise CLIError(f"argument {label}: {err}") from None
 
 
 def _no_study(args, option: str) -> None:
