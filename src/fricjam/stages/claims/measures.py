@@ -280,8 +280,6 @@ def fig1_value(study: Study, model: str, name: str) -> Measure:
                                         f"seed {ds.attrs.get('seed', '?')}"])
 
 
-
-
 class Values:
     """Values per point, ``(model, observable, mu)`` -> ``Measure`` (e.g. the limits
     ``N -> inf`` of a finite-size study), read as ``Study`` reads its main curves; ``where``
