@@ -75,9 +75,11 @@ def one(job):
 
 def friction_caps(mus, nas, conventions):
     """Measured small-small friction of each GA point, ``{(na, mu, convention): cap}``."""
+    from fricjam.particles import GAGeometry
     from fricjam.slide import measured_effective_friction
 
-    return {(na, mu, conv): float(measured_effective_friction(mu, na, large_asperities=conv)
+    return {(na, mu, conv): float(measured_effective_friction(
+                                      mu, na, geometry=GAGeometry(large_asperities=conv))
                                   ["small-small"])
             for na in nas for mu in mus for conv in conventions}
 

@@ -26,7 +26,7 @@ import numpy as np
 from _common import record  # noqa: E402  (same folder)
 from fricjam._numeric import set_threads
 from fricjam.geometry import candidate_pairs
-from fricjam.minimize import Shapes, evaluate, work_arrays
+from fricjam.minimize import evaluate, kernel_shapes_of, work_arrays
 from fricjam.models import MODEL_ID, ga
 from fricjam.protocol import QuenchParameters, initial_state, make_particles, quench
 
@@ -64,15 +64,16 @@ def time_evaluation(model, n, mu, asperity_skin, repeats=200):
     arrays = [np.zeros(n) for _ in range(6)]
     if model == "ga" and asperity_skin > 0:
         lists = ga.interaction_list(x, y, theta, p.outer_radius, p.rim_radius,
-                                    p.asperity_radius, p.n_asperities, 1.0, 0.0, pi, pj,
+                                    p.asperity_radius, p.core_radius, p.n_asperities, 1.0,
+                                    0.0, pi, pj,
                                     min(asperity_skin * p.rim_radius.min(), skin), buf)
         kernel = ga.energy_forces_listed
-        args = (x, y, theta, p.outer_radius, p.rim_radius, p.asperity_radius, 1.0, 0.0, pi,
-                pj, *lists, *arrays[:5])
+        args = (x, y, theta, p.outer_radius, p.rim_radius, p.asperity_radius, p.core_radius,
+                1.0, 0.0, pi, pj, *lists, *arrays[:5])
     else:
         ut = np.zeros((n, n)) if model == "cs" else np.zeros((1, 1))
         kernel = evaluate
-        shapes = Shapes(p.outer_radius, p.rim_radius, p.asperity_radius, p.n_asperities)
+        shapes = kernel_shapes_of(p)
         args = (MODEL_ID[model], x, y, theta, shapes, 1.0, 0.0, pi, pj, ut, 1.0 / 3.0, mu,
                 work_arrays(n), False, buf)
     kernel(*args)

@@ -40,8 +40,7 @@ def step_cost(model: str, n: int, method: str, steps: int, repeats: int) -> floa
     g = np.random.default_rng(1)
     p = particles.ga_disks(n, MU, NA) if model == "ga" else particles.smooth_disks(n)
     scale = np.sqrt(PHI / np.sum(p.area))
-    shapes = minimize.Shapes(p.outer_radius * scale, p.rim_radius * scale,
-                             p.asperity_radius * scale, p.n_asperities)
+    shapes = minimize.kernel_shapes_of(p.scaled(scale))
     start = g.uniform(0, 1, n), g.uniform(0, 1, n), np.zeros(n)
     # ftol and vtol out of reach: every relaxation runs its --steps evaluations
     settings = relaxation_settings(QuenchParameters(max_steps=steps, ftol=1e-30, vtol=1e-300),

@@ -162,12 +162,13 @@ def union_area_quadrature(cx, cy, radius, order=24):
     return float(np.sum(f * jac * w))
 
 
-def ga_shape_disks(rim, asp, n_asp):
-    """Centres and radii of the core and the asperity disks of one GA particle at the origin."""
+def ga_shape_disks(rim, asp, n_asp, body=None):
+    """Centres and radii of the central disk (radius ``body``, by default the rim radius)
+    and the asperity disks of one GA particle at the origin."""
     ang = 2 * math.pi * np.arange(n_asp) / n_asp
     cx = np.concatenate([[0.0], rim * np.cos(ang)])
     cy = np.concatenate([[0.0], rim * np.sin(ang)])
-    r = np.concatenate([[rim], np.full(n_asp, asp)])
+    r = np.concatenate([[rim if body is None else body], np.full(n_asp, asp)])
     return cx, cy, r
 
 
@@ -198,9 +199,9 @@ def _simple_min_image(dx, dy, box, offset):
     return dx, dy
 
 
-def ga_energy_loops(x, y, th, s, rim, asp, nasp, box, offset):
+def ga_energy_loops(x, y, th, s, rim, asp, core, nasp, box, offset):
     """Literal GA energy (docs/model.md#ga-energy) with explicit loops over every asperity
-    of every pair.
+    of every pair; ``core``: the core radii, 0 for a disk without a core.
 
     Returns ``(V, counts)`` where ``counts[(i, j)] = [n_asp_asp, n_asp(i)_core(j),
     n_core(i)_asp(j)]`` for pairs with at least one overlapping interaction.
@@ -221,16 +222,16 @@ def ga_energy_loops(x, y, th, s, rim, asp, nasp, box, offset):
                     d0 = asp[i] + asp[j]
                     total += _harmonic(d0, r, sig)
                     c[0] += r < d0
-            for (px, py) in pts_i:  # asperities of i on the core of j
+            for (px, py) in pts_i if core[j] > 0 else ():  # asperities of i, core of j
                 dx, dy = _simple_min_image(px - x[j], py - y[j], box, offset)
                 r = math.hypot(dx, dy)
-                d0 = asp[i] + rim[j]
+                d0 = asp[i] + core[j]
                 total += _harmonic(d0, r, sig)
                 c[1] += r < d0
-            for (qx, qy) in pts_j:  # asperities of j on the core of i
+            for (qx, qy) in pts_j if core[i] > 0 else ():  # asperities of j, core of i
                 dx, dy = _simple_min_image(qx - x[i], qy - y[i], box, offset)
                 r = math.hypot(dx, dy)
-                d0 = rim[i] + asp[j]
+                d0 = core[i] + asp[j]
                 total += _harmonic(d0, r, sig)
                 c[2] += r < d0
             if sum(c):
@@ -244,8 +245,9 @@ def _points_array(x, y, th, rim, n_asp):
     return x + rim * np.cos(phi), y + rim * np.sin(phi)
 
 
-def ga_pair_energy(i, j, x, y, th, s, rim, asp, nasp, box, offset):
-    """GA energy of pair ``(i, j)``: all asperity pairs and both asperity-core sums."""
+def ga_pair_energy(i, j, x, y, th, s, rim, asp, core, nasp, box, offset):
+    """GA energy of pair ``(i, j)``: all asperity pairs and both asperity-core sums (none
+    on a disk whose core radius is 0)."""
     pix, piy = _points_array(x[i], y[i], th[i], rim[i], nasp[i])
     pjx, pjy = _points_array(x[j], y[j], th[j], rim[j], nasp[j])
     k = 0.5 / (s[i] + s[j]) ** 2
@@ -254,28 +256,29 @@ def ga_pair_energy(i, j, x, y, th, s, rim, asp, nasp, box, offset):
     gap = np.maximum(asp[i] + asp[j] - np.hypot(dx, dy), 0.0)
     v = k * np.sum(gap * gap)
     dx, dy = nearest_image_array(pix - x[j], piy - y[j], box, offset)
-    gap = np.maximum(asp[i] + rim[j] - np.hypot(dx, dy), 0.0)
+    gap = np.maximum(asp[i] + core[j] - np.hypot(dx, dy), 0.0) * (core[j] > 0)
     v += k * np.sum(gap * gap)
     dx, dy = nearest_image_array(pjx - x[i], pjy - y[i], box, offset)
-    gap = np.maximum(rim[i] + asp[j] - np.hypot(dx, dy), 0.0)
+    gap = np.maximum(core[i] + asp[j] - np.hypot(dx, dy), 0.0) * (core[i] > 0)
     v += k * np.sum(gap * gap)
     return float(v)
 
 
-def ga_energy(x, y, th, s, rim, asp, nasp, box, offset):
+def ga_energy(x, y, th, s, rim, asp, core, nasp, box, offset):
     """Total GA energy, sum of ``ga_pair_energy`` over all pairs ``i < j``."""
     n = len(x)
-    return sum(ga_pair_energy(i, j, x, y, th, s, rim, asp, nasp, box, offset)
+    return sum(ga_pair_energy(i, j, x, y, th, s, rim, asp, core, nasp, box, offset)
                for i in range(n - 1) for j in range(i + 1, n))
 
 
-def ga_energy_of(p, x, y, th, s, rim, asp, nasp, box, offset):
+def ga_energy_of(p, x, y, th, s, rim, asp, core, nasp, box, offset):
     """Energy of all pairs containing particle ``p`` (the part of V that depends on q_p)."""
-    return sum(ga_pair_energy(min(p, j), max(p, j), x, y, th, s, rim, asp, nasp, box, offset)
+    return sum(ga_pair_energy(min(p, j), max(p, j), x, y, th, s, rim, asp, core, nasp, box,
+                              offset)
                for j in range(len(x)) if j != p)
 
 
-def ga_forces_fd(x, y, th, s, rim, asp, nasp, box, offset, rel_step=1e-7):
+def ga_forces_fd(x, y, th, s, rim, asp, core, nasp, box, offset, rel_step=1e-7):
     """Minus central finite differences of the reference energy in ``q = (x, y, s theta)``.
 
     Returns ``(fx, fy, fu)``. The step is ``rel_step * s_p`` for particle ``p``.
@@ -294,7 +297,7 @@ def ga_forces_fd(x, y, th, s, rim, asp, nasp, box, offset, rel_step=1e-7):
                     yy[p] += sign * h
                 else:
                     tt[p] += sign * h / s[p]  # u = s theta
-                vals.append(ga_energy_of(p, xx, yy, tt, s, rim, asp, nasp, box, offset))
+                vals.append(ga_energy_of(p, xx, yy, tt, s, rim, asp, core, nasp, box, offset))
             out[comp, p] = -(vals[0] - vals[1]) / (2 * h)
     return out[0], out[1], out[2]
 

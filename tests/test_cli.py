@@ -212,9 +212,9 @@ def test_slide_verb_wiring(tmp_path, monkeypatch, capsys):
 
     calls = []
 
-    def sliding_curve(model, pair, mu, n_asperities, overlap, n_points=400,
-                      large_asperities="similar"):
-        calls.append((model, pair, mu, n_asperities, overlap, n_points, large_asperities))
+    def sliding_curve(model, pair, mu, n_asperities, overlap, n_points=400, geometry=None):
+        calls.append((model, pair, mu, n_asperities, overlap, n_points,
+                      geometry.large_asperities))
         u = np.linspace(0.0, 1.0, n_points)
         return {"u_t": u, "ratio": -0.75 * np.sin(np.pi * u)}
 

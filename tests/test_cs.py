@@ -285,7 +285,8 @@ def test_relaxed_cs_history_obeys_coulomb_and_reset(method):
     ut = np.zeros((n, n))
     nasp = np.zeros(n, np.int64)
     e, outcome, evals = minimize.relax(
-        method, 2, x, y, th, minimize.Shapes(s, s.copy(), np.zeros(n), nasp), BOX, 0.0, ut,
+        method, 2, x, y, th, minimize.Shapes(s, s.copy(), np.zeros(n), nasp, s.copy()), BOX, 0.0,
+        ut,
         np.ones(n),
         np.full(n, 0.5), _cs_params(300_000, mu), ga.scratch_buffer(nasp))
     assert outcome in (minimize.CONVERGED, minimize.ZERO_ENERGY), (outcome, evals)

@@ -117,7 +117,7 @@ def test_extxyz_reads_back_exactly(files, key, k):
     box, lz = repr(state.box_length), repr(2 * float(np.max(state.outer_radius)))
     ga = key == "ga"
     properties = "species:S:1:pos:R:3:Z:I:1:radius:R:1:theta:R:1" + (
-        ":n_asperities:I:1:asperity_radius:R:1:rim_radius:R:1" if ga else "")
+        ":n_asperities:I:1:asperity_radius:R:1:rim_radius:R:1:core_radius:R:1" if ga else "")
     assert text.splitlines()[1].startswith(
         f'Lattice="{box} 0 0 0 {box} 0 0 0 {lz}" Properties={properties} pbc="T T F" ')
     info, columns = parse_extxyz(text)
@@ -157,7 +157,7 @@ def test_ga_asperities_rebuild_from_the_columns_alone(files):
 
         def energy(theta):
             return ga_energy(x, y, theta, c["radius"], c["rim_radius"], c["asperity_radius"],
-                             c["n_asperities"], box, 0.0)
+                             c["core_radius"], c["n_asperities"], box, 0.0)
 
         assert energy(c["theta"]) == pytest.approx(stored, rel=1e-6)
         turned = energy(c["theta"] + np.pi / c["n_asperities"])

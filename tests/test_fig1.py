@@ -32,7 +32,8 @@ def reference_pairs(model, state):
     x, y, th, box = state.x, state.y, state.theta, state.box_length
     if model == "ga":
         _, counts = ga_energy_loops(x, y, th, state.outer_radius, state.rim_radius,
-                                    state.asperity_radius, state.n_asperities, box, 0.0)
+                                    state.asperity_radius, state.core_radius,
+                                    state.n_asperities, box, 0.0)
     else:
         counts = {}
         for i in range(state.n - 1):

@@ -27,7 +27,7 @@ class Config:
     def __init__(self, x, y, th, p, offset):
         self.x, self.y, self.th = x, y, th
         self.s, self.rim, self.asp = p.outer_radius, p.rim_radius, p.asperity_radius
-        self.nasp = p.n_asperities
+        self.core, self.nasp = p.core_radius, p.n_asperities
         self.offset = offset
         self.n = len(x)
         assert 2 * self.s.max() < 0.5 * BOX  # the minimum image is exact
@@ -42,28 +42,28 @@ class Config:
         pi = self.pi if pi is None else pi
         pj = self.pj if pj is None else pj
         fx, fy, fu = np.zeros(self.n), np.zeros(self.n), np.zeros(self.n)
-        e = ga.energy_forces(x, y, th, self.s, self.rim, self.asp, self.nasp, BOX, self.offset,
-                             pi, pj, fx, fy, fu, self.buf)
+        e = ga.energy_forces(x, y, th, self.s, self.rim, self.asp, self.core, self.nasp, BOX,
+                             self.offset, pi, pj, fx, fy, fu, self.buf)
         return e, fx, fy, fu
 
     def reference_args(self):
-        return (self.x, self.y, self.th, self.s, self.rim, self.asp, self.nasp, BOX,
+        return (self.x, self.y, self.th, self.s, self.rim, self.asp, self.core, self.nasp, BOX,
                 self.offset)
 
     def table(self):
-        return ga.contact_table(self.x, self.y, self.th, self.s, self.rim, self.asp, self.nasp,
-                                BOX, self.offset, self.pi, self.pj, self.buf)
+        return ga.contact_table(self.x, self.y, self.th, self.s, self.rim, self.asp, self.core,
+                                self.nasp, BOX, self.offset, self.pi, self.pj, self.buf)
 
     def hessian(self, index=None):
         index = np.arange(self.n) if index is None else index
-        return ga.hessian(self.x, self.y, self.th, self.s, self.rim, self.asp, self.nasp, BOX,
-                          self.offset, self.pi, self.pj, index, self.buf)
+        return ga.hessian(self.x, self.y, self.th, self.s, self.rim, self.asp, self.core,
+                          self.nasp, BOX, self.offset, self.pi, self.pj, index, self.buf)
 
 
 @functools.lru_cache(maxsize=None)
-def dense_config(mu_eff, na, offset, seed, phi_outer=1.1, n=N):
+def dense_config(mu_eff, na, offset, seed, phi_outer=1.1, n=N, core="rim"):
     g = np.random.default_rng([seed, int(na), int(round(1e6 * mu_eff))])
-    p = particles.ga_disks(n, mu_eff, na)
+    p = particles.ga_disks(n, mu_eff, na, particles.GAGeometry(core=core))
     p = p.scaled(np.sqrt(phi_outer * BOX**2 / np.sum(np.pi * p.outer_radius**2)))
     x = g.uniform(0.0, BOX, n)
     y = g.uniform(0.0, BOX, n)
@@ -71,11 +71,11 @@ def dense_config(mu_eff, na, offset, seed, phi_outer=1.1, n=N):
     return Config(x, y, th, p, offset)
 
 
-def grazing_config(mu_eff, na, seed, offset=LE_OFFSET):
+def grazing_config(mu_eff, na, seed, offset=LE_OFFSET, core="rim"):
     """Pairs of disks with tiny overlaps of their outer circles, at many orientations:
     the interactions sit at the edge of the angular window."""
     g = np.random.default_rng([seed, int(na), 7])
-    p = particles.ga_disks(16, mu_eff, na).scaled(0.03)
+    p = particles.ga_disks(16, mu_eff, na, particles.GAGeometry(core=core)).scaled(0.03)
     s = p.outer_radius
     x, y = np.zeros(16), np.zeros(16)
     order = g.permutation(16)
@@ -92,22 +92,27 @@ def grazing_config(mu_eff, na, seed, offset=LE_OFFSET):
 
 
 PARAMS = [(mu, na) for mu in MU_EFFS for na in NAS]
+#: Every core reading at a few points (the default reading runs at every point).
+CORE_PARAMS = [(mu, na, core) for core in particles.GA_CORES
+               for mu, na in ((1e-2, 8), (1.0, 16), (10.0, 32), (10.0, 16))]
 
 
 def _max_abs(*arrays):
     return max(float(np.max(np.abs(a))) for a in arrays)
 
 
-@pytest.mark.parametrize("mu_eff,na", PARAMS)
-def test_energy_and_interactions_match_windowless_reference(mu_eff, na):
+@pytest.mark.parametrize("mu_eff,na,core", [(mu, na, "rim") for mu, na in PARAMS]
+                         + CORE_PARAMS)
+def test_energy_and_interactions_match_windowless_reference(mu_eff, na, core):
     """Kernel energy = literal all-asperity reference (1e-12), and same interactions per pair.
 
     Equal per-pair counts of asperity-asperity, asperity-core and core-asperity overlaps prove
-    the angular window misses nothing; every kind must occur.
+    the angular window misses nothing; every kind must occur, but the asperity-core kinds
+    on disks without a core, where none may.
     """
     kinds = np.zeros(3, int)
     for offset, seed in ((0.0, 1), (LE_OFFSET, 2)):
-        c = dense_config(mu_eff, na, offset, seed)
+        c = dense_config(mu_eff, na, offset, seed, core=core)
         e = c.forces()[0]
         e_ref, counts = ref.ga_energy_loops(*c.reference_args())
         assert e > 0
@@ -117,14 +122,19 @@ def test_energy_and_interactions_match_windowless_reference(mu_eff, na):
                for i, j, a, b, d in zip(ci, cj, n_aa, n_ac, n_ca)}
         assert got == counts
         kinds += np.sum(list(counts.values()), axis=0)
-    assert np.all(kinds > 0), f"interaction kinds (aa, ac, ca) = {kinds}"
+    if not np.all(c.core > 0):  # no core, or asperities that cover the centre (a > R)
+        assert kinds[0] > 0 and kinds[1] == kinds[2] == 0, f"kinds (aa, ac, ca) = {kinds}"
+    else:
+        assert np.all(kinds > 0), f"interaction kinds (aa, ac, ca) = {kinds}"
 
 
-@pytest.mark.parametrize("mu_eff,na", [(1e-2, 8), (0.1, 16), (1.0, 32), (10.0, 8)])
-def test_grazing_contacts_match_reference(mu_eff, na):
+@pytest.mark.parametrize("mu_eff,na,core", [(mu, na, core) for core in particles.GA_CORES
+                                             for mu, na in ((1e-2, 8), (0.1, 16), (1.0, 32),
+                                                            (10.0, 8))])
+def test_grazing_contacts_match_reference(mu_eff, na, core):
     """Barely overlapping outer circles (window edges) give the reference energy and counts."""
     for seed in range(3):
-        c = grazing_config(mu_eff, na, seed)
+        c = grazing_config(mu_eff, na, seed, core=core)
         e_ref, counts = ref.ga_energy_loops(*c.reference_args())
         e = c.forces()[0]
         assert e == pytest.approx(e_ref, rel=1e-12, abs=1e-300)
@@ -142,10 +152,11 @@ def test_vectorized_reference_equals_loop_reference(mu_eff, na):
         ref.ga_energy_loops(*c.reference_args())[0], rel=1e-12)
 
 
-@pytest.mark.parametrize("mu_eff,na", PARAMS)
-def test_forces_are_minus_gradient_of_reference_energy(mu_eff, na):
+@pytest.mark.parametrize("mu_eff,na,core", [(mu, na, "rim") for mu, na in PARAMS]
+                         + CORE_PARAMS)
+def test_forces_are_minus_gradient_of_reference_energy(mu_eff, na, core):
     """Generalized forces (fx, fy, fu = torque/s) = -central FD of the reference energy."""
-    c = dense_config(mu_eff, na, LE_OFFSET, 2)
+    c = dense_config(mu_eff, na, LE_OFFSET, 2, core=core)
     _, fx, fy, fu = c.forces()
     gx, gy, gu = ref.ga_forces_fd(*c.reference_args(), rel_step=1e-7)
     scale = _max_abs(fx, fy, fu)
@@ -213,10 +224,11 @@ def _hessian_fd(c, rel_step=1e-7):
     return h_fd
 
 
-@pytest.mark.parametrize("mu_eff,na", PARAMS)
-def test_hessian_matches_fd_of_forces(mu_eff, na):
+@pytest.mark.parametrize("mu_eff,na,core", [(mu, na, "rim") for mu, na in PARAMS]
+                         + CORE_PARAMS)
+def test_hessian_matches_fd_of_forces(mu_eff, na, core):
     """Analytic Hessian = central FD of the kernel forces; symmetric; 2 translation zero modes."""
-    c = dense_config(mu_eff, na, LE_OFFSET, 2)
+    c = dense_config(mu_eff, na, LE_OFFSET, 2, core=core)
     hess = c.hessian()
     assert hess.shape == (3 * N, 3 * N)
     scale = np.max(np.abs(hess))
@@ -270,35 +282,36 @@ def test_scratch_buffer_holds_every_interaction():
     assert c.forces()[0] == pytest.approx(e_ref, rel=1e-12)
 
 
-def _listed(c, skin, x=None, y=None, th=None, s=None, rim=None, asp=None, lists=None):
-    """``energy_forces_listed`` at (optionally) other coordinates and sizes, over the
-    interaction list built at the configuration itself (or ``lists``)."""
+def _listed(c, skin, x=None, y=None, th=None, sizes=None, lists=None):
+    """``energy_forces_listed`` at (optionally) other coordinates and sizes ``(s, rim, asp,
+    core)``, over the interaction list built at the configuration itself (or ``lists``)."""
     x, y, th = (c.x if x is None else x), (c.y if y is None else y), (c.th if th is None else th)
-    s, rim, asp = (c.s if s is None else s), (c.rim if rim is None else rim), \
-        (c.asp if asp is None else asp)
+    s, rim, asp, core = (c.s, c.rim, c.asp, c.core) if sizes is None else sizes
     if lists is None:
-        lists = ga.interaction_list(c.x, c.y, c.th, c.s, c.rim, c.asp, c.nasp, BOX, c.offset,
-                                    c.pi, c.pj, skin, c.buf)
+        lists = ga.interaction_list(c.x, c.y, c.th, c.s, c.rim, c.asp, c.core, c.nasp, BOX,
+                                    c.offset, c.pi, c.pj, skin, c.buf)
     fx, fy, fu = np.zeros(c.n), np.zeros(c.n), np.zeros(c.n)
-    e = ga.energy_forces_listed(x, y, th, s, rim, asp, BOX, c.offset, c.pi, c.pj, *lists,
-                                fx, fy, fu, np.empty(c.n), np.empty(c.n))
+    e = ga.energy_forces_listed(x, y, th, s, rim, asp, core, BOX, c.offset, c.pi, c.pj,
+                                *lists, fx, fy, fu, np.empty(c.n), np.empty(c.n))
     return e, fx, fy, fu
 
 
-def _pair_force_scale(c, x, y, th, s, rim, asp):
+def _pair_force_scale(c, x, y, th, sizes):
     """Sum of the magnitudes of the pair forces: the scale rounding errors live on."""
-    tab = ga.contact_table(x, y, th, s, rim, asp, c.nasp, BOX, c.offset, c.pi, c.pj, c.buf)
+    tab = ga.contact_table(x, y, th, *sizes, c.nasp, BOX, c.offset, c.pi, c.pj, c.buf)
     return float(np.sum(np.hypot(tab[5], tab[6])))
 
 
-@pytest.mark.parametrize("mu_eff,na", PARAMS)
-def test_listed_kernel_equals_window_kernel(mu_eff, na):
+@pytest.mark.parametrize("mu_eff,na,core", [(mu, na, "rim") for mu, na in PARAMS]
+                         + CORE_PARAMS)
+def test_listed_kernel_equals_window_kernel(mu_eff, na, core):
     """The asperity-level list gives the window kernel's energy and forces to rounding, on
     dense and on grazing configurations, with and without a skin."""
-    for c in (dense_config(mu_eff, na, 0.0, 1), dense_config(mu_eff, na, LE_OFFSET, 2),
-              grazing_config(mu_eff, na, 3)):
+    for c in (dense_config(mu_eff, na, 0.0, 1, core=core),
+              dense_config(mu_eff, na, LE_OFFSET, 2, core=core),
+              grazing_config(mu_eff, na, 3, core=core)):
         e, fx, fy, fu = c.forces()
-        scale = _pair_force_scale(c, c.x, c.y, c.th, c.s, c.rim, c.asp)
+        scale = _pair_force_scale(c, c.x, c.y, c.th, (c.s, c.rim, c.asp, c.core))
         for skin in (0.0, 0.1 * c.rim.min()):
             el, gx, gy, gu = _listed(c, skin)
             assert el == pytest.approx(e, rel=1e-12, abs=1e-300)
@@ -308,15 +321,17 @@ def test_listed_kernel_equals_window_kernel(mu_eff, na):
 def test_listed_kernel_skin_zero_lists_only_overlaps():
     """With no skin the list holds exactly the overlapping interactions."""
     c = dense_config(0.1, 16, 0.0, 1)
-    first, kind, lever = ga.interaction_list(c.x, c.y, c.th, c.s, c.rim, c.asp, c.nasp, BOX,
-                                             c.offset, c.pi, c.pj, 0.0, c.buf)
+    first, kind, lever = ga.interaction_list(c.x, c.y, c.th, c.s, c.rim, c.asp, c.core,
+                                             c.nasp, BOX, c.offset, c.pi, c.pj, 0.0, c.buf)
     n_aa, n_ac, n_ca = c.table()[2:5]
     assert kind.shape[0] == first[-1] == int(n_aa.sum() + n_ac.sum() + n_ca.sum())
     assert np.all(np.diff(first) >= 0) and lever.shape == (kind.shape[0], 4)
 
 
-@pytest.mark.parametrize("mu_eff,na", [(1e-3, 16), (0.1, 8), (1.0, 16), (10.0, 32)])
-def test_interaction_list_stays_complete_within_its_skin(mu_eff, na):
+@pytest.mark.parametrize("mu_eff,na,core", [(1e-3, 16, "rim"), (0.1, 8, "rim"),
+                                             (1.0, 16, "rim"), (10.0, 32, "rim"),
+                                             (10.0, 16, "inner"), (1.0, 16, "none")])
+def test_interaction_list_stays_complete_within_its_skin(mu_eff, na, core):
     """After moves the staleness rule allows (point displacement |dr| + R |dtheta| plus size
     growth just inside half the skin), the list built before still gives the window
     kernel's energy and forces: no interaction that can overlap is missing. A skin-free list
@@ -326,15 +341,16 @@ def test_interaction_list_stays_complete_within_its_skin(mu_eff, na):
     g = np.random.default_rng(11)
     missed = 0
     for seed in range(4):
-        c = grazing_config(mu_eff, na, seed)
+        c = grazing_config(mu_eff, na, seed, core=core)
         skin = 0.1 * c.rim.min()
-        lists = ga.interaction_list(c.x, c.y, c.th, c.s, c.rim, c.asp, c.nasp, BOX, c.offset,
-                                    c.pi, c.pj, skin, c.buf)
+        lists = ga.interaction_list(c.x, c.y, c.th, c.s, c.rim, c.asp, c.core, c.nasp, BOX,
+                                    c.offset, c.pi, c.pj, skin, c.buf)
         # share the allowed budget between translation, rotation and growth
         budget = 0.49 * skin
         growth = 0.2 * budget
         factor = 1.0 + growth / c.s.max()
-        s, rim, asp = c.s * factor, c.rim * factor, c.asp * factor
+        sizes = (c.s * factor, c.rim * factor, c.asp * factor, c.core * factor)
+        s, rim = sizes[:2]
         ang = g.uniform(0, 2 * np.pi, c.n)
         step = 0.5 * (budget - growth)
         x = c.x + step * np.cos(ang)
@@ -344,13 +360,13 @@ def test_interaction_list_stays_complete_within_its_skin(mu_eff, na):
         grown = float(np.max(s - c.s))
         assert not _stale(x, y, th, rim, grown, 0.1 * c.s.min(), skin, ref_state)
         fx, fy, fu = np.zeros(c.n), np.zeros(c.n), np.zeros(c.n)
-        e = ga.energy_forces(x, y, th, s, rim, asp, c.nasp, BOX, c.offset, c.pi, c.pj,
+        e = ga.energy_forces(x, y, th, *sizes, c.nasp, BOX, c.offset, c.pi, c.pj,
                              fx, fy, fu, c.buf)
-        el, gx, gy, gu = _listed(c, skin, x, y, th, s, rim, asp, lists)
-        scale = _pair_force_scale(c, x, y, th, s, rim, asp)
+        el, gx, gy, gu = _listed(c, skin, x, y, th, sizes, lists)
+        scale = _pair_force_scale(c, x, y, th, sizes)
         assert el == pytest.approx(e, rel=1e-12, abs=1e-300)
         assert _max_abs(gx - fx, gy - fy, gu - fu) <= 1e-12 * scale
-        bare = _listed(c, 0.0, x, y, th, s, rim, asp)[0]
+        bare = _listed(c, 0.0, x, y, th, sizes)[0]
         missed += bare != pytest.approx(e, rel=1e-12, abs=1e-300)
         assert _stale(x + 2 * budget, y, th, rim, grown, 0.1 * c.s.min(), skin, ref_state)
     assert missed > 0, "the moves never changed the overlapping set: the test proves nothing"

@@ -24,7 +24,7 @@ def relax_params(max_steps=200_000):
 def smooth(s):
     """``minimize.Shapes`` of smooth disks of outer radii ``s``."""
     n = len(s)
-    return minimize.Shapes(s, s.copy(), np.zeros(n), np.zeros(n, np.int64))
+    return minimize.Shapes(s, s.copy(), np.zeros(n), np.zeros(n, np.int64), s.copy())
 
 
 def energy(x, y, s, pi, pj):
@@ -232,8 +232,7 @@ def test_relax_state_is_relax_with_the_models_defaults(model, mu):
     g = np.random.default_rng(4)
     p = particles.ga_disks(n, mu, 16) if model == "ga" else particles.smooth_disks(n)
     scale = np.sqrt(0.9 / np.sum(p.area))
-    shapes = minimize.Shapes(p.outer_radius * scale, p.rim_radius * scale,
-                             p.asperity_radius * scale, p.n_asperities)
+    shapes = minimize.kernel_shapes_of(p.scaled(scale))
     start = g.uniform(0, 1, n), g.uniform(0, 1, n), g.uniform(0, 6, n)
     settings = relaxation_settings(QuenchParameters(), mu if model == "cs" else 0.0)
     masses = minimize.rotational_masses(p, model, mu)

@@ -206,7 +206,7 @@ def test_mu_eff_is_groove_tilt(na, mu_eff):
 def test_ga_disks_shapes(convention, mu_eff, na):
     """Outer radii 1 : 1.4 exactly, s = R + a, one rho, asperity counts per convention."""
     n = 10
-    p = particles.ga_disks(n, mu_eff, na, convention)
+    p = particles.ga_disks(n, mu_eff, na, particles.GAGeometry(large_asperities=convention))
     small, large = slice(0, n // 2), slice(n // 2, n)
     assert p.n == n
     np.testing.assert_array_equal(p.outer_radius[small], 1.0)
@@ -275,7 +275,75 @@ def test_bad_friction_raises(mu):
         particles.ga_disks(8, mu, 16)
 
 
-def test_bad_large_asperity_convention_raises():
-    """An unknown large-asperity convention is a ValueError naming the key."""
-    with pytest.raises(ValueError, match="large_asperities"):
-        particles.ga_disks(8, 0.1, 16, "bigger")
+@pytest.mark.parametrize("field,key", [("large_asperities", "large_asperities"),
+                                       ("core", "ga_core"),
+                                       ("large_asperity_size", "large_asperity_size")])
+def test_bad_geometry_reading_raises(field, key):
+    """An unknown reading is a ValueError naming the protocol key."""
+    with pytest.raises(ValueError, match=f"^{key} must be one of"):
+        particles.ga_disks(8, 0.1, 16, particles.GAGeometry(**{field: "bigger"}))
+
+
+@pytest.mark.parametrize("mu_eff", MU_EFFS)
+@pytest.mark.parametrize("na", NAS)
+def test_large_asperity_sizes(mu_eff, na):
+    """``own_rho``: each species' rho from mu_eff and its own count, so the large-large
+    groove formula gives mu_eff; ``common_radius``: one asperity radius. Outer radii 1 : 1.4
+    and s = R + a in every reading."""
+    n = 4
+    own = particles.ga_disks(n, mu_eff, na, particles.GAGeometry(large_asperity_size="own_rho"))
+    one = particles.ga_disks(n, mu_eff, na,
+                             particles.GAGeometry(large_asperity_size="common_radius"))
+    common = particles.ga_disks(n, mu_eff, na)
+    for p in (own, one):
+        assert np.all(p.outer_radius[2:] / p.outer_radius[:2] == 1.4)
+        np.testing.assert_allclose(p.rim_radius + p.asperity_radius, p.outer_radius,
+                                   rtol=1e-15)
+        np.testing.assert_array_equal(p.n_asperities, common.n_asperities)
+        np.testing.assert_array_equal(p.asperity_radius[:2], common.asperity_radius[:2])
+    n_large = int(own.n_asperities[-1])
+    assert particles.mu_eff_from_rho(own.asperity_radius[-1] / own.rim_radius[-1],
+                                     n_large) == pytest.approx(mu_eff, rel=1e-9)
+    assert one.asperity_radius[-1] == one.asperity_radius[0]
+
+
+@pytest.mark.parametrize("mu_eff", MU_EFFS)
+def test_core_readings(mu_eff):
+    """Core radius R (``rim``), max(R - a, 0) (``inner``), 0 (``none``)."""
+    radii = {core: particles.ga_disks(4, mu_eff, 16, particles.GAGeometry(core=core))
+             for core in particles.GA_CORES}
+    rim = radii["rim"]
+    np.testing.assert_array_equal(rim.core_radius, rim.rim_radius)
+    np.testing.assert_array_equal(radii["inner"].core_radius,
+                                  np.maximum(rim.rim_radius - rim.asperity_radius, 0.0))
+    np.testing.assert_array_equal(radii["none"].core_radius, 0.0)
+    np.testing.assert_array_equal(rim.scaled(0.3).core_radius, 0.3 * rim.core_radius)
+
+
+def _filled_area_reference(rim, asp, n, core):
+    """Area enclosed by the outline of a GA disk, by quadrature of the union of its disks
+    and the central disk ``ga_particle_area`` documents (the inside of a closed ring
+    filled), written from the geometry: the ring is closed when neighbouring asperities
+    overlap, and then every point nearer the centre than their crossings is inside."""
+    half_gap = rim * np.sin(np.pi / n)
+    body = core if core > 0 else rim - asp
+    if asp > half_gap:
+        body = max(body, rim * np.cos(np.pi / n) - np.sqrt(asp**2 - half_gap**2))
+    return ref.union_area_quadrature(*ref.ga_shape_disks(rim, asp, n, body), order=40)
+
+
+@pytest.mark.parametrize("core", ["inner", "none"])
+@pytest.mark.parametrize("mu_eff", [0.3, 1.0, 10.0])
+def test_particle_area_under_core_readings(core, mu_eff):
+    """The area of a disk under a deeper core: the union of its asperities and its core,
+    the inside of the ring filled where neighbouring asperities close it (mu_eff < 1/sqrt 3
+    for Na = 16); never more than the default reading's area, which fills up to R."""
+    p = particles.ga_disks(2, mu_eff, 16, particles.GAGeometry(core=core))
+    default = particles.ga_disks(2, mu_eff, 16)
+    for k in (0, 1):
+        rim, asp, n = p.rim_radius[k], p.asperity_radius[k], int(p.n_asperities[k])
+        want = _filled_area_reference(rim, asp, n, p.core_radius[k])
+        assert p.area[k] == pytest.approx(want, rel=1e-8)
+        assert p.area[k] <= default.area[k] * (1 + 1e-12)
+    if mu_eff > 1 / np.sqrt(3):  # an open ring: the grooves reach down to the core
+        assert p.area[0] < default.area[0] * (1 - 1e-3)

@@ -24,7 +24,7 @@ def onset_slope(packing, model, mu, delta=1e-9):
     grow = math.sqrt((packing.phi + delta) / packing.phi)
     x, y, th = packing.x.copy(), packing.y.copy(), packing.theta.copy()
     grown = Shapes(s.outer_radius * grow, s.rim_radius * grow, s.asperity_radius * grow,
-                   s.n_asperities)
+                   s.n_asperities, s.core_radius * grow)
     energy, outcome, _ = relax_state(model, grown, x, y, th,
                                      relaxation_settings(QuenchParameters(), mu),
                                      rotational_masses(s, model, mu), method=FIRE)

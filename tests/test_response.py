@@ -31,7 +31,8 @@ def _forces(state, offset, scale=1.0):
     pi, pj = geometry.candidate_pairs(x, y, s, state.box_length, offset, 0.0)
     f = np.zeros((3, state.n))
     ga.energy_forces(x, y, state.theta, s, state.rim_radius * scale,
-                     state.asperity_radius * scale, state.n_asperities, state.box_length,
+                     state.asperity_radius * scale, state.core_radius * scale,
+                     state.n_asperities, state.box_length,
                      offset, pi, pj, f[0], f[1], f[2], ga.scratch_buffer(state.n_asperities))
     return f
 

@@ -8,7 +8,7 @@ import inspect
 import yaml
 
 from fricjam.minimize import METHODS
-from fricjam.particles import LARGE_ASPERITY_CONVENTIONS
+from fricjam.models import GA_CORES, LARGE_ASPERITY_CONVENTIONS, LARGE_ASPERITY_SIZES
 from fricjam.protocol import SEARCHES, STARTS, QuenchParameters
 from fricjam.stages.aggregate import aggregate
 from fricjam.stages.contacts import contact_dataset
@@ -29,7 +29,8 @@ def test_protocol_keys_are_the_quench_parameters():
         assert rule["type"] == {float: "number", int: "integer", str: "string"}[kind], name
         assert "default" not in rule  # absent keys stay absent: fricjam's default applies
     choices = {"start": STARTS, "search": SEARCHES, "minimizer": ("",) + tuple(METHODS),
-               "large_asperities": LARGE_ASPERITY_CONVENTIONS}
+               "large_asperities": LARGE_ASPERITY_CONVENTIONS, "ga_core": GA_CORES,
+               "large_asperity_size": LARGE_ASPERITY_SIZES}
     for name, values in choices.items():
         assert tuple(schema[name]["enum"]) == tuple(values), name
 

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from fricjam import slide
+from fricjam import particles, slide
 
 
 @pytest.mark.parametrize("na", [8, 16, 32])
@@ -31,7 +31,8 @@ def test_core_caps_friction_above_sqrt3():
 
 def test_same_count_large_disks_keep_mu_eff():
     """With Na asperities on large disks too, large-large pairs are scaled copies: same mu."""
-    m = slide.measured_effective_friction(0.1, 16, large_asperities="same_count")
+    m = slide.measured_effective_friction(
+        0.1, 16, geometry=particles.GAGeometry(large_asperities="same_count"))
     assert m["large-large"] == pytest.approx(0.1, rel=0.01)
     assert m["small-small"] == pytest.approx(0.1, rel=0.01)
 

@@ -144,7 +144,8 @@ def check_against_fricjam(n, mu, n_asperities, configurations=6):
         pi, pj = candidate_pairs(x, y, p.outer_radius, 1.0, 0.0, 0.0)
         fx, fy, fu = np.zeros(n), np.zeros(n), np.zeros(n)
         e_ref = ga.energy_forces(x, y, th, p.outer_radius, p.rim_radius, p.asperity_radius,
-                                 p.n_asperities, 1.0, 0.0, pi, pj, fx, fy, fu, buf)
+                                 p.core_radius, p.n_asperities, 1.0, 0.0, pi, pj, fx, fy, fu,
+                                 buf)
         energy, force = model(x, y, th, p.outer_radius, p.rim_radius, p.asperity_radius)
         ref = np.stack([fx, fy, fu])
         worst_e = max(worst_e, abs(energy - e_ref) / e_ref)

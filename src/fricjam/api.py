@@ -73,7 +73,7 @@ def pack(model: str, N: int, *, mu: float | None = None, Na: int | None = None,
     for name, value, low in (("count", count, 1), ("seed", seed, 0)):
         if int(value) != value or value < low:
             raise ValueError(f"{name} must be an integer >= {low}, got {value!r}")
-    point = Point(model, N, mu, Na).resolved(params.large_asperities)
+    point = Point(model, N, mu, Na).resolved(params.ga_geometry)
     set_threads(threads)
     return pack_batch(point.model, point.N, point.mu, point.Na, int(seed), int(count), params,
                       command="fricjam.pack")

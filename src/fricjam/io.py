@@ -577,6 +577,11 @@ class PackingState:
     n_asperities: np.ndarray
     ut: np.ndarray | None  # (N, N), upper triangle; CS only
     kt_ratio: float = KT_RATIO
+    core_radius: np.ndarray | None = None  # GA core radii; None: the rim radii
+
+    def __post_init__(self):
+        if self.core_radius is None:
+            self.core_radius = np.array(self.rim_radius, dtype=np.float64)
 
     @property
     def n(self) -> int:
@@ -587,8 +592,11 @@ def packing_state(ds, k: int) -> PackingState:
     """Arrays of packing ``k`` (positional index along ``packing``) of a schema-v1 dataset.
 
     Smooth disks get ``rim_radius = outer_radius``, ``asperity_radius = 0`` and
-    ``n_asperities = 0``; ``ut`` is the dense ``(N, N)`` CS history (upper triangle) or None.
+    ``n_asperities = 0``; GA disks the ``core_radius`` of the file's ``protocol_ga_core``
+    reading (``ga_geometry``); ``ut`` is the dense ``(N, N)`` CS history (upper triangle)
+    or None.
     """
+    from .particles import core_radius_of
     from .models import get_model
 
     model = get_model(ds.attrs["model"])
@@ -605,8 +613,10 @@ def packing_state(ds, k: int) -> PackingState:
     if model.asperities:
         rim, asp = row("rim_radius"), row("asperity_radius")
         nasp = np.array(ds["n_asperities"].values, dtype=np.int64)
+        core = core_radius_of(rim, asp, ga_geometry(ds.attrs).core)
     else:
         rim, asp, nasp = outer.copy(), np.zeros(n), np.zeros(n, np.int64)
+        core = outer.copy()
     ut = None
     if model.history:
         ut = np.zeros((n, n))
@@ -617,4 +627,18 @@ def packing_state(ds, k: int) -> PackingState:
     return PackingState(model=model.name, mu=float(ds.attrs["mu"]),
                         box_length=float(ds.attrs["box_length"]), x=x, y=y, theta=theta,
                         outer_radius=outer, rim_radius=rim, asperity_radius=asp,
-                        n_asperities=nasp, ut=ut, kt_ratio=kt_ratio)
+                        n_asperities=nasp, ut=ut, kt_ratio=kt_ratio, core_radius=core)
+
+
+def ga_geometry(attrs):
+    """The ``particles.GAGeometry`` a dataset's GA disks were built under, from its
+    ``protocol_*`` attributes; a file written before a reading existed has that reading's
+    default (the only one there was)."""
+    from .particles import GAGeometry
+
+    default = GAGeometry()
+    return GAGeometry(*(str(attrs.get(f"protocol_{name}", getattr(default, field)))
+                        for name, field in (("large_asperities", "large_asperities"),
+                                            ("ga_core", "core"),
+                                            ("large_asperity_size",
+                                             "large_asperity_size"))))

@@ -65,13 +65,14 @@ RUNNING = -1  # no stopping rule met yet (``_stop``)
 
 class Shapes(NamedTuple):
     """Particle sizes as the kernels read them, arrays of shape ``(N,)``: outer radii
-    ``s``, rim (core) radii ``R``, asperity radii ``a`` and asperity counts (int64; zeros
-    for smooth disks)."""
+    ``s``, rim radii ``R``, asperity radii ``a``, asperity counts (int64; zeros for smooth
+    disks) and core radii (``particles.Particles.core_radius``; 0: no core)."""
 
     outer_radius: np.ndarray
     rim_radius: np.ndarray
     asperity_radius: np.ndarray
     n_asperities: np.ndarray
+    core_radius: np.ndarray
 
 
 class RelaxSettings(NamedTuple):
@@ -159,10 +160,10 @@ def evaluate(model, x, y, th, shapes, box, offset, pi, pj, ut, kt_ratio, mu, wor
     ``CS_ID``) over the candidate pairs ``pi``, ``pj``, its generalized forces written to
     ``work.f*``; ``shapes``: a ``Shapes``; CS reads the history ``ut`` and, when
     ``update``, advances it by the step ``work.dd*``; ``buf``: ``models.ga.scratch_buffer``."""
-    s, rim, asp, nasp = shapes
+    s, rim, asp, nasp, core = shapes
     if model == GA_ID:
-        return ga.energy_forces(x, y, th, s, rim, asp, nasp, box, offset, pi, pj, work.fx,
-                                work.fy, work.fu, buf)
+        return ga.energy_forces(x, y, th, s, rim, asp, core, nasp, box, offset, pi, pj,
+                                work.fx, work.fy, work.fu, buf)
     if model == FRICTIONLESS_ID:
         return disks.energy_forces(x, y, s, box, offset, pi, pj, work.fx, work.fy, work.fu)
     return cs.energy_forces(x, y, s, box, offset, pi, pj, ut, kt_ratio, mu, work.fx, work.fy,
@@ -210,15 +211,15 @@ def empty_reference(n):
 def _rebuild(x, y, th, shapes, box, offset, skin, asperity_skin, buf, ref):
     """``Neighbours`` with the asperity-level list at the current state, which becomes
     ``ref``."""
-    s, rim, asp, nasp = shapes
+    s, rim, asp, nasp, core = shapes
     xref, yref, thref, sref = ref
     xref[:] = x
     yref[:] = y
     thref[:] = th
     sref[:] = s
     pi, pj = candidate_pairs(x, y, s, box, offset, skin)
-    first, kind, lever = ga.interaction_list(x, y, th, s, rim, asp, nasp, box, offset, pi, pj,
-                                             asperity_skin, buf)
+    first, kind, lever = ga.interaction_list(x, y, th, s, rim, asp, core, nasp, box, offset,
+                                             pi, pj, asperity_skin, buf)
     return Neighbours(pi, pj, first, kind, lever)
 
 
@@ -419,7 +420,7 @@ def relax_with_pairs(method, model, x, y, th, shapes, box, offset, ut, mass_t, m
     refresh stay written out in this loop: as inlined helpers their arrays cost reference
     counting at every step, which shows at small N (``benchmarks/relax_step.py``).
     """
-    s, rim, asp, _ = shapes
+    s, rim, asp, _, core = shapes
     pi, pj, first, kind, lever = neighbours
     xref, yref, _, sref = ref
     n = x.shape[0]
@@ -465,8 +466,8 @@ def relax_with_pairs(method, model, x, y, th, shapes, box, offset, ut, mass_t, m
     cth = np.empty(n)
     sth = np.empty(n)
     if listed:
-        energy = ga.energy_forces_listed(x, y, th, s, rim, asp, box, offset, pi, pj, first,
-                                         kind, lever, fx, fy, fu, cth, sth)
+        energy = ga.energy_forces_listed(x, y, th, s, rim, asp, core, box, offset, pi, pj,
+                                         first, kind, lever, fx, fy, fu, cth, sth)
     else:
         energy = evaluate(model, x, y, th, shapes, box, offset, pi, pj, ut, settings.kt_ratio,
                           settings.mu, work, False, buf)
@@ -518,8 +519,8 @@ def relax_with_pairs(method, model, x, y, th, shapes, box, offset, ut, mass_t, m
                 pi, pj, first, kind, lever = _rebuild(x, y, th, shapes, box, offset, skin,
                                                       asperity_skin, buf, ref)
                 growth = 0.0
-            energy = ga.energy_forces_listed(x, y, th, s, rim, asp, box, offset, pi, pj,
-                                             first, kind, lever, fx, fy, fu, cth, sth)
+            energy = ga.energy_forces_listed(x, y, th, s, rim, asp, core, box, offset, pi,
+                                             pj, first, kind, lever, fx, fy, fu, cth, sth)
         else:
             if 2.0 * (math.sqrt(moved2) + growth) > skin:
                 growth = 0.0
@@ -535,6 +536,16 @@ def default_method(model) -> int:
     return DAMPED if get_model(model).history else FIRE
 
 
+def kernel_shapes_of(shapes) -> Shapes:
+    """The ``Shapes`` of anything with its fields (a ``particles.Particles``, an
+    ``io.PackingState``) as float64 and int64 arrays."""
+    return Shapes(np.asarray(shapes.outer_radius, dtype=np.float64),
+                  np.asarray(shapes.rim_radius, dtype=np.float64),
+                  np.asarray(shapes.asperity_radius, dtype=np.float64),
+                  np.ascontiguousarray(shapes.n_asperities, dtype=np.int64),
+                  np.asarray(shapes.core_radius, dtype=np.float64))
+
+
 def relax_state(model, shapes, x, y, theta, settings: RelaxSettings, rotational_mass,
                 box: float = 1.0, offset: float = 0.0, ut=None, method: int | None = None):
     """Relax one state in place (``x``, ``y``, ``theta``: float64 arrays of shape ``(N,)``;
@@ -548,15 +559,12 @@ def relax_state(model, shapes, x, y, theta, settings: RelaxSettings, rotational_
     shift.
     """
     m = get_model(model)
-    nasp = np.ascontiguousarray(shapes.n_asperities, dtype=np.int64)
     history = np.zeros((1, 1)) if ut is None else ut
-    kernel_shapes = Shapes(np.asarray(shapes.outer_radius, dtype=np.float64),
-                           np.asarray(shapes.rim_radius, dtype=np.float64),
-                           np.asarray(shapes.asperity_radius, dtype=np.float64), nasp)
+    kernel_shapes = kernel_shapes_of(shapes)
     return relax(default_method(m) if method is None else method, m.id, x, y, theta,
                  kernel_shapes, float(box), float(offset), history, np.ones(len(x)),
                  np.asarray(rotational_mass, dtype=np.float64), settings,
-                 ga.scratch_buffer(nasp))
+                 ga.scratch_buffer(kernel_shapes.n_asperities))
 
 
 def rotational_masses(particles, model, mu: float) -> np.ndarray:

@@ -8,8 +8,9 @@ from dataclasses import dataclass, fields, replace
 
 import numpy as np
 
+from .models import GA_CORES, LARGE_ASPERITY_CONVENTIONS, LARGE_ASPERITY_SIZES, GAGeometry
+
 SIZE_RATIO = 1.4
-LARGE_ASPERITY_CONVENTIONS = ("similar", "same_count")
 
 
 def validate_size(n_particles: int) -> None:
@@ -103,12 +104,45 @@ def _exposed_arcs(covered):
     return arcs
 
 
-def ga_particle_area(rim_radius: float, asperity_radius: float, n_asperities: int) -> float:
-    """Area of a GA disk: union of its core (radius R) and its asperity disks."""
-    angles = 2 * np.pi * np.arange(n_asperities) / n_asperities
-    cx = np.concatenate([[0.0], rim_radius * np.cos(angles)])
-    cy = np.concatenate([[0.0], rim_radius * np.sin(angles)])
-    radius = np.concatenate([[rim_radius], np.full(n_asperities, asperity_radius)])
+def core_radius_of(rim_radius, asperity_radius, core: str):
+    """The core radius of a reading (``GA_CORES``): ``R``, ``R - a`` or 0 (no core).
+
+    An inner core exists only while ``a < R``: larger asperities (``rho > 1``, ``mu_eff``
+    below about ``sin(pi/Na) / 2``) cover the disk centre themselves, and the core radius
+    is then 0."""
+    if core == "rim":
+        return rim_radius
+    if core == "inner":
+        return np.maximum(rim_radius - asperity_radius, 0.0)
+    if core == "none":
+        return 0.0 * rim_radius
+    raise ValueError(f"ga_core must be one of {GA_CORES}, got {core!r}")
+
+
+def ga_particle_area(rim_radius: float, asperity_radius: float, n_asperities: int,
+                     core_radius: float | None = None) -> float:
+    """Area of a GA disk: the region its outline encloses, the union of its asperity disks
+    and a central disk.
+
+    The central disk is the core (``core_radius``, by default ``R``) or, with no core
+    (``core_radius = 0``), the disk ``R - a`` inside the ring of asperities; where two
+    neighbouring asperities overlap (``a > R sin(pi/n)``) the ring is closed and the disk
+    reaching their inner crossing points, at ``R cos(pi/n) - sqrt(a**2 - (R sin(pi/n))**2)``
+    from the centre, fills the inside of the ring as well. With the default core (the
+    asperity centres on its rim) the central disk already covers the inside, and this is
+    the union of the core and the asperity disks.
+    """
+    n, rim, a = int(n_asperities), float(rim_radius), float(asperity_radius)
+    body = rim if core_radius is None else float(core_radius)
+    if body <= 0.0:
+        body = rim - a
+    half_gap = rim * np.sin(np.pi / n)
+    if a > half_gap:
+        body = max(body, rim * np.cos(np.pi / n) - np.sqrt(a * a - half_gap * half_gap))
+    angles = 2 * np.pi * np.arange(n) / n
+    cx = np.concatenate([[0.0], rim * np.cos(angles)])
+    cy = np.concatenate([[0.0], rim * np.sin(angles)])
+    radius = np.concatenate([[body], np.full(n, a)])
     return union_of_disks_area(cx, cy, radius)
 
 
@@ -116,8 +150,10 @@ def ga_particle_area(rim_radius: float, asperity_radius: float, n_asperities: in
 class Particles:
     """Sizes and shapes of ``N`` disks (first half small, second half large).
 
-    Arrays have shape ``(N,)``. For smooth disks ``rim_radius = outer_radius``,
-    ``asperity_radius = 0`` and ``n_asperities = 0``.
+    Arrays have shape ``(N,)``. ``core_radius`` is the radius of the core that the
+    asperities of other disks meet (``GA_CORES``; 0: no core). For smooth disks
+    ``rim_radius = core_radius = outer_radius``, ``asperity_radius = 0`` and
+    ``n_asperities = 0``.
     """
 
     outer_radius: np.ndarray
@@ -125,28 +161,32 @@ class Particles:
     asperity_radius: np.ndarray
     n_asperities: np.ndarray
     area: np.ndarray
+    core_radius: np.ndarray
 
     @property
     def n(self) -> int:
         return len(self.outer_radius)
 
     @classmethod
-    def from_radii(cls, outer_radius, rim_radius, asperity_radius, n_asperities
-                   ) -> "Particles":
+    def from_radii(cls, outer_radius, rim_radius, asperity_radius, n_asperities,
+                   core_radius=None) -> "Particles":
         """The particles of stored radii, with exact areas: ``ga_particle_area`` for disks
-        with asperities (computed once per distinct shape), ``pi s**2`` for smooth ones."""
+        with asperities (computed once per distinct shape), ``pi s**2`` for smooth ones.
+        ``core_radius`` defaults to the rim radius (files written before the core became a
+        reading)."""
         outer = np.array(outer_radius, dtype=np.float64)
         rim = np.array(rim_radius, dtype=np.float64)
         asp = np.array(asperity_radius, dtype=np.float64)
         nasp = np.array(n_asperities)
+        core = rim.copy() if core_radius is None else np.array(core_radius, dtype=np.float64)
         area = np.pi * outer**2
         shapes = {}
         for i in np.flatnonzero(nasp > 0):
-            key = (rim[i], asp[i], int(nasp[i]))
+            key = (rim[i], asp[i], int(nasp[i]), core[i])
             if key not in shapes:
                 shapes[key] = ga_particle_area(*key)
             area[i] = shapes[key]
-        return cls(outer, rim, asp, nasp, area)
+        return cls(outer, rim, asp, nasp, area, core)
 
     def select(self, index) -> "Particles":
         """The particles ``index`` (indices into ``0..N-1``), in that order."""
@@ -159,6 +199,7 @@ class Particles:
             outer_radius=self.outer_radius * factor,
             rim_radius=self.rim_radius * factor,
             asperity_radius=self.asperity_radius * factor,
+            core_radius=self.core_radius * factor,
             area=self.area * factor**2,
         )
 
@@ -172,32 +213,53 @@ def _species_outer_radius(n_particles: int) -> np.ndarray:
 def smooth_disks(n_particles: int) -> Particles:
     """Bidisperse smooth disks at unit scale (CS and frictionless models)."""
     s = _species_outer_radius(n_particles)
-    return Particles(s, s.copy(), np.zeros_like(s), np.zeros(len(s), np.int64), np.pi * s**2)
+    return Particles(s, s.copy(), np.zeros_like(s), np.zeros(len(s), np.int64), np.pi * s**2,
+                     s.copy())
 
 
-def ga_disks(
-    n_particles: int, mu_eff: float, n_asperities: int, large_asperities: str = "similar"
-) -> Particles:
-    """Bidisperse GA disks at unit scale with one common ``rho = a/R`` for both species.
+def species_shapes(mu_eff: float, n_asperities: int, geometry: GAGeometry = GAGeometry()
+                   ) -> tuple[tuple[float, float, int], tuple[float, float, int]]:
+    """``(R, a, n)`` of a small and of a large GA disk at unit scale (small outer radius 1,
+    large ``SIZE_RATIO``) under ``geometry``.
 
-    ``rho`` follows from ``mu_eff`` and the small disks' ``Na``; large disks carry
-    ``round(1.4 Na)`` asperities ('similar') or ``Na`` ('same_count'). Either way the outer
-    diameter ratio stays exactly 1.4.
+    Small disks: ``rho = a/R`` from ``mu_eff`` and ``Na``. Large disks carry
+    ``large_asperity_count`` asperities of the size ``geometry.large_asperity_size`` says:
+    the small disks' ``rho`` (``common_rho``), ``rho`` from ``mu_eff`` and their own count
+    (``own_rho``: the same groove friction between large disks) or the small disks'
+    asperity radius (``common_radius``). The outer diameter ratio is exactly 1.4 in every
+    reading.
     """
+    geometry.validate()
+    rho = rho_from_mu_eff(mu_eff, n_asperities)
+    rim_small = 1.0 / (1.0 + rho)
+    asp_small = rho * rim_small
+    n_large = large_asperity_count(int(n_asperities), geometry.large_asperities)
+    if geometry.large_asperity_size == "common_radius":
+        asp_large = asp_small
+        rim_large = SIZE_RATIO - asp_small
+    else:
+        rho_large = rho if geometry.large_asperity_size == "common_rho" else \
+            rho_from_mu_eff(mu_eff, n_large)
+        rim_large = SIZE_RATIO / (1.0 + rho_large)
+        asp_large = rho_large * rim_large
+    return (rim_small, asp_small, int(n_asperities)), (rim_large, asp_large, n_large)
+
+
+def ga_disks(n_particles: int, mu_eff: float, n_asperities: int,
+             geometry: GAGeometry = GAGeometry()) -> Particles:
+    """Bidisperse GA disks at unit scale under the readings ``geometry``
+    (``species_shapes``; docs/model.md#geometry-readings)."""
     if not mu_eff > 0 or not np.isfinite(mu_eff):
         raise ValueError(f"mu must be a positive finite number, got {mu_eff}")
     if int(n_asperities) != n_asperities or n_asperities < 3:
         raise ValueError(f"Na must be an integer >= 3, got {n_asperities}")
     s = _species_outer_radius(n_particles)
-    rho = rho_from_mu_eff(mu_eff, n_asperities)
-    rim = s / (1.0 + rho)
-    asp = rho * rim
     half = n_particles // 2
-    n_large = large_asperity_count(int(n_asperities), large_asperities)
-    counts = np.concatenate(
-        [np.full(half, int(n_asperities), np.int64), np.full(half, n_large, np.int64)]
-    )
-    area_small = ga_particle_area(rim[0], asp[0], int(n_asperities))
-    area_large = ga_particle_area(rim[-1], asp[-1], n_large)
-    area = np.concatenate([np.full(half, area_small), np.full(half, area_large)])
-    return Particles(s, rim, asp, counts, area)
+    columns = []
+    for rim, asp, count in species_shapes(mu_eff, n_asperities, geometry):
+        core = core_radius_of(rim, asp, geometry.core)
+        columns.append((rim, asp, count, core, ga_particle_area(rim, asp, count, core)))
+    rim, asp, counts, core, area = (
+        np.concatenate([np.full(half, small), np.full(half, large)])
+        for small, large in zip(*columns))
+    return Particles(s, rim, asp, counts.astype(np.int64), area, core)

@@ -46,11 +46,11 @@ from ._numeric import jit
 from .geometry import candidate_pairs, minimum_image, minimum_image_array, wrap_positions
 from .minimize import (
     FRICTIONLESS_ID, GA_ID, MAX_STEPS, METHODS, NON_FINITE, RelaxSettings, Shapes,
-    default_method, empty_neighbours, empty_reference, evaluate, relax_with_pairs,
-    rotational_masses, work_arrays,
+    default_method, empty_neighbours, empty_reference, evaluate, kernel_shapes_of,
+    relax_with_pairs, rotational_masses, work_arrays,
 )
 from .models import KT_RATIO, cs, disks, ga, get_model
-from .particles import Particles, ga_disks, smooth_disks, validate_size
+from .particles import GAGeometry, Particles, ga_disks, smooth_disks, validate_size
 from .status import STATUSES
 
 (OK, NOT_CONVERGED, MAX_MINIMIZATIONS, MAX_FORCE_EVALUATIONS, DPHI_UNDERFLOW, NON_FINITE_STATE,
@@ -82,6 +82,8 @@ class QuenchParameters:
     skin: float = 0.1
     kt_ratio: float = KT_RATIO
     large_asperities: str = "similar"
+    ga_core: str = "rim"
+    large_asperity_size: str = "common_rho"
     asperity_skin: float = 0.05  # GA asperity-level neighbour list; 0: windows (previous)
     projective: float = 1e5  # damped dynamics: longest projective step, in steps; 0: off
     approach: int = 1  # steps of dphi per compression before the first overshoot; 1: off
@@ -116,6 +118,12 @@ class QuenchParameters:
             raise ValueError(f"search must be one of {SEARCHES}, got {self.search!r}")
         if self.minimizer not in ("",) + tuple(METHODS):
             raise ValueError(f"minimizer must be one of {tuple(METHODS)}, got {self.minimizer!r}")
+        self.ga_geometry.validate()
+
+    @property
+    def ga_geometry(self) -> GAGeometry:
+        """The GA geometry readings of these parameters (``particles.GAGeometry``)."""
+        return GAGeometry(self.large_asperities, self.ga_core, self.large_asperity_size)
 
 
 class UnitShapes(NamedTuple):
@@ -126,6 +134,7 @@ class UnitShapes(NamedTuple):
     rim_radius: np.ndarray
     asperity_radius: np.ndarray
     n_asperities: np.ndarray
+    core_radius: np.ndarray
     area: float
 
 
@@ -172,13 +181,13 @@ class Packing:
 
 
 def make_particles(model, n_particles: int, mu: float, n_asperities: int,
-                   large_asperities: str = "similar") -> Particles:
-    """Unit-scale particles for a model (a name or a ``models.Model``); validates ``N``,
-    ``Na`` and ``mu``."""
+                   geometry: GAGeometry = GAGeometry()) -> Particles:
+    """Unit-scale particles for a model (a name or a ``models.Model``), GA disks under the
+    readings ``geometry``; validates ``N``, ``Na`` and ``mu``."""
     m = get_model(model)
     validate_size(n_particles)
     if m.asperities:
-        return ga_disks(n_particles, mu, n_asperities, large_asperities)
+        return ga_disks(n_particles, mu, n_asperities, geometry)
     if m.friction is not None and not (mu > 0 and math.isfinite(mu)):
         raise ValueError(f"mu must be a positive finite number, got {mu}")
     return smooth_disks(n_particles)
@@ -205,12 +214,12 @@ def _touch_scale(x, y, s_unit, box):
 
 
 @jit
-def mean_overlap(model, x, y, th, s, rim, asp, nasp, box, offset, pi, pj, ut, kt_ratio, mu,
-                 buf):
+def mean_overlap(model, x, y, th, s, rim, asp, core, nasp, box, offset, pi, pj, ut, kt_ratio,
+                 mu, buf):
     """Mean overlap ``d0 - r`` (box units) over overlapping interactions (GA: asperity level)
     of the model ``Model.id`` ``model``."""
     if model == GA_ID:
-        tab = ga.contact_table(x, y, th, s, rim, asp, nasp, box, offset, pi, pj, buf)
+        tab = ga.contact_table(x, y, th, s, rim, asp, core, nasp, box, offset, pi, pj, buf)
         ci, cj, relative = tab[0], tab[1], tab[7]
         count = np.sum(tab[2]) + np.sum(tab[3]) + np.sum(tab[4])
     elif model == FRICTIONLESS_ID:
@@ -257,7 +266,7 @@ def _quench(method, model, x, y, th, ut, shapes, box, mass_t, mass_r, settings, 
     of the last relaxed state (whatever the status), and the force evaluations spent after
     the first decompression (the search).
     """
-    s_unit, rim_unit, asp_unit, nasp, area_unit = shapes
+    s_unit, rim_unit, asp_unit, nasp, core_unit, area_unit = shapes
     dphi0, window, max_overlap, start_zero, max_min, max_eval, secant, approach = search
     n = x.shape[0]
     vtol = settings.vtol
@@ -301,9 +310,10 @@ def _quench(method, model, x, y, th, ut, shapes, box, mass_t, mass_r, settings, 
         s = s_unit * scale
         rim = rim_unit * scale
         asp = asp_unit * scale
+        core = core_unit * scale
         energy, outcome, evals, neighbours = relax_with_pairs(
-            method, model, x, y, th, Shapes(s, rim, asp, nasp), box, 0.0, ut, mass_t, mass_r,
-            settings, buf, neighbours, ref)
+            method, model, x, y, th, Shapes(s, rim, asp, nasp, core), box, 0.0, ut, mass_t,
+            mass_r, settings, buf, neighbours, ref)
         if n_min < trace.shape[0]:
             trace[n_min, 0] = phi
             trace[n_min, 1] = energy / n
@@ -319,7 +329,7 @@ def _quench(method, model, x, y, th, ut, shapes, box, mass_t, mass_r, settings, 
                     _search(n_eval, eval_at_overshoot))
         per_particle = energy / n
         if vtol < per_particle < window * vtol:
-            overlap = mean_overlap(model, x, y, th, s, rim, asp, nasp, box, 0.0,
+            overlap = mean_overlap(model, x, y, th, s, rim, asp, core, nasp, box, 0.0,
                                    neighbours.pi, neighbours.pj, ut,
                                    settings.kt_ratio, settings.mu, buf)
             if overlap < max_overlap:
@@ -383,13 +393,36 @@ def _quench(method, model, x, y, th, ut, shapes, box, mass_t, mass_r, settings, 
                     _search(n_eval, eval_at_overshoot))
 
 
-def cores_overlap(particles: Particles, x, y, box: float) -> bool:
-    """Whether two GA cores overlap (centre distance below ``R_i + R_j``): GA has no
-    core-core term, so such a disk is trapped inside another, not jammed against it."""
-    pi, pj = candidate_pairs(x, y, particles.outer_radius, box, 0.0, 0.0)
+def trapped(particles: Particles, x, y, theta, box: float) -> bool:
+    """Whether a GA disk is trapped inside another rather than jammed against it.
+
+    With a core (``core_radius > 0``): two cores overlap (centre distance below
+    ``C_i + C_j``); GA has no core-core term. Without one: an asperity centre of one disk
+    lies inside the polygon of another's asperity centres, deeper than the chord between
+    two of them (``|r_i^k - r_j| < R_j cos(pi / n_j)``), which no asperity reaches without
+    passing between two of them.
+    """
+    p = particles
+    pi, pj = candidate_pairs(x, y, p.outer_radius, box, 0.0, 0.0)
     dx, dy = minimum_image_array(x[pj] - x[pi], y[pj] - y[pi], box, 0.0)
-    reach = particles.rim_radius[pi] + particles.rim_radius[pj]
-    return bool(np.any(dx * dx + dy * dy < reach * reach))
+    cored = (p.core_radius[pi] > 0) & (p.core_radius[pj] > 0)
+    reach = p.core_radius[pi] + p.core_radius[pj]
+    if np.any(cored & (dx * dx + dy * dy < reach * reach)):
+        return True
+    for a, b, sign in ((pi, pj, 1.0), (pj, pi, -1.0)):  # asperities of a in the ring of b
+        hollow = p.core_radius[b] <= 0
+        if not np.any(hollow):
+            continue
+        a, b, cx, cy = a[hollow], b[hollow], sign * dx[hollow], sign * dy[hollow]
+        count = int(p.n_asperities[a].max())
+        angle = theta[a][:, None] + 2 * np.pi * np.arange(count) / p.n_asperities[a][:, None]
+        real = np.arange(count) < p.n_asperities[a][:, None]
+        ux = p.rim_radius[a][:, None] * np.cos(angle) - cx[:, None]
+        uy = p.rim_radius[a][:, None] * np.sin(angle) - cy[:, None]
+        gate = p.rim_radius[b] * np.cos(np.pi / p.n_asperities[b])
+        if np.any(real & (ux * ux + uy * uy < (gate * gate)[:, None])):
+            return True
+    return False
 
 
 class ContactTable(NamedTuple):
@@ -446,7 +479,8 @@ def contact_table(model, shapes, x, y, theta, box: float, offset: float = 0.0, u
         ci, cj, n_aa, n_ac, n_ca, fx, fy, overlap = ga.contact_table(
             x, y, np.ascontiguousarray(theta, dtype=float), s,
             np.ascontiguousarray(shapes.rim_radius, dtype=float),
-            np.ascontiguousarray(shapes.asperity_radius, dtype=float), nasp, box, offset,
+            np.ascontiguousarray(shapes.asperity_radius, dtype=float),
+            np.ascontiguousarray(shapes.core_radius, dtype=float), nasp, box, offset,
             pi, pj, ga.scratch_buffer(nasp))
         sliding = np.zeros(len(ci), dtype=bool)
     elif m.history:
@@ -491,7 +525,7 @@ def potential_energy(model, particles: Particles, x, y, theta, box: float, ut=No
     n = len(x)
     pi, pj = candidate_pairs(x, y, p.outer_radius, box, offset, 0.0)
     history = np.array(ut, dtype=np.float64) if ut is not None else np.zeros((1, 1))
-    shapes = Shapes(p.outer_radius, p.rim_radius, p.asperity_radius, p.n_asperities)
+    shapes = kernel_shapes_of(p)
     return float(evaluate(m.id, np.array(x, dtype=np.float64),
                           np.array(y, dtype=np.float64), np.array(theta, dtype=np.float64),
                           shapes, box, offset, pi, pj, history, kt_ratio,
@@ -529,7 +563,7 @@ def quench(model, n_particles: int, mu: float, n_asperities: int,
     """
     params.validate()
     m = get_model(model)
-    unit = make_particles(m, n_particles, mu, n_asperities, params.large_asperities)
+    unit = make_particles(m, n_particles, mu, n_asperities, params.ga_geometry)
     x, y, theta = initial_state(n_particles, rng, box)
     ut = np.zeros((n_particles, n_particles)) if m.history else np.zeros((1, 1))
     method = METHODS[params.resolved_minimizer(m)]
@@ -545,7 +579,7 @@ def quench(model, n_particles: int, mu: float, n_asperities: int,
             mu=mu, kt_ratio=params.kt_ratio, ut=ut if m.history else None,
             extra={"n_force_evaluations_search": 0, "pressure": math.nan, "cpu_time_s": 0.0})
     shapes = UnitShapes(unit.outer_radius, unit.rim_radius, unit.asperity_radius,
-                        unit.n_asperities, float(np.sum(unit.area)))
+                        unit.n_asperities, unit.core_radius, float(np.sum(unit.area)))
     search = SearchSettings(float(params.dphi), float(params.window),
                             float(params.max_overlap), params.start == "zero",
                             int(params.max_minimizations), int(params.max_force_evaluations),
@@ -560,7 +594,7 @@ def quench(model, n_particles: int, mu: float, n_asperities: int,
     scale = math.sqrt(phi * box * box / shapes.area)
     wrap_positions(x, y, box, 0.0)
     particles = unit.scaled(scale)
-    if status == OK and m.asperities and cores_overlap(particles, x, y, box):
+    if status == OK and m.asperities and trapped(particles, x, y, theta, box):
         status = INTERPENETRATED  # held by asperities on a core it sits inside
     pressure = virial_pressure(m, particles, x, y, theta, box, ut, mu, params.kt_ratio)
     return Packing(

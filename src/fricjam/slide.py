@@ -20,6 +20,7 @@ import math
 import numpy as np
 
 from .models import KT_RATIO, get_model
+from .particles import GAGeometry
 
 PAIRS = ("small-small", "small-large", "large-large")
 _BOX = 100.0
@@ -36,16 +37,16 @@ def _species(pair: str) -> tuple[int, int]:
 class _GAPair:
     """Two GA disks (unit scale) and the kernel calls needed to slide them."""
 
-    def __init__(self, pair, mu, n_asperities, large_asperities):
+    def __init__(self, pair, mu, n_asperities, geometry):
         from .models import ga
         from .particles import ga_disks
 
         self._ga = ga
-        self.disks = ga_disks(2, mu, n_asperities, large_asperities).select(
-            np.array(_species(pair)))
+        self.disks = ga_disks(2, mu, n_asperities, geometry).select(np.array(_species(pair)))
         self.s = self.disks.outer_radius
         self.rim = self.disks.rim_radius
         self.asp = self.disks.asperity_radius
+        self.core = self.disks.core_radius
         self.nasp = self.disks.n_asperities
         self.sigma = float(self.s.sum())
         self.buf = ga.scratch_buffer(self.nasp)
@@ -60,14 +61,20 @@ class _GAPair:
         x, theta = self._state(distance, angle, phase)
         cth, sth = self._ga.orientations(theta)
         count = self._ga._pair_interactions(0, 1, x, self.y, theta, cth, sth, self.s, self.rim,
-                                            self.asp, self.nasp, _BOX, 0.0, self.buf, 0.0)
+                                            self.asp, self.core, self.nasp, _BOX, 0.0,
+                                            self.buf, 0.0)
         if count == 0:
             return -1.0
         gaps = self.buf[:count, self._ga.D0] - self.buf[:count, self._ga.DIST]
         return float(gaps.max()) / self.sigma
 
     def distance_at_overlap(self, overlap, angle, phase):
-        lo, hi = float(self.rim.sum()), self.sigma
+        # closer than the cores' contact, or than a disk without core lets an asperity
+        # reach the chord between two of its asperities, the overlap is deep
+        reach = np.where(self.core > 0, self.core, self.rim * np.cos(np.pi / self.nasp))
+        lo, hi = float(reach.sum()), self.sigma
+        if not self.deepest_overlap(lo, angle, phase) > overlap:
+            return math.nan  # nothing holds the disks apart: an asperity passes through
         for _ in range(80):
             mid = 0.5 * (lo + hi)
             if self.deepest_overlap(mid, angle, phase) > overlap:
@@ -80,13 +87,15 @@ class _GAPair:
         from .protocol import contact_table
 
         distance = self.distance_at_overlap(overlap, angle, phase)
+        if math.isnan(distance):
+            return math.nan
         x, theta = self._state(distance, angle, phase)
         tab = contact_table("ga", self.disks, x, self.y, theta, _BOX)
         return tab.f_t[0] / tab.f_n[0]
 
 
-def _ga_curve(pair, mu, n_asperities, overlap, n_points, large_asperities, phase):
-    slider = _GAPair(pair, mu, n_asperities, large_asperities)
+def _ga_curve(pair, mu, n_asperities, overlap, n_points, geometry, phase):
+    slider = _GAPair(pair, mu, n_asperities, geometry)
     period = 2 * math.pi / slider.nasp[0]
     angles = np.linspace(-0.5 * period, 0.5 * period, n_points)
     ratio = np.array([slider.ratio(overlap, a, phase) for a in angles])
@@ -95,7 +104,7 @@ def _ga_curve(pair, mu, n_asperities, overlap, n_points, large_asperities, phase
 
 
 def sliding_curve(model, pair="small-small", mu=0.1, n_asperities=16, overlap=1e-6,
-                  n_points=400, large_asperities="similar", phase=0.0):
+                  n_points=400, geometry=GAGeometry(), phase=0.0):
     """``f_t/f_n`` against ``u_t`` (units of ``sigma_ij``) for one pair at fixed overlap.
 
     Returns a dict with arrays ``u_t`` and ``ratio``. For CS, ``u_t`` runs from 0 to twice
@@ -106,7 +115,7 @@ def sliding_curve(model, pair="small-small", mu=0.1, n_asperities=16, overlap=1e
     m = get_model(model)
     if m.asperities:
         _, _, u_t, ratio = _ga_curve(pair, mu, n_asperities, overlap, n_points,
-                                     large_asperities, phase)
+                                     geometry, phase)
         return {"u_t": u_t, "ratio": ratio}
     if m.history:
         return _cs_curve(pair, mu, overlap, n_points)
@@ -141,15 +150,19 @@ def _cs_curve(pair, mu, overlap, n_points, kt_ratio=KT_RATIO):
     return {"u_t": np.array(u_t), "ratio": np.array(ratio)}
 
 
-def largest_ratio(pair, mu, n_asperities, overlap=1e-6, large_asperities="similar",
+def largest_ratio(pair, mu, n_asperities, overlap=1e-6, geometry=GAGeometry(),
                   n_points=200):
-    """Largest ``|f_t/f_n|`` of a GA pair type over sliding positions (both phases of ``j``)."""
+    """Largest ``|f_t/f_n|`` of a GA pair type over sliding positions (both phases of ``j``);
+    NaN when at some position nothing holds the disks apart (without a core, an asperity
+    small enough passes between two of the other disk's: no friction bounds the pair)."""
     from scipy.optimize import minimize_scalar
 
     best = 0.0
     for phase in (0.0, 0.5):
         slider, angles, _, ratio = _ga_curve(pair, mu, n_asperities, overlap, n_points,
-                                             large_asperities, phase)
+                                             geometry, phase)
+        if np.any(np.isnan(ratio)):
+            return math.nan
         k = int(np.argmax(np.abs(ratio)))
         lo = angles[max(k - 1, 0)]
         hi = angles[min(k + 1, len(angles) - 1)]
@@ -160,7 +173,7 @@ def largest_ratio(pair, mu, n_asperities, overlap=1e-6, large_asperities="simila
     return best
 
 
-def measured_effective_friction(mu, n_asperities, overlap=1e-6, large_asperities="similar"):
+def measured_effective_friction(mu, n_asperities, overlap=1e-6, geometry=GAGeometry()):
     """Measured effective friction (largest ``|f_t/f_n|``) per GA pair type."""
-    return {pair: largest_ratio(pair, mu, n_asperities, overlap, large_asperities)
+    return {pair: largest_ratio(pair, mu, n_asperities, overlap, geometry)
             for pair in PAIRS}

@@ -44,6 +44,8 @@ properties:
       skin: {type: number, exclusiveMinimum: 0}
       kt_ratio: {type: number, exclusiveMinimum: 0}
       large_asperities: {type: string, enum: [similar, same_count]}
+      ga_core: {type: string, enum: [rim, inner, none]}
+      large_asperity_size: {type: string, enum: [common_rho, own_rho, common_radius]}
       asperity_skin: {type: number, minimum: 0}
       projective: {type: number, minimum: 0}
       approach: {type: integer, minimum: 1}

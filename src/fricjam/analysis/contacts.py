@@ -240,15 +240,16 @@ def asperity_contact_points(state, i: int, j: int) -> np.ndarray:
     """Contact points ``(m, 2)`` of the GA asperity-level interactions of pair ``(i, j)`` of
     a packing state (``io.PackingState``), measured from the centre of ``i``: on the
     segment between the two interacting centres (asperity or core), at the share of
-    ``i``'s radius (``a_i`` or ``R_i``). The interactions are those of the GA pair routine
-    (``models.ga.pair_interactions``), as in the energy and the contact table."""
+    ``i``'s radius (``a_i`` or the core radius ``C_i``). The interactions are those of the
+    GA pair routine (``models.ga.pair_interactions``), as in the energy and the contact
+    table."""
     from ..models import ga
 
     rows = ga.pair_interactions(i, j, state.x, state.y, state.theta, state.outer_radius,
-                                state.rim_radius, state.asperity_radius, state.n_asperities,
-                                state.box_length)
-    ri = np.where(rows[:, ga.KI] >= 0, state.asperity_radius[i], state.rim_radius[i])
-    rj = np.where(rows[:, ga.KJ] >= 0, state.asperity_radius[j], state.rim_radius[j])
+                                state.rim_radius, state.asperity_radius, state.core_radius,
+                                state.n_asperities, state.box_length)
+    ri = np.where(rows[:, ga.KI] >= 0, state.asperity_radius[i], state.core_radius[i])
+    rj = np.where(rows[:, ga.KJ] >= 0, state.asperity_radius[j], state.core_radius[j])
     share = ri / (ri + rj)
     px = rows[:, ga.LIX] - share * rows[:, ga.DX]
     py = rows[:, ga.LIY] - share * rows[:, ga.DY]

@@ -178,7 +178,8 @@ def dynamical_matrix(model, packing, rattler, offset: float = 0.0, mu=None,
         th = np.ascontiguousarray(packing.theta, dtype=float)
         nasp = np.ascontiguousarray(packing.n_asperities, dtype=np.int64)
         return ga.hessian(x, y, th, s, np.ascontiguousarray(packing.rim_radius, dtype=float),
-                          np.ascontiguousarray(packing.asperity_radius, dtype=float), nasp,
+                          np.ascontiguousarray(packing.asperity_radius, dtype=float),
+                          np.ascontiguousarray(packing.core_radius, dtype=float), nasp,
                           box, offset, pi, pj, index, ga.scratch_buffer(nasp))
     return disks.hessian(x, y, s, box, offset, pi, pj, index)
 

@@ -224,6 +224,12 @@ PROTOCOL_HELP = {
     "kt_ratio": "CS tangential to normal stiffness ratio k_t/k_n",
     "large_asperities": "GA asperities on large disks: 'similar' = round(1.4 Na), "
                         "'same_count' = Na",
+    "ga_core": "GA core met by the asperities of other disks: 'rim' = the disk through the "
+               "asperity centres (radius R), 'inner' = the disk inside the ring of "
+               "asperities (R - a), 'none' = no core",
+    "large_asperity_size": "GA asperity size on large disks: 'common_rho' = the small "
+                           "disks' a/R, 'own_rho' = a/R from mu_eff and their own count, "
+                           "'common_radius' = the small disks' a",
     "asperity_skin": "GA asperity-level neighbour-list skin in units of R max(1, a/R)**0.4 "
                      "of the smallest disk (capped at the pair skin); 0 searches asperity "
                      "windows at every force evaluation (the engine before the list; the "
@@ -241,13 +247,12 @@ def add_protocol_arguments(parser) -> None:
     import dataclasses
 
     from ..minimize import METHODS
-    from ..particles import LARGE_ASPERITY_CONVENTIONS
     from ..protocol import SEARCHES, STARTS, QuenchParameters
 
     group = parser.add_argument_group("protocol parameters "
                                       "(fricjam.protocol.QuenchParameters)")
     choices = {"start": STARTS, "search": SEARCHES, "minimizer": ("",) + tuple(METHODS),
-               "large_asperities": LARGE_ASPERITY_CONVENTIONS}
+               **geometry_choices()}
     for field in dataclasses.fields(QuenchParameters):
         default = field.default
         text = PROTOCOL_HELP.get(field.name, f"QuenchParameters.{field.name}")
@@ -260,6 +265,30 @@ def add_protocol_arguments(parser) -> None:
             if field.name in choices:
                 kwargs["choices"] = choices[field.name]
         group.add_argument(option(field.name), **kwargs)
+
+
+def geometry_choices() -> dict:
+    """The GA geometry readings among the protocol fields, with their choices
+    (``particles.GAGeometry``); the first is the default."""
+    from ..models import GA_CORES, LARGE_ASPERITY_CONVENTIONS, LARGE_ASPERITY_SIZES
+
+    return {"large_asperities": LARGE_ASPERITY_CONVENTIONS, "ga_core": GA_CORES,
+            "large_asperity_size": LARGE_ASPERITY_SIZES}
+
+
+def add_geometry_arguments(parser) -> None:
+    """The GA geometry reading options alone (``slide``, ``stability-study friction``),
+    with the protocol's defaults."""
+    for name, allowed in geometry_choices().items():
+        parser.add_argument(option(name), dest=name, choices=allowed, default=allowed[0],
+                            help=f"{PROTOCOL_HELP[name]} (default: %(default)s)")
+
+
+def geometry_of(args):
+    """The ``particles.GAGeometry`` of the options ``add_geometry_arguments`` added."""
+    from ..models import GAGeometry
+
+    return GAGeometry(args.large_asperities, args.ga_core, args.large_asperity_size)
 
 
 def protocol_parameters(args):

@@ -7,9 +7,10 @@ import datetime
 import math
 import os
 
-from ._common import (CLIError, add_actions, add_output, add_report_action, add_verb,
-                      at_least, blamed, check_output, log, read_dataset, read_stage_file,
-                      report_text, stage_of, wrote)
+from ._common import (CLIError, add_actions, add_geometry_arguments, add_output,
+                      add_report_action, add_verb, at_least, blamed, check_output,
+                      geometry_of, log, read_dataset, read_stage_file, report_text, stage_of,
+                      wrote)
 
 FIGURES = ("fig1", "fig2", "fig3", "fig4", "fig5", "fig5_cs", "fig3_measured")
 
@@ -81,9 +82,7 @@ def _add_stability_study_parser(verbs) -> None:
                           help="nominal mu_eff values, > 0")
     friction.add_argument("--overlap", type=float, default=1e-6,
                           help="normal overlap relative to sigma_ij (default: %(default)g)")
-    friction.add_argument("--large-asperities", default="similar",
-                          choices=("similar", "same_count"),
-                          help="GA asperity convention (default: %(default)s)")
+    add_geometry_arguments(friction)
     add_output(friction, metavar="CSV", what="friction table to write")
     draw = actions.add_parser("figure", help="draw figs/stability.pdf")
     draw.add_argument("--packings", nargs="+", required=True, metavar="FILE",
@@ -271,7 +270,7 @@ def stability_study_verb(args, argv) -> int:
             raise CLIError(f"argument --overlap: must be a positive finite number, got "
                            f"{args.overlap:g}")
         output = check_output(args.output)
-        rows = study.friction_rows(args.Na, args.mu, args.overlap, args.large_asperities)
+        rows = study.friction_rows(args.Na, args.mu, args.overlap, geometry_of(args))
         io.write_rows(output, rows, study.FRICTION_COLUMNS)
         wrote("stability-study", output, f"{len(rows)} rows")
         return 0

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import math
 
-from ._common import (CLIError, add_output, add_protocol_arguments, add_verb, at_least,
-                      check_output, command_line, duration, integer, named, protocol_parameters,
-                      read_dataset, write_stage)
+from ._common import (CLIError, add_geometry_arguments, add_output, add_protocol_arguments,
+                      add_verb, at_least, check_output, command_line, duration, geometry_of,
+                      integer, named, protocol_parameters, read_dataset, write_stage)
 
 PAIRS = ("small-small", "small-large", "large-large")
 POINT_OPTIONS = {"N": "--N", "Na": "--Na", "mu": "--mu"}
@@ -32,8 +32,7 @@ def add_parsers(verbs, verb) -> None:
                        help="normal overlap relative to sigma_ij (default: %(default)g)")
     slide.add_argument("--n-points", type=at_least(2), default=400,
                        help="points on the sliding curve (default: %(default)s)")
-    slide.add_argument("--large-asperities", choices=("similar", "same_count"),
-                       default="similar", help="GA asperity convention (default: %(default)s)")
+    add_geometry_arguments(slide)
     slide.add_argument("-o", "--output", metavar="CSV", default=None,
                        help="also write the curve (u_t, ratio) as CSV")
 
@@ -65,7 +64,7 @@ def pack_verb(args, argv) -> int:
 
     params = protocol_parameters(args)
     try:
-        point = Point(args.model, args.N, args.mu, args.Na).resolved(params.large_asperities)
+        point = Point(args.model, args.N, args.mu, args.Na).resolved(params.ga_geometry)
     except ValueError as err:
         raise named(err, POINT_OPTIONS) from None
     output = check_output(args.output)
@@ -123,13 +122,15 @@ def slide_verb(args, argv) -> int:
     from ..models import get_model
     from ..slide import sliding_curve
 
+    geometry = geometry_of(args)
     curve = sliding_curve(args.model, args.pair, mu, na, args.overlap,
-                          n_points=args.n_points, large_asperities=args.large_asperities)
+                          n_points=args.n_points, geometry=geometry)
     u_t = np.asarray(curve["u_t"], dtype=float)
     ratio = np.asarray(curve["ratio"], dtype=float)
     largest = float(np.nanmax(np.abs(ratio))) if ratio.size else math.nan
     model = get_model(args.model)
-    extra = f", Na {na}, {args.large_asperities}" if model.asperities else ""
+    extra = (f", Na {na}, {geometry.large_asperities}, core {geometry.core}, "
+             f"{geometry.large_asperity_size}") if model.asperities else ""
     print(f"max |f_t/f_n| = {largest:.6g} ({args.model} {args.pair}, {model.friction} {mu:g}"
           f"{extra}, overlap {args.overlap:g}, {ratio.size} points)")
     if args.output is not None:

@@ -52,7 +52,7 @@ def twins_verb(args, argv) -> int:
         raise named(err, ("rattler_rule", "eigen_tolerance")) from None
     params = protocol_parameters(args)
     try:
-        Point("ga", args.N, args.mu, args.Na).resolved(params.large_asperities)
+        Point("ga", args.N, args.mu, args.Na).resolved(params.ga_geometry)
     except ValueError as err:
         raise named(err, POINT_OPTIONS) from None
     outputs = {"cs": check_output(args.cs_output, "--cs-output"),

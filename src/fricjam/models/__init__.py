@@ -16,6 +16,40 @@ MODELS = ("frictionless", "ga", "cs")
 KT_RATIO = 1.0 / 3.0
 
 
+#: Asperities on a large GA disk: ``round(1.4 Na)`` (``similar``) or ``Na``
+#: (``same_count``); ``particles.large_asperity_count``.
+LARGE_ASPERITY_CONVENTIONS = ("similar", "same_count")
+#: Readings of the asperity-core contact distance (docs/model.md#geometry-readings): the
+#: core is the disk through the asperity centres (``rim``, radius ``R``), the disk inside
+#: the ring of asperities (``inner``, radius ``R - a``), or absent (``none``).
+GA_CORES = ("rim", "inner", "none")
+#: Readings of the large disks' asperity size: one ``rho = a/R`` for both species
+#: (``common_rho``), each species' ``rho`` from its own asperity count and ``mu_eff``
+#: (``own_rho``), or one asperity radius ``a`` for both (``common_radius``).
+LARGE_ASPERITY_SIZES = ("common_rho", "own_rho", "common_radius")
+
+
+@dataclass(frozen=True)
+class GAGeometry:
+    """The readings of the paper's GA geometry that a set of GA disks is built under
+    (docs/model.md#geometry-readings): ``large_asperities``, the large disks' asperity
+    count (``LARGE_ASPERITY_CONVENTIONS``); ``core``, the core (``GA_CORES``);
+    ``large_asperity_size``, the large disks' asperity size (``LARGE_ASPERITY_SIZES``)."""
+
+    large_asperities: str = "similar"
+    core: str = "rim"
+    large_asperity_size: str = "common_rho"
+
+    def validate(self) -> None:
+        """One-line errors naming the bad reading."""
+        for name, allowed in (("large_asperities", LARGE_ASPERITY_CONVENTIONS),
+                              ("ga_core", GA_CORES),
+                              ("large_asperity_size", LARGE_ASPERITY_SIZES)):
+            value = getattr(self, "core" if name == "ga_core" else name)
+            if value not in allowed:
+                raise ValueError(f"{name} must be one of {allowed}, got {value!r}")
+
+
 @dataclass(frozen=True)
 class Model:
     """What the layers above the kernels need to know of one model.

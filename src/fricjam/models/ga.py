@@ -1,14 +1,15 @@
 """Geometrical-asperity (GA) model: energy, generalized forces, Hessian, contact table.
 
-Disk ``i`` has a core of radius ``R_i`` and ``n_i`` asperities of radius ``a_i`` centred at
+Disk ``i`` has a rim of radius ``R_i`` and ``n_i`` asperities of radius ``a_i`` centred at
 ``r_i + R_i (cos, sin)(theta_i + 2 pi k / n_i)``. Every interaction is a harmonic repulsion
 between two points ``P_i`` and ``P_j`` (asperity-asperity, asperity-core, core-asperity)::
 
     V = k_ij / 2 * (d0 - |P_i - P_j|)**2   for |P_i - P_j| < d0,   k_ij = 1 / sigma_ij**2
 
-with ``d0 = a_i + a_j`` (asperity-asperity), ``a_i + R_j`` or ``R_i + a_j`` (with a core) and
-``sigma_ij = s_i + s_j``. Generalized coordinates are ``(x_i, y_i, u_i = s_i theta_i)``;
-the generalized rotational force is ``tau_i / s_i``.
+with ``d0 = a_i + a_j`` (asperity-asperity), ``a_i + C_j`` or ``C_i + a_j`` (an asperity on
+a core of radius ``C``: ``R``, ``R - a`` or none, ``particles.GA_CORES``; a disk with
+``C = 0`` has no core) and ``sigma_ij = s_i + s_j``. Generalized coordinates are
+``(x_i, y_i, u_i = s_i theta_i)``; the generalized rotational force is ``tau_i / s_i``.
 
 For a pair at centre distance ``d`` only asperities of ``i`` within ``a_i + s_j`` of ``r_j``
 can touch ``j``; they lie in the angular window ``|phi - alpha| < acos(c)`` with
@@ -120,19 +121,20 @@ def _window(k_near, n, rim, cth, sth, reach, px, py, buf):
     return k_lo, count, lo_x, lo_y
 
 
-def pair_interactions(i, j, x, y, th, s, rim, asp, nasp, box, offset=0.0) -> np.ndarray:
+def pair_interactions(i, j, x, y, th, s, rim, asp, core, nasp, box, offset=0.0) -> np.ndarray:
     """The overlapping asperity-level interactions of pair ``(i, j)``, one row each with
     the columns ``LIX ... KJ`` of the pair routine that the energy, the Hessian and the
     contact table share: lever arms of both points, ``P_i - P_j``, its length, ``d0``, the
     kind and the asperity indices (-1 for a core). Shape ``(m, N_COLUMNS)``; a copy."""
     cth, sth = orientations(th)
     buf = scratch_buffer(nasp)
-    m = _pair_interactions(i, j, x, y, th, cth, sth, s, rim, asp, nasp, box, offset, buf, 0.0)
+    m = _pair_interactions(i, j, x, y, th, cth, sth, s, rim, asp, core, nasp, box, offset, buf,
+                           0.0)
     return buf[:m].copy()
 
 
 @jit_inline
-def _pair_interactions(i, j, x, y, th, cth, sth, s, rim, asp, nasp, box, offset, buf,
+def _pair_interactions(i, j, x, y, th, cth, sth, s, rim, asp, core, nasp, box, offset, buf,
                        skin):
     """Fill ``buf`` with the interactions of pair ``(i, j)`` whose points are closer than
     ``d0 + skin`` (``skin = 0``: the overlapping ones); return their count.
@@ -161,9 +163,9 @@ def _pair_interactions(i, j, x, y, th, cth, sth, s, rim, asp, nasp, box, offset,
         buf[b, WJY] = ljy
         ljx, ljy = ljx * step_c - ljy * step_s, ljy * step_c + ljx * step_s
     count = 0
-    d0 = rim[i] + asp[j]
+    d0 = core[i] + asp[j]
     reach = d0 + skin
-    for b in range(kjn):
+    for b in range(kjn if core[i] > 0.0 else 0):
         ljx = buf[b, WJX]
         ljy = buf[b, WJY]
         dx = -cdx - ljx
@@ -181,10 +183,10 @@ def _pair_interactions(i, j, x, y, th, cth, sth, s, rim, asp, nasp, box, offset,
         # asperity of i on the core of j
         dx = lix - cdx
         dy = liy - cdy
-        d0 = asp[i] + rim[j]
+        d0 = asp[i] + core[j]
         reach = d0 + skin
         r2 = dx * dx + dy * dy
-        if r2 < reach * reach:
+        if core[j] > 0.0 and r2 < reach * reach:
             _store(buf, count, lix, liy, 0.0, 0.0, dx, dy, math.sqrt(r2), d0,
                    KIND_ASPERITY_CORE, kk, -1)
             count += 1
@@ -220,7 +222,7 @@ def _store(buf, row, lix, liy, ljx, ljy, dx, dy, dist, d0, kind, ki, kj):
 
 
 @jit
-def energy_forces(x, y, th, s, rim, asp, nasp, box, offset, pi, pj, fx, fy, fu, buf):
+def energy_forces(x, y, th, s, rim, asp, core, nasp, box, offset, pi, pj, fx, fy, fu, buf):
     """Total energy; fills generalized forces ``fx, fy, fu`` (shape ``(N,)``, overwritten).
 
     ``pi, pj`` are candidate pairs (see ``geometry.candidate_pairs``).
@@ -232,8 +234,8 @@ def energy_forces(x, y, th, s, rim, asp, nasp, box, offset, pi, pj, fx, fy, fu, 
     cth, sth = orientations(th)
     for p in range(pi.shape[0]):
         i, j = pi[p], pj[p]
-        m = _pair_interactions(i, j, x, y, th, cth, sth, s, rim, asp, nasp, box, offset, buf,
-                               0.0)
+        m = _pair_interactions(i, j, x, y, th, cth, sth, s, rim, asp, core, nasp, box, offset,
+                               buf, 0.0)
         if m == 0:
             continue
         sig = s[i] + s[j]
@@ -255,7 +257,7 @@ def energy_forces(x, y, th, s, rim, asp, nasp, box, offset, pi, pj, fx, fy, fu, 
 
 
 @jit
-def interaction_list(x, y, th, s, rim, asp, nasp, box, offset, pi, pj, skin, buf):
+def interaction_list(x, y, th, s, rim, asp, core, nasp, box, offset, pi, pj, skin, buf):
     """Asperity-level neighbour list: the interactions of the candidate pairs ``pi, pj``
     whose points are closer than ``d0 + skin``.
 
@@ -275,8 +277,8 @@ def interaction_list(x, y, th, s, rim, asp, nasp, box, offset, pi, pj, skin, buf
     c = 0
     for p in range(npairs):
         i, j = pi[p], pj[p]
-        m = _pair_interactions(i, j, x, y, th, cth, sth, s, rim, asp, nasp, box, offset, buf,
-                               skin)
+        m = _pair_interactions(i, j, x, y, th, cth, sth, s, rim, asp, core, nasp, box, offset,
+                               buf, skin)
         if c + m > capacity:
             capacity = 2 * (c + m)
             kind2 = np.empty(capacity, np.int64)
@@ -298,8 +300,8 @@ def interaction_list(x, y, th, s, rim, asp, nasp, box, offset, pi, pj, skin, buf
 
 
 @jit
-def energy_forces_listed(x, y, th, s, rim, asp, box, offset, pi, pj, first, kind, lever, fx,
-                         fy, fu, cth, sth):
+def energy_forces_listed(x, y, th, s, rim, asp, core, box, offset, pi, pj, first, kind, lever,
+                         fx, fy, fu, cth, sth):
     """``energy_forces`` over an ``interaction_list``: the same energy and forces (to
     rounding) while the list is complete, without searching asperity windows. ``cth, sth``
     (shape ``(N,)``) receive ``cos, sin(theta)``."""
@@ -325,8 +327,8 @@ def energy_forces_listed(x, y, th, s, rim, asp, box, offset, pi, pj, first, kind
             ljx = rj * (cj * lever[c, 2] - sj * lever[c, 3])
             ljy = rj * (sj * lever[c, 2] + cj * lever[c, 3])
             kd = kind[c]
-            d0 = (ri if kd == KIND_CORE_ASPERITY else asp[i]) + (
-                rj if kd == KIND_ASPERITY_CORE else asp[j])
+            d0 = (core[i] if kd == KIND_CORE_ASPERITY else asp[i]) + (
+                core[j] if kd == KIND_ASPERITY_CORE else asp[j])
             dx = lix - cdx - ljx
             dy = liy - cdy - ljy
             r2 = dx * dx + dy * dy
@@ -348,7 +350,7 @@ def energy_forces_listed(x, y, th, s, rim, asp, box, offset, pi, pj, first, kind
 
 
 @jit
-def hessian(x, y, th, s, rim, asp, nasp, box, offset, pi, pj, index, buf):
+def hessian(x, y, th, s, rim, asp, core, nasp, box, offset, pi, pj, index, buf):
     """Dense Hessian ``d2V/dq dq`` over the particles with ``index[i] >= 0``.
 
     Coordinates of particle ``i`` are rows ``3*index[i] + (0, 1, 2)`` for ``(x, y, u)``.
@@ -365,8 +367,8 @@ def hessian(x, y, th, s, rim, asp, nasp, box, offset, pi, pj, index, buf):
         i, j = pi[p], pj[p]
         if index[i] < 0 or index[j] < 0:
             continue
-        m = _pair_interactions(i, j, x, y, th, cth, sth, s, rim, asp, nasp, box, offset, buf,
-                               0.0)
+        m = _pair_interactions(i, j, x, y, th, cth, sth, s, rim, asp, core, nasp, box, offset,
+                               buf, 0.0)
         if m == 0:
             continue
         sig = s[i] + s[j]
@@ -405,7 +407,7 @@ def hessian(x, y, th, s, rim, asp, nasp, box, offset, pi, pj, index, buf):
 
 
 @jit
-def contact_table(x, y, th, s, rim, asp, nasp, box, offset, pi, pj, buf):
+def contact_table(x, y, th, s, rim, asp, core, nasp, box, offset, pi, pj, buf):
     """Per contacting pair: ``i, j``, interaction counts by kind and the total force on ``j``.
 
     Returns ``(ci, cj, n_aa, n_ac, n_ca, fx, fy, overlap_sum)`` where
@@ -422,8 +424,8 @@ def contact_table(x, y, th, s, rim, asp, nasp, box, offset, pi, pj, buf):
     cth, sth = orientations(th)
     for p in range(npairs):
         i, j = pi[p], pj[p]
-        m = _pair_interactions(i, j, x, y, th, cth, sth, s, rim, asp, nasp, box, offset, buf,
-                               0.0)
+        m = _pair_interactions(i, j, x, y, th, cth, sth, s, rim, asp, core, nasp, box, offset,
+                               buf, 0.0)
         if m == 0:
             continue
         sig = s[i] + s[j]

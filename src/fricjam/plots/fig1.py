@@ -29,7 +29,7 @@ import math
 import numpy as np
 
 from ..analysis.contacts import asperity_contact_points
-from ..io import stage_of
+from ..io import ga_geometry, stage_of
 from ..models import get_model
 from . import style
 from .packing import DISK_FILLS, contact_vectors, disk_images, image_shifts
@@ -140,7 +140,8 @@ def _draw_disk(ax, model, state, i, cx, cy, color, edge, zorder):
                             linewidth=0.6, zorder=zorder))
         return
     rim, a, n = state.rim_radius[i], state.asperity_radius[i], int(state.n_asperities[i])
-    ax.add_patch(Circle((cx, cy), rim, facecolor=color, edgecolor=edge, linewidth=0.6,
+    core = state.core_radius[i]
+    ax.add_patch(Circle((cx, cy), core, facecolor=color, edgecolor=edge, linewidth=0.6,
                         zorder=zorder))
     angles = state.theta[i] + 2 * np.pi * np.arange(n) / n
     for phi in angles:
@@ -148,7 +149,7 @@ def _draw_disk(ax, model, state, i, cx, cy, color, edge, zorder):
                             facecolor=color, edgecolor=edge, linewidth=0.4,
                             zorder=zorder + 0.1))
     # cover the inner arcs of the asperities: the outline is that of the union
-    ax.add_patch(Circle((cx, cy), rim, facecolor=color, edgecolor="none", zorder=zorder + 0.2))
+    ax.add_patch(Circle((cx, cy), core, facecolor=color, edgecolor="none", zorder=zorder + 0.2))
 
 
 def draw_packing(ax, model, selection) -> None:
@@ -247,34 +248,37 @@ def draw_force_laws(ax, curves, mu) -> None:
 # --------------------------------------------------------------------------- geometry
 
 
-def _ga_outline(ax, cx, cy, theta, rim, a, n, color, zorder=1):
+def _ga_outline(ax, cx, cy, theta, rim, a, n, color, core, zorder=1):
     from matplotlib.patches import Circle
 
-    ax.add_patch(Circle((cx, cy), rim, facecolor=color, edgecolor="0.25", linewidth=0.6,
+    ax.add_patch(Circle((cx, cy), core, facecolor=color, edgecolor="0.25", linewidth=0.6,
                         zorder=zorder))
     for k in range(n):
         phi = theta + 2 * math.pi * k / n
         ax.add_patch(Circle((cx + rim * math.cos(phi), cy + rim * math.sin(phi)), a,
                             facecolor=color, edgecolor="0.25", linewidth=0.5,
                             zorder=zorder + 0.1))
-    ax.add_patch(Circle((cx, cy), rim, facecolor=color, edgecolor="none", zorder=zorder + 0.2))
+    ax.add_patch(Circle((cx, cy), core, facecolor=color, edgecolor="none",
+                        zorder=zorder + 0.2))
 
 
-def draw_geometry(ax, mu_eff, n_asperities, large_asperities="similar") -> None:
-    """Two small GA disks at unit outer radius, an asperity of the right one resting in the
-    groove between two asperities of the left one at zero overlap."""
+def draw_geometry(ax, mu_eff, n_asperities, geometry) -> None:
+    """Two small GA disks at unit outer radius under the readings ``geometry``
+    (``particles.GAGeometry``), an asperity of the right one resting in the groove between
+    two asperities of the left one at zero overlap."""
     from matplotlib.patches import Arc
 
     from ..particles import ga_disks
 
-    disks = ga_disks(2, mu_eff, n_asperities, large_asperities)
+    disks = ga_disks(2, mu_eff, n_asperities, geometry)
     rim, a = float(disks.rim_radius[0]), float(disks.asperity_radius[0])
+    core = float(disks.core_radius[0])
     n = int(disks.n_asperities[0])
     half = math.pi / n
     # centre of the resting asperity of the right disk: it touches two asperities of the left
     dist = rim * math.cos(half) + math.sqrt(4 * a * a - (rim * math.sin(half)) ** 2)
-    _ga_outline(ax, 0.0, 0.0, half, rim, a, n, DISK_FILLS["ga"][0])
-    _ga_outline(ax, dist + rim, 0.0, math.pi, rim, a, n, DISK_FILLS["ga"][1])
+    _ga_outline(ax, 0.0, 0.0, half, rim, a, n, DISK_FILLS["ga"][0], core)
+    _ga_outline(ax, dist + rim, 0.0, math.pi, rim, a, n, DISK_FILLS["ga"][1], core)
     line = {"color": "black", "linewidth": 0.8, "zorder": 3}
     label = {"fontsize": 8, "zorder": 4,
              "bbox": {"boxstyle": "round,pad=0.1", "facecolor": "white", "edgecolor": "none",
@@ -343,8 +347,7 @@ def draw(datasets, curves=None, max_rattlers=None):
     else:
         ax.text(0.5, 0.5, "no sliding curves given", ha="center", va="center",
                 transform=ax.transAxes)
-    draw_geometry(fig.add_subplot(grid[1, 1]), mu_eff, int(attrs["Na"]),
-                  str(attrs.get("protocol_large_asperities", "similar")))
+    draw_geometry(fig.add_subplot(grid[1, 1]), mu_eff, int(attrs["Na"]), ga_geometry(attrs))
     t = selection.twin
     which = f"seed {t.seed}" + (f", packing {t.packing}" if selection.n_candidates > 1 else "")
     fig.suptitle(f"$N={selection.states['cs'].n}$, {which}", fontsize=8, y=0.995)

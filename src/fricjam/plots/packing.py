@@ -101,20 +101,31 @@ def contact_vectors(state, i, j, offset: float = 0.0) -> np.ndarray:
 
 
 def disk_outline(cx: float, cy: float, theta: float, rim: float, asperity: float,
-                 n_asperities: int, points: int = ARC_POINTS) -> np.ndarray:
+                 n_asperities: int, points: int = ARC_POINTS, core: float | None = None
+                 ) -> np.ndarray:
     """Vertices ``(m, 2)`` of the outline of a GA disk: the union of its core (radius
-    ``rim``) and ``n_asperities`` asperity disks of radius ``asperity`` centred on the rim,
-    the first at angle ``theta``.
+    ``core``, by default ``rim``; 0: none) and ``n_asperities`` asperity disks of radius
+    ``asperity`` centred on the rim, the first at angle ``theta``.
 
-    The union is star-shaped about the centre and, seen from it, asperity ``k`` is the
-    farthest boundary within a polar angle ``delta0 = arccos(1 - rho**2 / 2)`` of its own
-    (``rho = asperity / rim``; all of its half sector when ``delta0 >= pi / Na``, the
-    neighbours' arcs then meeting in a cusp on the bisector); the core shows between
-    asperities farther apart. Every vertex lies on the union's boundary, cusps included.
+    Seen from the centre, asperity ``k`` is the farthest boundary within a polar angle
+    ``delta0`` of its own, where its outer arc meets the core circle
+    (``cos delta0 = (R**2 + C**2 - a**2) / (2 R C)``; for ``C = R``,
+    ``arccos(1 - rho**2 / 2)``, ``rho = a / R``), or where the ray from the centre grazes it
+    (``sin delta0 = a / R``) when the core lies deeper than that; all of its half sector
+    when ``delta0 >= pi / Na``, the neighbours' arcs then meeting in a cusp on the
+    bisector. The core shows between asperities farther apart. With the default core the
+    union is star-shaped about the centre and every vertex lies on its boundary, cusps
+    included; a deeper core leaves a notch under each asperity, which the outline closes
+    along the grazing ray.
     """
     half = math.pi / n_asperities
-    ratio = asperity / rim
-    delta0 = math.acos(max(-1.0, 1.0 - 0.5 * ratio * ratio))
+    core = rim if core is None else core
+    grazing = not (core * core >= rim * rim - asperity * asperity and core > 0)
+    if not grazing:
+        cos_delta0 = (rim * rim + core * core - asperity * asperity) / (2 * rim * core)
+        delta0 = math.acos(max(-1.0, min(1.0, cos_delta0)))
+    else:
+        delta0 = math.asin(min(1.0, asperity / rim))
     reach = min(delta0, half)
     delta = np.linspace(-reach, reach, points + 1)
     # farthest intersection of the ray at polar angle delta (from the asperity) with it
@@ -122,13 +133,15 @@ def disk_outline(cx: float, cy: float, theta: float, rim: float, asperity: float
         asperity**2 - (rim * np.sin(delta)) ** 2, 0.0))
     parts_angle, parts_radius = [], []
     gap = np.linspace(reach, 2 * half - reach, points + 1)[1:-1] if delta0 < half else None
+    if gap is not None and grazing:  # the grazing ray down to the core
+        gap = np.concatenate([[reach], gap, [2 * half - reach]])
     for k in range(n_asperities):
         centre = theta + 2 * half * k
         parts_angle.append(centre + delta[:-1] if gap is None else centre + delta)
         parts_radius.append(radius[:-1] if gap is None else radius)
         if gap is not None:  # the core between this asperity and the next
             parts_angle.append(centre + gap)
-            parts_radius.append(np.full(len(gap), rim))
+            parts_radius.append(np.full(len(gap), core))
     angle, r = np.concatenate(parts_angle), np.concatenate(parts_radius)
     return np.column_stack([cx + r * np.cos(angle), cy + r * np.sin(angle)])
 
@@ -290,7 +303,8 @@ def _draw_disks(ax, state, model, rattler, offset) -> None:
                 "gid": f"disk-{i}" if n == 0 else f"image-{i}-{n}"}
         if asperities:
             patch = Polygon(disk_outline(cx, cy, state.theta[i], state.rim_radius[i],
-                                         state.asperity_radius[i], int(state.n_asperities[i])),
+                                         state.asperity_radius[i], int(state.n_asperities[i]),
+                                         core=state.core_radius[i]),
                             closed=True, **look)
         else:
             patch = Circle((cx, cy), state.outer_radius[i], **look)

@@ -38,7 +38,7 @@ def state_particles(state):
     from ..particles import Particles
 
     return Particles.from_radii(state.outer_radius, state.rim_radius, state.asperity_radius,
-                                state.n_asperities)
+                                state.n_asperities, state.core_radius)
 
 
 def packing_states(packing_ds):

@@ -67,10 +67,11 @@ def extxyz_text(ds, k: int) -> str:
       them from this column, so it reads the disks as H and He: labels, not chemistry;
     - ``radius:R:1``: the outer radius ``s``;
     - ``theta:R:1``: the orientation (rad);
-    - GA only, ``n_asperities:I:1``, ``asperity_radius:R:1`` (``a``) and ``rim_radius:R:1``
-      (``R``): asperity ``j`` of disk ``i`` is a disk of radius ``a_i`` centred at
-      ``(x_i, y_i) + R_i (cos, sin)(theta_i + 2 pi j / n_i)``, ``j = 0 .. n_i - 1``, on a
-      core of radius ``R_i``; ``s_i = R_i + a_i``.
+    - GA only, ``n_asperities:I:1``, ``asperity_radius:R:1`` (``a``), ``rim_radius:R:1``
+      (``R``) and ``core_radius:R:1`` (``C``): asperity ``j`` of disk ``i`` is a disk of
+      radius ``a_i`` centred at ``(x_i, y_i) + R_i (cos, sin)(theta_i + 2 pi j / n_i)``,
+      ``j = 0 .. n_i - 1``, around a core of radius ``C_i`` (``R_i``, ``R_i - a_i``, or 0
+      for no core: the file's ``ga_core`` reading); ``s_i = R_i + a_i``.
 
     Then the metadata pairs (module docstring). ``IndexError`` when ``k`` is out of range,
     ``ValueError`` when the packing is not finite.
@@ -84,8 +85,10 @@ def extxyz_text(ds, k: int) -> str:
     columns = [[SPECIES[t] for t in species], state.x, state.y, [0.0] * state.n, species + 1,
                state.outer_radius, state.theta]
     if get_model(state.model).asperities:
-        properties += ":n_asperities:I:1:asperity_radius:R:1:rim_radius:R:1"
-        columns += [state.n_asperities, state.asperity_radius, state.rim_radius]
+        properties += (":n_asperities:I:1:asperity_radius:R:1:rim_radius:R:1"
+                       ":core_radius:R:1")
+        columns += [state.n_asperities, state.asperity_radius, state.rim_radius,
+                    state.core_radius]
     header = (f'Lattice="{box} 0 0 0 {box} 0 0 0 {lz}" Properties={properties} '
               f'pbc="T T F" {metadata(ds, k)}')
     rows = [" ".join(_real(v) if isinstance(v, float) else str(v) for v in row)

@@ -35,14 +35,16 @@ class Point:
     mu: float | None = None
     Na: int | None = None
 
-    def resolved(self, large_asperities: str = "similar") -> "Point":
+    def resolved(self, geometry=None) -> "Point":
         """The point with ``mu`` a float and ``Na`` an int; ``ValueError`` whose message
-        starts with the bad parameter's name otherwise. ``large_asperities`` is the GA
-        convention its particles are built with (``protocol.make_particles``)."""
+        starts with the bad parameter's name otherwise. ``geometry`` is the
+        ``particles.GAGeometry`` its GA particles are built with (``protocol.
+        make_particles``; None: the default readings)."""
+        from ..particles import GAGeometry
         from ..protocol import make_particles
 
         mu, na = friction_arguments(self.model, self.mu, self.Na)
-        make_particles(self.model, self.N, mu, na, large_asperities)
+        make_particles(self.model, self.N, mu, na, geometry or GAGeometry())
         return Point(self.model, int(self.N), mu, na)
 
 
@@ -72,21 +74,21 @@ def friction_arguments(model: str, mu, na) -> tuple[float, int]:
     return float(mu), int(na)
 
 
-def measured_friction(mu: float, na: int, large_asperities: str) -> dict:
-    """Per-pair-type effective friction of the two-disk sliding test, as attributes:
-    ``measured_mu_eff`` (a mapping pair type -> largest ``|f_t/f_n|``) and
-    ``measured_mu_eff_overlap``."""
-    return {"measured_mu_eff": dict(_sliding_test(float(mu), int(na), large_asperities)),
+def measured_friction(mu: float, na: int, geometry) -> dict:
+    """Per-pair-type effective friction of the two-disk sliding test of GA disks under the
+    readings ``geometry`` (``particles.GAGeometry``), as attributes: ``measured_mu_eff`` (a
+    mapping pair type -> largest ``|f_t/f_n|``) and ``measured_mu_eff_overlap``."""
+    return {"measured_mu_eff": dict(_sliding_test(float(mu), int(na), geometry)),
             "measured_mu_eff_overlap": SLIDING_OVERLAP}
 
 
 @functools.lru_cache(maxsize=None)
-def _sliding_test(mu: float, na: int, large_asperities: str) -> tuple:
+def _sliding_test(mu: float, na: int, geometry) -> tuple:
     """The sliding test once per point (a twin search packs many batches of one point)."""
     from ..slide import measured_effective_friction
 
     measured = measured_effective_friction(mu, na, overlap=SLIDING_OVERLAP,
-                                           large_asperities=large_asperities)
+                                           geometry=geometry)
     return tuple((pair, float(value)) for pair, value in measured.items())
 
 
@@ -98,7 +100,7 @@ def batch_attributes(model: str, n_particles: int, mu: float, na: int, seed: int
 
     attrs = {"model": model, "N": n_particles, "Na": na, "mu": mu, "seed": seed}
     if get_model(model).asperities:
-        attrs.update(measured_friction(mu, na, params.large_asperities))
+        attrs.update(measured_friction(mu, na, params.ga_geometry))
     attrs["config_hash"] = io.config_hash({
         "model": model, "N": n_particles, "Na": na, "mu": mu, "seed": seed,
         "count": count, "protocol": dataclasses.asdict(params)})

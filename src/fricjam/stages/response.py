@@ -78,6 +78,7 @@ class _Relaxer:
         self.s = np.array(state.outer_radius, dtype=float)
         self.rim = np.array(state.rim_radius, dtype=float)
         self.asp = np.array(state.asperity_radius, dtype=float)
+        self.core = np.array(state.core_radius, dtype=float)
         self.nasp = np.ascontiguousarray(state.n_asperities, dtype=np.int64)
         self.offset = 0.0
         mu = float(state.mu) if get_model(model).asperities else 0.0
@@ -93,6 +94,7 @@ class _Relaxer:
         self.s *= factor
         self.rim *= factor
         self.asp *= factor
+        self.core *= factor
 
     def shear(self, d_gamma: float) -> None:
         """Affine shift ``x += d_gamma * y`` and the matching Lees-Edwards offset."""
@@ -107,7 +109,7 @@ class _Relaxer:
         from ..minimize import CONVERGED, ZERO_ENERGY, Shapes, relax_state
 
         x0, y0, th0 = self.x.copy(), self.y.copy(), self.th.copy()
-        shapes = Shapes(self.s, self.rim, self.asp, self.nasp)
+        shapes = Shapes(self.s, self.rim, self.asp, self.nasp, self.core)
         _, outcome, _ = relax_state(self.model, shapes, self.x, self.y, self.th,
                                     self.settings, self.mass_r, self.box, self.offset)
         dx, dy = minimum_image_array(self.x - x0, self.y - y0, self.box, self.offset)
@@ -122,7 +124,7 @@ class _Relaxer:
 
         return replace(template, x=self.x.copy(), y=self.y.copy(), theta=self.th.copy(),
                        outer_radius=self.s.copy(), rim_radius=self.rim.copy(),
-                       asperity_radius=self.asp.copy())
+                       asperity_radius=self.asp.copy(), core_radius=self.core.copy())
 
 
 def deformation_vector(disp: np.ndarray, nonrattlers: np.ndarray, dofs: int) -> np.ndarray:

@@ -69,13 +69,16 @@ def packing_table(packing_datasets: Sequence, stability_datasets: Sequence) -> l
 
 
 def friction_rows(n_asperities: int, mu_values: Sequence[float], overlap: float = 1e-6,
-                  large_asperities: str = "similar") -> list[dict]:
-    """Measured effective friction per pair type at every nominal ``mu_eff``."""
+                  geometry=None) -> list[dict]:
+    """Measured effective friction per pair type at every nominal ``mu_eff``, of GA disks
+    under the readings ``geometry`` (``particles.GAGeometry``; None: the default)."""
+    from ..particles import GAGeometry
     from ..slide import measured_effective_friction
 
     rows = []
     for mu in mu_values:
-        measured = measured_effective_friction(mu, n_asperities, overlap, large_asperities)
+        measured = measured_effective_friction(mu, n_asperities, overlap,
+                                               geometry or GAGeometry())
         rows += [{"Na": int(n_asperities), "mu_eff": float(mu), "pair": pair,
                   "measured": float(value)} for pair, value in measured.items()]
     return rows
