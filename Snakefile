@@ -25,6 +25,7 @@ include: "workflow/rules/claims.smk"
 include: "workflow/rules/stability_study.smk"
 include: "workflow/rules/speed_accuracy.smk"
 include: "workflow/rules/finite_size.smk"
+include: "workflow/rules/ga_geometry.smk"
 
 
 rule all:

@@ -179,6 +179,21 @@ def seed_files(entries):
     return sorted(seeds.items(), key=lambda item: item[0])
 
 
+# ------------------------------------------------------------------ ga_geometry.smk
+
+
+def ga_geometry_files(stage):
+    """Input function of the GA-geometry table: the `stage` files of every arm; a study
+    file its schema refused ends the run with the refusal (GG_REFUSED)."""
+
+    def inputs(wildcards):
+        if GG_REFUSED:
+            sys.exit(GG_REFUSED)
+        return [arm.path(stage) for arm in GG_ARMS]
+
+    return inputs
+
+
 # ------------------------------------------------------------------ aggregate.smk
 
 

@@ -115,7 +115,8 @@ def arm_seed(study_seed: int, setting: str, model: str, N: int, Na: int, mu: flo
     return zlib.crc32(f"{study_seed}/{setting}/{model}/{N}/{Na}/{mu:g}".encode())
 
 
-def _scaled(count: int, scale: float) -> int:
+def scaled_count(count: int, scale: float) -> int:
+    """``count`` packings of a study multiplied by its ``scale``: at least 2 (a spread)."""
     return max(2, int(round(count * scale)))
 
 
@@ -136,7 +137,7 @@ def plan_study(study: Mapping) -> StudyPlan:
 
     def want(setting, model, N, Na, mu, count) -> tuple:
         key = (setting, model, int(N), int(Na), float(mu))
-        counts[key] = max(counts.get(key, 0), _scaled(int(count), scale))
+        counts[key] = max(counts.get(key, 0), scaled_count(int(count), scale))
         return key
 
     def point_na(spec) -> int:

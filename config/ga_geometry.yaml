@@ -1,0 +1,44 @@
+# Readings of the GA geometry against the paper's statements: results/ga_geometry/table.csv,
+# statements.csv, statements.md and figs/ga_geometry.pdf (workflow/rules/ga_geometry.smk,
+# schema workflow/schemas/ga_geometry.schema.yaml, method fricjam.stages.ga_geometry).
+# Every reading is an independent ensemble at every GA point, with its own seed; CS arms
+# at the same N and mu are the reference of the GA/CS statements.
+#
+# Readings: the core of a disk (ga_core: rim, the disk through the asperity centres,
+# radius R; inner, radius R - a; none, no asperity-core interaction) crossed with the
+# asperity size of the large disks (large_asperity_size: common_rho, one a/R for both
+# species; own_rho, each species' a/R from its own asperity count and mu_eff;
+# common_radius, one asperity radius a for both species). rim_common_rho is fricjam's
+# default model.
+#
+# Cost. Estimate before any run, from the per-packing CPU seconds of config/README.md
+# (GA at N = 48 about 1 s from mu_eff 0.1 to 10, N = 96 2-6 s; CS at 48 2-3 s, about 9 s
+# at mu = 10) and assuming every reading costs what the default does: per reading 640
+# packings at N = 48 and 64 at 96, about 1,100 CPU s; 9 readings and the CS arms (about
+# 1,600 CPU s) make about 11,600 CPU s, 100 minutes on 2 cores. A quarter, for a first look:
+#   snakemake --cores 2 figs/ga_geometry.pdf --config 'ga_geometry={scale: 0.25}'
+seed: 0
+scale: 1
+packings: 64
+points:
+  - {model: ga, N: [48], Na: [16, 32], mu: [0.1, 1, 3.16228]}
+  # mu_eff = 10 carries the statements on stability, <phi_J> and <z_pp>: twice the packings
+  - {model: ga, N: [48], Na: [16, 32], mu: [10], packings: 128}
+  - {model: ga, N: [96], Na: [16], mu: [10]}
+  - {model: cs, N: [48], mu: [0.1, 1, 3.16228]}
+  - {model: cs, N: [48], mu: [10], packings: 128}
+# CS arms at further mu (at the N of the cs points), e.g. a GA arm's measured small-small
+# friction from table.csv (measured_mu_eff_small_small), for the statements S4m and S5m,
+# which take the CS arm within 5% of it. The measured friction is known once the GA
+# packings exist, so this list is filled in by hand after a first run.
+cs_reference_mu: []
+readings:
+  rim_common_rho: {protocol: {ga_core: rim, large_asperity_size: common_rho}}
+  rim_own_rho: {protocol: {ga_core: rim, large_asperity_size: own_rho}}
+  rim_common_radius: {protocol: {ga_core: rim, large_asperity_size: common_radius}}
+  inner_common_rho: {protocol: {ga_core: inner, large_asperity_size: common_rho}}
+  inner_own_rho: {protocol: {ga_core: inner, large_asperity_size: own_rho}}
+  inner_common_radius: {protocol: {ga_core: inner, large_asperity_size: common_radius}}
+  none_common_rho: {protocol: {ga_core: none, large_asperity_size: common_rho}}
+  none_own_rho: {protocol: {ga_core: none, large_asperity_size: own_rho}}
+  none_common_radius: {protocol: {ga_core: none, large_asperity_size: common_radius}}
