@@ -26,6 +26,8 @@ Verbs, each a thin layer over one module of ``fricjam.stages``:
   methods fail (``stages.stability_study``).
 - ``finite-size``: ``<phi_J>``, ``<z_pp>`` and ``Nr/N`` against ``N``, their fits
   ``q_inf - A N^-w``, the claims at ``N -> inf`` and the figure (``stages.finite_size``).
+- ``ga-geometry``: readings of the GA geometry, each an ensemble per point: the table of
+  arms, the paper's statements judged per reading and the figure (``stages.ga_geometry``).
 - ``claims``: the paper's headline claims measured on a study's aggregate files, as a CSV
   table (and an HTML one for the report), or a claims CSV as Markdown (``stages.claims``).
 - ``results``: the results document of a run (docs/results.md) from its claims table and
@@ -49,7 +51,8 @@ from __future__ import annotations
 
 import sys
 
-from . import analysis, claims, draw, export, figures, finite_size, packing, twins
+from . import (analysis, claims, draw, export, figures, finite_size, ga_geometry, packing,
+               twins)
 from ._common import CLIError, Parser
 
 
@@ -68,7 +71,8 @@ def build_parser(verb: str | None = None) -> Parser:
     parser.add_argument("--version", action="version", version=f"fricjam {_version()}")
     verbs = parser.add_subparsers(dest="verb", metavar="VERB", required=True,
                                   parser_class=Parser)
-    for module in (packing, analysis, twins, figures, finite_size, claims, export, draw):
+    for module in (packing, analysis, twins, figures, finite_size, ga_geometry, claims,
+                   export, draw):
         module.add_parsers(verbs, verb)
     return parser
 

@@ -305,6 +305,20 @@ def check_output(path: str, flag: str = "-o/--output") -> str:
     return path
 
 
+def study_argument(text: str) -> dict:
+    """The ``--study`` of a side-study verb: a study file as the workflow completes it, as
+    JSON text."""
+    import json
+
+    try:
+        study = json.loads(text)
+    except json.JSONDecodeError as err:
+        raise CLIError(f"argument --study: not JSON text ({err})") from None
+    if not isinstance(study, dict):
+        raise CLIError("argument --study: expected a JSON object")
+    return study
+
+
 def read_dataset(path: str, label: str):
     """Read a fricjam dataset or fail with a one-line reason naming the argument ``label``."""
     if not os.path.isfile(path):

@@ -9,7 +9,7 @@ import os
 
 from ._common import (CLIError, add_actions, add_output, add_report_action, add_verb,
                       at_least, blamed, check_output, log, read_dataset, read_stage_file,
-                      report_text, stage_of, wrote)
+                      report_text, stage_of, study_argument, wrote)
 
 FIGURES = ("fig1", "fig2", "fig3", "fig4", "fig5", "fig5_cs", "fig3_measured")
 
@@ -171,18 +171,6 @@ def _read_ensemble(path: str, label: str = "CSV") -> list[dict]:
         raise CLIError(f"argument {label}: {err}") from None
 
 
-def _study(text: str) -> dict:
-    import json
-
-    try:
-        study = json.loads(text)
-    except json.JSONDecodeError as err:
-        raise CLIError(f"argument --study: not JSON text ({err})") from None
-    if not isinstance(study, dict):
-        raise CLIError("argument --study: expected a JSON object")
-    return study
-
-
 def speed_accuracy_verb(args, argv) -> int:
     """ensemble: compare every arm of a speed-accuracy study with the default setting's
     ensemble (differences of means with standard errors, KS on phi_J, lost packings,
@@ -204,7 +192,7 @@ def speed_accuracy_verb(args, argv) -> int:
         rows = _read_ensemble(args.table)
         text = sa.brief_markdown(rows) if args.brief else sa.summary_markdown(rows)
         return report_text(text, args.source, args.into, "speed-accuracy", "speed-accuracy")
-    study = _study(args.study)
+    study = study_argument(args.study)
     output = check_output(args.output)
     summary = check_output(args.summary, "--summary") if args.summary else None
     try:

@@ -363,8 +363,11 @@ def readings_of(rows: Sequence[dict]) -> list[str]:
 
 def cells(rows: Sequence[dict], statements: Sequence[Statement] = STATEMENTS) -> list[Cell]:
     """Every statement judged for every reading of ``rows`` (``table.csv`` rows), statement
-    by statement."""
-    return [_judge(s, reading, rows) for s in statements for reading in readings_of(rows)]
+    by statement; ``ValueError`` for a table without a reading."""
+    readings = readings_of(rows)
+    if not readings:
+        raise ValueError("the table has no arm with asperities, so no reading to judge")
+    return [_judge(s, reading, rows) for s in statements for reading in readings]
 
 
 def _number(value: float, digits: int) -> str:
