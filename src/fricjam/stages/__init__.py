@@ -16,6 +16,8 @@ prints. ``_common`` holds what the per-packing stages share.
 - ``twins``: the first CS and GA packings of one seed with one contact network (Fig. 1).
 - ``speed_accuracy``: ensembles of protocol settings and simpler models against the
   default setting's (``figs/speed_accuracy.pdf``).
+- ``ga_geometry``: readings of the GA geometry, each an ensemble per point, and the
+  paper's statements judged per reading (``figs/ga_geometry.pdf``).
 - ``stability_study``: statuses, iterations and condition numbers against friction, and
   the sliding test's friction tables (``figs/stability.pdf``).
 - ``claims``: the paper's headline claims measured on a study's aggregates.
