@@ -347,3 +347,19 @@ def test_the_shipped_study_plans_once_the_protocol_schema_lists_its_keys(tmp_pat
     counts = {line.split()[0]: line.split()[1] for line in output.splitlines()
               if line.startswith("ga_geometry_") and len(line.split()) == 2}
     assert counts["ga_geometry_pack"] == str(len(gg.plan_study(shipped))), counts
+
+
+def test_the_schema_completes_a_study_and_refuses_the_reserved_reading_name():
+    from fricjam.configuration import ConfigError, validate_config
+
+    schema = ROOT / "workflow" / "schemas" / "ga_geometry.schema.yaml"
+    completed = validate_config({"points": study()["points"],
+                                 "readings": {"plain": {}}}, schema)
+    assert (completed["seed"], completed["scale"], completed["packings"]) == (0, 1, 64)
+    assert completed["cs_reference_mu"] == [] and completed["readings"]["plain"] == {
+        "protocol": {}}
+    with pytest.raises(ConfigError, match="'reference' names the arms without asperities"):
+        validate_config({"points": study()["points"], "readings": {"reference": {}}}, schema)
+    with pytest.raises(ConfigError, match=r"readings.x.protocol.dphi = 0"):
+        validate_config({"points": study()["points"],
+                         "readings": {"x": {"protocol": {"dphi": 0}}}}, schema)

@@ -6,8 +6,9 @@ One panel per observable against ``mu_eff`` (log axis): ``<phi_J>``, ``<z_pp>``,
 converged packings and the measured small-small friction. One colour per reading; GA
 ``Na = 16`` solid with circles, ``Na = 32`` dashed with squares, at the size with the most
 arms; arms at other sizes are hollow markers. Bars are 2 standard errors (means over the
-kept packings; shares: Wilson). The CS arms are the black reference line (in the friction
-panel, the nominal ``mu_eff`` is the dotted diagonal).
+kept packings; shares: Wilson). The CS arms are the black reference line where CS has
+the quantity (not the asperity contacts; in the friction panel the dotted diagonal is the
+nominal ``mu_eff``).
 """
 
 from __future__ import annotations
@@ -19,15 +20,16 @@ from ..models import get_model
 from ..stages.ga_geometry import REFERENCE_MODEL
 from .style import MODEL_LABELS, SYMBOLS, new_figure, style_context, write_figure
 
-#: Panels: (label, table column of the value, column of its standard error or None).
+#: Panels: (label, table column of the value, column of its standard error or None,
+#: whether the CS arms are its reference: not for the asperity quantities).
 PANELS = (
-    (SYMBOLS["phi"], "phi_mean", "phi_sem"),
-    (SYMBOLS["z_pp"], "z_pp_mean", "z_pp_sem"),
-    (r"$\langle N_r/N\rangle$", "rattler_fraction_mean", "rattler_fraction_sem"),
+    (SYMBOLS["phi"], "phi_mean", "phi_sem", True),
+    (SYMBOLS["z_pp"], "z_pp_mean", "z_pp_sem", True),
+    (r"$\langle N_r/N\rangle$", "rattler_fraction_mean", "rattler_fraction_sem", True),
     (r"single per non-rattler, $2n_1/N'$", "single_per_particle_mean",
-     "single_per_particle_sem"),
-    ("unstable share", "unstable_share", "unstable_share_sem"),
-    (r"measured $\mu$ (small-small)", "measured_mu_eff_small_small", None),
+     "single_per_particle_sem", False),
+    ("unstable share", "unstable_share", "unstable_share_sem", True),
+    (r"measured $\mu$ (small-small)", "measured_mu_eff_small_small", None, False),
 )
 #: Line style and marker of each Na (further ones cycle).
 NA_STYLES = (("-", "o"), ("--", "s"), (":", "^"), ("-.", "v"))
@@ -56,7 +58,7 @@ def draw(rows):
     reference = [r for r in rows if r["model"] == REFERENCE_MODEL and r["N"] == main_n]
     fig = new_figure(width=7.2, height=5.6)
     axes = fig.subplots(2, 3).ravel()
-    for ax, (label, value, error) in zip(axes, PANELS):
+    for ax, (label, value, error, against_cs) in zip(axes, PANELS):
         for reading in readings:
             for na in nas:
                 line, marker = styles[na]
@@ -74,7 +76,7 @@ def draw(rows):
             mus = sorted({r["mu"] for r in ga})
             ax.plot(mus, mus, color="black", linestyle=":", linewidth=0.8)
             ax.set_yscale("log")
-        elif reference:
+        elif reference and against_cs:
             _series(ax, reference, value, error, color="black", linestyle="-", marker="D",
                     markersize=3, linewidth=1.4, elinewidth=0.5)
         ax.set_xscale("log")
