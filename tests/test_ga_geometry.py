@@ -5,7 +5,6 @@ and the workflow's plan of the study."""
 import json
 import math
 
-import numpy as np
 import pytest
 import yaml
 
@@ -269,7 +268,7 @@ def test_bad_arguments_are_one_line_naming_the_argument(tmp_path, monkeypatch, c
 # ------------------------------------------------------------------ workflow
 
 
-pytestmark_workflow = pytest.mark.skipif(SNAKEMAKE is None, reason="snakemake is not installed")
+needs_snakemake = pytest.mark.skipif(SNAKEMAKE is None, reason="snakemake is not installed")
 
 
 def snakemake(workdir, *args):
@@ -280,7 +279,7 @@ def snakemake(workdir, *args):
                           text=True, timeout=300, cwd=workdir)
 
 
-@pytestmark_workflow
+@needs_snakemake
 def test_the_workflow_plans_every_arm_with_its_reading_protocol(tmp_path):
     (tmp_path / "config").mkdir()
     (tmp_path / "config" / "ga_geometry.yaml").write_text(yaml.safe_dump(study()))
@@ -301,7 +300,7 @@ def test_the_workflow_plans_every_arm_with_its_reading_protocol(tmp_path):
         assert output.count(command) == 1, command
 
 
-@pytestmark_workflow
+@needs_snakemake
 def test_a_refused_study_file_stops_only_its_own_targets(tmp_path):
     (tmp_path / "config").mkdir()
     bad = study(readings={"x": {"protocol": {"no_such_field": 1}}})
@@ -314,7 +313,7 @@ def test_a_refused_study_file_stops_only_its_own_targets(tmp_path):
         result.stderr, result.stderr
 
 
-@pytestmark_workflow
+@needs_snakemake
 def test_the_shipped_study_plans_once_the_protocol_schema_lists_its_keys(tmp_path):
     """The shipped readings name protocol fields; with every one of them in the main
     schema's protocol section (a copy of the workflow), the whole study plans."""
