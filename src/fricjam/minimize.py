@@ -58,6 +58,10 @@ FIRE_F_INC = 1.1  # time step growth factor, up to dt_max
 FIRE_F_DEC = 0.5  # time step shrink factor when F . v < 0
 FIRE_ALPHA_START = 0.1  # initial (and reset) velocity mixing alpha
 FIRE_F_ALPHA = 0.99  # alpha decay factor while the time step grows
+# A reset at the largest time step means that step destabilises the stiffest mode (an
+# asperity wedged in a deep groove); after ``RelaxSettings.fire_max_resets`` of them the
+# largest step shrinks by this factor for the rest of the relaxation.
+FIRE_F_MAX = 0.8
 
 ZERO_ENERGY, CONVERGED, MAX_STEPS, NON_FINITE = 0, 1, 2, 3
 RUNNING = -1  # no stopping rule met yet (``_stop``)
@@ -84,7 +88,8 @@ class RelaxSettings(NamedTuple):
     ``asperity_skin`` > 0 makes GA use the asperity-level neighbour list with that skin (in
     units of ``_asperity_skin_unit``, capped at the pair skin), 0 searches asperity windows
     at every evaluation; ``projective`` > 0, the longest projective step of the damped
-    dynamics, in steps."""
+    dynamics, in steps; ``fire_max_resets`` > 0, the FIRE velocity resets at the largest
+    time step after which that step shrinks by ``FIRE_F_MAX`` (0: never)."""
 
     vtol: float
     ftol: float
@@ -98,6 +103,7 @@ class RelaxSettings(NamedTuple):
     mu: float
     asperity_skin: float
     projective: float
+    fire_max_resets: int
 
 
 class Neighbours(NamedTuple):
@@ -346,8 +352,9 @@ def _stop(energy, work, vtol, ftol, sigma_mean, evaluations, max_steps):
 def _fire_step(work, x, y, th, s, mass_t, mass_r, rotates, dt, dt_max, alpha, n_positive,
                xref, yref):
     """One FIRE step (module docstring): time step and mixing adapted to the power
-    ``F . v``, velocities, positions. Returns ``(dt, alpha, n_positive, moved2)``, the last
-    the largest squared displacement since the pair list was built."""
+    ``F . v``, velocities, positions. Returns ``(dt, alpha, n_positive, moved2, reset)``:
+    ``moved2`` the largest squared displacement since the pair list was built, ``reset``
+    whether the velocities were zeroed (``F . v < 0``)."""
     fx, fy, fu, vx, vy, vu = work.fx, work.fy, work.fu, work.vx, work.vy, work.vu
     n = fx.shape[0]
     power = 0.0
@@ -358,7 +365,8 @@ def _fire_step(work, x, y, th, s, mass_t, mass_r, rotates, dt, dt_max, alpha, n_
         if n_positive > FIRE_N_MIN:
             dt = min(FIRE_F_INC * dt, dt_max)
             alpha *= FIRE_F_ALPHA
-    elif power < 0.0:  # (zero only at rest, at the start: nothing to undo)
+    reset = power < 0.0
+    if reset:  # (zero only at rest, at the start: nothing to undo)
         n_positive = 0
         dt *= FIRE_F_DEC
         alpha = FIRE_ALPHA_START
@@ -386,7 +394,7 @@ def _fire_step(work, x, y, th, s, mass_t, mass_r, rotates, dt, dt_max, alpha, n_
     moved2 = 0.0
     for i in range(n):
         moved2 = max(moved2, _advance(i, dt, work, x, y, th, s, xref, yref))
-    return dt, alpha, n_positive, moved2
+    return dt, alpha, n_positive, moved2, reset
 
 
 @jit
@@ -456,6 +464,7 @@ def relax_with_pairs(method, model, x, y, th, shapes, box, offset, ut, mass_t, m
     decay = math.exp(-settings.damping * dt / sigma_min)
     alpha = FIRE_ALPHA_START
     n_positive = 0
+    resets_at_max = 0
     projective = settings.projective if method == DAMPED else 0.0
     since_jump = 0
     jump_scale = 1.0
@@ -479,9 +488,15 @@ def relax_with_pairs(method, model, x, y, th, shapes, box, offset, ut, mass_t, m
             return RelaxResult(energy, outcome, evaluations,
                                Neighbours(pi, pj, first, kind, lever))
         if method == FIRE:
-            dt, alpha, n_positive, moved2 = _fire_step(work, x, y, th, s, mass_t, mass_r,
-                                                       rotates, dt, dt_max, alpha,
-                                                       n_positive, xref, yref)
+            at_max = dt >= dt_max
+            dt, alpha, n_positive, moved2, reset = _fire_step(work, x, y, th, s, mass_t,
+                                                              mass_r, rotates, dt, dt_max,
+                                                              alpha, n_positive, xref, yref)
+            if reset and at_max and settings.fire_max_resets > 0:
+                resets_at_max += 1
+                if resets_at_max == settings.fire_max_resets:
+                    resets_at_max = 0
+                    dt_max *= FIRE_F_MAX
         else:  # damped: one pass, a particle's velocities and position depend on it alone
             moved2 = 0.0
             for i in range(n):

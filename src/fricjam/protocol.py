@@ -87,6 +87,7 @@ class QuenchParameters:
     asperity_skin: float = 0.05  # GA asperity-level neighbour list; 0: windows (previous)
     projective: float = 1e5  # damped dynamics: longest projective step, in steps; 0: off
     approach: int = 1  # steps of dphi per compression before the first overshoot; 1: off
+    fire_max_resets: int = 0  # FIRE resets at the largest step before it shrinks; 0: never
 
     def resolved_minimizer(self, model) -> str:
         """The minimizer name; by default damped dynamics for a model with history, whose
@@ -103,7 +104,7 @@ class QuenchParameters:
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
                 raise ValueError(f"{name} must be a positive number, got {value!r}")
-        for name in ("asperity_skin", "projective"):
+        for name in ("asperity_skin", "projective", "fire_max_resets"):
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
                 raise ValueError(f"{name} must be a number >= 0, got {value!r}")
@@ -548,7 +549,8 @@ def relaxation_settings(params: QuenchParameters, mu: float) -> RelaxSettings:
         dt_max=float(params.dt_max), dt_start=float(params.dt_start),
         damping=float(params.damping), dt_damped=float(params.dt_damped),
         skin=float(params.skin), kt_ratio=float(params.kt_ratio), mu=float(mu),
-        asperity_skin=float(params.asperity_skin), projective=float(params.projective))
+        asperity_skin=float(params.asperity_skin), projective=float(params.projective),
+        fire_max_resets=int(params.fire_max_resets))
 
 
 def quench(model, n_particles: int, mu: float, n_asperities: int,

@@ -49,6 +49,7 @@ properties:
       asperity_skin: {type: number, minimum: 0}
       projective: {type: number, minimum: 0}
       approach: {type: integer, minimum: 1}
+      fire_max_resets: {type: integer, minimum: 0}
   analysis:
     description: options of the validate, contacts and aggregate stages
     type: object

@@ -238,6 +238,9 @@ PROTOCOL_HELP = {
                 "returns to the latest empty state and steps on by dphi; 1 = off",
     "projective": "damped dynamics: longest projective step along a steady drift, in time "
                   "steps; 0 integrates every step explicitly",
+    "fire_max_resets": "FIRE: velocity resets at the largest time step after which that "
+                       "step shrinks by 0.8 for the rest of the relaxation (deep GA "
+                       "grooves make it unstable); 0 = never, the engine before it",
 }
 
 
