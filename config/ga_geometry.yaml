@@ -11,22 +11,23 @@
 # common_radius, one asperity radius a for both species). rim_common_rho is fricjam's
 # default model.
 #
-# Cost. Estimate before any run, from the per-packing CPU seconds of config/README.md
-# (GA at N = 48 about 1 s from mu_eff 0.1 to 10, N = 96 2-6 s; CS at 48 2-3 s, about 9 s
-# at mu = 10) and assuming every reading costs what the default does: per reading 640
-# packings at N = 48 and 64 at 96, about 1,100 CPU s; 9 readings and the CS arms (about
-# 1,600 CPU s) make about 11,600 CPU s, 100 minutes on 2 cores. A quarter, for a first look:
+# Cost. A packing costs about as much under every reading at mu_eff <= 1; in the deep
+# grooves of the inner and none cores at mu_eff = 10 FIRE stalled (a quarter of the
+# packings lost, up to 3 minutes each) until fire_max_resets (docs/model.md#relaxation),
+# which every arm here uses. The shipped counts fit one working session on 2 cores (the
+# recorded run's cost: docs/ga_geometry.md); scale: 2 gives the 64 packings an arm (128 at
+# mu_eff = 10) that resolve the GA/CS statements to about 0.5%.
 #   snakemake --cores 2 figs/ga_geometry.pdf --config 'ga_geometry={scale: 0.25}'
 seed: 0
 scale: 1
-packings: 64
+packings: 32
+protocol: {fire_max_resets: 10}
 points:
-  - {model: ga, N: [48], Na: [16, 32], mu: [0.1, 1, 3.16228]}
+  - {model: ga, N: [48], Na: [16], mu: [0.1, 1, 3.16228]}
   # mu_eff = 10 carries the statements on stability, <phi_J> and <z_pp>: twice the packings
-  - {model: ga, N: [48], Na: [16, 32], mu: [10], packings: 128}
-  - {model: ga, N: [96], Na: [16], mu: [10]}
+  - {model: ga, N: [48], Na: [16], mu: [10], packings: 64}
   - {model: cs, N: [48], mu: [0.1, 1, 3.16228]}
-  - {model: cs, N: [48], mu: [10], packings: 128}
+  - {model: cs, N: [48], mu: [10], packings: 64}
 # CS arms at further mu (at the N of the cs points), e.g. a GA arm's measured small-small
 # friction from table.csv (measured_mu_eff_small_small), for the statements S4m and S5m,
 # which take the CS arm within 5% of it. The measured friction is known once the GA

@@ -62,6 +62,12 @@ properties:
             properties:
               Na: {description: "frictionless disks have no asperities: omit Na", not: {}}
               mu: {description: "frictionless disks have mu = 0: omit mu", not: {}}
+  protocol:
+    description: >
+      QuenchParameters overrides of every arm (GA and reference), under each reading's
+      own; over the main config's protocol
+    $ref: "config.schema.yaml#/properties/protocol"
+    default: {}
   cs_reference_mu:
     description: >
       extra CS friction coefficients, one arm each at the N of every cs point: CS at the

@@ -101,8 +101,10 @@ class Arm:
 
 
 def reading_protocol(study: Mapping, reading: str) -> dict:
-    """The protocol overrides of ``reading``: none for ``REFERENCE``."""
-    return {} if reading == REFERENCE else dict(study["readings"][reading]["protocol"])
+    """The protocol overrides of ``reading``: the study's ``protocol`` (every arm's), then
+    the reading's own (none for ``REFERENCE``)."""
+    own = {} if reading == REFERENCE else study["readings"][reading]["protocol"]
+    return {**study.get("protocol", {}), **own}
 
 
 def plan_study(study: Mapping) -> tuple[Arm, ...]:
