@@ -78,18 +78,27 @@ def test_cs_reference_mu_adds_cs_arms_at_the_cs_sizes():
         gg.plan_study(study(readings={"reference": {"protocol": {}}}))
 
 
-def test_the_shipped_study_plans_every_reading_with_the_brief_counts():
+def test_the_shipped_study_plans_every_reading_with_the_session_counts():
     shipped = yaml.safe_load((ROOT / "config" / "ga_geometry.yaml").read_text())
     arms = gg.plan_study(shipped)
     readings = set(shipped["readings"])
     assert len(readings) == 9
     ga = [a for a in arms if a.model == "ga"]
-    assert len(ga) == 9 * (2 * 4 + 1)
+    assert len(ga) == 9 * 4
     counts = {(a.N, a.Na, a.mu, a.packings) for a in ga}
-    assert counts == {(48, na, mu, 128 if mu == 10 else 64) for na in (16, 32)
-                      for mu in (0.1, 1, 3.16228, 10)} | {(96, 16, 10, 64)}
+    assert counts == {(48, 16, mu, 64 if mu == 10 else 32) for mu in (0.1, 1, 3.16228, 10)}
     assert {(a.mu, a.packings) for a in arms if a.model == "cs"} == {
-        (0.1, 64), (1, 64), (3.16228, 64), (10, 128)}
+        (0.1, 32), (1, 32), (3.16228, 32), (10, 64)}
+    # every arm relaxes with the FIRE step that deep grooves need
+    for reading in [gg.REFERENCE, *readings]:
+        assert gg.reading_protocol(shipped, reading)["fire_max_resets"] == 10
+
+
+def test_a_reading_overrides_the_study_protocol():
+    both = study(protocol={"dphi": 0.01, "large_asperities": "similar"})
+    assert gg.reading_protocol(both, "same_count") == {"dphi": 0.01,
+                                                       "large_asperities": "same_count"}
+    assert gg.reading_protocol(both, gg.REFERENCE) == both["protocol"]
 
 
 # ------------------------------------------------------------------ arm rows of real packings
@@ -203,10 +212,11 @@ def test_the_worst_point_decides_and_a_wide_error_is_not_resolved():
     table = gg.statements(rows)
     assert [r["statement"] for r in table] == [s.id for s in gg.STATEMENTS]
     assert list(table[0])[3:] == ["capped", "noisy"]
-    assert table[0]["capped"] == "0.145 ± 0: disagrees (N 48, Na 16, mu 10)"
+    # the sliding test is exact: no error shown
+    assert table[0]["capped"] == "0.145: disagrees (N 48, Na 16, mu 10)"
     markdown = gg.statements_markdown(table)
     assert markdown.splitlines()[0].startswith("| statement | paper | test | capped |")
-    assert "± 0.0" in markdown
+    assert "0.000 ± 0.014 (N 48, Na 16, mu 10)" in markdown  # a share and its error
 
 
 # ------------------------------------------------------------------ verb and figure
@@ -362,3 +372,24 @@ def test_the_schema_completes_a_study_and_refuses_the_reserved_reading_name():
     with pytest.raises(ConfigError, match=r"readings.x.protocol.dphi = 0"):
         validate_config({"points": study()["points"],
                          "readings": {"x": {"protocol": {"dphi": 0}}}}, schema)
+
+
+def test_the_report_lists_the_statements_and_every_arm(tmp_path, capsys):
+    rows = [row("good", mu=mu) for mu in (0.1, 10.0)] + [row("", model="cs")]
+    text = gg.report_markdown(rows)
+    assert "| S4 |" in text and "0.01000 ± 0.00090: agrees (N 48, Na 16, mu 10)" in text
+    arms = gg.arms_markdown(rows)
+    assert len(arms.splitlines()) == 2 + len(rows)
+    assert "| good | ga | 48 | 16 | 10 | 64 / 64 |" in arms
+    assert "0.80000 ± 0.00050" in arms  # <phi_J> to the digits of its error
+    table = tmp_path / "table.csv"
+    io.write_rows(table, rows, gg.COLUMNS)
+    doc = tmp_path / "doc.md"
+    doc.write_text("a\n<!-- ga-geometry:begin -->\nold\n<!-- ga-geometry:end -->\nb\n")
+    assert main(["ga-geometry", "report", str(table), "--into", str(doc),
+                 "--source", "run of today"]) == 0
+    written = doc.read_text()
+    assert written.startswith("a\n<!-- ga-geometry:begin -->\nrun of today\n")
+    assert "old" not in written and "| good | ga |" in written and written.endswith("b\n")
+    assert main(["ga-geometry", "report", str(table), "--brief"]) == 0
+    assert "| good | ga |" not in capsys.readouterr().out

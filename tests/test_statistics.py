@@ -136,3 +136,11 @@ def test_wilson_interval():
     covered = [lo <= 0.1 <= hi for lo, hi in (statistics.wilson_interval(h, 100) for h in hits)]
     assert 0.93 <= np.mean(covered) <= 0.97
     assert all(math.isnan(v) for v in statistics.wilson_interval(0, 0))
+
+
+@pytest.mark.parametrize("value, error, text", [
+    (0.82931, 0.00104, "0.8293 ± 0.0010"), (3.0, 0.0039, "3.0000 ± 0.0039"),
+    (1234.4, 12.3, "1234 ± 12"), (0.5, 0.25, "0.50 ± 0.25"), (1.4434, 0.0, "1.443"),
+    (2.0, math.nan, "2"), (math.nan, 0.1, "-")])
+def test_value_error_text_keeps_the_digits_the_error_justifies(value, error, text):
+    assert statistics.value_error_text(value, error) == text

@@ -140,3 +140,15 @@ def wilson_interval(hits: int, n: int, z: float = 1.96) -> tuple[float, float]:
     centre = (p + z * z / (2 * n)) / (1 + z * z / n)
     half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
     return max(0.0, centre - half), min(1.0, centre + half)
+
+
+def value_error_text(value: float, error: float) -> str:
+    """``value ± error`` with the error to 2 significant digits and the value to the same
+    decimal place (``0.8293 ± 0.0010``, ``1234 ± 12``); a value alone, to 4 significant
+    digits, when the error is 0 (an exact quantity) or not finite; ``-`` for no value."""
+    if not math.isfinite(value):
+        return "-"
+    if not (math.isfinite(error) and error > 0):
+        return f"{value:.4g}"
+    decimals = max(0, 1 - math.floor(math.log10(error)))
+    return f"{value:.{decimals}f} ± {error:.{decimals}f}"

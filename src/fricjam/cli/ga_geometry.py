@@ -5,8 +5,9 @@ from __future__ import annotations
 
 import os
 
-from ._common import (CLIError, add_actions, add_output, add_verb, blamed, check_output,
-                      read_stage_file, study_argument, wrote)
+from ._common import (CLIError, add_actions, add_output, add_report_action, add_verb,
+                      blamed, check_output, read_stage_file, report_text, study_argument,
+                      wrote)
 
 
 def add_parsers(verbs, verb) -> None:
@@ -32,6 +33,10 @@ def add_parsers(verbs, verb) -> None:
     statements.add_argument("--markdown", metavar="MD", default=None,
                             help="also write the statements as a Markdown table")
     add_output(statements, metavar="CSV", what="statements table to write")
+    report = add_report_action(actions, "the statements and the arms as Markdown",
+                               "the statements judged per reading and every arm",
+                               "ga-geometry", "the statements only")
+    report.add_argument("table", metavar="CSV", help="table (ga-geometry table)")
     draw = actions.add_parser(
         "figure", help="draw the GA-geometry figure",
         description="Draw one panel per observable against mu_eff: one line per reading "
@@ -92,6 +97,11 @@ def ga_geometry_verb(args, argv) -> int:
         wrote("ga-geometry", output, f"{len(rows)} arms")
         return 0
     rows = _read_table(args.table)
+    if args.action == "report":
+        with blamed("CSV"):
+            text = (gg.statements_markdown(gg.statements(rows)) if args.brief
+                    else gg.report_markdown(rows))
+        return report_text(text, args.source, args.into, "ga-geometry", "ga-geometry")
     output = check_output(args.output)
     if args.action == "figure":
         from ..plots.ga_geometry import make_ga_geometry_figure

@@ -372,15 +372,12 @@ def cells(rows: Sequence[dict], statements: Sequence[Statement] = STATEMENTS) ->
     return [_judge(s, reading, rows) for s in statements for reading in readings]
 
 
-def _number(value: float, digits: int) -> str:
-    return f"{value:.{digits}g}" if math.isfinite(value) else "-"
-
-
 def cell_text(cell: Cell) -> str:
-    """``value ± error: verdict (point)`` of a cell (its note when nothing was measured)."""
+    """``value ± error: verdict (point)`` of a cell (``statistics.value_error_text``; its
+    note when nothing was measured)."""
     if not math.isfinite(cell.value):
         return f"- ({cell.note})" if cell.note else "-"
-    text = f"{_number(cell.value, 4)} ± {_number(cell.error, 2)}"
+    text = statistics.value_error_text(cell.value, cell.error)
     if cell.verdict:
         text += f": {cell.verdict}"
     return text + f" ({cell.point})"
@@ -405,3 +402,45 @@ def statements_markdown(table: Sequence[dict]) -> str:
     lines += ["| " + " | ".join(str(row[c]).replace("|", "/") for c in columns) + " |"
               for row in table]
     return "\n".join(lines)
+
+
+#: Columns of ``arms_markdown``: heading, and the table column (with ``_mean``/``_sem``, a
+#: mean; with ``_share``, a share; else a number).
+ARM_COLUMNS = (("kept / packings", None), ("lost", "lost_share"),
+               ("unstable", "unstable_share"), ("<phi_J>", "phi"), ("<z_pp>", "z_pp"),
+               ("<Nr/N>", "rattler_fraction"), ("<nu>", "nu"),
+               ("single / particle", "single_per_particle"),
+               ("double / particle", "double_per_particle"), ("CPU s / packing", None),
+               ("measured friction ss / sl / ll", None))
+
+
+def arms_markdown(rows: Sequence[dict]) -> str:
+    """One Markdown row per arm of a table (``table.csv`` rows): counts, shares and means
+    as ``value ± error``, the mean CPU seconds per packing and the measured friction of
+    each pair type."""
+    lines = ["| reading | model | N | Na | mu | " + " | ".join(h for h, _ in ARM_COLUMNS)
+             + " |", "|" + "---|" * (5 + len(ARM_COLUMNS))]
+    for row in rows:
+        cells = [f"{int(row['kept'])} / {int(row['packings'])}"]
+        for _, column in ARM_COLUMNS[1:-2]:
+            if column.endswith("_share"):
+                cells.append(statistics.value_error_text(row[column], row[f"{column}_sem"]))
+            else:
+                cells.append(statistics.value_error_text(row[f"{column}_mean"],
+                                                         row[f"{column}_sem"]))
+        cells.append(statistics.value_error_text(row["cpu_s_mean"], math.nan))
+        cells.append(" / ".join(statistics.value_error_text(row[f"measured_mu_eff_{pair}"],
+                                                            math.nan)
+                                for pair in PAIR_TYPES))
+        lines.append(f"| {row['reading']} | {row['model']} | {int(row['N'])} | "
+                     f"{int(row['Na'])} | {row['mu']:g} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def report_markdown(rows: Sequence[dict]) -> str:
+    """The study's summary for a document: the statements judged per reading at its worst
+    point, then every arm."""
+    return ("Statements (each reading's worst point; `value ± error: verdict (point)`):\n\n"
+            + statements_markdown(statements(rows))
+            + "\n\nArms (means over the kept packings: status `ok` and mechanically "
+              "stable):\n\n" + arms_markdown(rows))
