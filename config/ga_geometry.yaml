@@ -31,8 +31,10 @@ points:
 # CS arms at further mu (at the N of the cs points), e.g. a GA arm's measured small-small
 # friction from table.csv (measured_mu_eff_small_small), for the statements S4m and S5m,
 # which take the CS arm within 5% of it. The measured friction is known once the GA
-# packings exist, so this list is filled in by hand after a first run.
-cs_reference_mu: []
+# packings exist, so this list is filled in by hand after a first run: 1.45 is the
+# small-small friction under the rim core at mu_eff 3.16 and 10 (1.443, 1.453 at Na 16);
+# under the inner core and none it is mu_eff itself.
+cs_reference_mu: [1.45]
 readings:
   rim_common_rho: {protocol: {ga_core: rim, large_asperity_size: common_rho}}
   rim_own_rho: {protocol: {ga_core: rim, large_asperity_size: own_rho}}

@@ -88,7 +88,7 @@ def test_the_shipped_study_plans_every_reading_with_the_session_counts():
     counts = {(a.N, a.Na, a.mu, a.packings) for a in ga}
     assert counts == {(48, 16, mu, 64 if mu == 10 else 32) for mu in (0.1, 1, 3.16228, 10)}
     assert {(a.mu, a.packings) for a in arms if a.model == "cs"} == {
-        (0.1, 32), (1, 32), (3.16228, 32), (10, 64)}
+        (0.1, 32), (1, 32), (1.45, 32), (3.16228, 32), (10, 64)}
     # every arm relaxes with the FIRE step that deep grooves need
     for reading in [gg.REFERENCE, *readings]:
         assert gg.reading_protocol(shipped, reading)["fire_max_resets"] == 10
