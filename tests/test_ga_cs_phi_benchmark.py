@@ -11,7 +11,7 @@ BENCHMARKS = Path(__file__).resolve().parents[1] / "benchmarks"
 sys.path.insert(0, str(BENCHMARKS))
 import ga_cs_phi  # noqa: E402
 
-from fricjam.particles import ga_disks, smooth_disks  # noqa: E402
+from fricjam.particles import GAGeometry, ga_disks, smooth_disks  # noqa: E402
 
 
 @pytest.mark.parametrize("mu_eff", [1.0, 10.0])
@@ -20,7 +20,8 @@ def test_area_definitions_are_ordered(mu_eff, convention):
     """core < core + half asperities < union < outer disk, union < core + whole asperities:
     an asperity centred on the rim has more than half of its area outside the convex core,
     and neighbouring asperities do not overlap at these mu_eff."""
-    sums = ga_cs_phi.area_sums(ga_disks(12, mu_eff, 16, convention))
+    disks = ga_disks(12, mu_eff, 16, GAGeometry(large_asperities=convention))
+    sums = ga_cs_phi.area_sums(disks)
     assert sums["core"] < sums["core_half"] < sums["union"] < sums["outer"]
     assert sums["union"] < sums["core_full"]
     smooth = ga_cs_phi.area_sums(smooth_disks(12))

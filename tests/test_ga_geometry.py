@@ -131,6 +131,11 @@ def test_arm_row_is_the_aggregate_of_the_kept_packings(arm_files):
         if row["kept"]:
             assert row[f"{name}_mean"] == pytest.approx(float(agg[f"{name}_mean"]),
                                                         rel=1e-12), name
+    kept = (io.status_names(contacts) == "ok") & (contacts["mechanically_stable"].values == 1)
+    if kept.any():
+        assert row["phi_outer_mean"] == pytest.approx(
+            float(packings["phi_outer"].values[kept].mean()), rel=1e-12)
+        assert row["phi_outer_mean"] > row["phi_mean"]  # outer disks cover the grooves
     assert row["measured_mu_eff_small_small"] == packings.attrs[
         "measured_mu_eff_small_small"]
     assert 0 < row["measured_mu_eff_large_large"] < 10

@@ -28,7 +28,7 @@ GG_ARM_OF = {
 }
 GG_OPTIONS = {
     reading: protocol_options(
-        {**config["protocol"], **ga_geometry.reading_protocol(GG, reading)}
+        {**config["protocol"], **ga_geometry.reading_protocol(GG or {}, reading)}
     )
     for reading in GG_READINGS
 }

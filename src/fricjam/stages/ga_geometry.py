@@ -21,7 +21,7 @@ counts ``kept`` (status ok and mechanically stable), ``lost`` (status not ok) an
 ``unstable / (packings - lost)`` with the standard error ``(hi - lo) / (2 * 1.96)`` of
 their 95% Wilson interval (``statistics.wilson_interval``, honest at 0 of n), means and
 standard errors over the kept packings of ``OBSERVABLES`` (``aggregate.kept_values``,
-``statistics.mean_sem``), the mean and median CPU seconds and the mean force evaluations
+``statistics.mean_sem``) and of ``PACKING_OBSERVABLES`` (from the packing file), the mean and median CPU seconds and the mean force evaluations
 per packing, and the measured friction of each pair type (the packing file's
 ``measured_mu_eff_*`` attributes, ``contacts.pair_friction``; NaN without asperities).
 
@@ -61,13 +61,17 @@ OBSERVABLES = {
     "single_per_particle": "single asperity contacts per non-rattler, 2 n_single / N'",
     "double_per_particle": "double asperity contacts per non-rattler, 2 n_double / N'",
 }
+#: Per-packing observables of the packing file averaged over the kept packings: the
+#: packing fraction of the outer disks, the same for every reading of the core.
+PACKING_OBSERVABLES = {"phi_outer": "<phi_outer>, outer disks, sum pi s**2 / L**2"}
 #: Packing counts of an arm, each with a share and its standard error but ``kept``.
 SHARES = ("lost", "unstable")
 #: Columns of ``table.csv``, in order.
 COLUMNS = (("reading", "model", "N", "Na", "mu", "packings", "kept")
            + tuple(f"{name}{suffix}" for name in SHARES
                    for suffix in ("", "_share", "_share_sem"))
-           + tuple(f"{name}_{stat}" for name in OBSERVABLES for stat in ("mean", "sem"))
+           + tuple(f"{name}_{stat}" for name in (*OBSERVABLES, *PACKING_OBSERVABLES)
+                   for stat in ("mean", "sem"))
            + ("cpu_s_mean", "cpu_s_median", "force_evaluations_mean")
            + tuple(f"measured_mu_eff_{pair}" for pair in PAIR_TYPES))
 #: Text columns of ``table.csv``.
@@ -177,6 +181,9 @@ def arm_row(packings, contacts, reading: str) -> dict:
         row[f"{name}_share"], row[f"{name}_share_sem"] = _share(hits, of)
     for name in OBSERVABLES:
         row[f"{name}_mean"], row[f"{name}_sem"], _ = statistics.mean_sem(values[name])
+    for name in PACKING_OBSERVABLES:
+        kept_values_of = np.where(kept, np.asarray(packings[name].values, float), math.nan)
+        row[f"{name}_mean"], row[f"{name}_sem"], _ = statistics.mean_sem(kept_values_of)
     cpu = values["cpu_time_s"]
     row["cpu_s_mean"] = float(np.mean(cpu)) if n else math.nan
     row["cpu_s_median"] = float(np.median(cpu)) if n else math.nan
@@ -238,6 +245,11 @@ STATEMENTS = (
               "<phi_J> GA at mu_eff = 10 / CS at the GA's measured small-small friction - 1 "
               "is 0.01 +- 0.005", "relative_to_cs",
               {"name": "phi", "reference": "measured_mu"}, {"mu": [10.0]}, "value", 0.01,
+              0.005),
+    Statement("S4o", "<phi_J> is 1% larger at large mu_eff for the GA model",
+              "<phi_outer> GA (outer disks: the area the paper may count) / <phi_J> CS - 1 "
+              "at mu = 10 is 0.01 +- 0.005", "relative_to_cs",
+              {"name": "phi_outer", "reference": "same_mu"}, {"mu": [10.0]}, "value", 0.01,
               0.005),
     Statement("S5", "<z_pp> 5% larger at large mu_eff", "<z_pp> GA / CS - 1 at mu = 10 is "
               "0.05 +- 0.02", "relative_to_cs", {"name": "z_pp", "reference": "same_mu"},
@@ -408,7 +420,7 @@ def statements_markdown(table: Sequence[dict]) -> str:
 #: mean; with ``_share``, a share; else a number).
 ARM_COLUMNS = (("kept / packings", None), ("lost", "lost_share"),
                ("unstable", "unstable_share"), ("<phi_J>", "phi"), ("<z_pp>", "z_pp"),
-               ("<Nr/N>", "rattler_fraction"), ("<nu>", "nu"),
+               ("<phi_outer>", "phi_outer"), ("<Nr/N>", "rattler_fraction"), ("<nu>", "nu"),
                ("single / particle", "single_per_particle"),
                ("double / particle", "double_per_particle"), ("CPU s / packing", None),
                ("measured friction ss / sl / ll", None))
