@@ -63,7 +63,7 @@ class Config:
 @functools.lru_cache(maxsize=None)
 def dense_config(mu_eff, na, offset, seed, phi_outer=1.1, n=N, core="rim"):
     g = np.random.default_rng([seed, int(na), int(round(1e6 * mu_eff))])
-    p = particles.ga_disks(n, mu_eff, na, particles.GAGeometry(core=core))
+    p = particles.ga_disks(n, mu_eff, na, particles.GAGeometry(ga_core=core))
     p = p.scaled(np.sqrt(phi_outer * BOX**2 / np.sum(np.pi * p.outer_radius**2)))
     x = g.uniform(0.0, BOX, n)
     y = g.uniform(0.0, BOX, n)
@@ -75,7 +75,7 @@ def grazing_config(mu_eff, na, seed, offset=LE_OFFSET, core="rim"):
     """Pairs of disks with tiny overlaps of their outer circles, at many orientations:
     the interactions sit at the edge of the angular window."""
     g = np.random.default_rng([seed, int(na), 7])
-    p = particles.ga_disks(16, mu_eff, na, particles.GAGeometry(core=core)).scaled(0.03)
+    p = particles.ga_disks(16, mu_eff, na, particles.GAGeometry(ga_core=core)).scaled(0.03)
     s = p.outer_radius
     x, y = np.zeros(16), np.zeros(16)
     order = g.permutation(16)

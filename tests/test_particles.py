@@ -276,7 +276,7 @@ def test_bad_friction_raises(mu):
 
 
 @pytest.mark.parametrize("field,key", [("large_asperities", "large_asperities"),
-                                       ("core", "ga_core"),
+                                       ("ga_core", "ga_core"),
                                        ("large_asperity_size", "large_asperity_size")])
 def test_bad_geometry_reading_raises(field, key):
     """An unknown reading is a ValueError naming the protocol key."""
@@ -310,7 +310,7 @@ def test_large_asperity_sizes(mu_eff, na):
 @pytest.mark.parametrize("mu_eff", MU_EFFS)
 def test_core_readings(mu_eff):
     """Core radius R (``rim``), max(R - a, 0) (``inner``), 0 (``none``)."""
-    radii = {core: particles.ga_disks(4, mu_eff, 16, particles.GAGeometry(core=core))
+    radii = {core: particles.ga_disks(4, mu_eff, 16, particles.GAGeometry(ga_core=core))
              for core in particles.GA_CORES}
     rim = radii["rim"]
     np.testing.assert_array_equal(rim.core_radius, rim.rim_radius)
@@ -338,7 +338,7 @@ def test_particle_area_under_core_readings(core, mu_eff):
     """The area of a disk under a deeper core: the union of its asperities and its core,
     the inside of the ring filled where neighbouring asperities close it (mu_eff < 1/sqrt 3
     for Na = 16); never more than the default reading's area, which fills up to R."""
-    p = particles.ga_disks(2, mu_eff, 16, particles.GAGeometry(core=core))
+    p = particles.ga_disks(2, mu_eff, 16, particles.GAGeometry(ga_core=core))
     default = particles.ga_disks(2, mu_eff, 16)
     for k in (0, 1):
         rim, asp, n = p.rim_radius[k], p.asperity_radius[k], int(p.n_asperities[k])

@@ -613,7 +613,7 @@ def packing_state(ds, k: int) -> PackingState:
     if model.asperities:
         rim, asp = row("rim_radius"), row("asperity_radius")
         nasp = np.array(ds["n_asperities"].values, dtype=np.int64)
-        core = core_radius_of(rim, asp, ga_geometry(ds.attrs).core)
+        core = core_radius_of(rim, asp, ga_geometry(ds.attrs).ga_core)
     else:
         rim, asp, nasp = outer.copy(), np.zeros(n), np.zeros(n, np.int64)
         core = outer.copy()
@@ -634,11 +634,9 @@ def ga_geometry(attrs):
     """The ``particles.GAGeometry`` a dataset's GA disks were built under, from its
     ``protocol_*`` attributes; a file written before a reading existed has that reading's
     default (the only one there was)."""
+    import dataclasses
+
     from .particles import GAGeometry
 
-    default = GAGeometry()
-    return GAGeometry(*(str(attrs.get(f"protocol_{name}", getattr(default, field)))
-                        for name, field in (("large_asperities", "large_asperities"),
-                                            ("ga_core", "core"),
-                                            ("large_asperity_size",
-                                             "large_asperity_size"))))
+    return GAGeometry(**{f.name: str(attrs.get(f"protocol_{f.name}", f.default))
+                         for f in dataclasses.fields(GAGeometry)})

@@ -257,7 +257,7 @@ def ga_disks(n_particles: int, mu_eff: float, n_asperities: int,
     half = n_particles // 2
     columns = []
     for rim, asp, count in species_shapes(mu_eff, n_asperities, geometry):
-        core = core_radius_of(rim, asp, geometry.core)
+        core = core_radius_of(rim, asp, geometry.ga_core)
         columns.append((rim, asp, count, core, ga_particle_area(rim, asp, count, core)))
     rim, asp, counts, core, area = (
         np.concatenate([np.full(half, small), np.full(half, large)])

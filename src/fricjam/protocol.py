@@ -37,7 +37,7 @@ searches stop on the same criterion and end with the same statuses.
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from typing import NamedTuple
 
 import numpy as np
@@ -124,7 +124,7 @@ class QuenchParameters:
     @property
     def ga_geometry(self) -> GAGeometry:
         """The GA geometry readings of these parameters (``particles.GAGeometry``)."""
-        return GAGeometry(self.large_asperities, self.ga_core, self.large_asperity_size)
+        return GAGeometry(**{f.name: getattr(self, f.name) for f in fields(GAGeometry)})
 
 
 class UnitShapes(NamedTuple):

@@ -291,7 +291,7 @@ def geometry_of(args):
     """The ``particles.GAGeometry`` of the options ``add_geometry_arguments`` added."""
     from ..models import GAGeometry
 
-    return GAGeometry(args.large_asperities, args.ga_core, args.large_asperity_size)
+    return GAGeometry(**{name: getattr(args, name) for name in geometry_choices()})
 
 
 def protocol_parameters(args):

@@ -129,7 +129,7 @@ def slide_verb(args, argv) -> int:
     ratio = np.asarray(curve["ratio"], dtype=float)
     largest = float(np.nanmax(np.abs(ratio))) if ratio.size else math.nan
     model = get_model(args.model)
-    extra = (f", Na {na}, {geometry.large_asperities}, core {geometry.core}, "
+    extra = (f", Na {na}, {geometry.large_asperities}, core {geometry.ga_core}, "
              f"{geometry.large_asperity_size}") if model.asperities else ""
     print(f"max |f_t/f_n| = {largest:.6g} ({args.model} {args.pair}, {model.friction} {mu:g}"
           f"{extra}, overlap {args.overlap:g}, {ratio.size} points)")

@@ -32,12 +32,13 @@ LARGE_ASPERITY_SIZES = ("common_rho", "own_rho", "common_radius")
 @dataclass(frozen=True)
 class GAGeometry:
     """The readings of the paper's GA geometry that a set of GA disks is built under
-    (docs/model.md#geometry-readings): ``large_asperities``, the large disks' asperity
-    count (``LARGE_ASPERITY_CONVENTIONS``); ``core``, the core (``GA_CORES``);
-    ``large_asperity_size``, the large disks' asperity size (``LARGE_ASPERITY_SIZES``)."""
+    (docs/model.md#geometry-readings), each field named like its protocol parameter:
+    ``large_asperities``, the large disks' asperity count (``LARGE_ASPERITY_CONVENTIONS``);
+    ``ga_core``, the core (``GA_CORES``); ``large_asperity_size``, the large disks'
+    asperity size (``LARGE_ASPERITY_SIZES``)."""
 
     large_asperities: str = "similar"
-    core: str = "rim"
+    ga_core: str = "rim"
     large_asperity_size: str = "common_rho"
 
     def validate(self) -> None:
@@ -45,7 +46,7 @@ class GAGeometry:
         for name, allowed in (("large_asperities", LARGE_ASPERITY_CONVENTIONS),
                               ("ga_core", GA_CORES),
                               ("large_asperity_size", LARGE_ASPERITY_SIZES)):
-            value = getattr(self, "core" if name == "ga_core" else name)
+            value = getattr(self, name)
             if value not in allowed:
                 raise ValueError(f"{name} must be one of {allowed}, got {value!r}")
 
