@@ -294,7 +294,8 @@ def test_large_asperity_sizes(mu_eff, na):
     own = particles.ga_disks(n, mu_eff, na, particles.GAGeometry(large_asperity_size="own_rho"))
     one = particles.ga_disks(n, mu_eff, na,
                              particles.GAGeometry(large_asperity_size="common_radius"))
-    common = particles.ga_disks(n, mu_eff, na)
+    common = particles.ga_disks(n, mu_eff, na,
+                                particles.GAGeometry(large_asperity_size="common_rho"))
     for p in (own, one):
         assert np.all(p.outer_radius[2:] / p.outer_radius[:2] == 1.4)
         np.testing.assert_allclose(p.rim_radius + p.asperity_radius, p.outer_radius,

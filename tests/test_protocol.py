@@ -134,3 +134,19 @@ def test_listed_and_windowed_ga_engines_give_equivalent_packings():
         assert packing.status == "ok"
         summary = ContactSummary().compute("ga", packing, mu=0.1)
         assert summary.n_caa >= summary.n_isostatic
+
+
+def test_identity_follows_what_the_packings_depend_on():
+    """The pack rules' rerun key: an explicit default is the default; a GA geometry
+    reading changes the GA packings' identity and not the CS or frictionless ones';
+    any other field changes every model's."""
+    default = QuenchParameters()
+    geometry = QuenchParameters(ga_core="inner")
+    step = QuenchParameters(dphi=2 * default.dphi)
+    for model in ("ga", "cs", "frictionless"):
+        assert QuenchParameters(ga_core=default.ga_core).identity(model) == \
+            default.identity(model)
+        assert step.identity(model) != default.identity(model)
+    assert geometry.identity("ga") != default.identity("ga")
+    assert geometry.identity("cs") == default.identity("cs")
+    assert geometry.identity("frictionless") == default.identity("frictionless")

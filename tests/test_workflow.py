@@ -12,6 +12,8 @@ import subprocess
 import pytest
 import yaml
 
+from fricjam.protocol import QuenchParameters
+
 from helpers import ROOT, SMOKE, SNAKEFILE, SNAKEMAKE
 
 DEFAULT = ROOT / "config" / "config.yaml"
@@ -295,19 +297,24 @@ def test_a_smaller_speed_accuracy_study_is_one_override(tmp_path):
     assert "Invalid" in result.stderr and "scale = -1" in result.stderr, result.stderr
 
 
-def test_sliding_curves_use_the_protocol_large_asperities(tmp_path):
-    """Absent from the protocol, fricjam's default; the packings get no option for it."""
+def test_sliding_curves_use_the_protocol_geometry(tmp_path):
+    """The sliding curves get every GA geometry reading of the packings: fricjam's default
+    when the protocol has none (and the packings get no option for it), else its value."""
     result = run_snakemake(tmp_path, SMOKE, "-n", "-p", "results/fig1/slide_ga.csv",
                            "results/packings/ga/N6_Na16_mu0.01/seed0.nc")
     output = result.stdout + result.stderr
     assert result.returncode == 0, output
-    assert "--large-asperities similar -o results/fig1/slide_ga.csv" in output
-    assert output.count("--large-asperities") == 1
+    default = QuenchParameters()
+    assert (f"--large-asperities {default.large_asperities} --ga-core {default.ga_core}"
+            f" --large-asperity-size {default.large_asperity_size}"
+            " -o results/fig1/slide_ga.csv") in output
+    assert output.count("--ga-core") == output.count("--large-asperity-size") == 1
     config = smoke_config()
-    config["protocol"] = {"large_asperities": "same_count"}
+    config["protocol"] = {"large_asperities": "same_count", "ga_core": "inner"}
     result = run_snakemake(tmp_path, write_config(tmp_path / "c.yaml", config), "-n", "-p",
                            "results/fig1/slide_ga.csv")
-    assert "--large-asperities same_count" in result.stdout + result.stderr
+    output = result.stdout + result.stderr
+    assert "--large-asperities same_count --ga-core inner" in output, output
 
 
 def test_side_studies_read_the_working_directory_copy_first(tmp_path):

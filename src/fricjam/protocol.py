@@ -81,9 +81,9 @@ class QuenchParameters:
     dt_damped: float = 0.5  # original engine: 0.2 with max_steps 1e6, projective 0 (docs/performance.md)
     skin: float = 0.1
     kt_ratio: float = KT_RATIO
-    large_asperities: str = "similar"
-    ga_core: str = "rim"
-    large_asperity_size: str = "common_rho"
+    large_asperities: str = GAGeometry.large_asperities  # the readings' defaults: GAGeometry
+    ga_core: str = GAGeometry.ga_core
+    large_asperity_size: str = GAGeometry.large_asperity_size
     asperity_skin: float = 0.05  # GA asperity-level neighbour list; 0: windows (previous)
     projective: float = 1e5  # damped dynamics: longest projective step, in steps; 0: off
     approach: int = 1  # steps of dphi per compression before the first overshoot; 1: off
@@ -120,6 +120,21 @@ class QuenchParameters:
         if self.minimizer not in ("",) + tuple(METHODS):
             raise ValueError(f"minimizer must be one of {tuple(METHODS)}, got {self.minimizer!r}")
         self.ga_geometry.validate()
+
+    def identity(self, model) -> str:
+        """``io.config_hash`` of these parameters as they bear on the packings of ``model``
+        (a ``models.Model`` or its name): every field, the GA geometry readings only for a
+        model with asperities. The workflow's pack rules carry it as a param, so that a
+        changed default of fricjam reruns the packings it changes (and only those)."""
+        from dataclasses import asdict
+
+        from .io import config_hash
+
+        resolved = asdict(self)
+        if not get_model(model).asperities:
+            for reading in fields(GAGeometry):
+                del resolved[reading.name]
+        return config_hash(resolved)
 
     @property
     def ga_geometry(self) -> GAGeometry:

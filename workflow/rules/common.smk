@@ -3,6 +3,7 @@
 # unambiguous, the jobs' software environment, and every function of the rule files
 # (snakemake --lint asks for rules and functions in separate files), grouped by the rule
 # file that uses them. A stage's or study's own values live in its rule file.
+import dataclasses
 import itertools
 import os
 import shlex
@@ -11,7 +12,7 @@ import sys
 
 from snakemake.exceptions import WorkflowError
 
-from fricjam.models import MODELS, get_model
+from fricjam.models import MODELS, GAGeometry, get_model
 from fricjam.plots import REQUIRED_MODELS
 from fricjam.protocol import QuenchParameters
 
@@ -140,6 +141,23 @@ def protocol_options(protocol):
     return "".join(
         f" --{field.replace('_', '-')} {shlex.quote(str(value))}"
         for field, value in sorted(protocol.items())
+    )
+
+
+def quench_identity(protocol, model):
+    """QuenchParameters.identity of the parameters a pack job of `model` resolves from
+    `protocol` (its overrides): a param of the pack rules, so that a changed fricjam
+    default reruns the packings it changes."""
+    return QuenchParameters(**protocol).identity(model)
+
+
+def geometry_options():
+    """The GA geometry readings the packings use (protocol_value of each GAGeometry
+    field) as options of `fricjam slide` and `fricjam stability-study friction`, each with
+    a leading space."""
+    return "".join(
+        f" --{field.name.replace('_', '-')} {shlex.quote(str(protocol_value(field.name)))}"
+        for field in dataclasses.fields(GAGeometry)
     )
 
 

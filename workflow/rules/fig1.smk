@@ -36,6 +36,7 @@ rule fig1_twins:
         rattler_rule=config["analysis"]["rattler_rule"],
         eigen_tolerance=config["analysis"]["eigen_tolerance"],
         protocol=protocol_options(config["protocol"]),
+        quench=quench_identity(config["protocol"], "ga"),
     threads: 1
     conda:
         CONDA_ENV
@@ -83,14 +84,14 @@ rule fig1_slide:
         pair=FIG1["pair"],
         overlap=FIG1["overlap"],
         n_points=FIG1["n_points"],
-        large_asperities=protocol_value("large_asperities"),
+        geometry=geometry_options(),
     threads: 1
     conda:
         CONDA_ENV
     shell:
         "fricjam slide --model {wildcards.model} --mu {params.mu} --Na {params.Na}"
         " --pair {params.pair} --overlap {params.overlap} --n-points {params.n_points}"
-        " --large-asperities {params.large_asperities} -o {output} > {log} 2>&1"
+        "{params.geometry} -o {output} > {log} 2>&1"
 
 
 rule figure_fig1:

@@ -26,12 +26,11 @@ GG_ARM_OF = {
     (arm.reading, arm.model, str(arm.N), str(arm.Na), format_mu(arm.mu), str(arm.seed)): arm
     for arm in GG_ARMS
 }
-GG_OPTIONS = {
-    reading: protocol_options(
-        {**config["protocol"], **ga_geometry.reading_protocol(GG or {}, reading)}
-    )
+GG_PROTOCOL = {
+    reading: {**config["protocol"], **ga_geometry.reading_protocol(GG or {}, reading)}
     for reading in GG_READINGS
 }
+GG_OPTIONS = {reading: protocol_options(GG_PROTOCOL[reading]) for reading in GG_READINGS}
 GG_WILDCARDS = dict(
     reading="|".join(re.escape(name) for name in GG_READINGS),
     seed=r"\d+",
@@ -50,6 +49,7 @@ use rule pack as ga_geometry_pack with:
     params:
         packings=lambda w: GG_ARM_OF[(w.reading, w.model, w.N, w.Na, w.mu, w.seed)].packings,
         protocol=lambda wildcards: GG_OPTIONS[wildcards.reading],
+        quench=lambda w: quench_identity(GG_PROTOCOL[w.reading], w.model),
 
 
 use rule validate as ga_geometry_validate with:

@@ -11,6 +11,7 @@ rule pack:
     params:
         packings=pack_count,
         protocol=protocol_options(config["protocol"]),
+        quench=lambda wildcards: quench_identity(config["protocol"], wildcards.model),
     threads: 1
     conda:
         CONDA_ENV

@@ -42,6 +42,7 @@ use rule pack as speed_accuracy_pack with:
     params:
         packings=lambda w: SA_ARMS[(w.setting, w.model, w.N, w.Na, w.mu, w.seed)].packings,
         protocol=lambda wildcards: SA_OPTIONS[wildcards.setting],
+        quench=lambda w: quench_identity(SA["settings"][w.setting]["protocol"], w.model),
 
 
 use rule validate as speed_accuracy_validate with:

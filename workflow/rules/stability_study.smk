@@ -37,14 +37,13 @@ rule stability_friction:
     params:
         mu=" ".join(format_mu(m) for m in STABILITY_FRICTION["mu"]),
         overlap=STABILITY_FRICTION["overlap"],
-        large_asperities=protocol_value("large_asperities"),
+        geometry=geometry_options(),
     threads: 1
     conda:
         CONDA_ENV
     shell:
         "fricjam stability-study friction --Na {wildcards.Na} --mu {params.mu}"
-        " --overlap {params.overlap} --large-asperities {params.large_asperities}"
-        " -o {output} > {log} 2>&1"
+        " --overlap {params.overlap}{params.geometry} -o {output} > {log} 2>&1"
 
 
 rule figure_stability:

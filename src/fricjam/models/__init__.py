@@ -39,7 +39,7 @@ class GAGeometry:
 
     large_asperities: str = "similar"
     ga_core: str = "rim"
-    large_asperity_size: str = "common_rho"
+    large_asperity_size: str = "own_rho"
 
     def validate(self) -> None:
         """One-line errors naming the bad reading."""
