@@ -51,8 +51,13 @@ points:
   - model: ga
     N: [192]
     Na: [16]
-    mu: [0.001, 1, 10]
+    mu: [0.001, 1]
     packings: 8
+  - model: ga  # 32 at mu_eff = 10: the unstable share at N 48, 96 and 192
+    N: [192]
+    Na: [16]
+    mu: [10]
+    packings: 32
   - model: ga  # 8 at mu_eff 1e-3 (67 CPU s each), 16 at 1 and 10
     N: [384]
     Na: [16]

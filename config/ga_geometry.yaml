@@ -8,7 +8,7 @@
 # radius R; inner, radius R - a; none, no asperity-core interaction) crossed with the
 # asperity size of the large disks (large_asperity_size: common_rho, one a/R for both
 # species; own_rho, each species' a/R from its own asperity count and mu_eff;
-# common_radius, one asperity radius a for both species). rim_common_rho is fricjam's
+# common_radius, one asperity radius a for both species). rim_own_rho is fricjam's
 # default model.
 #
 # Cost. A packing costs about as much under every reading at mu_eff <= 1; in the deep
