@@ -9,7 +9,7 @@ import numpy as np
 import xarray as xr
 
 from fricjam import io, protocol
-from fricjam.particles import ga_disks
+from fricjam.particles import GAGeometry, ga_disks
 from fricjam.protocol import Packing
 
 # ------------------------------------------------------------------ workflow paths
@@ -57,15 +57,16 @@ def packing(particles, x, y, theta, ut=None):
                    mean_overlap=0.0, ut=ut)
 
 
-def ga_pair(mu_eff, contact, x0=0.3, y0=0.5, angle=0.0):
-    """Two GA disks (small 0, large 1) placed for a single, double or triple contact.
+def ga_pair(mu_eff, contact, x0=0.3, y0=0.5, angle=0.0, geometry=GAGeometry()):
+    """Two GA disks (small 0, large 1) placed for a single, double or triple contact, under
+    the geometry readings ``geometry`` (default: fricjam's).
 
     The line of centres points along ``angle``. ``single``: asperity tips face each other
     (relative overlap 1e-4). ``double``: an asperity of 1 sits in the groove between two
     asperities of 0 (overlap 1e-4 with each). ``triple``: the same at mu_eff > sqrt(3), where
     the seated asperity also reaches the core of 0.
     """
-    p = ga_disks(2, mu_eff, 16).scaled(SCALE)
+    p = ga_disks(2, mu_eff, 16, geometry).scaled(SCALE)
     R, a = p.rim_radius, p.asperity_radius
     target = (a[0] + a[1]) * (1.0 - 1e-4)
     if contact == "single":

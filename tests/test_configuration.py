@@ -171,7 +171,8 @@ def test_defaults_fill_missing_keys_at_every_depth():
     assert config["protocol"] == {}
     # a section given keeps its keys and gets the missing ones
     assert config["analysis"] == {"xi_bins": 20, "rattler_rule": "constraints",
-                                  "eigen_tolerance": 1e-12, "xi_split": 0.5}
+                                  "eigen_tolerance": 1e-12, "free_rotations": "exempt",
+                                  "xi_split": 0.5}
     # a section filled in by default gets its own defaults in turn
     assert config["modes"] == {"omega_min": 1e-4, "omega_max": 100.0, "omega_bins": 60}
     assert config["fig1"]["max_rattlers"] == 0 and config["fig1"]["overlap"] == 1e-3

@@ -8,7 +8,7 @@ import pytest
 from fricjam.analysis import ContactSummary, contact_bonds, packing_mu
 from fricjam.geometry import candidate_pairs
 from fricjam.models import cs
-from fricjam.particles import ga_disks, smooth_disks
+from fricjam.particles import GAGeometry, ga_disks, smooth_disks
 
 from helpers import SCALE, ga_pair, packing
 
@@ -29,11 +29,16 @@ def test_single_and_double_asperity_contacts(mu_eff):
     assert b.f_n[0] > 0 and abs(b.f_t[0]) < 1e-9 * b.f_n[0]
 
 
-def test_triple_asperity_contact():
-    # mu_eff = 3 > sqrt(3): the asperity in the groove also touches the core
-    # (docs/model.md#effective-friction)
-    b = contact_bonds("ga", ga_pair(3.0, "triple"))
-    assert (b.n_aa[0], b.n_ac[0], b.n_ca[0], b.n_asperity_contacts[0]) == (2, 0, 1, 3)
+@pytest.mark.parametrize("size,counts", [("common_rho", (2, 0, 1, 3)),
+                                         ("own_rho", (2, 2, 1, 5))])
+def test_triple_asperity_contact(size, counts):
+    """mu_eff = 3 > sqrt(3): the large disk's asperity in the small disk's groove also
+    touches the small core (docs/model.md#effective-friction). With ``own_rho`` the large
+    disk's asperities are smaller (a/R from its 22 asperities): the two small asperities
+    the seated one touches then reach the large core too, 1.385 from its centre against a
+    contact distance R + a = 1.395 (outer radius 1 units)."""
+    b = contact_bonds("ga", ga_pair(3.0, "triple", geometry=GAGeometry(large_asperity_size=size)))
+    assert (b.n_aa[0], b.n_ac[0], b.n_ca[0], b.n_asperity_contacts[0]) == counts
 
 
 @pytest.mark.parametrize("contact", ["single", "double", "triple"])
@@ -147,7 +152,9 @@ def test_cs_needs_mu_and_history():
 
 def test_summary_of_a_two_disk_packing():
     # a triple contact holds both disks under the GA rule; the paper rule removes both
-    s = ContactSummary().compute("ga", ga_pair(3.0, "triple"))
+    # (common_rho: the geometry where the pair has exactly three asperity-level contacts)
+    s = ContactSummary().compute("ga", ga_pair(3.0, "triple",
+                                               geometry=GAGeometry(large_asperity_size="common_rho")))
     assert (s.n_nonrattlers, s.n_rattlers, s.n_pp, s.n_caa) == (2, 0, 1, 3)
     assert (s.n_single, s.n_double, s.n_triple) == (0, 0, 1)
     assert s.z_pp == 1.0 and s.n_isostatic == 5

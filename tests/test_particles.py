@@ -204,9 +204,11 @@ def test_mu_eff_is_groove_tilt(na, mu_eff):
 @pytest.mark.parametrize("mu_eff", MU_EFFS)
 @pytest.mark.parametrize("na", NAS)
 def test_ga_disks_shapes(convention, mu_eff, na):
-    """Outer radii 1 : 1.4 exactly, s = R + a, one rho, asperity counts per convention."""
+    """Outer radii 1 : 1.4 exactly, s = R + a, one rho (``common_rho``), asperity counts per
+    convention."""
     n = 10
-    p = particles.ga_disks(n, mu_eff, na, particles.GAGeometry(large_asperities=convention))
+    p = particles.ga_disks(n, mu_eff, na, particles.GAGeometry(
+        large_asperities=convention, large_asperity_size="common_rho"))
     small, large = slice(0, n // 2), slice(n // 2, n)
     assert p.n == n
     np.testing.assert_array_equal(p.outer_radius[small], 1.0)

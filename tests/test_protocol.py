@@ -140,13 +140,15 @@ def test_identity_follows_what_the_packings_depend_on():
     """The pack rules' rerun key: an explicit default is the default; a GA geometry
     reading changes the GA packings' identity and not the CS or frictionless ones';
     any other field changes every model's."""
+    from fricjam.stages.pack import quench_identity
+
     default = QuenchParameters()
     geometry = QuenchParameters(ga_core="inner")
     step = QuenchParameters(dphi=2 * default.dphi)
     for model in ("ga", "cs", "frictionless"):
-        assert QuenchParameters(ga_core=default.ga_core).identity(model) == \
-            default.identity(model)
-        assert step.identity(model) != default.identity(model)
-    assert geometry.identity("ga") != default.identity("ga")
-    assert geometry.identity("cs") == default.identity("cs")
-    assert geometry.identity("frictionless") == default.identity("frictionless")
+        assert quench_identity(QuenchParameters(ga_core=default.ga_core), model) == \
+            quench_identity(default, model)
+        assert quench_identity(step, model) != quench_identity(default, model)
+    assert quench_identity(geometry, "ga") != quench_identity(default, "ga")
+    assert quench_identity(geometry, "cs") == quench_identity(default, "cs")
+    assert quench_identity(geometry, "frictionless") == quench_identity(default, "frictionless")

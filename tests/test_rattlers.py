@@ -5,7 +5,8 @@ import itertools
 import numpy as np
 import pytest
 
-from fricjam.analysis import RattlerRule, find_rattlers, rattler_rule, rattlers_by_rule
+from fricjam.analysis import (RattlerRule, find_rattlers, free_rotations, rattler_rule,
+                              rattlers_by_rule)
 
 
 def bonds(edges):
@@ -155,3 +156,19 @@ def test_edge_cases_and_errors():
         find_rattlers(2, [0], [1], -1.0, 3)
     with pytest.raises(ValueError, match="integer"):
         find_rattlers(2, [0.0], [1.0], 1.0, 3)
+
+
+# ------------------------------------------------------------------ free rotations
+
+
+def test_free_rotations_count_only_torque_bearing_contacts_between_nonrattlers():
+    """Disk 0 is touched only through its core (no torque on it): free; disk 1 has one
+    torque-bearing contact; disk 2's only torque-bearing contact is with a rattler (3): free;
+    the rattler itself is never a free rotation."""
+    bond_i = np.array([0, 1, 2, 2])
+    bond_j = np.array([1, 2, 0, 3])
+    torques_i = np.array([0, 1, 0, 1])
+    torques_j = np.array([2, 0, 0, 1])
+    rattler = np.array([False, False, False, True])
+    free = free_rotations(4, bond_i, bond_j, torques_i, torques_j, rattler)
+    np.testing.assert_array_equal(free, [True, False, True, False])

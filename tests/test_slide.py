@@ -38,8 +38,10 @@ def test_same_count_large_disks_keep_mu_eff():
 
 
 def test_similar_large_disks_have_shallower_grooves():
-    """round(1.4 Na) asperities at the same a/R: large-large friction ~ sin(pi/22)/sin(pi/16)."""
-    m = slide.measured_effective_friction(0.01, 16)
+    """round(1.4 Na) asperities at the same a/R (``common_rho``): large-large friction
+    ~ sin(pi/22)/sin(pi/16)."""
+    m = slide.measured_effective_friction(
+        0.01, 16, geometry=particles.GAGeometry(large_asperity_size="common_rho"))
     expected = 0.01 * np.sin(np.pi / 22) / np.sin(np.pi / 16)
     assert m["large-large"] == pytest.approx(expected, rel=0.02)
     assert m["large-large"] < m["small-large"] < m["small-small"]

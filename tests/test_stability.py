@@ -7,11 +7,13 @@ import pytest
 
 from fricjam import io, protocol
 from fricjam.stages import validate
-from fricjam.analysis import ContactSummary
+from fricjam.analysis import ContactSummary, free_rotations
 from fricjam.geometry import candidate_pairs
 from fricjam.models import disks
 
-from helpers import assert_round_trips, ga_pair, write_file  # GA pairs, packing files
+from fricjam.particles import ga_disks
+
+from helpers import SCALE, assert_round_trips, ga_pair, packing, write_file
 
 # (model, N, mu, Na) of the small test batches
 CASES = {"frictionless": ("frictionless", 10, 0.0, 0), "ga_low": ("ga", 10, 0.1, 16),
@@ -112,6 +114,110 @@ def test_count_modes_threshold_is_relative():
     assert validate.count_modes(hess, 1e-9)["n_positive_modes"] == 2
     empty = validate.count_modes(np.zeros((0, 0)))
     assert empty["n_modes"] == 0 and empty["n_positive_modes"] == 0
+
+
+# ------------------------------------------------------------------ free rotations
+
+
+def _rotation_rows(state):
+    """Largest |entry| of each disk's rotation row of the dynamical matrix over every disk,
+    relative to the largest entry."""
+    hess = validate.dynamical_matrix("ga", state, np.zeros(state.n, bool))
+    return np.abs(hess[2::3]).max(axis=1) / np.abs(hess).max()
+
+
+def test_an_asperity_on_the_core_alone_leaves_the_rotation_free():
+    """Under the rim core at mu_eff = 10, an asperity of disk 1 placed in the gap between two
+    asperities of disk 0, on the line of centres, touches only the core of 0: the force
+    points through the centre of 0, whose rotation row of the dynamical matrix is exactly
+    zero, and free_rotations flags 0 (not 1, whose own asperity carries a torque; both
+    counted as non-rattlers here)."""
+    p = ga_disks(2, 10.0, 16).scaled(SCALE)
+    R, a = p.rim_radius, p.asperity_radius
+    gap = math.pi / p.n_asperities[0]  # disk 0's asperities at +-gap around the x axis
+    dist = R[0] + a[1] * (1.0 - 1e-4) + R[1]
+    state = _state_of(packing(p, [0.3, 0.3 + dist], [0.5, 0.5], [gap, math.pi]), "ga")
+    bonds = ContactSummary().compute("ga", state, mu=10.0).bonds
+    assert len(bonds) == 1 and bonds.n_aa[0] == 0 and bonds.n_ac[0] == 0
+    assert bonds.n_ca[0] == 1  # the asperity of j = 1 on the core of i = 0
+    free = free_rotations(2, bonds.i, bonds.j, bonds.n_aa + bonds.n_ac,
+                          bonds.n_aa + bonds.n_ca, np.zeros(2, bool))
+    np.testing.assert_array_equal(free, [True, False])
+    rows = _rotation_rows(state)
+    assert rows[0] == 0.0 and rows[1] > 1e-6
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_free_rotations_are_the_zero_rotation_rows_of_the_dynamical_matrix(seed):
+    """Random dense GA states at mu_eff = 10 (rim core: many asperity-core contacts):
+    a disk is a free rotation exactly when its rotation row of the dynamical matrix
+    vanishes (a nearly radial asperity contact can make a held row small, never zero)."""
+    rng = np.random.default_rng(seed)
+    n = 24
+    p = ga_disks(n, 10.0, 16).scaled(0.07)
+    x, y = rng.random(n), rng.random(n)
+    state = _state_of(packing(p, x, y, rng.uniform(0, 2 * math.pi, n)), "ga")
+    bonds = ContactSummary().compute("ga", state, mu=10.0).bonds
+    free = free_rotations(n, bonds.i, bonds.j, bonds.n_aa + bonds.n_ac,
+                          bonds.n_aa + bonds.n_ca, np.zeros(n, bool))
+    touched = np.zeros(n, bool)
+    touched[bonds.i] = touched[bonds.j] = True
+    rows = _rotation_rows(state)
+    assert free.any() and (touched & ~free).any()
+    assert np.all(rows[free] == 0.0)
+    assert np.all(rows[touched & ~free] > 0.0)
+
+
+#: A quench with a free rotation among its non-rattlers (N = 10, mu_eff = 10, Na = 16, rim
+#: core): found by a search over seeds; the test fails loudly if a change of the engine or
+#: the default geometry loses it, and another seed must then be chosen.
+FREE_ROTATION_CASE = ("ga", 10, 10.0, 16)
+FREE_ROTATION_SEED = 9
+
+
+@pytest.fixture(scope="module")
+def free_rotation_file(tmp_path_factory):
+    directory = tmp_path_factory.mktemp("free_rotation")
+    ds, _ = write_file(directory / "free.nc", *FREE_ROTATION_CASE, seeds=(FREE_ROTATION_SEED,))
+    return ds
+
+
+def test_a_free_rotation_is_exempt_from_the_mode_count(free_rotation_file):
+    """The free rotation's exact zero mode is expected under ``exempt`` (3N' - 2 - F positive
+    modes, stable) and makes the packing unstable under ``unstable``; the soft-mode table
+    then names the free disk as the carrier of the whole soft subspace."""
+    from fricjam.stages.stability_study import soft_mode_rows
+
+    ds = free_rotation_file
+    assert io.status_names(ds)[0] == "ok"
+    exempt = validate.validate_packings(ds)
+    strict = validate.validate_packings(ds, free_rotations="unstable")
+    free = exempt["n_free_rotations"].values[0]
+    kept = exempt["n_nonrattlers"].values[0]
+    assert free >= 1, "the case has lost its free rotation: choose another seed"
+    assert exempt["free_rotation"].values[0].sum() == free
+    assert exempt["n_expected_positive"].values[0] == 3 * kept - 2 - free
+    assert exempt["n_positive_modes"].values[0] == 3 * kept - 2 - free
+    assert exempt["mechanically_stable"].values[0] == 1
+    assert strict["n_expected_positive"].values[0] == 3 * kept - 2
+    assert strict["mechanically_stable"].values[0] == 0
+    assert exempt.attrs["free_rotations"] == "exempt"
+    assert strict.attrs["free_rotations"] == "unstable"
+    assert soft_mode_rows(ds, exempt) == []
+    rows = soft_mode_rows(ds, strict)
+    disks = np.flatnonzero(exempt["free_rotation"].values[0])
+    assert sorted(r["disk"] for r in rows) == sorted(disks)
+    for row in rows:
+        assert row["free_rotation"] == 1 and row["n_soft_modes"] == free
+        assert row["rotational_share"] == pytest.approx(1.0, abs=1e-9)
+        assert row["asperity_asperity"] == row["own_on_cores"] == 0
+        assert row["others_on_core"] >= max(row["neighbours"], 3)
+    assert sum(r["weight"] for r in rows) == pytest.approx(1.0, abs=1e-9)
+
+
+def test_bad_free_rotation_rule_is_refused():
+    with pytest.raises(ValueError, match="^free_rotations must be one of"):
+        validate.StabilityParameters(free_rotations="ignore").validate()
 
 
 # ------------------------------------------------------------------ whole stage
@@ -238,4 +344,5 @@ def _state_of(packing, model):
                            outer_radius=np.asarray(p.outer_radius, float),
                            rim_radius=np.asarray(p.rim_radius, float),
                            asperity_radius=np.asarray(p.asperity_radius, float),
-                           n_asperities=np.asarray(p.n_asperities, np.int64), ut=None)
+                           n_asperities=np.asarray(p.n_asperities, np.int64), ut=None,
+                           core_radius=np.asarray(p.core_radius, float))

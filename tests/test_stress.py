@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from fricjam import io, minimize, protocol, slide
+from fricjam.particles import GAGeometry
 from fricjam.stages import validate
 
 P = protocol.QuenchParameters
@@ -242,8 +243,10 @@ def test_bad_n_is_a_one_line_error(n, match):
 
 def trapped_pair(mu_eff, offset=0.3):
     """A small and a large GA disk (outer radii 0.05, 0.07) in a unit box, the centre of
-    the large one ``offset`` of its core radius away from the small one's centre."""
-    particles = protocol.make_particles("ga", 2, mu_eff, 16).scaled(0.05)
+    the large one ``offset`` of its core radius away from the small one's centre; one a/R
+    for both (``common_rho``), the geometry these tests describe."""
+    particles = protocol.make_particles(
+        "ga", 2, mu_eff, 16, GAGeometry(large_asperity_size="common_rho")).scaled(0.05)
     x = np.array([0.5, 0.5 + offset * particles.rim_radius[1]])
     return particles, x, np.array([0.5, 0.5]), np.array([0.0, 0.1])
 

@@ -257,7 +257,7 @@ def test_derived_rules_run_the_commands_of_their_base_rules(tmp_path):
     arm = f"strict/cs/N48_Na0_mu0.1/seed{strict}.nc"
     for command in (
         "fricjam validate results/fig1/packings_ga.nc --rattler-rule constraints"
-        " --eigen-tolerance 1e-12 -o results/fig1/stability_ga.nc"
+        " --eigen-tolerance 1e-12 --free-rotations exempt -o results/fig1/stability_ga.nc"
         " > logs/fig1/validate_ga.log 2>&1",
         "fricjam contacts results/fig1/packings_cs.nc results/fig1/stability_cs.nc"
         " --xi-split 0.5 -o results/fig1/contacts_cs.nc > logs/fig1/contacts_cs.log 2>&1",
@@ -270,7 +270,8 @@ def test_derived_rules_run_the_commands_of_their_base_rules(tmp_path):
         f"fricjam pack --model cs --N 48 --Na 0 --mu 0.1 --seed {strict} --count 16"
         f" --threads 1 --vtol 1e-16 -o results/speed_accuracy/packings/{arm}",
         f"fricjam validate results/speed_accuracy/packings/{arm} --rattler-rule constraints"
-        f" --eigen-tolerance 1e-12 -o results/speed_accuracy/stability/{arm}",
+        f" --eigen-tolerance 1e-12 --free-rotations exempt"
+        f" -o results/speed_accuracy/stability/{arm}",
         f"fricjam contacts results/speed_accuracy/packings/{arm}"
         f" results/speed_accuracy/stability/{arm} --xi-split 0.5"
         f" -o results/speed_accuracy/contacts/{arm}",

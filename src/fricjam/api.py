@@ -79,13 +79,14 @@ def pack(model: str, N: int, *, mu: float | None = None, Na: int | None = None,
                       command="fricjam.pack")
 
 
-def validate(packings, *, rattler_rule: str = "constraints", eigen_tolerance: float = 1e-12):
+def validate(packings, *, rattler_rule: str = "constraints", eigen_tolerance: float = 1e-12,
+             free_rotations: str = "exempt"):
     """The stability dataset of a packing dataset or file (``fricjam validate``)."""
     from .stages.validate import StabilityParameters, validate_packings
 
-    StabilityParameters(rattler_rule, eigen_tolerance).validate()
+    StabilityParameters(rattler_rule, eigen_tolerance, free_rotations).validate()
     return validate_packings(_dataset(packings, "packing", "packings"), rattler_rule,
-                             eigen_tolerance, command="fricjam.validate")
+                             eigen_tolerance, free_rotations, command="fricjam.validate")
 
 
 def contacts(packings, stability, *, xi_split: float = 0.5):

@@ -121,21 +121,6 @@ class QuenchParameters:
             raise ValueError(f"minimizer must be one of {tuple(METHODS)}, got {self.minimizer!r}")
         self.ga_geometry.validate()
 
-    def identity(self, model) -> str:
-        """``io.config_hash`` of these parameters as they bear on the packings of ``model``
-        (a ``models.Model`` or its name): every field, the GA geometry readings only for a
-        model with asperities. The workflow's pack rules carry it as a param, so that a
-        changed default of fricjam reruns the packings it changes (and only those)."""
-        from dataclasses import asdict
-
-        from .io import config_hash
-
-        resolved = asdict(self)
-        if not get_model(model).asperities:
-            for reading in fields(GAGeometry):
-                del resolved[reading.name]
-        return config_hash(resolved)
-
     @property
     def ga_geometry(self) -> GAGeometry:
         """The GA geometry readings of these parameters (``particles.GAGeometry``)."""

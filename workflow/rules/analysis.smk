@@ -11,12 +11,14 @@ rule validate:
     params:
         rattler_rule=config["analysis"]["rattler_rule"],
         eigen_tolerance=config["analysis"]["eigen_tolerance"],
+        free_rotations=config["analysis"]["free_rotations"],
     threads: 1
     conda:
         CONDA_ENV
     shell:
         "fricjam validate {input} --rattler-rule {params.rattler_rule}"
-        " --eigen-tolerance {params.eigen_tolerance} -o {output} > {log} 2>&1"
+        " --eigen-tolerance {params.eigen_tolerance}"
+        " --free-rotations {params.free_rotations} -o {output} > {log} 2>&1"
 
 
 rule contacts:

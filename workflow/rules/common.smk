@@ -15,6 +15,7 @@ from snakemake.exceptions import WorkflowError
 from fricjam.models import MODELS, GAGeometry, get_model
 from fricjam.plots import REQUIRED_MODELS
 from fricjam.protocol import QuenchParameters
+from fricjam.stages.pack import quench_identity as packing_identity
 
 
 wildcard_constraints:
@@ -145,10 +146,10 @@ def protocol_options(protocol):
 
 
 def quench_identity(protocol, model):
-    """QuenchParameters.identity of the parameters a pack job of `model` resolves from
+    """stages.pack.quench_identity of the parameters a pack job of `model` resolves from
     `protocol` (its overrides): a param of the pack rules, so that a changed fricjam
     default reruns the packings it changes."""
-    return QuenchParameters(**protocol).identity(model)
+    return packing_identity(QuenchParameters(**protocol), model)
 
 
 def geometry_options():

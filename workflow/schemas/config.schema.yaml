@@ -66,6 +66,11 @@ properties:
         type: number
         exclusiveMinimum: 0
         default: 1.0e-12
+      free_rotations:
+        description: a GA disk whose rotation no contact holds, exempt from the stability count (its zero mode expected) or making its packing unstable (fricjam validate --free-rotations)
+        type: string
+        enum: [exempt, unstable]
+        default: exempt
       xi_split:
         description: mobilization separating low from high (fricjam contacts --xi-split)
         type: number

@@ -37,7 +37,7 @@ from ..geometry import wrap_positions
 from ..models import KT_RATIO, get_model
 from ..particles import mu_eff_from_rho
 from ..protocol import contact_table
-from .rattlers import RULES, rattlers_by_rule
+from .rattlers import RULES, free_rotations, rattlers_by_rule
 
 #: Mobilization threshold between low (``xi < XI_C``) and high (``xi >= XI_C``) contacts.
 XI_C = 0.5
@@ -170,12 +170,16 @@ class ContactSummary:
     - ``n_single``, ``n_double``, ``n_triple``: pairs with 1, 2 and 3 or more asperity-level
       contacts (GA; for smooth disks every pair is single);
     - ``n_low``, ``n_high``: contacts with ``xi < 0.5`` and ``xi >= 0.5`` (both 0 for
-      frictionless disks, whose ``xi`` is NaN); ``n_sliding``: CS contacts at the Coulomb limit.
+      frictionless disks, whose ``xi`` is NaN); ``n_sliding``: CS contacts at the Coulomb limit;
+    - ``free_rotations``: bool mask, shape ``(N,)``, of the GA non-rattlers whose rotation no
+      contact holds (``rattlers.free_rotations``; all False for smooth disks), and their
+      number ``n_free_rotations``.
     """
 
     SCALARS = ("n_particles", "n_nonrattlers", "n_rattlers", "n_rattlers_paper",
                "n_rattlers_constraints", "n_pp", "z_pp", "n_caa", "nu", "n_isostatic",
-               "n_single", "n_double", "n_triple", "n_low", "n_high", "n_sliding")
+               "n_single", "n_double", "n_triple", "n_low", "n_high", "n_sliding",
+               "n_free_rotations")
 
     def compute(self, model: str, packing, rule: str = "constraints", mu=None,
                 kt_ratio=None, offset: float = 0.0) -> "ContactSummary":
@@ -222,6 +226,11 @@ class ContactSummary:
         self.n_low = int(np.sum(xi < XI_C))
         self.n_high = int(np.sum(xi >= XI_C))
         self.n_sliding = int(bonds.sliding[kept].sum())
+        self.free_rotations = np.zeros(n, bool)
+        if descriptor.asperities:
+            self.free_rotations = free_rotations(n, bonds.i, bonds.j, bonds.n_aa + bonds.n_ac,
+                                                 bonds.n_aa + bonds.n_ca, rattlers)
+        self.n_free_rotations = int(self.free_rotations.sum())
         return self
 
     def scalars(self) -> dict:

@@ -25,6 +25,11 @@ is one central force on a disk with 2 translational degrees of freedom (rotation
 frictional CS contacts can balance force and torque. ``paper`` is the paper's literal wording,
 "fewer than three interparticle contacts", applied once: iterating it removes nearly every disk
 of a high-friction packing, where ``z`` is near 3.
+
+A GA non-rattler can still have a *free rotation* (``free_rotations``): when every contact
+it has is an asperity of another disk pressing on its core, each force points through its
+centre, its orientation does not enter the energy, and its rotation is an exact zero mode
+of the dynamical matrix although its translations are held.
 """
 
 from typing import NamedTuple
@@ -137,3 +142,23 @@ def rattlers_by_rule(model, n_particles, bond_i, bond_j, n_asperity_contacts,
     threshold, kind, iterate = rattler_rule(model, rule)
     return find_rattlers(n_particles, bond_i, bond_j, bond_weights(kind, n_asperity_contacts),
                          threshold, iterate)
+
+
+def free_rotations(n_particles, bond_i, bond_j, torques_i, torques_j, rattler) -> np.ndarray:
+    """Boolean mask, shape ``(n_particles,)``: the non-rattlers whose rotation no contact
+    holds (module docstring).
+
+    ``torques_i`` (``torques_j``), shape ``(M,)``: the asperity-level contacts of each bond
+    that can exert a torque on disk ``bond_i`` (``bond_j``): for GA, its asperity-asperity
+    contacts and its own asperities on the other disk's core (``n_aa + n_ac`` for ``i``,
+    ``n_aa + n_ca`` for ``j``); another disk's asperity on its core pushes through its
+    centre. Only bonds between two non-rattlers (``rattler`` False) count.
+    """
+    rattler = np.asarray(rattler, dtype=bool)
+    bi = np.asarray(bond_i, dtype=np.int64)
+    bj = np.asarray(bond_j, dtype=np.int64)
+    alive = ~(rattler[bi] | rattler[bj])
+    n = int(n_particles)
+    held = (np.bincount(bi[alive], weights=np.asarray(torques_i, float)[alive], minlength=n)
+            + np.bincount(bj[alive], weights=np.asarray(torques_j, float)[alive], minlength=n))
+    return ~rattler & (held == 0)

@@ -272,7 +272,7 @@ def add_protocol_arguments(parser) -> None:
 
 def geometry_choices() -> dict:
     """The GA geometry readings among the protocol fields, with their choices
-    (``particles.GAGeometry``); the first is the default."""
+    (``particles.GAGeometry``, whose defaults are the defaults)."""
     from ..models import GA_CORES, LARGE_ASPERITY_CONVENTIONS, LARGE_ASPERITY_SIZES
 
     return {"large_asperities": LARGE_ASPERITY_CONVENTIONS, "ga_core": GA_CORES,
@@ -281,9 +281,12 @@ def geometry_choices() -> dict:
 
 def add_geometry_arguments(parser) -> None:
     """The GA geometry reading options alone (``slide``, ``stability-study friction``),
-    with the protocol's defaults."""
+    with the protocol's defaults (``particles.GAGeometry``)."""
+    from ..models import GAGeometry
+
     for name, allowed in geometry_choices().items():
-        parser.add_argument(option(name), dest=name, choices=allowed, default=allowed[0],
+        parser.add_argument(option(name), dest=name, choices=allowed,
+                            default=getattr(GAGeometry(), name),
                             help=f"{PROTOCOL_HELP[name]} (default: %(default)s)")
 
 

@@ -25,6 +25,11 @@ def add_parsers(verbs, verb) -> None:
     validate.add_argument("packings", metavar="PACKINGS", help="a packing file (fricjam pack)")
     add_rattler_rule(validate)
     add_eigen_tolerance(validate)
+    validate.add_argument("--free-rotations", choices=("exempt", "unstable"), default="exempt",
+                          help="a GA disk touched only by other disks' asperities on its "
+                               "core has a free rotation (an exact zero mode): 'exempt' "
+                               "expects its zero mode (3N'-2-F positive modes), 'unstable' "
+                               "makes its packing unstable (the rule before)")
     add_output(validate, what="stability netCDF file to write")
 
     contacts = add_verb(verbs, "contacts", "contact statistics and mobilization of packings",
@@ -68,14 +73,15 @@ def add_parsers(verbs, verb) -> None:
 
 def validate_verb(args, argv) -> int:
     """Find the rattlers of every packing and test mechanical stability: dynamical-
-    matrix eigenvalues (ga, frictionless; stable with exactly 3N'-2 or 2N'-2 positive
-    modes) or force and torque balance (cs)."""
+    matrix eigenvalues (ga, frictionless; stable with exactly 3N'-2-F or 2N'-2 positive
+    modes, F the free rotations) or force and torque balance (cs)."""
     from ..stages.validate import StabilityParameters
 
     try:
-        StabilityParameters(args.rattler_rule, args.eigen_tolerance).validate()
+        StabilityParameters(args.rattler_rule, args.eigen_tolerance,
+                            args.free_rotations).validate()
     except ValueError as err:
-        raise named(err, ("rattler_rule", "eigen_tolerance")) from None
+        raise named(err, ("rattler_rule", "eigen_tolerance", "free_rotations")) from None
     packings = read_stage_file(args.packings, "PACKINGS", "packing")
     output = check_output(args.output)
 
@@ -89,7 +95,7 @@ def validate_verb(args, argv) -> int:
 
     write_stage("validate", output, lambda: validate_packings(
         packings, rattler_rule=args.rattler_rule, eigen_tolerance=args.eigen_tolerance,
-        command=command_line(argv)), describe)
+        free_rotations=args.free_rotations, command=command_line(argv)), describe)
     return 0
 
 

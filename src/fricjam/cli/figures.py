@@ -84,6 +84,16 @@ def _add_stability_study_parser(verbs) -> None:
                           help="normal overlap relative to sigma_ij (default: %(default)g)")
     add_geometry_arguments(friction)
     add_output(friction, metavar="CSV", what="friction table to write")
+    soft = actions.add_parser("soft-modes", help="the disks that carry the soft modes of "
+                                                 "unstable GA packings (CSV)")
+    soft.add_argument("--packings", nargs="+", required=True, metavar="FILE",
+                      help="GA packing files (fricjam pack)")
+    soft.add_argument("--stability", nargs="+", required=True, metavar="FILE",
+                      help="their stability files, in the same order (fricjam validate)")
+    soft.add_argument("--share", type=float, default=0.05,
+                      help="list a disk carrying at least this share of the soft modes' "
+                           "weight (default: %(default)g)")
+    add_output(soft, metavar="CSV", what="soft-mode table to write")
     draw = actions.add_parser("figure", help="draw figs/stability.pdf")
     draw.add_argument("--packings", nargs="+", required=True, metavar="FILE",
                       help="packing files (fricjam pack)")
@@ -242,10 +252,31 @@ def speed_accuracy_verb(args, argv) -> int:
     return 0
 
 
+def _soft_modes(args, study) -> int:
+    from .. import io
+
+    if not (math.isfinite(args.share) and 0 < args.share <= 1):
+        raise CLIError(f"argument --share: must lie in (0, 1], got {args.share:g}")
+    output = check_output(args.output)
+    rows = []
+    for packing_path, stability_path in zip(args.packings, args.stability):
+        packings = read_stage_file(packing_path, "--packings", "packing")
+        stability = read_stage_file(stability_path, "--stability", "stability")
+        with blamed("--stability"):
+            study.packing_table([packings], [stability])  # the pair belongs together
+        with blamed("--packings"):
+            rows += study.soft_mode_rows(packings, stability, args.share)
+    io.write_rows(output, rows, study.SOFT_MODE_COLUMNS)
+    unstable = len({(r["N"], r["mu"], r["seed"], r["packing"]) for r in rows})
+    wrote("stability-study", output, f"{len(rows)} disks of {unstable} unstable packings")
+    return 0
+
+
 def stability_study_verb(args, argv) -> int:
     """friction: the two-disk sliding test's measured effective friction of the GA pair
-    types at every nominal mu_eff (CSV); figure: status fractions, iterations and
-    condition numbers of packing and stability files with those tables
+    types at every nominal mu_eff (CSV); soft-modes: the disks that carry the soft modes of
+    the unstable GA packings of packing and stability files (CSV); figure: status
+    fractions, iterations and condition numbers of those files with the friction tables
     (fricjam.stages.stability_study)."""
     from .. import io
     from ..stages import stability_study as study
@@ -265,6 +296,8 @@ def stability_study_verb(args, argv) -> int:
     if len(args.packings) != len(args.stability):
         raise CLIError(f"argument --stability: {len(args.stability)} files for "
                        f"{len(args.packings)} packing files")
+    if args.action == "soft-modes":
+        return _soft_modes(args, study)
     output = check_output(args.output)
     table = check_output(args.table, "--table") if args.table else None
     packings = [read_stage_file(p, "--packings", "packing") for p in args.packings]

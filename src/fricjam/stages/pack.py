@@ -107,6 +107,21 @@ def batch_attributes(model: str, n_particles: int, mu: float, na: int, seed: int
     return attrs
 
 
+def quench_identity(params, model) -> str:
+    """``io.config_hash`` of the ``QuenchParameters`` ``params`` as they bear on the packings
+    of ``model`` (a name or a ``models.Model``): every field, the GA geometry readings only
+    for a model with asperities. The workflow's pack rules carry it as a param, so that a
+    changed default of fricjam reruns the packings it changes, and only those."""
+    from .. import io
+    from ..models import GAGeometry, get_model
+
+    resolved = dataclasses.asdict(params)
+    if not get_model(model).asperities:
+        for reading in dataclasses.fields(GAGeometry):
+            del resolved[reading.name]
+    return io.config_hash(resolved)
+
+
 def pack_batch(model: str, n_particles: int, mu: float, na: int, seed: int, count: int,
                params, *, command: str | None = None, progress=None):
     """The packing dataset of ``count`` quenches of root seed ``seed`` (module docstring).

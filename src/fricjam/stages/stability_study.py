@@ -9,6 +9,11 @@ and stability files, ``summary`` the category counts and iteration and condition
 ranges per point, and ``friction_rows`` the two-disk sliding test's measured effective
 friction of the three GA pair types at every nominal ``mu_eff`` (CSV columns ``Na, mu_eff,
 pair, measured``).
+
+``soft_mode_rows`` says why GA packings fail: for every ``ok`` packing that is not stable,
+the soft modes of its dynamical matrix (eigenvalues at or below ``eigen_tolerance`` times
+the largest, the two global translations projected out), and one row per disk that carries
+at least ``share`` of their weight, with its contacts by kind (``SOFT_MODE_COLUMNS``).
 """
 
 from __future__ import annotations
@@ -27,6 +32,10 @@ TABLE_COLUMNS = ("model", "N", "Na", "mu", "seed", "packing", "status", "categor
                  "phi", "n_force_evaluations", "n_minimizations", "n_nonrattlers",
                  "condition_number")
 FRICTION_COLUMNS = ("Na", "mu_eff", "pair", "measured")
+SOFT_MODE_COLUMNS = ("model", "N", "Na", "mu", "seed", "packing", "n_nonrattlers",
+                     "n_soft_modes", "lowest_eigenvalue", "n_free_rotations", "disk",
+                     "species", "weight", "rotational_share", "free_rotation", "neighbours",
+                     "asperity_asperity", "others_on_core", "own_on_cores")
 
 
 def packing_table(packing_datasets: Sequence, stability_datasets: Sequence) -> list[dict]:
@@ -114,3 +123,79 @@ def summary(rows: Sequence[dict]) -> dict:
                                       float(cond.max())) if cond.size else None)
         out[key] = entry
     return out
+
+
+def soft_mode_rows(packing_ds, stability_ds, share: float = 0.05) -> list[dict]:
+    """The disks that carry the soft modes of the unstable ``ok`` GA packings of one
+    packing file and its stability file (module docstring; ``SOFT_MODE_COLUMNS``).
+
+    Per packing: ``n_soft_modes``, the dimension of the soft subspace without the two
+    translations; ``lowest_eigenvalue``, its lowest eigenvalue over the largest of the
+    packing; ``n_free_rotations`` (``analysis.free_rotations``). Per disk: ``weight``, its
+    share of the soft subspace (``sum`` over an orthonormal basis of the subspace of its
+    squared components, over ``n_soft_modes``: the weights add up to 1), the rotational part
+    of it, whether its rotation is free, its contacting ``neighbours`` among the
+    non-rattlers, and their asperity-level contacts by kind: ``asperity_asperity``,
+    ``others_on_core`` (another disk's asperity on its core, a force through its centre)
+    and ``own_on_cores`` (its asperities on other disks' cores).
+    """
+    from ..analysis import ContactSummary
+    from ..analysis.modes import dynamical_matrix
+    from ..io import packing_state, status_names
+    from ._common import packing_offset
+
+    if str(packing_ds.attrs.get("model")) != "ga":
+        raise ValueError("soft modes are a GA question: the packing file is "
+                         f"{packing_ds.attrs.get('model')!r}")
+    tolerance = float(stability_ds.attrs["eigen_tolerance"])
+    attrs = packing_ds.attrs
+    key = {"model": "ga", "N": int(attrs["N"]), "Na": int(attrs["Na"]),
+           "mu": float(attrs["mu"]), "seed": int(attrs["seed"])}
+    stable = np.asarray(stability_ds["mechanically_stable"].values)
+    rows = []
+    for k, status in enumerate(status_names(packing_ds)):
+        if status != "ok" or stable[k] == 1:
+            continue
+        state = packing_state(packing_ds, k)
+        offset = packing_offset(packing_ds, k)
+        rattler = np.asarray(stability_ds["rattler"].values[k]).astype(bool)
+        summary = ContactSummary().compute("ga", state, offset=offset)
+        if not np.array_equal(summary.rattlers, rattler):
+            raise ValueError(f"packing {k} of {key}: the stability file's rattlers are not "
+                             "those of its rule")
+        eigenvalues, vectors = np.linalg.eigh(dynamical_matrix("ga", state, rattler, offset))
+        basis = _soft_basis(vectors[:, eigenvalues <= tolerance * eigenvalues[-1]])
+        disks = np.flatnonzero(~rattler)
+        weights = (basis**2).reshape(len(disks), 3, -1).sum(axis=2) / max(basis.shape[1], 1)
+        bonds = summary.bonds.select(summary.nonrattler_bonds)
+        small = float(np.min(state.outer_radius))
+        for index in np.flatnonzero(weights.sum(axis=1) >= share):
+            disk = int(disks[index])
+            first, second = bonds.i == disk, bonds.j == disk
+            rows.append({
+                **key, "packing": k, "n_nonrattlers": len(disks), "n_soft_modes": basis.shape[1],
+                "lowest_eigenvalue": float(eigenvalues[0] / eigenvalues[-1]),
+                "n_free_rotations": summary.n_free_rotations, "disk": disk,
+                "species": "small" if state.outer_radius[disk] <= small else "large",
+                "weight": float(weights[index].sum()),
+                "rotational_share": float(weights[index, 2] / weights[index].sum()),
+                "free_rotation": int(summary.free_rotations[disk]),
+                "neighbours": int(first.sum() + second.sum()),
+                "asperity_asperity": int(bonds.n_aa[first | second].sum()),
+                "others_on_core": int(bonds.n_ca[first].sum() + bonds.n_ac[second].sum()),
+                "own_on_cores": int(bonds.n_ac[first].sum() + bonds.n_ca[second].sum()),
+            })
+    return rows
+
+
+def _soft_basis(vectors: np.ndarray) -> np.ndarray:
+    """An orthonormal basis of the span of ``vectors`` (rows ``3 * disk + (x, y, u)``)
+    without the two uniform translations."""
+    n_rows = vectors.shape[0]
+    translations = np.zeros((n_rows, 2))
+    translations[0::3, 0] = translations[1::3, 1] = 1.0 / np.sqrt(n_rows / 3)
+    rest = vectors - translations @ (translations.T @ vectors)
+    if not rest.size:
+        return rest
+    left, singular, _ = np.linalg.svd(rest, full_matrices=False)
+    return left[:, singular > 1e-6]

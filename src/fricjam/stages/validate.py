@@ -7,8 +7,13 @@ the paper's literal rule, for comparison) and checks that the non-rattlers are h
 - GA: the dynamical matrix ``M = d2V/dq dq`` over the ``3N'`` generalized coordinates
   ``(x, y, s theta)`` of the non-rattlers (``models.ga.hessian``, unit masses); its
   eigenvalues come from ``numpy.linalg.eigvalsh``. A mode is *positive* when its eigenvalue
-  exceeds ``eigen_tolerance * max eigenvalue``. Stable iff exactly ``3N' - 2`` are positive
-  (the 2 zero modes are the global translations of the periodic box). The condition number
+  exceeds ``eigen_tolerance * max eigenvalue``. Stable iff exactly ``3N' - 2 - F`` are
+  positive: the 2 zero modes are the global translations of the periodic box, and ``F`` is
+  the number of free rotations (``analysis.free_rotations``: non-rattlers touched only by
+  other disks' asperities on their core, whose orientation does not enter the energy), each
+  an exact zero mode that, like a rattler, holds nothing (``free_rotations = "exempt"``, the
+  default; ``"unstable"``, the rule before, counts ``F = 0``, so that a packing with one is
+  unstable). The condition number
   ``lambda_max / lambda_min`` is taken over the eigenvalues left after dropping the 2 of
   smallest magnitude (the translations), independently of ``eigen_tolerance``; it is
   ``inf`` when one of them is ``<= 0`` (a further zero mode or an unstable direction). It
@@ -30,7 +35,8 @@ and no rattlers otherwise). A packing with no non-rattler is not stable.
 
 Output dataset (dims ``packing``, ``particle``): every attribute of the packing file, plus
 ``stage = 'stability'``, ``rattler_rule``, ``eigen_tolerance``, ``balance_tolerance`` and a
-new ``history`` line (first, as ``fricjam.io`` writes it). Variables: see ``VARIABLES``.
+``free_rotations`` and a new ``history`` line (first, as ``fricjam.io`` writes it).
+Variables: see ``VARIABLES``.
 """
 
 from __future__ import annotations
@@ -48,16 +54,20 @@ from ._common import packing_states, status_variable
 BALANCE_TOLERANCE = 1e-3
 #: Default relative eigenvalue tolerance: positive means ``> tol * max eigenvalue``.
 EIGEN_TOLERANCE = 1e-12
+#: What a free rotation does to the stability count (module docstring): ``exempt`` (its zero
+#: mode is expected, like a rattler's) or ``unstable`` (the previous rule).
+FREE_ROTATION_RULES = ("exempt", "unstable")
 STAGE = "stability"
 
 
 @dataclass(frozen=True)
 class StabilityParameters:
-    """The rattler rule (``analysis.rattlers.RULES``) and the relative eigenvalue tolerance
-    of a positive mode, in (0, 1)."""
+    """The rattler rule (``analysis.rattlers.RULES``), the relative eigenvalue tolerance
+    of a positive mode, in (0, 1), and what a free rotation does (``FREE_ROTATION_RULES``)."""
 
     rattler_rule: str = "constraints"
     eigen_tolerance: float = EIGEN_TOLERANCE
+    free_rotations: str = "exempt"
 
     def validate(self) -> None:
         from ..analysis.rattlers import RULES
@@ -66,6 +76,9 @@ class StabilityParameters:
             raise ValueError(f"rattler_rule must be one of {RULES}, got {self.rattler_rule!r}")
         if not (math.isfinite(self.eigen_tolerance) and 0 < self.eigen_tolerance < 1):
             raise ValueError(f"eigen_tolerance must lie in (0, 1), got {self.eigen_tolerance!r}")
+        if self.free_rotations not in FREE_ROTATION_RULES:
+            raise ValueError(f"free_rotations must be one of {FREE_ROTATION_RULES}, "
+                             f"got {self.free_rotations!r}")
 
 VARIABLES = {
     "rattler": {"long_name": "rattler under the rattler_rule attribute (1 rattler, 0 not)",
@@ -78,12 +91,17 @@ VARIABLES = {
                                       "when the state is not finite", "units": "1"},
     "n_nonrattlers": {"long_name": "number of non-rattlers N'; -1 when the state is not finite",
                       "units": "1"},
+    "free_rotation": {"long_name": "GA non-rattler whose rotation no contact holds (1), "
+                                   "else 0", "units": "1"},
+    "n_free_rotations": {"long_name": "number of free rotations F (GA; 0 otherwise); -1 when "
+                                      "the state is not finite", "units": "1"},
     "n_modes": {"long_name": "size of the dynamical matrix (3N' ga, 2N' frictionless, 0 cs); "
                              "NaN when not evaluated", "units": "1"},
     "n_positive_modes": {"long_name": "eigenvalues > eigen_tolerance * max eigenvalue; NaN "
                                       "when not evaluated", "units": "1"},
-    "n_expected_positive": {"long_name": "positive modes of a stable packing (3N'-2 ga, "
-                                         "2N'-2 frictionless); NaN for cs", "units": "1"},
+    "n_expected_positive": {"long_name": "positive modes of a stable packing (3N'-2-F ga, F "
+                                         "the free rotations when exempt, 2N'-2 "
+                                         "frictionless); NaN for cs", "units": "1"},
     "min_positive_eigenvalue": {"long_name": "smallest positive eigenvalue of the dynamical "
                                              "matrix", "units": "1", "reduced_units": "eps L-2"},
     "max_eigenvalue": {"long_name": "largest eigenvalue of the dynamical matrix", "units": "1",
@@ -192,11 +210,13 @@ def _check_packing_ds(packing_ds) -> str:
 
 
 def validate_packings(packing_ds, rattler_rule: str = "constraints",
-                      eigen_tolerance: float = EIGEN_TOLERANCE, *, command: str | None = None):
+                      eigen_tolerance: float = EIGEN_TOLERANCE, free_rotations: str = "exempt",
+                      *, command: str | None = None):
     """The stability dataset of a packing dataset (module docstring).
 
     ``rattler_rule``: ``constraints`` (default; the model's iterated constraint count) or
-    ``paper``; ``eigen_tolerance``: relative threshold of a positive eigenvalue, in (0, 1).
+    ``paper``; ``eigen_tolerance``: relative threshold of a positive eigenvalue, in (0, 1);
+    ``free_rotations``: ``exempt`` (default) or ``unstable`` (``FREE_ROTATION_RULES``).
     ``command`` goes into the new ``history`` line.
     """
     import xarray as xr
@@ -205,7 +225,7 @@ def validate_packings(packing_ds, rattler_rule: str = "constraints",
     from ..analysis import ContactSummary
 
     eigen_tolerance = float(eigen_tolerance)
-    StabilityParameters(rattler_rule, eigen_tolerance).validate()
+    StabilityParameters(rattler_rule, eigen_tolerance, free_rotations).validate()
     model = _check_packing_ds(packing_ds)
     descriptor = get_model(model)
     count = packing_ds.sizes["packing"]
@@ -214,8 +234,9 @@ def validate_packings(packing_ds, rattler_rule: str = "constraints",
 
     rattler = np.zeros((count, n), np.int8)
     rattler_paper = np.zeros((count, n), np.int8)
+    free_rotation = np.zeros((count, n), np.int8)
     ints = {name: np.full(count, -1, np.int32)
-            for name in ("n_rattlers", "n_rattlers_paper", "n_nonrattlers")}
+            for name in ("n_rattlers", "n_rattlers_paper", "n_nonrattlers", "n_free_rotations")}
     floats = {name: np.full(count, math.nan)
               for name in ("n_modes", "n_positive_modes", "n_expected_positive",
                            "min_positive_eigenvalue", "max_eigenvalue", "condition_number",
@@ -230,6 +251,8 @@ def validate_packings(packing_ds, rattler_rule: str = "constraints",
         ints["n_rattlers"][k] = summary.n_rattlers
         ints["n_rattlers_paper"][k] = summary.n_rattlers_paper
         ints["n_nonrattlers"][k] = summary.n_nonrattlers
+        free_rotation[k] = summary.free_rotations
+        ints["n_free_rotations"][k] = summary.n_free_rotations
         if statuses[k] != "ok":
             continue
         kept = summary.n_nonrattlers
@@ -242,6 +265,8 @@ def validate_packings(packing_ds, rattler_rule: str = "constraints",
                             and torque < BALANCE_TOLERANCE)
             continue
         expected = descriptor.dofs * kept - 2
+        if free_rotations == "exempt":
+            expected -= summary.n_free_rotations
         hess = dynamical_matrix(model, state, mask, offset)
         eig = np.linalg.eigvalsh(hess) if hess.shape[0] else np.zeros(0)
         counts = _counts(eig, eigen_tolerance)
@@ -255,6 +280,7 @@ def validate_packings(packing_ds, rattler_rule: str = "constraints",
     pp = ("packing", "particle")
     data_vars["rattler"] = (pp, rattler, VARIABLES["rattler"])
     data_vars["rattler_paper"] = (pp, rattler_paper, VARIABLES["rattler_paper"])
+    data_vars["free_rotation"] = (pp, free_rotation, VARIABLES["free_rotation"])
     for name, values in ints.items():
         data_vars[name] = (("packing",), values, VARIABLES[name])
     for name in ("n_modes", "n_positive_modes", "n_expected_positive",
@@ -268,12 +294,16 @@ def validate_packings(packing_ds, rattler_rule: str = "constraints",
     attrs = dict(packing_ds.attrs)
     previous = str(attrs.get("history", "") or "")
     line = io.history_line(command or "fricjam.stages.validate.validate_packings("
-                            f"rattler_rule={rattler_rule!r}, eigen_tolerance={eigen_tolerance!r})")
+                            f"rattler_rule={rattler_rule!r}, eigen_tolerance={eigen_tolerance!r}, "
+                            f"free_rotations={free_rotations!r})")
     attrs.update({
         "title": f"fricjam {model} packings: rattlers and mechanical stability",
         "stage": STAGE,
         "rattler_rule": rattler_rule,
         "eigen_tolerance": eigen_tolerance,
+        "free_rotations": free_rotations,
+        "free_rotations_meaning": "exempt: a free rotation's zero mode is expected (3N'-2-F "
+                                  "positive modes); unstable: it makes the packing unstable",
         "eigen_tolerance_meaning": "a mode is positive when its eigenvalue > eigen_tolerance "
                                    "* the largest eigenvalue of the packing",
         "balance_tolerance": BALANCE_TOLERANCE,
