@@ -37,6 +37,11 @@ def test_peak_of_a_bimodal_spectrum_and_none_of_a_single_band():
     # a handful of stray soft modes is not a peak
     stray = single + density_of_states(np.full(20, 1e-3), EDGES)
     assert math.isnan(low_frequency_peak(stray, EDGES)["omega_max"])
+    # ... nor does it hide the peak above it: the gap between the strays and the peak
+    # holds too few modes below it to be the split
+    hidden = dos + density_of_states(np.full(20, 1e-3), EDGES)
+    assert low_frequency_peak(hidden, EDGES)["omega_max"] == pytest.approx(0.01, rel=0.3)
+    assert low_frequency_peak(hidden, EDGES)["omega_dip"] > 0.01
 
 
 def peak_aggregate(mu, omega, sem):

@@ -14,9 +14,10 @@ geometric bin centres; ``omega_lower``, ``omega_upper``):
 - ``otilde_compression``, ``otilde_shear`` ``(mu, omega)``: ``Otilde`` at each upper bin edge
   averaged over packings (NaN for ``mu`` without response files);
 - the low-frequency peak, found on ``g = omega D(omega)`` (modes per unit ``ln omega``)
-  smoothed by a 3-bin running mean: the split bin ``b`` minimizing
+  smoothed by a 3-bin running mean: among the split bins ``b`` with at least
+  ``PEAK_MIN_FRACTION`` of the modes below them, the one minimizing
   ``g[b] / min(max g[:b], max g[b+1:])``; there is a peak when that ratio is below
-  ``PEAK_DIP`` and the modes below the split are at least ``PEAK_MIN_FRACTION`` of all.
+  ``PEAK_DIP``.
   Then ``omega_max``, ``dos_max`` (``D`` at its largest bin below the split),
   ``omega_dip`` (the split bin's upper edge) and ``peak_fraction`` (modes below the split);
   ``otilde_peak_compression``, ``otilde_peak_shear`` (``Otilde`` at ``omega_dip``). NaN
@@ -94,8 +95,12 @@ def low_frequency_peak(dos: np.ndarray, edges: np.ndarray) -> dict:
     if not np.all(np.isfinite(g)) or counts.sum() <= 0:
         return none
     smooth = np.convolve(np.pad(g, 1, mode="edge"), np.ones(3) / 3, mode="valid")
+    below = np.cumsum(counts) / counts.sum()  # below[b - 1]: share of the modes under bin b
     best, split = math.inf, -1
     for b in range(1, len(g) - 1):
+        # a few stray modes far below the peak are no peak, and their gap no split
+        if below[b - 1] < PEAK_MIN_FRACTION:
+            continue
         low, high = smooth[:b].max(), smooth[b + 1:].max()
         if low > 0 and high > 0:
             ratio = smooth[b] / min(low, high)
@@ -103,9 +108,7 @@ def low_frequency_peak(dos: np.ndarray, edges: np.ndarray) -> dict:
                 best, split = ratio, b
     if split < 0 or best >= PEAK_DIP:
         return none
-    fraction = counts[:split].sum() / counts.sum()
-    if fraction < PEAK_MIN_FRACTION:
-        return none
+    fraction = float(below[split - 1])
     top = int(np.argmax(dos[:split]))
     return {"omega_max": float(centres[top]), "dos_max": float(dos[top]),
             "omega_dip": float(edges[split + 1]), "peak_fraction": float(fraction)}
