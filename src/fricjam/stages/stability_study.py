@@ -159,7 +159,8 @@ def soft_mode_rows(packing_ds, stability_ds, share: float = 0.05) -> list[dict]:
         state = packing_state(packing_ds, k)
         offset = packing_offset(packing_ds, k)
         rattler = np.asarray(stability_ds["rattler"].values[k]).astype(bool)
-        summary = ContactSummary().compute("ga", state, offset=offset)
+        summary = ContactSummary().compute("ga", state, rule=stability_ds.attrs["rattler_rule"],
+                                           offset=offset)
         if not np.array_equal(summary.rattlers, rattler):
             raise ValueError(f"packing {k} of {key}: the stability file's rattlers are not "
                              "those of its rule")
