@@ -38,7 +38,7 @@ def test_every_row_is_well_formed():
     assert {e.paper for e in entries} == set(catalogue.paper_words().values())
 
 
-def test_the_q_opt_readings_are_one_claim_each_read_twelve_ways():
+def test_the_q_opt_readings_are_one_claim_each_read_fourteen_ways():
     from fricjam.analysis.modes import Q_READINGS
 
     readings = claims.reading_ids()

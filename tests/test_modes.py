@@ -36,7 +36,7 @@ def test_q_opt_of_co_and_counter_rotating_patterns():
     counter[2::3, 0] = [1, -1, 1, -1, 1, -1]
     q_co = md.mode_character(_unit(co), 3, bonds_i, bonds_j)["q_opt"][0]
     q_counter = md.mode_character(_unit(counter), 3, bonds_i, bonds_j)["q_opt"][0]
-    assert q_co == pytest.approx(0.5) and q_counter == pytest.approx(-0.5)
+    assert q_co == pytest.approx(1.0) and q_counter == pytest.approx(-1.0)
     # incoherent: random signs over many bonds average towards 0
     rng = np.random.default_rng(3)
     n = 400
@@ -52,9 +52,9 @@ def test_q_opt_readings_on_a_ring():
     bonds_i, bonds_j = np.arange(n), (np.arange(n) + 1) % n
     patterns = {"co": np.ones(n), "counter": np.array([1, -1, 1, -1, 1, -1.0])}
     expected = {  # reading: (co-rotating, counter-rotating)
-        "q_opt": (0.5, -0.5), "q_opt_theta": (0.5, -0.5), "q_opt_asperity": (0.5, -0.5),
-        "q_opt_mean_field": (0.5, -0.5), "q_opt_literal": (1 / 6, -1 / 6),
-        "q_opt_global": (1 - 1 / n, -1 / n)}
+        "q_opt": (1, -1), "q_opt_theta": (1, -1), "q_opt_asperity": (1, -1),
+        "q_opt_mean_field": (1, -1), "q_opt_literal": (1 / 3, -1 / 3),
+        "q_opt_global": (1 - 1 / n, -1 / n), "q_opt_unordered": (0.5, -0.5)}
     assert set(expected) == set(md.Q_READINGS)
     for k, name in enumerate(patterns):
         v = np.zeros((3 * n, 1))
@@ -68,17 +68,71 @@ def test_q_opt_readings_on_a_ring():
     v = np.zeros((3 * n, 1))
     v[2::3, 0] = patterns["counter"]
     out = md.mode_character(_unit(v), 3, bonds_i, bonds_j, radius=radius)
-    assert out["q_opt"][0] == pytest.approx(-0.5)
-    assert out["q_opt_theta"][0] == pytest.approx(-1.4 / (1 + 1.4**2))
+    assert out["q_opt"][0] == pytest.approx(-1.0)
+    assert out["q_opt_theta"][0] == pytest.approx(-2 * 1.4 / (1 + 1.4**2))
     # weights: a double contact between co-rotating disks 0, 1 in a counter-rotating ring
     u = np.array([1, 1, -1, 1, -1, 1.0])
     v[2::3, 0] = u
     weight = np.array([2, 1, 1, 1, 1, 1])
     out = md.mode_character(_unit(v), 3, bonds_i, bonds_j, bond_weight=weight)
     a, b = u[bonds_i], u[bonds_j]
-    assert out["q_opt_asperity"][0] == pytest.approx((weight * a * b).sum()
+    assert out["q_opt_asperity"][0] == pytest.approx(2 * (weight * a * b).sum()
                                                      / (weight * (a * a + b * b)).sum())
     assert out["q_opt_asperity"][0] > out["q_opt"][0]
+
+
+def _q_opt_naive(u, adjacency):
+    """The printed double sum over ordered pairs of disks in contact, over ``sum_i z_i u_i**2``
+    (each disk's own contact number in place of ``N``): loops, no vectorization."""
+    n = len(u)
+    numerator = sum(u[i] * u[k] for i in range(n) for k in range(n) if adjacency[i][k])
+    denominator = sum(sum(adjacency[i]) * u[i] ** 2 for i in range(n))
+    return numerator / denominator
+
+
+def test_q_opt_is_the_ordered_pair_sum_and_bounded_by_one():
+    """Random contact networks and random rotations: ``q_opt`` equals the naive double sum
+    over ordered pairs, ``q_opt_unordered`` its half, and both stay within their bounds."""
+    rng = np.random.default_rng(11)
+    for _ in range(20):
+        n = int(rng.integers(3, 12))
+        adjacency = np.triu(rng.random((n, n)) < 0.4, 1)
+        adjacency = adjacency | adjacency.T
+        bond_i, bond_j = np.nonzero(np.triu(adjacency, 1))
+        if len(bond_i) == 0:
+            continue
+        v = np.zeros((3 * n, 1))
+        v[2::3, 0] = rng.normal(size=n)
+        out = md.mode_character(_unit(v), 3, bond_i, bond_j)
+        u = v[2::3, 0] / np.linalg.norm(v)
+        assert out["q_opt"][0] == pytest.approx(_q_opt_naive(u, adjacency))
+        assert out["q_opt_unordered"][0] == pytest.approx(out["q_opt"][0] / 2)
+        assert -1 <= out["q_opt"][0] <= 1
+
+
+def test_q_opt_on_a_triangle_cannot_reach_perfect_gearing():
+    """Three disks in mutual contact: no pattern counter-rotates at every contact; the lowest
+    q_opt is the adjacency matrix's lowest eigenvalue over z, -1 / 2, and uniform rotation
+    still gives +1."""
+    bond_i, bond_j = np.array([0, 0, 1]), np.array([1, 2, 2])
+    adjacency = np.ones((3, 3)) - np.eye(3)
+    values, vectors = np.linalg.eigh(adjacency)
+    v = np.zeros((9, 3))
+    v[2::3] = vectors
+    q = md.mode_character(v, 3, bond_i, bond_j)["q_opt"]
+    assert q == pytest.approx(values / 2)
+    assert q.min() == pytest.approx(-0.5) and q.max() == pytest.approx(1.0)
+
+
+def test_q_opt_of_a_localized_co_rotating_pair():
+    """Two neighbours of a ring of 8 co-rotate, the rest stand still: the pair's contact counts
+    twice over the z = 2 contacts of each, 1 / 2 on the ordered scale."""
+    n = 8
+    v = np.zeros((3 * n, 1))
+    v[2, 0] = v[5, 0] = 1.0
+    out = md.mode_character(_unit(v), 3, np.arange(n), (np.arange(n) + 1) % n)
+    assert out["q_opt"][0] == pytest.approx(0.5)
+    assert out["q_opt_unordered"][0] == pytest.approx(0.25)
 
 
 def test_content_and_participation_of_hand_built_modes():
@@ -105,7 +159,7 @@ def test_eigenvectors_orthonormal_and_content_sums_to_one(stages, key):
     assert np.allclose(m.translational + m.rotational, 1.0)
     assert np.all((m.translational > -1e-12) & (m.translational < 1 + 1e-12))
     finite = np.isfinite(m.q_opt)
-    assert np.all(np.abs(m.q_opt[finite]) <= 0.5 + 1e-12)
+    assert np.all(np.abs(m.q_opt[finite]) <= 1 + 1e-12)
     if key == "frictionless":
         assert np.all(m.rotational == 0)
 

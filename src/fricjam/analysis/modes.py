@@ -15,29 +15,36 @@ weights ``w_t,i = (m_j^{x,i})**2 + (m_j^{y,i})**2``, ``w_r,i = (m_j^{u,i})**2``:
 
 - translational and rotational content ``T_j = sum_i w_t,i``, ``R_j = 1 - T_j``;
 - participation ratios ``P_j = (sum_i w_i)**2 / (N' sum_i w_i**2)`` for ``w_t`` and ``w_r``;
-- optical order parameter over contacting non-rattler pairs ``<ik>``:
-  ``Q_opt_j = sum m^{u,i} m^{u,k} / sum [(m^{u,i})**2 + (m^{u,k})**2]`` in ``[-1/2, 1/2]``.
+- optical order parameter over the contacts of each non-rattler, every contact counted
+  from both ends (ordered pairs, docs/model.md#optical-order-parameter-readings):
+  ``Q_opt_j = sum_i sum_{k ~ i} m^{u,i} m^{u,k} / sum_i z_i (m^{u,i})**2`` in ``[-1, 1]``.
 
 The paper prints ``Q_opt_j = sum_{i,k} m^{theta,i} m^{theta,k} / [N sum_i (m^{theta,i})**2]``
-(symbols garbled in the text) and quotes values near -1/2 and +1/2, which that literal
-formula cannot reach. ``Q_READINGS`` are the readings computed side by side, with ``u``
-the rotational components (the paper's coordinate ``(R + R^a) theta = s theta``), sums
-over contacting non-rattler pairs ``<ik>`` counted once, ``N'`` non-rattlers and ``Npp``
-such pairs:
+(symbols garbled in the text) and quotes values near -1/2 and +1/2. The double sum over
+two disk indices is the quadratic form of the contact network's adjacency matrix, which
+visits every contact twice; for the quotient to stay of order one, ``N`` must count
+contacts per disk (with ``N`` the number of disks it is bounded by ``z / N'``).
+``Q_READINGS`` are the readings computed side by side, with ``u`` the rotational
+components (the paper's coordinate ``(R + R^a) theta = s theta``), ``<ik>`` the contacting
+non-rattler pairs counted once, ``z_i`` the contacts of disk ``i``, ``N'`` non-rattlers and
+``Npp`` such pairs:
 
-- ``q_opt`` (docs/model.md#optical-order-parameter-readings):
-  ``sum u_i u_k / sum (u_i**2 + u_k**2)``; +1/2 for uniform co-rotation, -1/2 when every
-  contact counter-rotates (gears);
+- ``q_opt``: ``2 sum_<ik> u_i u_k / sum_<ik> (u_i**2 + u_k**2)``; +1 for uniform
+  co-rotation, -1 when every contact counter-rotates (gears on a network without odd
+  loops);
 - ``q_opt_theta``: the same with the angles ``theta_i = u_i / s_i``;
 - ``q_opt_asperity``: the same with every pair weighted by its asperity-level contacts;
-- ``q_opt_mean_field``: ``N' sum u_i u_k / (2 Npp sum_i u_i**2)``, the mean contact number
-  ``z = 2 Npp / N'`` in place of each disk's (equal to ``q_opt`` when all disks have ``z``
-  contacts) - the printed denominator with ``N`` read as ``z``;
-- ``q_opt_literal``: ``sum u_i u_k / (N' sum_i u_i**2)``, the printed formula with
-  ``N = N'``, bounded by ``z / 2N'`` in magnitude;
+- ``q_opt_mean_field``: ``N' sum_<ik> u_i u_k / (Npp sum_i u_i**2)``, the mean contact
+  number ``z = 2 Npp / N'`` in place of each disk's (equal to ``q_opt`` when all disks have
+  ``z`` contacts) - the printed denominator with ``N`` read as ``z``;
+- ``q_opt_literal``: ``2 sum_<ik> u_i u_k / (N' sum_i u_i**2)``, the printed formula with
+  ``N = N'``, bounded by ``z / N'`` in magnitude;
 - ``q_opt_global``: ``sum_{i != k} u_i u_k / (N' sum_i u_i**2)`` over all pairs of disks,
   ``((sum u)**2 - sum u**2) / (N' sum u**2)`` in ``[-1/N', 1 - 1/N']``: global coherence,
-  which cannot be negative beyond ``-1/N'``.
+  which cannot be negative beyond ``-1/N'``;
+- ``q_opt_unordered``: ``sum_<ik> u_i u_k / sum_<ik> (u_i**2 + u_k**2)``, every contact
+  counted once: ``q_opt / 2``, in ``[-1/2, 1/2]`` (the main reading before the pair
+  counting was derived).
 
 Frictionless disks have no rotations: ``R = 0`` and ``P_r``, ``Q_opt`` are NaN.
 """
@@ -54,13 +61,14 @@ from ..models import KT_RATIO, get_model
 EIGEN_TOLERANCE = 1e-12
 #: Readings of the paper's optical order parameter (module docstring).
 Q_READINGS = {
-    "q_opt": "pair-normalized sum over contacting non-rattlers, u = s theta "
-             "(docs/model.md#optical-order-parameter-readings)",
+    "q_opt": "sum over the contacts of each non-rattler (ordered pairs) over "
+             "sum_i z_i u_i^2, u = s theta (docs/model.md#optical-order-parameter-readings)",
     "q_opt_theta": "as q_opt with the angles theta = u / s",
     "q_opt_asperity": "as q_opt with pairs weighted by their asperity-level contacts",
-    "q_opt_mean_field": "contact sum over z sum_i u_i^2, z = 2 Npp / N'",
-    "q_opt_literal": "contact sum over N' sum_i u_i^2 (the printed formula, N = N')",
+    "q_opt_mean_field": "ordered contact sum over z sum_i u_i^2, z = 2 Npp / N'",
+    "q_opt_literal": "ordered contact sum over N' sum_i u_i^2 (the printed formula, N = N')",
     "q_opt_global": "sum over all pairs of disks i != k over N' sum_i u_i^2",
+    "q_opt_unordered": "as q_opt with every contact counted once: q_opt / 2",
 }
 
 
@@ -110,19 +118,22 @@ def _q_readings(rot, bond_i, bond_j, radius, bond_weight) -> dict:
     theta = rot / (np.ones(m) if radius is None else np.asarray(radius, float))[:, None]
 
     def pair_normalized(u, w):
+        """Each contact from both ends: ``2 sum w u_i u_k / sum w (u_i**2 + u_k**2)``."""
         a, b = u[bond_i], u[bond_j]
-        return (w[:, None] * a * b).sum(axis=0) / (w[:, None] * (a**2 + b**2)).sum(axis=0)
+        return 2 * (w[:, None] * a * b).sum(axis=0) / (w[:, None] * (a**2 + b**2)).sum(axis=0)
 
-    contact_sum = (rot[bond_i] * rot[bond_j]).sum(axis=0)
+    ordered_sum = 2 * (rot[bond_i] * rot[bond_j]).sum(axis=0)
     squares = (rot**2).sum(axis=0)
     with np.errstate(invalid="ignore", divide="ignore"):
+        q_opt = pair_normalized(rot, np.ones(len(bond_i)))
         return {
-            "q_opt": pair_normalized(rot, np.ones(len(bond_i))),
+            "q_opt": q_opt,
             "q_opt_theta": pair_normalized(theta, np.ones(len(bond_i))),
             "q_opt_asperity": pair_normalized(rot, weight),
-            "q_opt_mean_field": m * contact_sum / (2 * len(bond_i) * squares),
-            "q_opt_literal": contact_sum / (m * squares),
+            "q_opt_mean_field": m * ordered_sum / (2 * len(bond_i) * squares),
+            "q_opt_literal": ordered_sum / (m * squares),
             "q_opt_global": (rot.sum(axis=0) ** 2 - squares) / (m * squares),
+            "q_opt_unordered": q_opt / 2,
         }
 
 
