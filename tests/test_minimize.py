@@ -252,11 +252,12 @@ def test_relax_state_is_relax_with_the_models_defaults(model, mu):
         np.testing.assert_array_equal(ut_a, ut_b)
 
 
-def naive_stop(energy, f, vtol, ftol, sigma_mean, evaluations, max_steps):
+def naive_stop(energy, f, scale, vtol, ftol, sigma_mean, evaluations, max_steps):
     """The stopping rules of the module docstring, written out; ``f``: ``(3, N)`` forces
     (finite or infinite: a NaN force is caught by the energy after it, see
-    ``test_coincident_disks_end_non_finite``)."""
+    ``test_coincident_disks_end_non_finite``), the rotational row judged times ``scale``."""
     n = f.shape[1]
+    f = np.vstack([f[:2], f[2] * scale])
     if not np.isfinite(energy):
         return minimize.NON_FINITE
     if energy / n < vtol:
@@ -279,8 +280,69 @@ def test_stop_against_naive(seed):
     work.fx[:], work.fy[:], work.fu[:] = f
     energy = [1e-20, 1e-10, np.inf, 1e-6][seed % 4] * n
     evaluations = int(g.integers(1, 20))
-    args = (energy, 1e-16, float(10.0 ** g.uniform(-4, 0)), 0.1, evaluations, 10)
-    assert minimize._stop(args[0], work, *args[1:]) == naive_stop(args[0], f, *args[1:])
+    scale = 10.0 ** g.uniform(0, 3, n)  # s / R of GA disks from 1 to 1000
+    args = (1e-16, float(10.0 ** g.uniform(-4, 0)), 0.1, evaluations, 10)
+    assert (minimize._stop(energy, work, scale, *args)
+            == naive_stop(energy, f, scale, *args))
+
+
+def test_rotation_scale_is_s_over_r_for_ga_with_the_asperity_residual_only():
+    s, rim = np.array([1.0, 1.4]), np.array([0.01, 0.5])
+    np.testing.assert_allclose(minimize._rotation_scale(MODEL_ID["ga"], s, rim, True),
+                               s / rim)
+    for model, asperity in (("ga", False), ("cs", True), ("frictionless", True)):
+        np.testing.assert_array_equal(
+            minimize._rotation_scale(MODEL_ID[model], s, rim, asperity), np.ones(2))
+
+
+def test_a_torque_the_coordinate_rule_passes_the_asperity_rule_holds():
+    """Forces balanced, one torque below the tolerance as ``tau / s`` but above it as
+    ``tau / R`` (``s / R = 100``): the coordinate rule stops, the asperity rule runs on."""
+    n = 4
+    work = minimize.work_arrays(n)
+    energy, ftol, sigma_mean = 1e-10 * n, 1e-6, 0.1
+    threshold = ftol * np.sqrt(2 * energy / n) / sigma_mean
+    work.fu[2] = 0.1 * threshold  # tau / s; tau / R is 10 thresholds
+    scale = np.full(n, 100.0)
+    args = (1e-16, ftol, sigma_mean, 1, 10)
+    assert minimize._stop(energy, work, np.ones(n), *args) == minimize.CONVERGED
+    assert minimize._stop(energy, work, scale, *args) == minimize.RUNNING
+
+
+def _relaxed_ga(rule, seed=4, n=12, mu_eff=1e-3):
+    """A dense random GA state at small ``mu_eff`` relaxed under ``rule``: the particles and
+    the forces at the end."""
+    g = np.random.default_rng([seed, 29])
+    p = particles.ga_disks(n, mu_eff, 16)
+    scale = np.sqrt(0.9 * BOX**2 / np.sum(p.area))
+    shapes = minimize.Shapes(*(np.asarray(v, float) * scale for v in (
+        p.outer_radius, p.rim_radius, p.asperity_radius)),
+        np.asarray(p.n_asperities, np.int64), np.asarray(p.core_radius, float) * scale)
+    x, y, th = g.uniform(0, BOX, n), g.uniform(0, BOX, n), g.uniform(0, 2 * np.pi, n)
+    params = QuenchParameters(rotation_residual=rule)
+    settings = relaxation_settings(params, 0.0)
+    masses = minimize.rotational_masses(p, "ga", mu_eff)
+    energy, outcome, _ = minimize.relax_state("ga", shapes, x, y, th, settings, masses)
+    assert outcome == minimize.CONVERGED, outcome
+    pi, pj = geometry.candidate_pairs(x, y, shapes.outer_radius, BOX, 0.0, 0.0)
+    f = [np.zeros(n) for _ in range(3)]
+    e = ga.energy_forces(x, y, th, *shapes[:3],
+                         shapes.core_radius, shapes.n_asperities, BOX, 0.0, pi, pj, *f,
+                         ga.scratch_buffer(shapes.n_asperities))
+    threshold = params.ftol * np.sqrt(2 * e / n) / (2 * np.mean(shapes.outer_radius))
+    return shapes, f, threshold
+
+
+def test_the_asperity_rule_holds_every_ga_coordinate_on_the_asperity_scale():
+    """At ``mu_eff = 1e-3`` (``s / R`` near 100): after a relaxation under the asperity rule
+    every force and every ``tau / R`` is below the tolerance; under the coordinate rule the
+    forces and ``tau / s`` are, but ``tau / R`` is not."""
+    shapes, (fx, fy, fu), threshold = _relaxed_ga("asperity")
+    tau_over_r = np.abs(fu) * shapes.outer_radius / shapes.rim_radius
+    assert max(np.abs(fx).max(), np.abs(fy).max(), tau_over_r.max()) < threshold
+    shapes, (fx, fy, fu), threshold = _relaxed_ga("coordinate")
+    assert max(np.abs(fx).max(), np.abs(fy).max(), np.abs(fu).max()) < threshold
+    assert (np.abs(fu) * shapes.outer_radius / shapes.rim_radius).max() > threshold
 
 
 @pytest.mark.parametrize("method", [minimize.FIRE, minimize.DAMPED])

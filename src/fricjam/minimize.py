@@ -25,6 +25,9 @@ Stopping rules (checked after every force evaluation):
 - ``ZERO_ENERGY``: ``V/N < vtol`` (the protocol only needs to know the minimum is empty);
 - ``CONVERGED``: ``max |F_q| < ftol * f0`` with the force scale
   ``f0 = sqrt(2 V / N) / sigma_mean`` of a spring carrying the mean energy per particle;
+  with ``asperity_residual``, a GA rotation's residual is the torque over the rim radius,
+  ``|tau| / R = |F_u| s / R`` (the force conjugate to the asperities' arc length ``R theta``)
+  instead of ``|F_u| = |tau| / s``;
 - ``MAX_STEPS`` or ``NON_FINITE`` otherwise (``NON_FINITE`` at once for non-finite input
   coordinates).
 
@@ -89,7 +92,9 @@ class RelaxSettings(NamedTuple):
     units of ``_asperity_skin_unit``, capped at the pair skin), 0 searches asperity windows
     at every evaluation; ``projective`` > 0, the longest projective step of the damped
     dynamics, in steps; ``fire_max_resets`` > 0, the FIRE velocity resets at the largest
-    time step after which that step shrinks by ``FIRE_F_MAX`` (0: never)."""
+    time step after which that step shrinks by ``FIRE_F_MAX`` (0: never);
+    ``asperity_residual``: the stopping rule judges GA rotations by ``|tau| / R`` (module
+    docstring), else by ``|F_u| = |tau| / s``."""
 
     vtol: float
     ftol: float
@@ -104,6 +109,7 @@ class RelaxSettings(NamedTuple):
     asperity_skin: float
     projective: float
     fire_max_resets: int
+    asperity_residual: bool
 
 
 class Neighbours(NamedTuple):
@@ -329,8 +335,20 @@ def _drift_steps(window, sigma_min, most):
 
 
 @jit_inline
-def _stop(energy, work, vtol, ftol, sigma_mean, evaluations, max_steps):
-    """The stopping rule met (module docstring), or ``RUNNING``."""
+def _rotation_scale(model, s, rim, asperity_residual):
+    """``s / R`` per particle for GA with ``asperity_residual`` (``|F_u| s / R = |tau| / R``),
+    else ones."""
+    scale = np.ones(s.shape[0])
+    if asperity_residual and model == GA_ID:
+        for i in range(s.shape[0]):
+            scale[i] = s[i] / rim[i]
+    return scale
+
+
+@jit_inline
+def _stop(energy, work, rotation_scale, vtol, ftol, sigma_mean, evaluations, max_steps):
+    """The stopping rule met (module docstring), or ``RUNNING``; ``rotation_scale`` ``(N,)``
+    multiplies each rotational force before it is judged (``_rotation_scale``)."""
     n = work.fx.shape[0]
     if not math.isfinite(energy):
         return NON_FINITE
@@ -338,7 +356,8 @@ def _stop(energy, work, vtol, ftol, sigma_mean, evaluations, max_steps):
         return ZERO_ENERGY
     fmax = 0.0
     for i in range(n):
-        fmax = max(fmax, abs(work.fx[i]), abs(work.fy[i]), abs(work.fu[i]))
+        fmax = max(fmax, abs(work.fx[i]), abs(work.fy[i]),
+                   abs(work.fu[i]) * rotation_scale[i])
     if not math.isfinite(fmax):  # (max() passes a NaN over: it shows in the next energy)
         return NON_FINITE
     if fmax < ftol * math.sqrt(2.0 * energy / n) / sigma_mean:
@@ -436,6 +455,7 @@ def relax_with_pairs(method, model, x, y, th, shapes, box, offset, ut, mass_t, m
     sigma_min = 2.0 * np.min(s)
     sigma_mean = 2.0 * np.mean(s)
     rotates = model != FRICTIONLESS_ID
+    rotation_scale = _rotation_scale(model, s, rim, settings.asperity_residual)
     work = work_arrays(n)
     fx, fy, fu, vx, vy, vu, ddx, ddy, ddu = work
     listed = model == GA_ID and settings.asperity_skin > 0.0
@@ -482,8 +502,8 @@ def relax_with_pairs(method, model, x, y, th, shapes, box, offset, ut, mass_t, m
                           settings.mu, work, False, buf)
     evaluations = 1
     while True:
-        outcome = _stop(energy, work, settings.vtol, settings.ftol, sigma_mean, evaluations,
-                        settings.max_steps)
+        outcome = _stop(energy, work, rotation_scale, settings.vtol, settings.ftol,
+                        sigma_mean, evaluations, settings.max_steps)
         if outcome != RUNNING:
             return RelaxResult(energy, outcome, evaluations,
                                Neighbours(pi, pj, first, kind, lever))

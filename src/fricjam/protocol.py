@@ -57,6 +57,8 @@ from .status import STATUSES
  MINIMUM_IMAGE, INTERPENETRATED) = range(len(STATUSES))
 STARTS = ("contact", "zero")
 SEARCHES = ("bisection", "secant")
+#: How the stopping rule measures a rotational residual (docs/model.md#relaxation).
+ROTATION_RESIDUALS = ("coordinate", "asperity")
 
 
 @dataclass(frozen=True)
@@ -88,6 +90,7 @@ class QuenchParameters:
     projective: float = 1e5  # damped dynamics: longest projective step, in steps; 0: off
     approach: int = 1  # steps of dphi per compression before the first overshoot; 1: off
     fire_max_resets: int = 0  # FIRE resets at the largest step before it shrinks; 0: never
+    rotation_residual: str = "coordinate"  # GA rotations judged as tau / s; "asperity": tau / R
 
     def resolved_minimizer(self, model) -> str:
         """The minimizer name; by default damped dynamics for a model with history, whose
@@ -117,6 +120,9 @@ class QuenchParameters:
             raise ValueError(f"start must be one of {STARTS}, got {self.start!r}")
         if self.search not in SEARCHES:
             raise ValueError(f"search must be one of {SEARCHES}, got {self.search!r}")
+        if self.rotation_residual not in ROTATION_RESIDUALS:
+            raise ValueError(f"rotation_residual must be one of {ROTATION_RESIDUALS}, "
+                             f"got {self.rotation_residual!r}")
         if self.minimizer not in ("",) + tuple(METHODS):
             raise ValueError(f"minimizer must be one of {tuple(METHODS)}, got {self.minimizer!r}")
         self.ga_geometry.validate()
@@ -550,7 +556,8 @@ def relaxation_settings(params: QuenchParameters, mu: float) -> RelaxSettings:
         damping=float(params.damping), dt_damped=float(params.dt_damped),
         skin=float(params.skin), kt_ratio=float(params.kt_ratio), mu=float(mu),
         asperity_skin=float(params.asperity_skin), projective=float(params.projective),
-        fire_max_resets=int(params.fire_max_resets))
+        fire_max_resets=int(params.fire_max_resets),
+        asperity_residual=params.rotation_residual == "asperity")
 
 
 def quench(model, n_particles: int, mu: float, n_asperities: int,

@@ -50,6 +50,7 @@ properties:
       projective: {type: number, minimum: 0}
       approach: {type: integer, minimum: 1}
       fire_max_resets: {type: integer, minimum: 0}
+      rotation_residual: {type: string, enum: [coordinate, asperity]}
   analysis:
     description: options of the validate, contacts and aggregate stages
     type: object

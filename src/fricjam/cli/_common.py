@@ -241,6 +241,9 @@ PROTOCOL_HELP = {
     "fire_max_resets": "FIRE: velocity resets at the largest time step after which that "
                        "step shrinks by 0.8 for the rest of the relaxation (deep GA "
                        "grooves make it unstable); 0 = never, the engine before it",
+    "rotation_residual": "how the stopping rule judges a GA rotation: 'coordinate' = the "
+                         "generalized force tau / s, 'asperity' = tau / R, the force on the "
+                         "asperities' arc length",
 }
 
 
@@ -250,12 +253,12 @@ def add_protocol_arguments(parser) -> None:
     import dataclasses
 
     from ..minimize import METHODS
-    from ..protocol import SEARCHES, STARTS, QuenchParameters
+    from ..protocol import ROTATION_RESIDUALS, SEARCHES, STARTS, QuenchParameters
 
     group = parser.add_argument_group("protocol parameters "
                                       "(fricjam.protocol.QuenchParameters)")
     choices = {"start": STARTS, "search": SEARCHES, "minimizer": ("",) + tuple(METHODS),
-               **geometry_choices()}
+               "rotation_residual": ROTATION_RESIDUALS, **geometry_choices()}
     for field in dataclasses.fields(QuenchParameters):
         default = field.default
         text = PROTOCOL_HELP.get(field.name, f"QuenchParameters.{field.name}")

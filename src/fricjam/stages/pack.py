@@ -109,9 +109,10 @@ def batch_attributes(model: str, n_particles: int, mu: float, na: int, seed: int
 
 def quench_identity(params, model) -> str:
     """``io.config_hash`` of the ``QuenchParameters`` ``params`` as they bear on the packings
-    of ``model`` (a name or a ``models.Model``): every field, the GA geometry readings only
-    for a model with asperities. The workflow's pack rules carry it as a param, so that a
-    changed default of fricjam reruns the packings it changes, and only those."""
+    of ``model`` (a name or a ``models.Model``): every field, the GA geometry readings and
+    ``rotation_residual`` only for a model with asperities. The workflow's pack rules carry
+    it as a param, so that a changed default of fricjam reruns the packings it changes, and
+    only those."""
     from .. import io
     from ..models import GAGeometry, get_model
 
@@ -119,6 +120,7 @@ def quench_identity(params, model) -> str:
     if not get_model(model).asperities:
         for reading in dataclasses.fields(GAGeometry):
             del resolved[reading.name]
+        del resolved["rotation_residual"]
     return io.config_hash(resolved)
 
 
