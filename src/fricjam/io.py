@@ -82,6 +82,8 @@ EXTRA_VARIABLES: dict[str, dict[str, str]] = {
         "long_name": "force evaluations after the first decompression (bisection)", **COUNT},
     "cpu_time_s": {"long_name": "CPU time of the quench (process time, one thread)",
                    "units": "s"},
+    "n_saddle_escapes": {"long_name": "kicks along a soft mode after onset "
+                                      "(protocol saddle_escapes; fricjam.saddle)", **COUNT},
 }
 
 _ATTR_RESERVED = ("model", "N", "Na", "mu", "seed", "box_length")

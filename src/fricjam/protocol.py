@@ -91,6 +91,7 @@ class QuenchParameters:
     approach: int = 1  # steps of dphi per compression before the first overshoot; 1: off
     fire_max_resets: int = 0  # FIRE resets at the largest step before it shrinks; 0: never
     rotation_residual: str = "coordinate"  # GA rotations judged as tau / s; "asperity": tau / R
+    saddle_escapes: int = 0  # kicks along a soft mode of an unstable onset state; 0: off
 
     def resolved_minimizer(self, model) -> str:
         """The minimizer name; by default damped dynamics for a model with history, whose
@@ -123,6 +124,9 @@ class QuenchParameters:
         if self.rotation_residual not in ROTATION_RESIDUALS:
             raise ValueError(f"rotation_residual must be one of {ROTATION_RESIDUALS}, "
                              f"got {self.rotation_residual!r}")
+        if not (isinstance(self.saddle_escapes, int) and self.saddle_escapes >= 0):
+            raise ValueError(f"saddle_escapes must be an integer >= 0, got "
+                             f"{self.saddle_escapes!r}")
         if self.minimizer not in ("",) + tuple(METHODS):
             raise ValueError(f"minimizer must be one of {tuple(METHODS)}, got {self.minimizer!r}")
         self.ga_geometry.validate()
@@ -560,6 +564,39 @@ def relaxation_settings(params: QuenchParameters, mu: float) -> RelaxSettings:
         asperity_residual=params.rotation_residual == "asperity")
 
 
+def _escape_saddles(m, particles, x, y, theta, box, mu, params, settings, method, mass_r,
+                    energy):
+    """``saddle.escape_saddles`` on a converged onset state, in place, relaxing with the
+    quench's own method and settings; a state stays a packing at onset while ``V/N`` is in
+    the quench's window. Returns ``(escapes, energy)``."""
+    from .io import PackingState
+    from .minimize import CONVERGED, relax_state
+    from .saddle import escape_saddles
+
+    n = len(x)
+    state = PackingState(model=m.name, mu=mu, box_length=box, x=x, y=y, theta=theta,
+                         outer_radius=particles.outer_radius,
+                         rim_radius=particles.rim_radius,
+                         asperity_radius=particles.asperity_radius,
+                         n_asperities=particles.n_asperities, ut=None,
+                         kt_ratio=params.kt_ratio, core_radius=particles.core_radius)
+
+    def relax(x, y, theta):
+        relaxed, outcome, _ = relax_state(m, particles, x, y, theta, settings, mass_r, box,
+                                          method=method)
+        return relaxed, outcome
+
+    def jammed(relaxed, outcome):
+        return (outcome == CONVERGED
+                and params.vtol < relaxed / n < params.window * params.vtol)
+
+    escapes = escape_saddles(m, state, int(params.saddle_escapes), relax, jammed)
+    if escapes:
+        wrap_positions(x, y, box, 0.0)
+        energy = potential_energy(m, particles, x, y, theta, box, mu=mu)
+    return escapes, energy
+
+
 def quench(model, n_particles: int, mu: float, n_asperities: int,
            rng: np.random.Generator, params: QuenchParameters = QuenchParameters(),
            box: float = 1.0, trace: np.ndarray | None = None) -> Packing:
@@ -603,6 +640,10 @@ def quench(model, n_particles: int, mu: float, n_asperities: int,
     scale = math.sqrt(phi * box * box / shapes.area)
     wrap_positions(x, y, box, 0.0)
     particles = unit.scaled(scale)
+    escapes = 0
+    if status == OK and m.hessian and params.saddle_escapes:
+        escapes, energy = _escape_saddles(m, particles, x, y, theta, box, mu, params,
+                                          settings, method, mass_r, energy)
     if status == OK and m.asperities and trapped(particles, x, y, theta, box):
         status = INTERPENETRATED  # held by asperities on a core it sits inside
     pressure = virial_pressure(m, particles, x, y, theta, box, ut, mu, params.kt_ratio)
@@ -612,5 +653,5 @@ def quench(model, n_particles: int, mu: float, n_asperities: int,
         wall_time_s=wall, mean_overlap=overlap, box_length=box, model=m.name,
         mu=mu, kt_ratio=params.kt_ratio, ut=ut if m.history else None,
         extra={"n_force_evaluations_search": n_search, "pressure": pressure,
-               "cpu_time_s": cpu},
+               "cpu_time_s": cpu, "n_saddle_escapes": escapes},
     )

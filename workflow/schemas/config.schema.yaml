@@ -51,6 +51,7 @@ properties:
       approach: {type: integer, minimum: 1}
       fire_max_resets: {type: integer, minimum: 0}
       rotation_residual: {type: string, enum: [coordinate, asperity]}
+      saddle_escapes: {type: integer, minimum: 0}
   analysis:
     description: options of the validate, contacts and aggregate stages
     type: object

@@ -244,6 +244,9 @@ PROTOCOL_HELP = {
     "rotation_residual": "how the stopping rule judges a GA rotation: 'coordinate' = the "
                          "generalized force tau / s, 'asperity' = tau / R, the force on the "
                          "asperities' arc length",
+    "saddle_escapes": "GA and frictionless: kicks along a soft mode, each relaxed again at "
+                      "the same size, while an onset state misses a positive mode of the "
+                      "stability count; 0 = off, the engine before it",
 }
 
 

@@ -110,9 +110,9 @@ def batch_attributes(model: str, n_particles: int, mu: float, na: int, seed: int
 def quench_identity(params, model) -> str:
     """``io.config_hash`` of the ``QuenchParameters`` ``params`` as they bear on the packings
     of ``model`` (a name or a ``models.Model``): every field, the GA geometry readings and
-    ``rotation_residual`` only for a model with asperities. The workflow's pack rules carry
-    it as a param, so that a changed default of fricjam reruns the packings it changes, and
-    only those."""
+    ``rotation_residual`` only for a model with asperities, ``saddle_escapes`` only for
+    one with a dynamical matrix. The workflow's pack rules carry it as a param, so that a
+    changed default of fricjam reruns the packings it changes, and only those."""
     from .. import io
     from ..models import GAGeometry, get_model
 
@@ -121,6 +121,8 @@ def quench_identity(params, model) -> str:
         for reading in dataclasses.fields(GAGeometry):
             del resolved[reading.name]
         del resolved["rotation_residual"]
+    if not get_model(model).hessian:
+        del resolved["saddle_escapes"]
     return io.config_hash(resolved)
 
 

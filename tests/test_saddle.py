@@ -1,0 +1,107 @@
+"""The saddle escape at the end of the quench (fricjam.saddle, docs/model.md#saddle-escape)."""
+
+import numpy as np
+import pytest
+
+from fricjam import io, saddle
+from fricjam.protocol import QuenchParameters, quench
+from fricjam.stages.validate import validate_packings
+
+# A GA packing whose onset state is a saddle: packing 3 of seed 0 (64 packings) at N 48,
+# Na 16, mu_eff 10 under the default engine with the escape off misses one positive mode.
+SADDLE = dict(n=48, mu=10.0, na=16, seed=0, count=64, k=3)
+
+
+def _packing(escapes, n, mu, na, seed, count, k):
+    stream = np.random.SeedSequence(seed).spawn(count)[k]
+    return quench("ga", n, mu, na, np.random.default_rng(stream),
+                  QuenchParameters(saddle_escapes=escapes))
+
+
+def _state(p):
+    return io.PackingState(model="ga", mu=float(p.mu), box_length=p.box_length, x=p.x, y=p.y,
+                           theta=p.theta, outer_radius=p.particles.outer_radius,
+                           rim_radius=p.particles.rim_radius,
+                           asperity_radius=p.particles.asperity_radius,
+                           n_asperities=p.particles.n_asperities, ut=None,
+                           core_radius=p.particles.core_radius)
+
+
+@pytest.fixture(scope="module")
+def onset_saddle():
+    p = _packing(0, **SADDLE)
+    deficit = saddle.stability_deficit("ga", _state(p))[0]
+    if deficit != 1:  # the engine changed: pick another saddle with the escape off
+        pytest.fail(f"packing {SADDLE} is no longer a saddle (deficit {deficit}): "
+                    "update SADDLE to an unstable packing of the current engine")
+    return p
+
+
+def test_the_deficit_is_the_stability_stages_verdict(onset_saddle):
+    """``stability_deficit`` > 0 exactly where ``fricjam validate`` finds a packing unstable
+    (the saddle, and a stable packing of the same point)."""
+    stable = _packing(0, **{**SADDLE, "k": 0})
+    for p in (onset_saddle, stable):
+        ds = io.build_dataset([p], {"model": "ga", "Na": 16, "mu": 10.0, "seed": 0},
+                              params=QuenchParameters())
+        verdict = int(validate_packings(ds)["mechanically_stable"].values[0])
+        assert (saddle.stability_deficit("ga", _state(p))[0] > 0) == (verdict == 0)
+
+
+def test_the_quench_escapes_the_saddle_at_the_same_density(onset_saddle):
+    """With the escape: the same phi_J, the energy in the onset window, every mode of the
+    stability count, and the disks that carried the soft mode now rattlers."""
+    escaped = _packing(4, **SADDLE)
+    assert escaped.status == "ok"
+    assert escaped.phi == onset_saddle.phi
+    assert escaped.extra["n_saddle_escapes"] >= 1
+    params = QuenchParameters()
+    assert params.vtol < escaped.energy / 48 < params.window * params.vtol
+    deficit, _, _, rattler, _ = saddle.stability_deficit("ga", _state(escaped))
+    before = saddle.stability_deficit("ga", _state(onset_saddle))[3]
+    assert deficit == 0
+    assert rattler.sum() > before.sum()
+
+
+def test_a_stable_packing_is_left_as_it_is():
+    a, b = _packing(0, **{**SADDLE, "k": 0}), _packing(4, **{**SADDLE, "k": 0})
+    assert b.extra["n_saddle_escapes"] == 0
+    for name in ("x", "y", "theta"):
+        np.testing.assert_array_equal(getattr(a, name), getattr(b, name))
+
+
+def test_a_kick_that_unjams_the_state_is_undone(onset_saddle):
+    state = _state(onset_saddle)
+    state.x, state.y, state.theta = (a.copy() for a in (state.x, state.y, state.theta))
+    before = state.x.copy(), state.y.copy(), state.theta.copy()
+
+    def relax(x, y, theta):
+        x += 0.01  # anything; the state is judged unjammed
+        return 0.0, 0
+
+    escapes = saddle.escape_saddles("ga", state, 4, relax, lambda energy, outcome: False)
+    assert escapes == 1
+    for now, then in zip((state.x, state.y, state.theta), before):
+        np.testing.assert_array_equal(now, then)
+
+
+def test_softest_escape_mode_skips_translations_and_free_rotations():
+    """Three disks, columns: a translation, a free rotation of disk 1, then a mode of disk
+    2: the third is chosen; with the last column gone, none."""
+    n = 3
+    translation = np.zeros(3 * n)
+    translation[0::3] = 1 / np.sqrt(n)
+    rotation = np.zeros(3 * n)
+    rotation[3 * 1 + 2] = 1.0
+    local = np.zeros(3 * n)
+    local[3 * 2] = 1.0
+    vectors = np.column_stack([translation, rotation, local])
+    free = np.array([False, True, False])
+    chosen = saddle.softest_escape_mode(np.array([-1e-13, 0.0, 1e-13]), vectors, 3, free)
+    np.testing.assert_array_equal(chosen, local)
+    assert saddle.softest_escape_mode(np.zeros(2), vectors[:, :2], 3, free) is None
+
+
+def test_saddle_escapes_must_be_a_count():
+    with pytest.raises(ValueError, match="saddle_escapes"):
+        QuenchParameters(saddle_escapes=-1).validate()
