@@ -33,6 +33,10 @@ lies between the latest empty state and the current one; otherwise it is a bisec
 A compression from an empty state is always the bisection's, so a state whose history
 moved its onset (CS creep, rearrangements) is searched as robustly as by bisection. Both
 searches stop on the same criterion and end with the same statuses.
+
+Saddle escape (``saddle_escapes`` > 0; GA and frictionless): an ``ok`` onset state that
+misses a positive mode of the stability count is kicked along a soft mode and relaxed
+again at the same size (``fricjam.saddle``); ``phi_J`` does not change.
 """
 
 import math
@@ -91,7 +95,7 @@ class QuenchParameters:
     approach: int = 1  # steps of dphi per compression before the first overshoot; 1: off
     fire_max_resets: int = 0  # FIRE resets at the largest step before it shrinks; 0: never
     rotation_residual: str = "coordinate"  # GA rotations judged as tau / s; "asperity": tau / R
-    saddle_escapes: int = 0  # kicks along a soft mode of an unstable onset state; 0: off
+    saddle_escapes: int = 4  # kicks along a soft mode of an unstable onset state; 0: off
 
     def resolved_minimizer(self, model) -> str:
         """The minimizer name; by default damped dynamics for a model with history, whose
