@@ -58,6 +58,19 @@ def test_derived_errors():
     assert r.sem == pytest.approx(2.0 * math.hypot(0.15, 0.4))
 
 
+def test_isostaticity_is_judged_over_the_papers_range_and_beside_it_below():
+    """A GA point below mu_eff = 1e-3 off isostatic by 5% leaves the claim over the paper's
+    range agreeing and makes the row of the points below it disagree."""
+    mus = np.array([1e-4, 1e-3, 0.01, 0.1, 1, 10])
+    nu = np.array([1.05, 1.002, 1.002, 1.002, 1.002, 1.002])
+    ga = aggregate("ga", na=32, mus=mus, nu=(nu, np.full(6, 0.001)))
+    rows = rows_by_claim([ga, aggregate("cs")])
+    assert rows["isostatic_ga"]["verdict"] == "agrees"
+    assert float(rows["isostatic_ga"]["measured"]) == pytest.approx(0.002)
+    assert rows["isostatic_ga_below_range"]["verdict"] == "disagrees"
+    assert float(rows["isostatic_ga_below_range"]["measured"]) == pytest.approx(0.05)
+
+
 def test_crossing_is_interpolated_in_log_mu():
     values = np.array([0.84, 0.84, 0.83, 0.76, 0.75])
     level = 0.5 * (0.84 + 0.75)  # 0.795, between mu = 0.1 and 1

@@ -109,7 +109,7 @@ def _check(row: dict, words: dict) -> None:
 
 
 #: Arguments that are frictions or counts: numbers (or ``NAMED`` ones), never text.
-NUMERIC_ARGUMENTS = ("mu", "low", "mid", "high", "na")
+NUMERIC_ARGUMENTS = ("mu", "low", "mid", "high", "below", "na")
 
 
 def _check_arguments(claim: str, measure: str, arguments: dict) -> None:

@@ -246,22 +246,30 @@ def peak_disappears(ds) -> Measure:
     return Measure(0.5 * (lo + hi), (hi - lo) / math.sqrt(12.0), n, points)
 
 
-def isostaticity_bound(study: Study) -> Measure:
-    """The largest ``|<nu> - 1|`` over every GA ``(N, Na, mu_eff)`` and its standard error."""
+def isostaticity_bound(study: Study, low: float = 0.0, high: float = math.inf,
+                       below: float | None = None) -> Measure:
+    """The largest ``|<nu> - 1|`` over the GA ``(N, Na, mu_eff)`` with ``low <= mu_eff <=
+    high`` (``below``: those with ``mu_eff < below`` instead), and its standard error."""
+    def kept(mu):
+        if below is not None:
+            return mu < below * (1 - 1e-9)
+        return low * (1 - 1e-9) <= mu <= high * (1 + 1e-9)
+
     worst, points, n = None, [], 0
     for key in sorted(k for k in study.contacts if k[0] == "ga"):
         ds = study.contacts[key]
         for k, mu in enumerate(np.asarray(ds["mu"].values, dtype=float)):
             mean, sem = float(ds["nu_mean"].values[k]), float(ds["nu_sem"].values[k])
-            if not math.isfinite(mean):
+            if not (math.isfinite(mean) and kept(mu)):
                 continue
             n += packing_count(ds, k)
             points.append(point_label(ds, mu))
             if worst is None or abs(mean - 1) > worst[0]:
-                worst = (abs(mean - 1), sem)
+                worst = (abs(mean - 1), sem, point_label(ds, mu))
     if worst is None:
-        raise Missing("GA aggregates with nu")
-    summary = [f"{len(points)} GA points (N, Na, mu_eff)"]
+        raise Missing("GA aggregates with nu" + ("" if below is None else
+                                                 f" below mu_eff = {below:g}"))
+    summary = [f"{len(points)} GA points (N, Na, mu_eff), the largest at {worst[2]}"]
     return Measure(worst[0], worst[1], n, summary)
 
 
