@@ -11,7 +11,7 @@ its contacts by about 1e-10 disk radii and it becomes a rattler.
 
 ``escape_saddles`` runs on a converged packing of a model with a dynamical matrix: it
 counts the positive modes as the stability stage does (``stability_deficit``: the
-constraint-counting rattlers, ``stages.validate.EIGEN_TOLERANCE``, free rotations exempt)
+constraint-counting rattlers, ``analysis.modes.EIGEN_TOLERANCE``, free rotations exempt)
 and, while one is missing, kicks the state along the softest mode that is neither a global
 translation nor a free rotation, by ``KICK`` times the smallest diameter, and relaxes it
 again at the same size. A kick after which the state is no longer jammed (``V/N`` out of
@@ -36,9 +36,8 @@ def stability_deficit(model, state, offset: float = 0.0):
     eigenvectors of the dynamical matrix over the non-rattlers, the rattler mask and the
     free-rotation mask (both ``(N,)``)."""
     from .analysis import ContactSummary
-    from .analysis.modes import dynamical_matrix
+    from .analysis.modes import EIGEN_TOLERANCE, dynamical_matrix
     from .models import get_model
-    from .stages.validate import EIGEN_TOLERANCE
 
     m = get_model(model)
     summary = ContactSummary().compute(m.name, state, rule="constraints", offset=offset)

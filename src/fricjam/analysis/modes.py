@@ -57,7 +57,7 @@ import numpy as np
 
 from ..models import KT_RATIO, get_model
 
-#: Relative eigenvalue threshold of a positive mode (as in the stability stage).
+#: Relative eigenvalue threshold of a positive mode (the stability stage's default).
 EIGEN_TOLERANCE = 1e-12
 #: Readings of the paper's optical order parameter (module docstring).
 Q_READINGS = {

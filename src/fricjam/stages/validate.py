@@ -46,14 +46,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..analysis.modes import EIGEN_TOLERANCE  # positive means > tol * max eigenvalue
 from ..io import stage_of
 from ..models import get_model
 from ._common import packing_states, status_variable
 
 #: CS force and torque balance threshold (relative to the mean contact normal force).
 BALANCE_TOLERANCE = 1e-3
-#: Default relative eigenvalue tolerance: positive means ``> tol * max eigenvalue``.
-EIGEN_TOLERANCE = 1e-12
 #: What a free rotation does to the stability count (module docstring): ``exempt`` (its zero
 #: mode is expected, like a rattler's) or ``unstable`` (the previous rule).
 FREE_ROTATION_RULES = ("exempt", "unstable")
