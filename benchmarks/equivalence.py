@@ -56,7 +56,8 @@ def one(job):
     from fricjam import io
     from fricjam._numeric import set_threads
     from fricjam.analysis import ContactSummary
-    from fricjam.protocol import QuenchParameters, quench
+    from fricjam.protocol import QuenchParameters
+    from fricjam.stages.pack import make_packing
     from fricjam.stages.validate import validate_packings
 
     arm, changes, model, n, mu, na, k = job
@@ -64,7 +65,7 @@ def one(job):
     stream = np.random.SeedSequence(0).spawn(k + 1)[k]  # packing k of seed 0, any count
     params = QuenchParameters(**changes)
     start = time.process_time()
-    packing = quench(model, n, mu, na, np.random.default_rng(stream), params)
+    packing = make_packing(model, n, mu, na, np.random.default_rng(stream), params)
     cpu = time.process_time() - start
     dataset = io.build_dataset([packing], {"model": model, "Na": na, "mu": mu, "seed": 0},
                                params=params)

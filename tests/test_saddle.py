@@ -1,10 +1,12 @@
-"""The saddle escape at the end of the quench (fricjam.saddle, docs/model.md#saddle-escape)."""
+"""The saddle escape after the quench (fricjam.saddle, stages.pack.make_packing;
+docs/model.md#saddle-escape)."""
 
 import numpy as np
 import pytest
 
 from fricjam import io, saddle
-from fricjam.protocol import QuenchParameters, quench
+from fricjam.protocol import QuenchParameters
+from fricjam.stages.pack import make_packing
 from fricjam.stages.validate import validate_packings
 
 # A GA packing whose onset state is a saddle: packing 3 of seed 0 (64 packings) at N 48,
@@ -14,8 +16,8 @@ SADDLE = dict(n=48, mu=10.0, na=16, seed=0, count=64, k=3)
 
 def _packing(escapes, n, mu, na, seed, count, k):
     stream = np.random.SeedSequence(seed).spawn(count)[k]
-    return quench("ga", n, mu, na, np.random.default_rng(stream),
-                  QuenchParameters(saddle_escapes=escapes))
+    return make_packing("ga", n, mu, na, np.random.default_rng(stream),
+                        QuenchParameters(saddle_escapes=escapes))
 
 
 def _state(p):

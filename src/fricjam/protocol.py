@@ -34,9 +34,8 @@ A compression from an empty state is always the bisection's, so a state whose hi
 moved its onset (CS creep, rearrangements) is searched as robustly as by bisection. Both
 searches stop on the same criterion and end with the same statuses.
 
-Saddle escape (``saddle_escapes`` > 0; GA and frictionless): an ``ok`` onset state that
-misses a positive mode of the stability count is kicked along a soft mode and relaxed
-again at the same size (``fricjam.saddle``); ``phi_J`` does not change.
+``saddle_escapes`` is read by the pack stage, not here: ``stages.pack.make_packing`` follows
+the quench with the saddle escape (``fricjam.saddle``), which needs the stability analysis.
 """
 
 import math
@@ -568,39 +567,6 @@ def relaxation_settings(params: QuenchParameters, mu: float) -> RelaxSettings:
         asperity_residual=params.rotation_residual == "asperity")
 
 
-def _escape_saddles(m, particles, x, y, theta, box, mu, params, settings, method, mass_r,
-                    energy):
-    """``saddle.escape_saddles`` on a converged onset state, in place, relaxing with the
-    quench's own method and settings; a state stays a packing at onset while ``V/N`` is in
-    the quench's window. Returns ``(escapes, energy)``."""
-    from .io import PackingState
-    from .minimize import CONVERGED, relax_state
-    from .saddle import escape_saddles
-
-    n = len(x)
-    state = PackingState(model=m.name, mu=mu, box_length=box, x=x, y=y, theta=theta,
-                         outer_radius=particles.outer_radius,
-                         rim_radius=particles.rim_radius,
-                         asperity_radius=particles.asperity_radius,
-                         n_asperities=particles.n_asperities, ut=None,
-                         kt_ratio=params.kt_ratio, core_radius=particles.core_radius)
-
-    def relax(x, y, theta):
-        relaxed, outcome, _ = relax_state(m, particles, x, y, theta, settings, mass_r, box,
-                                          method=method)
-        return relaxed, outcome
-
-    def jammed(relaxed, outcome):
-        return (outcome == CONVERGED
-                and params.vtol < relaxed / n < params.window * params.vtol)
-
-    escapes = escape_saddles(m, state, int(params.saddle_escapes), relax, jammed)
-    if escapes:
-        wrap_positions(x, y, box, 0.0)
-        energy = potential_energy(m, particles, x, y, theta, box, mu=mu)
-    return escapes, energy
-
-
 def quench(model, n_particles: int, mu: float, n_asperities: int,
            rng: np.random.Generator, params: QuenchParameters = QuenchParameters(),
            box: float = 1.0, trace: np.ndarray | None = None) -> Packing:
@@ -644,10 +610,6 @@ def quench(model, n_particles: int, mu: float, n_asperities: int,
     scale = math.sqrt(phi * box * box / shapes.area)
     wrap_positions(x, y, box, 0.0)
     particles = unit.scaled(scale)
-    escapes = 0
-    if status == OK and m.hessian and params.saddle_escapes:
-        escapes, energy = _escape_saddles(m, particles, x, y, theta, box, mu, params,
-                                          settings, method, mass_r, energy)
     if status == OK and m.asperities and trapped(particles, x, y, theta, box):
         status = INTERPENETRATED  # held by asperities on a core it sits inside
     pressure = virial_pressure(m, particles, x, y, theta, box, ut, mu, params.kt_ratio)
@@ -657,5 +619,5 @@ def quench(model, n_particles: int, mu: float, n_asperities: int,
         wall_time_s=wall, mean_overlap=overlap, box_length=box, model=m.name,
         mu=mu, kt_ratio=params.kt_ratio, ut=ut if m.history else None,
         extra={"n_force_evaluations_search": n_search, "pressure": pressure,
-               "cpu_time_s": cpu, "n_saddle_escapes": escapes},
+               "cpu_time_s": cpu},
     )

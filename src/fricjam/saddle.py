@@ -9,7 +9,9 @@ negative, so the stability test finds one positive mode too few (GA, mu_eff 3.16
 docs/ga_geometry.md). A relaxation from there with a tighter tolerance moves the disk off
 its contacts by about 1e-10 disk radii and it becomes a rattler.
 
-``escape_saddles`` runs on a converged packing of a model with a dynamical matrix: it
+``escape_saddles`` runs on a converged packing of a model with a dynamical matrix (the pack
+stage calls it after the quench, ``stages.pack.make_packing``; it uses the stability
+analysis, so it sits in the analysis layer, above the quench): it
 counts the positive modes as the stability stage does (``stability_deficit``: the
 constraint-counting rattlers, ``analysis.modes.EIGEN_TOLERANCE``, free rotations exempt)
 and, while one is missing, kicks the state along the softest mode that is neither a global

@@ -126,6 +126,58 @@ def quench_identity(params, model) -> str:
     return io.config_hash(resolved)
 
 
+def make_packing(model, n_particles: int, mu: float, na: int, rng, params):
+    """One packing of the pack stage: ``protocol.quench``, then, for a model with a
+    dynamical matrix and ``params.saddle_escapes`` > 0, the saddle escape of an ``ok``
+    onset state (``fricjam.saddle``, docs/model.md#saddle-escape), relaxed with the
+    quench's own minimizer and settings; it stays a packing at onset while ``V/N`` is in
+    the quench's window. ``extra['n_saddle_escapes']`` counts the kicks; ``energy`` and
+    ``pressure`` are those of the final state, ``cpu_time_s`` the quench's alone."""
+    from ..io import PackingState
+    from ..minimize import CONVERGED, METHODS, relax_state, rotational_masses
+    from ..models import get_model
+    from ..protocol import (
+        potential_energy, quench, relaxation_settings, virial_pressure,
+    )
+    from ..geometry import wrap_positions
+    from ..saddle import escape_saddles
+
+    packing = quench(model, n_particles, mu, na, rng, params)
+    m = get_model(model)
+    packing.extra["n_saddle_escapes"] = 0
+    if not (packing.status == "ok" and m.hessian and params.saddle_escapes):
+        return packing
+    p, box, mu = packing.particles, packing.box_length, float(packing.mu)
+    settings = relaxation_settings(params, mu)
+    method = METHODS[params.resolved_minimizer(m)]
+    masses = rotational_masses(p, m, mu)
+    state = PackingState(model=m.name, mu=mu, box_length=box, x=packing.x, y=packing.y,
+                         theta=packing.theta, outer_radius=p.outer_radius,
+                         rim_radius=p.rim_radius, asperity_radius=p.asperity_radius,
+                         n_asperities=p.n_asperities, ut=None, kt_ratio=params.kt_ratio,
+                         core_radius=p.core_radius)
+
+    def relax(x, y, theta):
+        energy, outcome, _ = relax_state(m, p, x, y, theta, settings, masses, box,
+                                         method=method)
+        return energy, outcome
+
+    def jammed(energy, outcome):
+        return (outcome == CONVERGED
+                and params.vtol < energy / n_particles < params.window * params.vtol)
+
+    escapes = escape_saddles(m, state, int(params.saddle_escapes), relax, jammed)
+    packing.extra["n_saddle_escapes"] = escapes
+    if escapes:
+        wrap_positions(packing.x, packing.y, box, 0.0)
+        packing.energy = potential_energy(m, p, packing.x, packing.y, packing.theta, box,
+                                          mu=mu)
+        packing.extra["pressure"] = virial_pressure(m, p, packing.x, packing.y,
+                                                    packing.theta, box, None, mu,
+                                                    params.kt_ratio)
+    return packing
+
+
 def pack_batch(model: str, n_particles: int, mu: float, na: int, seed: int, count: int,
                params, *, command: str | None = None, progress=None):
     """The packing dataset of ``count`` quenches of root seed ``seed`` (module docstring).
@@ -136,7 +188,6 @@ def pack_batch(model: str, n_particles: int, mu: float, na: int, seed: int, coun
     import numpy as np
 
     from .. import io
-    from ..protocol import quench
 
     if count < 1:
         raise ValueError(f"count must be >= 1, got {count}")
@@ -144,7 +195,8 @@ def pack_batch(model: str, n_particles: int, mu: float, na: int, seed: int, coun
     packings = []
     for stream in np.random.SeedSequence(seed).spawn(count):
         start = time.perf_counter()
-        packing = quench(model, n_particles, mu, na, np.random.default_rng(stream), params)
+        packing = make_packing(model, n_particles, mu, na, np.random.default_rng(stream),
+                               params)
         packings.append(packing)
         if progress is not None:
             progress(packing, time.perf_counter() - start)
