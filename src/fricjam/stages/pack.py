@@ -133,13 +133,11 @@ def make_packing(model, n_particles: int, mu: float, na: int, rng, params):
     quench's own minimizer and settings; it stays a packing at onset while ``V/N`` is in
     the quench's window. ``extra['n_saddle_escapes']`` counts the kicks; ``energy`` and
     ``pressure`` are those of the final state, ``cpu_time_s`` the quench's alone."""
+    from ..geometry import wrap_positions
     from ..io import PackingState
     from ..minimize import CONVERGED, METHODS, relax_state, rotational_masses
     from ..models import get_model
-    from ..protocol import (
-        potential_energy, quench, relaxation_settings, virial_pressure,
-    )
-    from ..geometry import wrap_positions
+    from ..protocol import potential_energy, quench, relaxation_settings, virial_pressure
     from ..saddle import escape_saddles
 
     packing = quench(model, n_particles, mu, na, rng, params)
