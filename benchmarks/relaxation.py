@@ -35,7 +35,7 @@ from pathlib import Path
 
 from fricjam.statistics import mean_sem
 from _common import record  # noqa: E402  (same folder)
-from equivalence import _append_rows, compare, one, stored_rows  # noqa: E402
+from equivalence import METRICS, _append_rows, compare, one, stored_rows  # noqa: E402
 
 RESULTS = Path(__file__).parent / "results" / "relaxation.md"
 #: CS's default damping (``QuenchParameters.damping``), its reference arm.
@@ -58,21 +58,21 @@ def arms_of(model, dampings):
 
 def point_rows(model, mu, n, na, arms, packings, caps, workers, reuse):
     """Rows of every arm at one point (computed, or reused), and the CPU wall time."""
+    count = {arm: min(packings, caps.get(changes.get("damping"), packings))
+             for arm, changes in arms.items()}
     jobs, stored = [], {}
     for arm, changes in arms.items():
         stored[arm] = stored_rows(arm, model, n, mu, na) if reuse else {}
-        count = min(packings, caps.get(changes.get("damping"), packings))
-        jobs += [(arm, changes, model, n, mu, na, k) for k in range(count)
+        jobs += [(arm, changes, model, n, mu, na, k) for k in range(count[arm])
                  if k not in stored[arm]]
     wall = time.perf_counter()
     with ProcessPoolExecutor(workers) as pool:
         computed = list(pool.map(one, jobs, chunksize=1))
     wall = time.perf_counter() - wall
     rows = {arm: sorted([r for r in computed if r["arm"] == arm]
-                        + [r for k, r in stored[arm].items()
-                           if k < min(packings, caps.get(changes.get("damping"), packings))],
+                        + [r for k, r in stored[arm].items() if k < count[arm]],
                         key=lambda r: r["k"])
-            for arm, changes in arms.items()}
+            for arm in arms}
     return rows, computed, wall
 
 
@@ -99,7 +99,7 @@ def table_lines(label, rows, arms):
         kept = {r["k"] for r in mine}
         out, ks, _, passed = compare([r for r in reference if r["k"] in kept], mine)
         diffs = [f"{out[m][2] - out[m][0]:+.4f} ({out[m][4]:+.1f})"
-                 if math.isfinite(out[m][2] - out[m][0]) else "" for m in ("phi", "z_pp", "nu", "rattler_share", "high_xi_share")]
+                 if math.isfinite(out[m][2] - out[m][0]) else "" for m in METRICS]
         lines.append("| " + " | ".join(cells + ["same" if passed else "differs"] + diffs
                                        + [f"{ks.pvalue:.3f}"]) + " |")
     return lines

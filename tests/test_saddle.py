@@ -21,12 +21,7 @@ def _packing(escapes, n, mu, na, seed, count, k):
 
 
 def _state(p):
-    return io.PackingState(model="ga", mu=float(p.mu), box_length=p.box_length, x=p.x, y=p.y,
-                           theta=p.theta, outer_radius=p.particles.outer_radius,
-                           rim_radius=p.particles.rim_radius,
-                           asperity_radius=p.particles.asperity_radius,
-                           n_asperities=p.particles.n_asperities, ut=None,
-                           core_radius=p.particles.core_radius)
+    return io.PackingState.of_packing(p)
 
 
 @pytest.fixture(scope="module")

@@ -589,6 +589,16 @@ class PackingState:
     def n(self) -> int:
         return len(self.x)
 
+    @classmethod
+    def of_packing(cls, packing) -> "PackingState":
+        """The state of a ``protocol.Packing`` (its arrays, not copies)."""
+        p = packing.particles
+        return cls(model=packing.model, mu=float(packing.mu), box_length=packing.box_length,
+                   x=packing.x, y=packing.y, theta=packing.theta, outer_radius=p.outer_radius,
+                   rim_radius=p.rim_radius, asperity_radius=p.asperity_radius,
+                   n_asperities=p.n_asperities, ut=packing.ut, kt_ratio=packing.kt_ratio,
+                   core_radius=p.core_radius)
+
 
 def packing_state(ds, k: int) -> PackingState:
     """Arrays of packing ``k`` (positional index along ``packing``) of a schema-v1 dataset.

@@ -38,7 +38,7 @@ def stability_deficit(model, state, offset: float = 0.0):
     eigenvectors of the dynamical matrix over the non-rattlers, the rattler mask and the
     free-rotation mask (both ``(N,)``)."""
     from .analysis import ContactSummary
-    from .analysis.modes import EIGEN_TOLERANCE, dynamical_matrix
+    from .analysis.modes import EIGEN_TOLERANCE, dynamical_matrix, expected_positive_modes
     from .models import get_model
 
     m = get_model(model)
@@ -50,7 +50,7 @@ def stability_deficit(model, state, offset: float = 0.0):
         return 0, np.zeros(0), np.zeros((0, 0)), rattler, free
     eigenvalues, vectors = np.linalg.eigh(dynamical_matrix(m.name, state, rattler, offset))
     positive = int(np.sum(eigenvalues > EIGEN_TOLERANCE * eigenvalues[-1]))
-    expected = m.dofs * held - 2 - summary.n_free_rotations
+    expected = expected_positive_modes(m.dofs, held, summary.n_free_rotations)
     return expected - positive, eigenvalues, vectors, rattler, free
 
 

@@ -166,6 +166,13 @@ def positions_and_pairs(packing, offset: float = 0.0):
     return x, y, s, box, pi, pj
 
 
+def expected_positive_modes(dofs: int, n_held: int, n_free: int = 0) -> int:
+    """Positive modes of a mechanically stable packing of ``n_held`` non-rattlers:
+    ``dofs N' - 2`` (the two global translations are zero modes) less ``n_free`` free
+    rotations, each an exact zero mode (docs/model.md#mechanical-stability)."""
+    return dofs * n_held - 2 - n_free
+
+
 def dynamical_matrix(model, packing, rattler, offset: float = 0.0, mu=None,
                      kt_ratio=None) -> np.ndarray:
     """The matrix whose eigenmodes ``ModeAnalysis`` takes (module docstring), non-rattlers

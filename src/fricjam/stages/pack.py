@@ -149,11 +149,7 @@ def make_packing(model, n_particles: int, mu: float, na: int, rng, params):
     settings = relaxation_settings(params, mu)
     method = METHODS[params.resolved_minimizer(m)]
     masses = rotational_masses(p, m, mu)
-    state = PackingState(model=m.name, mu=mu, box_length=box, x=packing.x, y=packing.y,
-                         theta=packing.theta, outer_radius=p.outer_radius,
-                         rim_radius=p.rim_radius, asperity_radius=p.asperity_radius,
-                         n_asperities=p.n_asperities, ut=None, kt_ratio=params.kt_ratio,
-                         core_radius=p.core_radius)
+    state = PackingState.of_packing(packing)
 
     def relax(x, y, theta):
         energy, outcome, _ = relax_state(m, p, x, y, theta, settings, masses, box,

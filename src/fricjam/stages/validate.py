@@ -46,7 +46,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..analysis.modes import EIGEN_TOLERANCE  # positive means > tol * max eigenvalue
+from ..analysis.modes import (  # positive means > tol * max eigenvalue
+    EIGEN_TOLERANCE, expected_positive_modes,
+)
 from ..io import stage_of
 from ..models import get_model
 from ._common import packing_states, status_variable
@@ -263,9 +265,8 @@ def validate_packings(packing_ds, rattler_rule: str = "constraints",
             stable[k] = int(kept > 0 and force < BALANCE_TOLERANCE
                             and torque < BALANCE_TOLERANCE)
             continue
-        expected = descriptor.dofs * kept - 2
-        if free_rotations == "exempt":
-            expected -= summary.n_free_rotations
+        expected = expected_positive_modes(
+            descriptor.dofs, kept, summary.n_free_rotations if free_rotations == "exempt" else 0)
         hess = dynamical_matrix(model, state, mask, offset)
         eig = np.linalg.eigvalsh(hess) if hess.shape[0] else np.zeros(0)
         counts = _counts(eig, eigen_tolerance)
