@@ -111,8 +111,9 @@ def compare(rows_a, rows_b, subset="ok", max_phi_shift=1e-3):
     return out, ks, (stable_a, stable_b), passed
 
 
-def stored_rows(arm, model, n, mu, na):
-    """Rows of earlier runs of ``arm`` at this point (any commit), by packing index."""
+def stored_rows(arm, model, n, mu, na, commits=()):
+    """Rows of earlier runs of ``arm`` at this point, by packing index: made at any commit,
+    or only at those whose hash starts with one of ``commits``."""
     import csv
 
     if not ROWS.exists():
@@ -123,6 +124,8 @@ def stored_rows(arm, model, n, mu, na):
         for row in csv.DictReader(stored):
             if (row["arm"], row["model"], row.get("N"), row.get("Na")) != (
                     arm, model, str(n), str(na)) or float(row["mu"]) != mu:
+                continue
+            if commits and not any(row["commit"].startswith(c) for c in commits):
                 continue
             typed = {key: (float(value) if value != "" else math.nan) if key in floats
                      else value for key, value in row.items() if key != "commit"}

@@ -17,10 +17,10 @@ scale is the critical damping of one small-small contact: two unit masses on the
 coordinate, critically damped at ``gamma = 2 omega_0``, i.e. ``damping = 2 sqrt(2)``; the
 table gives every damping as that fraction ``zeta``.
 
-Per-packing rows go to benchmarks/results/equivalence_rows.csv (arm names ``fire``,
-``damped damping=D``, ``cs damping=D``), so that ``--reuse`` can resume an interrupted
-run while the engine is bit-identical; the table (machine, date, commit) is appended to
-benchmarks/results/relaxation.md.
+Every packing's row goes to benchmarks/results/equivalence_rows.csv as soon as it is made
+(arm names ``fire``, ``damped damping=D``, ``cs damping=D``), so that ``--reuse COMMIT...``
+can resume an interrupted run from the rows of commits whose engine is bit-identical to
+this one; the table (machine, date, commit) is appended to benchmarks/results/relaxation.md.
 
     python benchmarks/relaxation.py --points ga:0.1 ga:1 ga:10 frictionless:0 cs:1 cs:10 \\
         --damping 0.3 1 --packings 128
@@ -56,18 +56,23 @@ def arms_of(model, dampings):
     return arms
 
 
-def point_rows(model, mu, n, na, arms, packings, caps, workers, reuse):
-    """Rows of every arm at one point (computed, or reused), and the CPU wall time."""
+def point_rows(model, mu, n, na, arms, packings, caps, workers, reuse, keep):
+    """Rows of every arm at one point (computed, or reused from the commits ``reuse`` when
+    it is not None), and the wall time; with ``keep`` each computed row is stored at once."""
     count = {arm: min(packings, caps.get(changes.get("damping"), packings))
              for arm, changes in arms.items()}
     jobs, stored = [], {}
     for arm, changes in arms.items():
-        stored[arm] = stored_rows(arm, model, n, mu, na) if reuse else {}
+        stored[arm] = stored_rows(arm, model, n, mu, na, reuse) if reuse is not None else {}
         jobs += [(arm, changes, model, n, mu, na, k) for k in range(count[arm])
                  if k not in stored[arm]]
     wall = time.perf_counter()
+    computed = []
     with ProcessPoolExecutor(workers) as pool:
-        computed = list(pool.map(one, jobs, chunksize=1))
+        for row in pool.map(one, jobs, chunksize=1):
+            computed.append(row)
+            if keep:
+                _append_rows([row])
     wall = time.perf_counter() - wall
     rows = {arm: sorted([r for r in computed if r["arm"] == arm]
                         + [r for k, r in stored[arm].items() if k < count[arm]],
@@ -118,9 +123,10 @@ def main():
     parser.add_argument("--Na", type=int, default=16)
     parser.add_argument("--packings", type=int, default=128, help="packings per arm")
     parser.add_argument("--workers", type=int, default=2)
-    parser.add_argument("--reuse", action="store_true",
+    parser.add_argument("--reuse", nargs="*", metavar="COMMIT",
                         help="take packings from equivalence_rows.csv where an earlier run of "
-                             "the same arm made them (valid while the engine is bit-identical)")
+                             "the same arm made them at one of these commits (any commit when "
+                             "none is given); valid while the engine is bit-identical")
     parser.add_argument("--no-record", action="store_true")
     args = parser.parse_args()
     caps = {}
@@ -144,9 +150,7 @@ def main():
         na = args.Na if model == "ga" else 0
         arms = arms_of(model, args.damping)
         rows, computed, wall = point_rows(model, mu, args.N, na, arms, args.packings, caps,
-                                          args.workers, args.reuse)
-        if computed and not args.no_record:
-            _append_rows(computed)
+                                          args.workers, args.reuse, not args.no_record)
         label = f"{model} N={args.N}" + (f" Na={na} mu_eff={mu:g}" if na else
                                           f" mu={mu:g}" if model == "cs" else "")
         new = table_lines(label, rows, arms)
