@@ -16,7 +16,7 @@ import time
 
 import numpy as np
 
-from fricjam.geometry import candidate_pairs
+from fricjam.geometry import candidate_pairs, pair_images
 from fricjam.models import cs
 from fricjam.protocol import QuenchParameters, quench
 
@@ -58,8 +58,8 @@ def integrate(before, phi, params, steps, every):
     f = [np.zeros(n) for _ in range(3)]
     v = [np.zeros(n) for _ in range(3)]
     dd = [np.zeros(n) for _ in range(3)]
-    energy = cs.energy_forces(x, y, s, box, 0.0, pi, pj, ut, params.kt_ratio, before.mu,
-                              *f, *dd, False)
+    energy = cs.energy_forces(x, y, s, box, 0.0, pi, pj, pair_images(x, y, box, 0.0, pi, pj),
+                              ut, params.kt_ratio, before.mu, *f, *dd, False)
     print("| step | V/N | max F / f0 | KE/N | contacts | sliding | max |du_t| per step |")
     print("|---|---|---|---|---|---|---|")
     previous = ut.copy()
@@ -84,7 +84,8 @@ def integrate(before, phi, params, steps, every):
             dd[q] = dt * v[q]
         x += dd[0]
         y += dd[1]
-        energy = cs.energy_forces(x, y, s, box, 0.0, pi, pj, ut, params.kt_ratio,
+        energy = cs.energy_forces(x, y, s, box, 0.0, pi, pj,
+                                  pair_images(x, y, box, 0.0, pi, pj), ut, params.kt_ratio,
                                   before.mu, *f, *dd, True)
 
 

@@ -25,8 +25,8 @@ import numpy as np
 
 from _common import record  # noqa: E402  (same folder)
 from fricjam._numeric import set_threads
-from fricjam.geometry import candidate_pairs
-from fricjam.minimize import evaluate, kernel_shapes_of, work_arrays
+from fricjam.geometry import candidate_pairs, pair_images
+from fricjam.minimize import evaluate, kernel_shapes_of, pair_neighbours, work_arrays
 from fricjam.models import MODEL_ID, ga
 from fricjam.protocol import QuenchParameters, initial_state, make_particles, quench
 
@@ -69,12 +69,13 @@ def time_evaluation(model, n, mu, asperity_skin, repeats=200):
                                     min(asperity_skin * p.rim_radius.min(), skin), buf)
         kernel = ga.energy_forces_listed
         args = (x, y, theta, p.outer_radius, p.rim_radius, p.asperity_radius, p.core_radius,
-                1.0, 0.0, pi, pj, *lists, *arrays[:5])
+                1.0, 0.0, pi, pj, pair_images(x, y, 1.0, 0.0, pi, pj), *lists, *arrays[:5])
     else:
         ut = np.zeros((n, n)) if model == "cs" else np.zeros((1, 1))
         kernel = evaluate
         shapes = kernel_shapes_of(p)
-        args = (MODEL_ID[model], x, y, theta, shapes, 1.0, 0.0, pi, pj, ut, 1.0 / 3.0, mu,
+        args = (MODEL_ID[model], x, y, theta, shapes, 1.0, 0.0,
+                pair_neighbours(x, y, p.outer_radius, 1.0, 0.0, skin), ut, 1.0 / 3.0, mu,
                 work_arrays(n), False, buf)
     kernel(*args)
     start = time.perf_counter()

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from fricjam.analysis import ContactSummary, contact_bonds, packing_mu
-from fricjam.geometry import candidate_pairs
+from fricjam.geometry import candidate_pairs, pair_images
 from fricjam.models import cs
 from fricjam.particles import GAGeometry, ga_disks, smooth_disks
 
@@ -116,7 +116,8 @@ def cs_pair(mu, spin):
     pi, pj = candidate_pairs(x, y, s, box, 0.0, 0.0)
     f = [np.zeros(n) for _ in range(3)]
     dd = [np.zeros(n), np.zeros(n), np.array([spin, 0.0])]
-    cs.energy_forces(x, y, s, box, 0.0, pi, pj, ut, 1.0 / 3.0, mu, *f, *dd, True)
+    cs.energy_forces(x, y, s, box, 0.0, pi, pj, pair_images(x, y, box, 0.0, pi, pj), ut, 1.0 / 3.0,
+                     mu, *f, *dd, True)
     return packing(p, x, y, [0.0, 0.0], ut=ut), ut
 
 

@@ -49,7 +49,8 @@ class Pair:
         self.x += ddx
         self.y += ddy
         fx, fy, fu = np.zeros(2), np.zeros(2), np.zeros(2)
-        e = cs.energy_forces(self.x, self.y, self.s, BOX, 0.0, self.pi, self.pj, self.ut,
+        images = geometry.pair_images(self.x, self.y, BOX, 0.0, self.pi, self.pj)
+        e = cs.energy_forces(self.x, self.y, self.s, BOX, 0.0, self.pi, self.pj, images, self.ut,
                              KT_RATIO, self.mu, fx, fy, fu, ddx, ddy, ddu, update)
         return e, fx, fy, fu
 
@@ -187,8 +188,8 @@ def _eval(x, y, s, pi, pj, ut, mu, dd=None, update=False):
     n = len(x)
     fx, fy, fu = np.zeros(n), np.zeros(n), np.zeros(n)
     ddx, ddy, ddu = (np.zeros(n),) * 3 if dd is None else dd
-    e = cs.energy_forces(x, y, s, BOX, 0.0, pi, pj, ut, KT_RATIO, mu, fx, fy, fu,
-                         ddx, ddy, ddu, update)
+    e = cs.energy_forces(x, y, s, BOX, 0.0, pi, pj, geometry.pair_images(x, y, BOX, 0.0, pi, pj),
+                         ut, KT_RATIO, mu, fx, fy, fu, ddx, ddy, ddu, update)
     return e, fx, fy, fu
 
 
@@ -310,7 +311,8 @@ def _cs_forces_after_step(x, y, s, ut, mu, step):
     xs, ys = x + step[0], y + step[1]
     pi, pj = geometry.candidate_pairs(xs, ys, s, BOX, 0.0, 0.0)
     f = np.zeros((3, n))
-    cs.energy_forces(xs, ys, s, BOX, 0.0, pi, pj, ut.copy(), KT_RATIO, mu, f[0], f[1], f[2],
+    cs.energy_forces(xs, ys, s, BOX, 0.0, pi, pj, geometry.pair_images(xs, ys, BOX, 0.0, pi, pj),
+                     ut.copy(), KT_RATIO, mu, f[0], f[1], f[2],
                      step[0].copy(), step[1].copy(), step[2].copy(), True)
     return f
 

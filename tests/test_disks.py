@@ -29,7 +29,8 @@ def dense(offset, seed, n=N, phi_outer=1.1):
 def forces(x, y, s, offset, pi, pj):
     n = len(x)
     fx, fy, fu = np.zeros(n), np.ones(n), np.ones(n)  # fu must be overwritten with zeros
-    e = disks.energy_forces(x, y, s, BOX, offset, pi, pj, fx, fy, fu)
+    e = disks.energy_forces(x, y, s, BOX, offset, pi, pj,
+                            geometry.pair_images(x, y, BOX, offset, pi, pj), fx, fy, fu)
     return e, fx, fy, fu
 
 

@@ -291,7 +291,8 @@ def _listed(c, skin, x=None, y=None, th=None, sizes=None, lists=None):
         lists = ga.interaction_list(c.x, c.y, c.th, c.s, c.rim, c.asp, c.core, c.nasp, BOX,
                                     c.offset, c.pi, c.pj, skin, c.buf)
     fx, fy, fu = np.zeros(c.n), np.zeros(c.n), np.zeros(c.n)
-    e = ga.energy_forces_listed(x, y, th, s, rim, asp, core, BOX, c.offset, c.pi, c.pj,
+    images = geometry.pair_images(x, y, BOX, c.offset, c.pi, c.pj)
+    e = ga.energy_forces_listed(x, y, th, s, rim, asp, core, BOX, c.offset, c.pi, c.pj, images,
                                 *lists, fx, fy, fu, np.empty(c.n), np.empty(c.n))
     return e, fx, fy, fu
 

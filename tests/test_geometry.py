@@ -178,3 +178,32 @@ def test_small_system_pairs_match_reference(rng):
     for offset in (0.0, 0.29):
         got = _as_set(*geometry.candidate_pairs(x, y, s, BOX, offset, 0.01))
         assert got == ref.pairs_brute(x, y, s, BOX, offset, 0.01)
+
+
+@pytest.mark.parametrize("offset", OFFSETS)
+def test_pair_separation_is_minimum_image_bit_for_bit(rng, offset):
+    """The separation in a pair's stored image is ``minimum_image``'s, to the last bit, at
+    the positions the images were taken and after moves that keep every close pair's
+    minimum image; a pair whose separation crossed half a box keeps its old image."""
+    n = 60
+    x, y = rng.uniform(-0.3, 1.3, n), rng.uniform(-0.3, 1.3, n)  # some outside the box
+    pi, pj = np.triu_indices(n, 1)
+    images = geometry.pair_images(x, y, BOX, offset, pi, pj)
+    assert images.shape == (len(pi), 2)
+    moved_x = x + rng.uniform(-1e-3, 1e-3, n)
+    moved_y = y + rng.uniform(-1e-3, 1e-3, n)
+    kept = 0
+    for p, (i, j) in enumerate(zip(pi, pj)):
+        for xs, ys in ((x, y), (moved_x, moved_y)):
+            expected = geometry.minimum_image(xs[j] - xs[i], ys[j] - ys[i], BOX, offset)
+            got = geometry.pair_separation(xs, ys, i, j, images, p, BOX, offset)
+            if xs is x or max(map(abs, expected)) < 0.45 * BOX:
+                assert got == expected  # exact, not approximate
+                kept += xs is not x
+    assert kept > len(pi) // 2
+    # a pair moved across half a box stays in the image it was taken in
+    x2, y2 = np.array([0.0, 0.49]), np.array([0.0, 0.0])
+    images = geometry.pair_images(x2, y2, BOX, 0.0, np.array([0]), np.array([1]))
+    x2[1] = 0.51
+    assert geometry.pair_separation(x2, y2, 0, 1, images, 0, BOX, 0.0)[0] == pytest.approx(0.51)
+    assert geometry.minimum_image(0.51, 0.0, BOX, 0.0)[0] == pytest.approx(-0.49)

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from fricjam import geometry, particles
-from fricjam.minimize import evaluate, kernel_shapes_of, work_arrays
+from fricjam.minimize import evaluate, kernel_shapes_of, pair_neighbours, work_arrays
 from fricjam.models import MODEL_ID, ga
 
 BOX = 1.0
@@ -28,9 +28,9 @@ def _config(model, seed):
 def _energy(model, p, x, y, th, ut, offset):
     x, y = x.copy(), y.copy()
     geometry.wrap_positions(x, y, BOX, offset)
-    pi, pj = geometry.candidate_pairs(x, y, p.outer_radius, BOX, offset, 0.0)
+    neighbours = pair_neighbours(x, y, p.outer_radius, BOX, offset, 0.0)
     shapes = kernel_shapes_of(p)
-    return evaluate(MODEL_ID[model], x, y, th.copy(), shapes, BOX, offset, pi, pj, ut.copy(),
+    return evaluate(MODEL_ID[model], x, y, th.copy(), shapes, BOX, offset, neighbours, ut.copy(),
                     1.0 / 3.0, 10.0, work_arrays(N), False, ga.scratch_buffer(p.n_asperities))
 
 
@@ -78,9 +78,10 @@ def _pair_energy(model, p, i, j, xs, ys, th, ut):
     """Energy of disks i, j placed at (xs, ys) in a box so large no image interacts."""
     big = 100.0
     idx = np.array([i, j])
-    pi, pj = np.array([0]), np.array([1])
     sub_ut = np.array([[0.0, ut[i, j]], [0.0, 0.0]]) if model == "cs" else np.zeros((1, 1))
     shapes = kernel_shapes_of(p.select(idx))
-    return evaluate(MODEL_ID[model], xs + big / 2, ys + big / 2, th[idx].copy(), shapes, big,
-                    0.0, pi, pj, sub_ut, 1.0 / 3.0, 10.0, work_arrays(2), False,
+    xs, ys = xs + big / 2, ys + big / 2
+    neighbours = pair_neighbours(xs, ys, shapes.outer_radius, big, 0.0, 0.0)
+    return evaluate(MODEL_ID[model], xs, ys, th[idx].copy(), shapes, big,
+                    0.0, neighbours, sub_ut, 1.0 / 3.0, 10.0, work_arrays(2), False,
                     ga.scratch_buffer(p.n_asperities))

@@ -29,8 +29,9 @@ def smooth(s):
 
 def energy(x, y, s, pi, pj):
     n = len(x)
-    return disks.energy_forces(x, y, s, BOX, 0.0, pi, pj, np.zeros(n), np.zeros(n),
-                               np.zeros(n))
+    return disks.energy_forces(x, y, s, BOX, 0.0, pi, pj,
+                               geometry.pair_images(x, y, BOX, 0.0, pi, pj), np.zeros(n),
+                               np.zeros(n), np.zeros(n))
 
 
 def _relax_frictionless(method, phi, seed, n=16):
@@ -66,7 +67,9 @@ def test_relax_above_jamming_converges_to_a_minimum(method):
     geometry.wrap_positions(xw, yw, BOX, 0.0)
     pi, pj = geometry.candidate_pairs(xw, yw, s, BOX, 0.0, 0.0)
     fx, fy = np.zeros(len(x)), np.zeros(len(x))
-    e1 = disks.energy_forces(xw, yw, s, BOX, 0.0, pi, pj, fx, fy, np.zeros(len(x)))
+    e1 = disks.energy_forces(xw, yw, s, BOX, 0.0, pi, pj,
+                             geometry.pair_images(xw, yw, BOX, 0.0, pi, pj), fx, fy,
+                             np.zeros(len(x)))
     assert e1 == pytest.approx(e, rel=1e-9)
     f0 = np.sqrt(2 * e / len(x)) / (2 * np.mean(s))
     assert max(np.max(np.abs(fx)), np.max(np.abs(fy))) < 1e-6 * f0

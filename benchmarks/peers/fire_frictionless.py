@@ -50,7 +50,7 @@ from importlib import metadata
 import numpy as np
 
 from fricjam.analysis.rattlers import find_rattlers
-from fricjam.geometry import candidate_pairs
+from fricjam.geometry import candidate_pairs, pair_images
 from fricjam.minimize import FIRE, ZERO_ENERGY, Shapes, relax
 from fricjam.models import disks, ga
 from fricjam.particles import smooth_disks
@@ -80,7 +80,8 @@ def energy_and_fmax(x, y, s):
     n = x.shape[0]
     pi, pj = candidate_pairs(x, y, s, 1.0, 0.0, 0.0)
     fx, fy, fu = np.zeros(n), np.zeros(n), np.zeros(n)
-    energy = disks.energy_forces(x, y, s, 1.0, 0.0, pi, pj, fx, fy, fu)
+    energy = disks.energy_forces(x, y, s, 1.0, 0.0, pi, pj, pair_images(x, y, 1.0, 0.0, pi, pj),
+                                 fx, fy, fu)
     return energy, float(max(np.max(np.abs(fx)), np.max(np.abs(fy))))
 
 

@@ -29,6 +29,36 @@ def minimum_image(dx, dy, box, offset):
     return dx, dy
 
 
+@jit
+def pair_images(x, y, box, offset, pi, pj):
+    """The periodic image ``minimum_image`` picks for each pair ``(pi[p], pj[p])`` at these
+    positions: ``images[p] = (row, column)``, the box lengths it subtracts in y and then in x
+    (floats), shape ``(P, 2)``; ``pair_separation`` applies them."""
+    images = np.empty((pi.shape[0], 2))
+    for p in range(pi.shape[0]):
+        i, j = pi[p], pj[p]
+        dy = y[j] - y[i]
+        row = math.floor(dy / box + 0.5)
+        dx = x[j] - x[i] - row * offset
+        images[p, 0] = row
+        images[p, 1] = math.floor(dx / box + 0.5)
+    return images
+
+
+@jit_inline
+def pair_separation(x, y, i, j, images, p, box, offset):
+    """``r_j - r_i`` in the periodic image ``images[p] = (row, column)`` of pair ``p``
+    (``pair_images``): the arithmetic of ``minimum_image``, bit for bit, without its two
+    divisions and floors. It is the minimum image as long as that has not changed since
+    the images were taken, which holds for every pair that can overlap while no separation
+    has changed by more than ``L/2 - s_i - s_j`` (the relaxation retakes them after each
+    pair-list build and after wrapping the positions)."""
+    row = images[p, 0]
+    dy = y[j] - y[i] - row * box
+    dx = x[j] - x[i] - row * offset - images[p, 1] * box
+    return dx, dy
+
+
 def minimum_image_array(dx, dy, box, offset):
     """``minimum_image`` of arrays of separations (numpy; the same formula, so the same image)."""
     row = np.floor(dy / box + 0.5)

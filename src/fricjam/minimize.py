@@ -45,7 +45,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ._numeric import jit, jit_inline
-from .geometry import candidate_pairs, wrap_positions
+from .geometry import candidate_pairs, pair_images, wrap_positions
 from .models import CS, FRICTIONLESS, GA, cs, disks, ga, get_model
 
 FIRE, DAMPED = 0, 1
@@ -114,11 +114,14 @@ class RelaxSettings(NamedTuple):
 
 class Neighbours(NamedTuple):
     """Neighbour lists a relaxation reuses (``empty_neighbours``): candidate pairs ``pi <
-    pj`` (``geometry.candidate_pairs``) and, for GA with ``asperity_skin`` > 0, their
-    asperity-level list ``first``, ``kind``, ``lever`` (``models.ga.interaction_list``)."""
+    pj`` (``geometry.candidate_pairs``), their periodic ``images`` at the present positions
+    (``geometry.pair_images``, shape ``(P, 2)``) and, for GA with ``asperity_skin`` > 0,
+    their asperity-level list ``first``, ``kind``, ``lever``
+    (``models.ga.interaction_list``)."""
 
     pi: np.ndarray
     pj: np.ndarray
+    images: np.ndarray
     first: np.ndarray
     kind: np.ndarray
     lever: np.ndarray
@@ -166,20 +169,23 @@ def work_arrays(n):
 
 
 @jit_inline
-def evaluate(model, x, y, th, shapes, box, offset, pi, pj, ut, kt_ratio, mu, work, update,
-             buf):
+def evaluate(model, x, y, th, shapes, box, offset, neighbours, ut, kt_ratio, mu, work,
+             update, buf):
     """Energy of the model ``Model.id`` ``model`` (``GA_ID``, ``FRICTIONLESS_ID`` or
-    ``CS_ID``) over the candidate pairs ``pi``, ``pj``, its generalized forces written to
-    ``work.f*``; ``shapes``: a ``Shapes``; CS reads the history ``ut`` and, when
-    ``update``, advances it by the step ``work.dd*``; ``buf``: ``models.ga.scratch_buffer``."""
+    ``CS_ID``) over the candidate pairs of ``neighbours`` (a ``Neighbours``; GA searches
+    the asperity windows of each pair), its generalized forces written to ``work.f*``;
+    ``shapes``: a ``Shapes``; CS reads the history ``ut`` and, when ``update``, advances it
+    by the step ``work.dd*``; ``buf``: ``models.ga.scratch_buffer``."""
     s, rim, asp, nasp, core = shapes
+    pi, pj, images = neighbours.pi, neighbours.pj, neighbours.images
     if model == GA_ID:
         return ga.energy_forces(x, y, th, s, rim, asp, core, nasp, box, offset, pi, pj,
                                 work.fx, work.fy, work.fu, buf)
     if model == FRICTIONLESS_ID:
-        return disks.energy_forces(x, y, s, box, offset, pi, pj, work.fx, work.fy, work.fu)
-    return cs.energy_forces(x, y, s, box, offset, pi, pj, ut, kt_ratio, mu, work.fx, work.fy,
-                            work.fu, work.ddx, work.ddy, work.ddu, update)
+        return disks.energy_forces(x, y, s, box, offset, pi, pj, images, work.fx, work.fy,
+                                   work.fu)
+    return cs.energy_forces(x, y, s, box, offset, pi, pj, images, ut, kt_ratio, mu, work.fx,
+                            work.fy, work.fu, work.ddx, work.ddy, work.ddu, update)
 
 
 @jit
@@ -208,8 +214,18 @@ def _asperity_skin_unit(rim, asp):
 @jit
 def empty_neighbours():
     """Empty ``Neighbours``, which the first relaxation rebuilds."""
-    return Neighbours(np.empty(0, np.int64), np.empty(0, np.int64), np.zeros(1, np.int64),
-                      np.empty(0, np.int64), np.empty((0, 4)))
+    return Neighbours(np.empty(0, np.int64), np.empty(0, np.int64), np.empty((0, 2)),
+                      np.zeros(1, np.int64), np.empty(0, np.int64), np.empty((0, 4)))
+
+
+@jit
+def pair_neighbours(x, y, s, box, offset, skin):
+    """``Neighbours`` with the candidate pairs (``geometry.candidate_pairs``) and their
+    images at these positions, without an asperity-level list."""
+    pi, pj = candidate_pairs(x, y, s, box, offset, skin)
+    empty = empty_neighbours()
+    return Neighbours(pi, pj, pair_images(x, y, box, offset, pi, pj), empty.first,
+                      empty.kind, empty.lever)
 
 
 @jit
@@ -232,21 +248,21 @@ def _rebuild(x, y, th, shapes, box, offset, skin, asperity_skin, buf, ref):
     pi, pj = candidate_pairs(x, y, s, box, offset, skin)
     first, kind, lever = ga.interaction_list(x, y, th, s, rim, asp, core, nasp, box, offset,
                                              pi, pj, asperity_skin, buf)
-    return Neighbours(pi, pj, first, kind, lever)
+    return Neighbours(pi, pj, pair_images(x, y, box, offset, pi, pj), first, kind, lever)
 
 
 @jit
 def _rebuild_pairs(model, x, y, s, box, offset, skin, ut, ref):
-    """Candidate pairs of the present state, which becomes the reference ``ref``; CS history
-    of pairs that left the list is cleared (``cs.forget_unlisted``)."""
+    """``pair_neighbours`` of the present state, which becomes the reference ``ref``; CS
+    history of pairs that left the list is cleared (``cs.forget_unlisted``)."""
     xref, yref, _, sref = ref
     xref[:] = x
     yref[:] = y
     sref[:] = s
-    pi, pj = candidate_pairs(x, y, s, box, offset, skin)
+    neighbours = pair_neighbours(x, y, s, box, offset, skin)
     if model == CS_ID:
-        cs.forget_unlisted(ut, pi, pj)
-    return pi, pj
+        cs.forget_unlisted(ut, neighbours.pi, neighbours.pj)
+    return neighbours
 
 
 @jit
@@ -448,7 +464,6 @@ def relax_with_pairs(method, model, x, y, th, shapes, box, offset, ut, mass_t, m
     counting at every step, which shows at small N (``benchmarks/relax_step.py``).
     """
     s, rim, asp, _, core = shapes
-    pi, pj, first, kind, lever = neighbours
     xref, yref, _, sref = ref
     n = x.shape[0]
     skin = settings.skin * np.min(s)  # in units of the smallest outer radius
@@ -470,14 +485,17 @@ def relax_with_pairs(method, model, x, y, th, shapes, box, offset, ut, mass_t, m
     growth = 0.0
     for i in range(n):
         growth = max(growth, s[i] - sref[i])
-    if listed:
-        if _stale(x, y, th, rim, growth, skin, asperity_skin, ref):
-            pi, pj, first, kind, lever = _rebuild(x, y, th, shapes, box, offset, skin,
-                                                  asperity_skin, buf, ref)
-            growth = 0.0
-    elif 2.0 * growth > skin:
+    if listed and _stale(x, y, th, rim, growth, skin, asperity_skin, ref):
+        neighbours = _rebuild(x, y, th, shapes, box, offset, skin, asperity_skin, buf, ref)
         growth = 0.0
-        pi, pj = _rebuild_pairs(model, x, y, s, box, offset, skin, ut, ref)
+    elif not listed and 2.0 * growth > skin:
+        growth = 0.0
+        neighbours = _rebuild_pairs(model, x, y, s, box, offset, skin, ut, ref)
+    else:  # the wrap may have moved particles to other images
+        neighbours = Neighbours(neighbours.pi, neighbours.pj,
+                                pair_images(x, y, box, offset, neighbours.pi, neighbours.pj),
+                                neighbours.first, neighbours.kind, neighbours.lever)
+    pi, pj, images, first, kind, lever = neighbours
 
     dt_max = settings.dt_max * sigma_min
     dt = (settings.dt_start if method == FIRE else settings.dt_damped) * sigma_min
@@ -496,17 +514,16 @@ def relax_with_pairs(method, model, x, y, th, shapes, box, offset, ut, mass_t, m
     sth = np.empty(n)
     if listed:
         energy = ga.energy_forces_listed(x, y, th, s, rim, asp, core, box, offset, pi, pj,
-                                         first, kind, lever, fx, fy, fu, cth, sth)
+                                         images, first, kind, lever, fx, fy, fu, cth, sth)
     else:
-        energy = evaluate(model, x, y, th, shapes, box, offset, pi, pj, ut, settings.kt_ratio,
-                          settings.mu, work, False, buf)
+        energy = evaluate(model, x, y, th, shapes, box, offset, neighbours, ut,
+                          settings.kt_ratio, settings.mu, work, False, buf)
     evaluations = 1
     while True:
         outcome = _stop(energy, work, rotation_scale, settings.vtol, settings.ftol,
                         sigma_mean, evaluations, settings.max_steps)
         if outcome != RUNNING:
-            return RelaxResult(energy, outcome, evaluations,
-                               Neighbours(pi, pj, first, kind, lever))
+            return RelaxResult(energy, outcome, evaluations, neighbours)
         if method == FIRE:
             at_max = dt >= dt_max
             dt, alpha, n_positive, moved2, reset = _fire_step(work, x, y, th, s, mass_t,
@@ -551,16 +568,18 @@ def relax_with_pairs(method, model, x, y, th, shapes, box, offset, ut, mass_t, m
         # refresh the lists, evaluate the forces
         if listed:
             if _stale(x, y, th, rim, growth, skin, asperity_skin, ref):
-                pi, pj, first, kind, lever = _rebuild(x, y, th, shapes, box, offset, skin,
-                                                      asperity_skin, buf, ref)
+                neighbours = _rebuild(x, y, th, shapes, box, offset, skin, asperity_skin, buf,
+                                      ref)
+                pi, pj, images, first, kind, lever = neighbours
                 growth = 0.0
             energy = ga.energy_forces_listed(x, y, th, s, rim, asp, core, box, offset, pi,
-                                             pj, first, kind, lever, fx, fy, fu, cth, sth)
+                                             pj, images, first, kind, lever, fx, fy, fu, cth,
+                                             sth)
         else:
             if 2.0 * (math.sqrt(moved2) + growth) > skin:
                 growth = 0.0
-                pi, pj = _rebuild_pairs(model, x, y, s, box, offset, skin, ut, ref)
-            energy = evaluate(model, x, y, th, shapes, box, offset, pi, pj, ut,
+                neighbours = _rebuild_pairs(model, x, y, s, box, offset, skin, ut, ref)
+            energy = evaluate(model, x, y, th, shapes, box, offset, neighbours, ut,
                               settings.kt_ratio, settings.mu, work, True, buf)
         evaluations += 1
 

@@ -50,7 +50,7 @@ from .geometry import candidate_pairs, minimum_image, minimum_image_array, wrap_
 from .minimize import (
     FRICTIONLESS_ID, GA_ID, MAX_STEPS, METHODS, NON_FINITE, RelaxSettings, Shapes,
     default_method, empty_neighbours, empty_reference, evaluate, kernel_shapes_of,
-    relax_with_pairs, rotational_masses, work_arrays,
+    pair_neighbours, relax_with_pairs, rotational_masses, work_arrays,
 )
 from .models import KT_RATIO, cs, disks, ga, get_model
 from .particles import GAGeometry, Particles, ga_disks, smooth_disks, validate_size
@@ -537,12 +537,13 @@ def potential_energy(model, particles: Particles, x, y, theta, box: float, ut=No
     m = get_model(model)
     p = particles
     n = len(x)
-    pi, pj = candidate_pairs(x, y, p.outer_radius, box, offset, 0.0)
+    x, y = np.array(x, dtype=np.float64), np.array(y, dtype=np.float64)
+    neighbours = pair_neighbours(x, y, np.asarray(p.outer_radius, dtype=np.float64), box,
+                                 offset, 0.0)
     history = np.array(ut, dtype=np.float64) if ut is not None else np.zeros((1, 1))
     shapes = kernel_shapes_of(p)
-    return float(evaluate(m.id, np.array(x, dtype=np.float64),
-                          np.array(y, dtype=np.float64), np.array(theta, dtype=np.float64),
-                          shapes, box, offset, pi, pj, history, kt_ratio,
+    return float(evaluate(m.id, x, y, np.array(theta, dtype=np.float64),
+                          shapes, box, offset, neighbours, history, kt_ratio,
                           mu if m.history else 0.0, work_arrays(n), False,
                           ga.scratch_buffer(p.n_asperities)))
 

@@ -124,6 +124,7 @@ def sliding_curve(model, pair="small-small", mu=0.1, n_asperities=16, overlap=1e
 
 def _cs_curve(pair, mu, overlap, n_points, kt_ratio=KT_RATIO):
     from .protocol import contact_table
+    from .geometry import pair_images
     from .models import cs
     from .particles import smooth_disks
 
@@ -140,9 +141,11 @@ def _cs_curve(pair, mu, overlap, n_points, kt_ratio=KT_RATIO):
     step = 2 * u_slide / (n_points - 1)
     ddu = np.array([step, 0.0])  # turn disk i: contact point moves by +step along t
     u_t, ratio = [0.0], [0.0]
-    cs.energy_forces(x, y, s, _BOX, 0.0, pi, pj, ut, kt_ratio, mu, *f, zero, zero, zero, False)
+    images = pair_images(x, y, _BOX, 0.0, pi, pj)  # the disks do not move
+    cs.energy_forces(x, y, s, _BOX, 0.0, pi, pj, images, ut, kt_ratio, mu, *f, zero, zero, zero,
+                     False)
     for k in range(1, n_points):
-        cs.energy_forces(x, y, s, _BOX, 0.0, pi, pj, ut, kt_ratio, mu, *f, zero, zero, ddu,
+        cs.energy_forces(x, y, s, _BOX, 0.0, pi, pj, images, ut, kt_ratio, mu, *f, zero, zero, ddu,
                          True)
         tab = contact_table("cs", disks, x, y, zero, _BOX, 0.0, ut, kt_ratio, mu)
         u_t.append(k * step / sigma)

@@ -21,14 +21,16 @@ import math
 import numpy as np
 
 from .._numeric import jit
-from ..geometry import minimum_image
+from ..geometry import minimum_image, pair_separation
 from .disks import add_pair_block
 
 
 @jit
-def energy_forces(x, y, s, box, offset, pi, pj, ut, kt_ratio, mu, fx, fy, fu,
+def energy_forces(x, y, s, box, offset, pi, pj, images, ut, kt_ratio, mu, fx, fy, fu,
                   ddx, ddy, ddu, update):
-    """Total energy; fills generalized forces. With ``update``, first advance ``ut``.
+    """Total energy; fills generalized forces over the candidate pairs ``pi, pj`` in their
+    periodic images ``images`` (``geometry.pair_images``). With ``update``, first advance
+    ``ut``.
 
     ``ddx, ddy, ddu`` are the displacements of the step just taken (used only with
     ``update``); the history is capped by Coulomb and reset on open contacts either way.
@@ -39,7 +41,7 @@ def energy_forces(x, y, s, box, offset, pi, pj, ut, kt_ratio, mu, fx, fy, fu,
     energy = 0.0
     for p in range(pi.shape[0]):
         i, j = pi[p], pj[p]
-        dx, dy = minimum_image(x[j] - x[i], y[j] - y[i], box, offset)
+        dx, dy = pair_separation(x, y, i, j, images, p, box, offset)
         sig = s[i] + s[j]
         r2 = dx * dx + dy * dy
         if r2 >= sig * sig:

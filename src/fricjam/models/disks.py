@@ -8,7 +8,7 @@ import math
 import numpy as np
 
 from .._numeric import jit, jit_inline
-from ..geometry import minimum_image
+from ..geometry import minimum_image, pair_separation
 
 
 @jit_inline
@@ -24,15 +24,17 @@ def add_pair_block(matrix, a, b, block):
 
 
 @jit
-def energy_forces(x, y, s, box, offset, pi, pj, fx, fy, fu):
-    """Total energy; fills forces ``fx, fy`` (``fu`` set to zero), shapes ``(N,)``."""
+def energy_forces(x, y, s, box, offset, pi, pj, images, fx, fy, fu):
+    """Total energy; fills forces ``fx, fy`` (``fu`` set to zero), shapes ``(N,)``, over the
+    candidate pairs ``pi, pj`` in their periodic images ``images``
+    (``geometry.pair_images``)."""
     fx[:] = 0.0
     fy[:] = 0.0
     fu[:] = 0.0
     energy = 0.0
     for p in range(pi.shape[0]):
         i, j = pi[p], pj[p]
-        dx, dy = minimum_image(x[j] - x[i], y[j] - y[i], box, offset)
+        dx, dy = pair_separation(x, y, i, j, images, p, box, offset)
         sig = s[i] + s[j]
         r2 = dx * dx + dy * dy
         if r2 >= sig * sig:

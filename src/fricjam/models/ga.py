@@ -28,7 +28,7 @@ import math
 import numpy as np
 
 from .._numeric import jit, jit_inline
-from ..geometry import minimum_image
+from ..geometry import minimum_image, pair_separation
 
 # Columns of the per-pair interaction buffer filled by ``_pair_interactions``.
 LIX, LIY, LJX, LJY, DX, DY, DIST, D0, KIND, KI, KJ = range(11)
@@ -300,11 +300,12 @@ def interaction_list(x, y, th, s, rim, asp, core, nasp, box, offset, pi, pj, ski
 
 
 @jit
-def energy_forces_listed(x, y, th, s, rim, asp, core, box, offset, pi, pj, first, kind, lever,
-                         fx, fy, fu, cth, sth):
+def energy_forces_listed(x, y, th, s, rim, asp, core, box, offset, pi, pj, images, first,
+                         kind, lever, fx, fy, fu, cth, sth):
     """``energy_forces`` over an ``interaction_list``: the same energy and forces (to
-    rounding) while the list is complete, without searching asperity windows. ``cth, sth``
-    (shape ``(N,)``) receive ``cos, sin(theta)``."""
+    rounding) while the list is complete, without searching asperity windows; the pairs
+    in their periodic images ``images`` (``geometry.pair_images``). ``cth, sth`` (shape
+    ``(N,)``) receive ``cos, sin(theta)``."""
     fx[:] = 0.0
     fy[:] = 0.0
     fu[:] = 0.0
@@ -316,7 +317,7 @@ def energy_forces_listed(x, y, th, s, rim, asp, core, box, offset, pi, pj, first
         if first[p] == first[p + 1]:
             continue
         i, j = pi[p], pj[p]
-        cdx, cdy = minimum_image(x[j] - x[i], y[j] - y[i], box, offset)
+        cdx, cdy = pair_separation(x, y, i, j, images, p, box, offset)
         sig = s[i] + s[j]
         k = 1.0 / (sig * sig)
         ri, ci, si = rim[i], cth[i], sth[i]

@@ -185,12 +185,14 @@ def balance_residuals(state, rattler, bonds=None, offset: float = 0.0) -> tuple[
     scale = float(np.mean(np.abs(bonds.f_n[kept])))
     n = state.n
     from ..analysis.modes import positions_and_pairs
+    from ..geometry import pair_images
 
     x, y, s, box, pi, pj = positions_and_pairs(state, offset)
     ut = np.array(state.ut, dtype=float)
     fx, fy, fu = np.zeros(n), np.zeros(n), np.zeros(n)
     zero = np.zeros(n)
-    cs.energy_forces(x, y, s, box, offset, pi, pj, ut, float(state.kt_ratio), float(state.mu),
+    cs.energy_forces(x, y, s, box, offset, pi, pj, pair_images(x, y, box, offset, pi, pj), ut,
+                     float(state.kt_ratio), float(state.mu),
                      fx, fy, fu, zero, zero, zero, False)
     held = ~rattler
     force = float(np.max(np.hypot(fx[held], fy[held])))
