@@ -288,7 +288,6 @@ def test_relaxed_cs_history_obeys_coulomb_and_reset(method):
     e, outcome, evals = minimize.relax(
         method, 2, x, y, th, minimize.Shapes(s, s.copy(), np.zeros(n), nasp, s.copy()), BOX, 0.0,
         ut,
-        np.ones(n),
         np.full(n, 0.5), _cs_params(300_000, mu), ga.scratch_buffer(nasp))
     assert outcome in (minimize.CONVERGED, minimize.ZERO_ENERGY), (outcome, evals)
     geometry.wrap_positions(x, y, BOX, 0.0)

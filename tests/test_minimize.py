@@ -247,7 +247,7 @@ def test_relax_state_is_relax_with_the_models_defaults(model, mu):
     ut_b = np.zeros((n, n)) if history else np.zeros((1, 1))
     method = minimize.DAMPED if history else minimize.FIRE
     want = minimize.relax(method, MODEL_ID[model], *b, shapes, 1.0, 0.0, ut_b,
-                          np.ones(n), masses, settings, ga.scratch_buffer(p.n_asperities))
+                          masses, settings, ga.scratch_buffer(p.n_asperities))
     assert got == want
     for u, v in zip(a, b):
         np.testing.assert_array_equal(u, v)

@@ -100,7 +100,7 @@ class Fricjam:
         energy, outcome, evals = relax(
             FIRE, 0, x, y, np.zeros(n), Shapes(self.s, self.s, np.zeros(n),
                                                np.zeros(n, np.int64), self.s),
-            1.0, 0.0, np.zeros((1, 1)), np.ones(n), np.ones(n),
+            1.0, 0.0, np.zeros((1, 1)), np.ones(n),
             self.settings._replace(ftol=ftol_rel), self.buf)
         return x, y, evals, time.process_time() - start, energy, outcome
 

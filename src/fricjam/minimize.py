@@ -1,7 +1,7 @@
 """Relaxation to the nearest energy minimum: FIRE and damped dynamics.
 
 Both integrate ``m_q dv_q/dt = F_q (- gamma_q v_q)`` on the generalized coordinates
-``q = (x, y, u = s theta)`` with per-particle translational masses ``mass_t`` and rotational
+``q = (x, y, u = s theta)`` with unit translational masses and per-particle rotational
 masses ``mass_r``. Minima do not depend on the masses, so for GA they precondition: see
 ``rotational_masses``. For CS the path matters (history), and the masses are physical.
 
@@ -189,10 +189,9 @@ def evaluate(model, x, y, th, shapes, box, offset, neighbours, ut, kt_ratio, mu,
 
 
 @jit
-def relax(method, model, x, y, th, shapes, box, offset, ut, mass_t, mass_r, settings, buf):
+def relax(method, model, x, y, th, shapes, box, offset, ut, mass_r, settings, buf):
     """Relax in place. Returns ``(energy, outcome, force_evaluations)``."""
-    result = relax_with_pairs(method, model, x, y, th, shapes, box, offset, ut, mass_t,
-                              mass_r, settings, buf, empty_neighbours(),
+    result = relax_with_pairs(method, model, x, y, th, shapes, box, offset, ut, mass_r, settings, buf, empty_neighbours(),
                               empty_reference(x.shape[0]))
     return result.energy, result.outcome, result.evaluations
 
@@ -384,7 +383,7 @@ def _stop(energy, work, rotation_scale, vtol, ftol, sigma_mean, evaluations, max
 
 
 @jit_inline
-def _fire_step(work, x, y, th, s, mass_t, mass_r, rotates, dt, dt_max, alpha, n_positive,
+def _fire_step(work, x, y, th, s, mass_r, rotates, dt, dt_max, alpha, n_positive,
                xref, yref):
     """One FIRE step (module docstring): time step and mixing adapted to the power
     ``F . v``, velocities, positions. Returns ``(dt, alpha, n_positive, moved2, reset)``:
@@ -411,10 +410,10 @@ def _fire_step(work, x, y, th, s, mass_t, mass_r, rotates, dt, dt_max, alpha, n_
     vnorm = 0.0
     anorm = 0.0
     for i in range(n):
-        vx[i] += dt * fx[i] / mass_t[i]
-        vy[i] += dt * fy[i] / mass_t[i]
+        vx[i] += dt * fx[i]
+        vy[i] += dt * fy[i]
         vnorm += vx[i] * vx[i] + vy[i] * vy[i]
-        anorm += (fx[i] * fx[i] + fy[i] * fy[i]) / (mass_t[i] * mass_t[i])
+        anorm += fx[i] * fx[i] + fy[i] * fy[i]
         if rotates:
             vu[i] += dt * fu[i] / mass_r[i]
             vnorm += vu[i] * vu[i]
@@ -422,8 +421,8 @@ def _fire_step(work, x, y, th, s, mass_t, mass_r, rotates, dt, dt_max, alpha, n_
     if anorm > 0.0:
         mix = alpha * math.sqrt(vnorm / anorm)
         for i in range(n):
-            vx[i] = (1.0 - alpha) * vx[i] + mix * fx[i] / mass_t[i]
-            vy[i] = (1.0 - alpha) * vy[i] + mix * fy[i] / mass_t[i]
+            vx[i] = (1.0 - alpha) * vx[i] + mix * fx[i]
+            vy[i] = (1.0 - alpha) * vy[i] + mix * fy[i]
             if rotates:
                 vu[i] = (1.0 - alpha) * vu[i] + mix * fu[i] / mass_r[i]
     moved2 = 0.0
@@ -448,7 +447,7 @@ def _projective_jump(window, work, x, y, th, s, sigma_min, most, xref, yref):
 
 
 @jit
-def relax_with_pairs(method, model, x, y, th, shapes, box, offset, ut, mass_t, mass_r,
+def relax_with_pairs(method, model, x, y, th, shapes, box, offset, ut, mass_r,
                      settings, buf, neighbours, ref):
     """``relax`` reusing ``neighbours`` (``Neighbours``, see ``empty_neighbours``) built at
     the state ``ref`` (see ``empty_reference``; updated in place on rebuild); returns a
@@ -526,7 +525,7 @@ def relax_with_pairs(method, model, x, y, th, shapes, box, offset, ut, mass_t, m
             return RelaxResult(energy, outcome, evaluations, neighbours)
         if method == FIRE:
             at_max = dt >= dt_max
-            dt, alpha, n_positive, moved2, reset = _fire_step(work, x, y, th, s, mass_t,
+            dt, alpha, n_positive, moved2, reset = _fire_step(work, x, y, th, s,
                                                               mass_r, rotates, dt, dt_max,
                                                               alpha, n_positive, xref, yref)
             if reset and at_max and settings.fire_max_resets > 0:
@@ -537,8 +536,8 @@ def relax_with_pairs(method, model, x, y, th, shapes, box, offset, ut, mass_t, m
         else:  # damped: one pass, a particle's velocities and position depend on it alone
             moved2 = 0.0
             for i in range(n):
-                vx[i] = decay * vx[i] + dt * fx[i] / mass_t[i]
-                vy[i] = decay * vy[i] + dt * fy[i] / mass_t[i]
+                vx[i] = decay * vx[i] + dt * fx[i]
+                vy[i] = decay * vy[i] + dt * fy[i]
                 if rotates:
                     vu[i] = decay * vu[i] + dt * fu[i] / mass_r[i]
                 moved2 = max(moved2, _advance(i, dt, work, x, y, th, s, xref, yref))
@@ -616,7 +615,7 @@ def relax_state(model, shapes, x, y, theta, settings: RelaxSettings, rotational_
     history = np.zeros((1, 1)) if ut is None else ut
     kernel_shapes = kernel_shapes_of(shapes)
     return relax(default_method(m) if method is None else method, m.id, x, y, theta,
-                 kernel_shapes, float(box), float(offset), history, np.ones(len(x)),
+                 kernel_shapes, float(box), float(offset), history,
                  np.asarray(rotational_mass, dtype=np.float64), settings,
                  ga.scratch_buffer(kernel_shapes.n_asperities))
 

@@ -269,7 +269,7 @@ def _secant_guess(p1, g1, p2, g2, n_jammed, target):
 
 
 @jit
-def _quench(method, model, x, y, th, ut, shapes, box, mass_t, mass_r, settings, search,
+def _quench(method, model, x, y, th, ut, shapes, box, mass_r, settings, search,
             trace):
     """The quench loop of the particles ``shapes`` (``UnitShapes``) under the
     ``SearchSettings`` ``search`` (``secant``: the secant search after the first overshoot,
@@ -326,8 +326,8 @@ def _quench(method, model, x, y, th, ut, shapes, box, mass_t, mass_r, settings, 
         asp = asp_unit * scale
         core = core_unit * scale
         energy, outcome, evals, neighbours = relax_with_pairs(
-            method, model, x, y, th, Shapes(s, rim, asp, nasp, core), box, 0.0, ut, mass_t,
-            mass_r, settings, buf, neighbours, ref)
+            method, model, x, y, th, Shapes(s, rim, asp, nasp, core), box, 0.0, ut, mass_r,
+            settings, buf, neighbours, ref)
         if n_min < trace.shape[0]:
             trace[n_min, 0] = phi
             trace[n_min, 1] = energy / n
@@ -584,7 +584,6 @@ def quench(model, n_particles: int, mu: float, n_asperities: int,
     x, y, theta = initial_state(n_particles, rng, box)
     ut = np.zeros((n_particles, n_particles)) if m.history else np.zeros((1, 1))
     method = METHODS[params.resolved_minimizer(m)]
-    mass_t = np.ones(n_particles)
     mass_r = rotational_masses(unit, m, mu)
     mu = mu if m.friction is not None else 0.0
     settings = relaxation_settings(params, mu)
@@ -604,7 +603,7 @@ def quench(model, n_particles: int, mu: float, n_asperities: int,
     start = time.perf_counter()
     cpu_start = time.process_time()
     phi, energy, status, n_min, n_eval, overlap, n_search = _quench(
-        method, m.id, x, y, theta, ut, shapes, box, mass_t, mass_r, settings, search,
+        method, m.id, x, y, theta, ut, shapes, box, mass_r, settings, search,
         np.zeros((0, 3)) if trace is None else trace)
     wall = time.perf_counter() - start
     cpu = time.process_time() - cpu_start  # unlike wall time, not stretched by other load
