@@ -1,0 +1,439 @@
+"""Cost of one force evaluation of each model beside the floor its arithmetic sets.
+
+For every model (frictionless; CS at ``mu = 1``; GA at ``mu_eff = 1``, ``Na = 16``, the
+asperity-level neighbour list of a relaxation) and size ``N`` the state is the frictionless
+packing of seed 0 at that ``N``; for GA, GA disks of the same outer radii put at it (where
+their asperities do not meet: they interleave) and grown in every length by steps of
+``GA_GROWTH``, each followed by a relaxation (FIRE), then by bisection between the last
+empty and the first jammed size until the relaxed state has ``GA_JAMMED < V/N < 100
+GA_JAMMED``: a jammed GA state just above its onset. Three times per case, each the least
+of ``--repeats``:
+
+- ``evaluation``: the relaxation's force kernel alone, called in a compiled loop
+  (``disks.energy_forces``, ``cs.energy_forces`` over the candidate pairs of the relaxation's
+  skin in their periodic images; ``ga.energy_forces_listed`` over its interaction list);
+- ``floor``: the same interaction arithmetic over the same pairs (GA: listed asperity
+  pairs) with every input a pair needs gathered beforehand into contiguous arrays in
+  visiting order (separations in their images, contact distances, history, orientations
+  and lever directions), so that no index is followed and no image is taken; GA's floor
+  includes the ``cos, sin`` of every orientation. The table's ``evaluation / floor`` says
+  how far a kernel is from what its arithmetic needs;
+- ``relaxation step``: microseconds per force evaluation of ``minimize.relax_state`` from
+  the state, ``--steps`` evaluations with no stopping rule met (FIRE for GA and
+  frictionless disks, damped dynamics for CS): the kernel plus the step, the stopping rule
+  and the list refreshes;
+- ``quench``: CPU microseconds per force evaluation of whole quenches at ``N = 48`` (seeds
+  ``0..QUENCH_SEEDS-1``; ``mu`` and ``Na`` as above), what a packing pays, with its
+  short relaxations far below onset.
+
+With ``--against OTHER`` (the ``src/`` of another tree) the relaxation step and the quench
+are also timed under that tree, rounds alternating, in a subprocess with ``PYTHONPATH=OTHER``, and the
+table gives this tree's time over the other's:
+
+    python benchmarks/force_evaluation.py --against ../before/src --rounds 3
+
+The table (machine, date, commit) is appended to benchmarks/results/force_evaluation.md
+(``--no-record``: print only).
+"""
+
+import argparse
+import json
+import math
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+from _common import publish  # noqa: E402  (same folder)
+
+RESULTS = Path(__file__).parent / "results" / "force_evaluation.md"
+MODELS = (("frictionless", 0.0, 0), ("cs", 1.0, 0), ("ga", 1.0, 16))
+SIZES = (48, 192, 384, 768)
+#: GA disks grown by steps of this factor from the frictionless packing, each relaxed, then
+#: by bisection until the relaxed energy per particle lies in (GA_JAMMED, 100 GA_JAMMED).
+GA_GROWTH = 1.01
+GA_JAMMED = 1e-10
+QUENCH_SEEDS = 3
+
+
+def _kernels():
+    """The compiled loops (built on first use, so that ``--worker`` of an older tree needs
+    only the stable API)."""
+    import numba
+
+    from fricjam.geometry import pair_images  # noqa: F401  (this tree's kernels)
+    from fricjam.models import cs, disks, ga
+
+    @numba.njit
+    def smooth(reps, model, x, y, s, pi, pj, images, ut, fx, fy, fu, zero):
+        energy = 0.0
+        for _ in range(reps):
+            if model == 0:
+                energy = disks.energy_forces(x, y, s, 1.0, 0.0, pi, pj, images, fx, fy, fu)
+            else:
+                energy = cs.energy_forces(x, y, s, 1.0, 0.0, pi, pj, images, ut, 1.0 / 3.0,
+                                          1.0, fx, fy, fu, zero, zero, zero, False)
+        return energy
+
+    @numba.njit
+    def listed(reps, x, y, th, s, rim, asp, core, pi, pj, images, first, kind, lever, fx, fy,
+               fu, cth, sth):
+        energy = 0.0
+        for _ in range(reps):
+            energy = ga.energy_forces_listed(x, y, th, s, rim, asp, core, 1.0, 0.0, pi, pj,
+                                             images, first, kind, lever, fx, fy, fu, cth, sth)
+        return energy
+
+    @numba.njit
+    def smooth_floor(reps, history, dx, dy, sig, u, i_of, j_of, fx, fy, fu):
+        """The frictionless (``history`` False) or CS pair arithmetic on gathered inputs."""
+        energy = 0.0
+        for _ in range(reps):
+            fx[:] = 0.0
+            fy[:] = 0.0
+            fu[:] = 0.0
+            energy = 0.0
+            for p in range(dx.shape[0]):
+                r2 = dx[p] * dx[p] + dy[p] * dy[p]
+                if r2 >= sig[p] * sig[p]:
+                    continue
+                r = math.sqrt(r2)
+                k = 1.0 / (sig[p] * sig[p])
+                i, j = i_of[p], j_of[p]
+                if history:
+                    nx, ny = dx[p] / r, dy[p] / r
+                    kt = k / 3.0
+                    fn = k * (sig[p] - r)
+                    cap = fn / kt
+                    ut = min(max(u[p], -cap), cap)
+                    ft = kt * ut
+                    energy += 0.5 * k * (sig[p] - r) ** 2 + 0.5 * kt * ut * ut
+                    fjx = fn * nx - ft * ny
+                    fjy = fn * ny + ft * nx
+                    fu[i] -= ft
+                    fu[j] -= ft
+                else:
+                    gap = sig[p] - r
+                    energy += 0.5 * k * gap * gap
+                    mag = k * gap / r
+                    fjx = mag * dx[p]
+                    fjy = mag * dy[p]
+                fx[i] -= fjx
+                fy[i] -= fjy
+                fx[j] += fjx
+                fy[j] += fjy
+        return energy
+
+    @numba.njit
+    def ga_floor(reps, th, cdx, cdy, rot, lever, d0, k_of, s_of, i_of, j_of, fx, fy, fu, cth,
+                 sth):
+        """GA's interaction arithmetic on gathered inputs (``rot``: per interaction the rim
+        radii and the orientations' cos, sin of both disks), with the cos, sin of every
+        orientation."""
+        energy = 0.0
+        for _ in range(reps):
+            fx[:] = 0.0
+            fy[:] = 0.0
+            fu[:] = 0.0
+            for i in range(th.shape[0]):
+                cth[i] = math.cos(th[i])
+                sth[i] = math.sin(th[i])
+            energy = 0.0
+            for c in range(cdx.shape[0]):
+                ri, ci, si, rj, cj, sj = rot[c, 0], rot[c, 1], rot[c, 2], rot[c, 3], \
+                    rot[c, 4], rot[c, 5]
+                lix = ri * (ci * lever[c, 0] - si * lever[c, 1])
+                liy = ri * (si * lever[c, 0] + ci * lever[c, 1])
+                ljx = rj * (cj * lever[c, 2] - sj * lever[c, 3])
+                ljy = rj * (sj * lever[c, 2] + cj * lever[c, 3])
+                dx = lix - cdx[c] - ljx
+                dy = liy - cdy[c] - ljy
+                r2 = dx * dx + dy * dy
+                if r2 >= d0[c] * d0[c]:
+                    continue
+                r = math.sqrt(r2)
+                gap = d0[c] - r
+                energy += 0.5 * k_of[c] * gap * gap
+                mag = k_of[c] * gap / r
+                ffx = mag * dx
+                ffy = mag * dy
+                i, j = i_of[c], j_of[c]
+                fx[i] += ffx
+                fy[i] += ffy
+                fx[j] -= ffx
+                fy[j] -= ffy
+                fu[i] += (lix * ffy - liy * ffx) / s_of[c, 0]
+                fu[j] -= (ljx * ffy - ljy * ffx) / s_of[c, 1]
+        return energy
+
+    return smooth, listed, smooth_floor, ga_floor
+
+
+def make_states(path, sizes):
+    """The states of every size (module docstring), saved to ``path`` (``.npz``): positions
+    and orientations ``x, y, theta`` of the smooth disks and of the GA disks, and the
+    small disks' outer radius."""
+    from fricjam import minimize
+    from fricjam.protocol import QuenchParameters, quench, relaxation_settings
+
+    arrays = {}
+    for n in sizes:
+        packing = quench("frictionless", n, 0.0, 0, np.random.default_rng(0))
+        arrays[f"scale{n}"] = np.array(packing.particles.outer_radius[0])
+        theta = np.random.default_rng(1).uniform(0, 2 * np.pi, n)
+        arrays[f"smooth{n}"] = np.stack([packing.x, packing.y, theta])
+        empty, jammed = (1.0, np.stack([packing.x, packing.y, theta])), None
+        growth = 1.0
+        for _ in range(60):
+            growth = empty[0] * GA_GROWTH if jammed is None else 0.5 * (empty[0] + jammed[0])
+            arrays[f"growth{n}"] = np.array(growth)
+            p = _particles("ga", 1.0, 16, n, arrays)
+            x, y, th = empty[1].copy()
+            energy, _, _ = minimize.relax_state(
+                "ga", p, x, y, th, relaxation_settings(QuenchParameters(), 0.0),
+                minimize.rotational_masses(p, "ga", 1.0))
+            if energy / n <= GA_JAMMED:
+                empty = (growth, np.stack([x, y, th]))
+            elif energy / n < 100 * GA_JAMMED:
+                break
+            else:
+                jammed = (growth, None)
+        else:
+            raise SystemExit(f"force_evaluation.py: no jammed GA state found at N = {n}")
+        arrays[f"ga{n}"] = np.stack([x, y, th])
+        print(f"state N = {n}: frictionless phi = {packing.phi:.4f} ({packing.status}); GA "
+              f"grown by {growth:.5f}: V/N = {energy / n:.2e}",
+              flush=True)
+    np.savez(path, **arrays)
+
+
+def _particles(model, mu, na, n, states):
+    from fricjam import particles
+
+    unit = particles.ga_disks(n, mu, na) if model == "ga" else particles.smooth_disks(n)
+    growth = float(states[f"growth{n}"]) if model == "ga" else 1.0
+    return unit.scaled(growth * float(states[f"scale{n}"]) / unit.outer_radius[0])
+
+
+def _state(model, n, states):
+    """Copies of ``x, y, theta`` of the model's state at ``N = n``."""
+    return (a.copy() for a in states[f"ga{n}" if model == "ga" else f"smooth{n}"])
+
+
+def _least(function, args, reps, repeats):
+    """Least microseconds per call of ``function(reps, *args)`` over ``repeats``, and the
+    energy it returns."""
+    energy = function(1, *args)  # compile
+    best = math.inf
+    for _ in range(repeats):
+        start = time.perf_counter()
+        function(reps, *args)
+        best = min(best, (time.perf_counter() - start) / reps)
+    return 1e6 * best, energy
+
+
+def _same_energy(model, n, kernel, floor):
+    """The floor must compute what the kernel does: its energy to rounding."""
+    if not math.isclose(kernel, floor, rel_tol=1e-9):
+        raise SystemExit(f"force_evaluation.py: the {model} floor at N = {n} gives energy "
+                         f"{floor!r}, the kernel {kernel!r}: it is not the same arithmetic")
+
+
+def kernel_and_floor(model, mu, na, n, states, repeats):
+    """``(evaluation us, floor us, pairs, contacts)``; GA counts listed and overlapping
+    asperity pairs."""
+    from fricjam import minimize
+    from fricjam.geometry import candidate_pairs, pair_images
+    from fricjam.models import MODEL_ID, ga
+
+    smooth, listed, smooth_floor, ga_floor = _kernels()
+    p = _particles(model, mu, na, n, states)
+    sh = minimize.kernel_shapes_of(p)
+    s, rim, asp, nasp, core = sh
+    x, y, th = _state(model, n, states)
+    skin = 0.1 * s.min()  # QuenchParameters.skin, in units of the smallest outer radius
+    pi, pj = candidate_pairs(x, y, s, 1.0, 0.0, skin)
+    images = pair_images(x, y, 1.0, 0.0, pi, pj)
+    f = [np.zeros(n) for _ in range(5)]
+    reps = max(200, int(2e6 / (len(pi) + 1)))
+    dx = x[pj] - x[pi] - images[:, 0] * 0.0 - images[:, 1]
+    dy = y[pj] - y[pi] - images[:, 0]
+    sig = s[pi] + s[pj]
+    if model != "ga":
+        history = model == "cs"
+        ut = np.zeros((n, n))
+        if history:  # a history on every pair, some of it beyond the Coulomb cap
+            ut[pi, pj] = np.random.default_rng(2).normal(0.0, 1e-4, len(pi))
+        args = (MODEL_ID[model], x, y, s, pi, pj, images, ut, *f[:3], np.zeros(n))
+        evaluation, energy = _least(smooth, args, reps, repeats)
+        floor, energy_floor = _least(smooth_floor, (history, dx, dy, sig, ut[pi, pj], pi, pj,
+                                                    *f[:3]), reps, repeats)
+        _same_energy(model, n, energy, energy_floor)
+        return evaluation, floor, len(pi), int(np.sum(dx**2 + dy**2 < sig**2))
+    askin = min(0.05 * minimize._asperity_skin_unit(rim, asp), skin)
+    first, kind, lever = ga.interaction_list(x, y, th, s, rim, asp, core, nasp, 1.0, 0.0, pi,
+                                             pj, askin, ga.scratch_buffer(nasp))
+    evaluation, energy = _least(listed, (x, y, th, s, rim, asp, core, pi, pj, images, first,
+                                         kind, lever, *f), reps, repeats)
+    pair_of = np.repeat(np.arange(len(pi)), np.diff(first))
+    i_of, j_of = pi[pair_of], pj[pair_of]
+    d0 = (np.where(kind == ga.KIND_CORE_ASPERITY, core[i_of], asp[i_of])
+          + np.where(kind == ga.KIND_ASPERITY_CORE, core[j_of], asp[j_of]))
+    rot = np.column_stack([rim[i_of], np.cos(th[i_of]), np.sin(th[i_of]),
+                           rim[j_of], np.cos(th[j_of]), np.sin(th[j_of])])
+    k_of = 1.0 / sig[pair_of] ** 2
+    floor, energy_floor = _least(ga_floor, (th, dx[pair_of], dy[pair_of], rot, lever, d0, k_of,
+                                            np.column_stack([s[i_of], s[j_of]]), i_of, j_of,
+                                            *f), reps, repeats)
+    _same_energy(model, n, energy, energy_floor)
+    lix = rot[:, 0] * (rot[:, 1] * lever[:, 0] - rot[:, 2] * lever[:, 1])
+    liy = rot[:, 0] * (rot[:, 2] * lever[:, 0] + rot[:, 1] * lever[:, 1])
+    ljx = rot[:, 3] * (rot[:, 4] * lever[:, 2] - rot[:, 5] * lever[:, 3])
+    ljy = rot[:, 3] * (rot[:, 5] * lever[:, 2] + rot[:, 4] * lever[:, 3])
+    overlapping = (lix - dx[pair_of] - ljx) ** 2 + (liy - dy[pair_of] - ljy) ** 2 < d0**2
+    return evaluation, floor, len(kind), int(np.sum(overlapping))
+
+
+def step_cost(model, mu, na, n, states, steps, repeats):
+    """Least microseconds per force evaluation of ``relax_state`` from the state, the
+    stable entry point of every tree compared."""
+    from fricjam import minimize
+    from fricjam.protocol import QuenchParameters, relaxation_settings
+
+    p = _particles(model, mu, na, n, states)
+    shapes = minimize.kernel_shapes_of(p)
+    settings = relaxation_settings(QuenchParameters(max_steps=steps, ftol=1e-30, vtol=1e-300),
+                                   mu if model == "cs" else 0.0)
+    masses = minimize.rotational_masses(p, model, mu)
+    best = math.inf
+    for _ in range(repeats + 1):  # the first compiles or loads the cache
+        x, y, th = _state(model, n, states)
+        ut = np.zeros((n, n)) if model == "cs" else None
+        start = time.perf_counter()
+        *_, evaluations = minimize.relax_state(model, shapes, x, y, th, settings, masses, ut=ut)
+        best = min(best, (time.perf_counter() - start) / evaluations)
+    return 1e6 * best
+
+
+def quench_cost(model, mu, na):
+    """CPU microseconds per force evaluation over quenches of ``QUENCH_SEEDS`` seeds at
+    ``N = 48`` (after one small quench that loads the compiled kernels)."""
+    from fricjam.protocol import quench
+
+    quench(model, 8, mu, na, np.random.default_rng(0))
+    start = time.process_time()
+    evaluations = sum(quench(model, 48, mu, na, np.random.default_rng(seed)).n_force_evaluations
+                      for seed in range(QUENCH_SEEDS))
+    return 1e6 * (time.process_time() - start) / evaluations
+
+
+def _steps_of(n, steps):
+    return max(500, steps * 48 // n)
+
+
+def _worker(args):
+    from fricjam._numeric import set_threads
+
+    set_threads(1)
+    states = np.load(args.states)
+    print(json.dumps([step_cost(m, mu, na, n, states, _steps_of(n, args.steps), args.repeats)
+                      for m, mu, na in MODELS for n in args.sizes]
+                     + [quench_cost(m, mu, na) for m, mu, na in MODELS]))
+
+
+def _round(source, args):
+    env = dict(os.environ, PYTHONPATH=source)
+    command = [sys.executable, __file__, "--worker", "--states", args.states, "--steps",
+               str(args.steps), "--repeats", str(args.repeats), "--sizes",
+               *map(str, args.sizes)]
+    out = subprocess.run(command, env=env, capture_output=True, text=True)
+    if out.returncode:
+        raise SystemExit(f"force_evaluation.py: the worker under {source} failed:\n"
+                         + out.stderr[-2000:])
+    return json.loads(out.stdout.splitlines()[-1])
+
+
+def main():
+    from _common import REPO
+    from relax_step import _commit
+
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--against", metavar="OTHER", default=None,
+                        help="source folder of the tree to compare with (its src/)")
+    parser.add_argument("--rounds", type=int, default=3, help="rounds of each tree")
+    parser.add_argument("--sizes", type=int, nargs="+", default=list(SIZES))
+    parser.add_argument("--steps", type=int, default=20_000,
+                        help="force evaluations per relaxation at N = 48 (fewer above)")
+    parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--no-record", action="store_true", help="do not append results")
+    parser.add_argument("--worker", action="store_true", help=argparse.SUPPRESS)
+    parser.add_argument("--states", help=argparse.SUPPRESS)
+    args = parser.parse_args()
+    if any(n not in SIZES for n in args.sizes):
+        parser.error(f"argument --sizes: each one of {SIZES}")
+    if args.worker:
+        return _worker(args)
+    if args.against is not None and not Path(args.against, "fricjam").is_dir():
+        parser.error(f"argument --against: no fricjam package in {args.against}")
+    from fricjam._numeric import set_threads
+
+    set_threads(1)
+    with tempfile.TemporaryDirectory() as folder:
+        args.states = str(Path(folder) / "states.npz")
+        make_states(args.states, args.sizes)
+        states = np.load(args.states)
+        kernels = {(m, n): kernel_and_floor(m, mu, na, n, states, args.repeats)
+                   for m, mu, na in MODELS for n in args.sizes}
+        trees = [("this", str(REPO / "src"))] + (
+            [("other", str(Path(args.against).resolve()))] if args.against else [])
+        least = {name: None for name, _ in trees}
+        for number in range(args.rounds):
+            for name, source in trees:
+                costs = _round(source, args)
+                least[name] = costs if least[name] is None else [
+                    min(a, b) for a, b in zip(least[name], costs)]
+                print(f"round {number + 1} {name}: " + " ".join(f"{c:.3f}" for c in costs),
+                      flush=True)
+    head = ("| model | N | pairs visited | overlapping | evaluation us | floor us | "
+            "evaluation / floor | ns per pair visited | relaxation step us/eval |")
+    rule = "|---|---|---|---|---|---|---|---|---|"
+    if args.against:
+        head += " other tree step us/eval | this / other |"
+        rule += "---|---|"
+    quench_lines = ["", f"Quenches at N = 48, seeds 0-{QUENCH_SEEDS - 1}, CPU per force "
+                    "evaluation, least over the rounds:", "",
+                    "| model | this tree us/eval |" + (" other tree us/eval | this / other |"
+                                                       if args.against else ""),
+                    "|---|---|" + ("---|---|" if args.against else "")]
+    for m, (model, _, _) in enumerate(MODELS):
+        k = len(MODELS) * len(args.sizes) + m
+        row = f"| {model} | {least['this'][k]:.3f} |"
+        if args.against:
+            row += f" {least['other'][k]:.3f} | {least['this'][k] / least['other'][k]:.3f} |"
+        quench_lines.append(row)
+    lines = ["Force kernels at the states of the module docstring (GA: asperity pairs of its "
+             "interaction list); least of "
+             f"{args.repeats}; relaxation step over {args.steps} evaluations at N = 48 (fewer "
+             f"in proportion above), least over {args.rounds} rounds"
+             + (f"; other tree: {_commit(args.against)}" if args.against else "") + ".", "",
+             head, rule]
+    k = 0
+    for model, _, _ in MODELS:
+        for n in args.sizes:
+            evaluation, floor, pairs, overlapping = kernels[(model, n)]
+            row = (f"| {model} | {n} | {pairs} | {overlapping} | {evaluation:.3f} | "
+                   f"{floor:.3f} | {evaluation / floor:.2f} | {1e3 * evaluation / pairs:.1f} | "
+                   f"{least['this'][k]:.3f} |")
+            if args.against:
+                row += f" {least['other'][k]:.3f} | {least['this'][k] / least['other'][k]:.3f} |"
+            lines.append(row)
+            k += 1
+    publish(RESULTS, "\n".join(lines + quench_lines) + "\n", keep=not args.no_record)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,44 @@
+"""benchmarks/force_evaluation.py: its states are what it says, and each floor computes
+the energy of the kernel it is the floor of (else its table compares unlike things)."""
+
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+BENCHMARKS = Path(__file__).resolve().parents[1] / "benchmarks"
+sys.path.insert(0, str(BENCHMARKS))
+import force_evaluation  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def states(tmp_path_factory):
+    path = tmp_path_factory.mktemp("states") / "states.npz"
+    force_evaluation.make_states(path, [48])
+    return np.load(path)
+
+
+def test_the_ga_state_is_jammed_just_above_onset(states):
+    from fricjam.protocol import potential_energy
+
+    p = force_evaluation._particles("ga", 1.0, 16, 48, states)
+    x, y, th = force_evaluation._state("ga", 48, states)
+    per_particle = potential_energy("ga", p, x, y, th, 1.0) / 48
+    assert force_evaluation.GA_JAMMED < per_particle < 100 * force_evaluation.GA_JAMMED
+    assert float(states["growth48"]) > 1.0
+
+
+@pytest.mark.parametrize("model, mu, na", force_evaluation.MODELS)
+def test_floor_has_the_kernels_energy_and_counts_make_sense(states, model, mu, na):
+    """``kernel_and_floor`` stops when the energies differ; the counts are those of a
+    packing: every disk has a neighbour, some pairs overlap and some do not."""
+    evaluation, floor, visited, overlapping = force_evaluation.kernel_and_floor(
+        model, mu, na, 48, states, repeats=1)
+    assert evaluation > 0 and floor > 0
+    assert 0 < overlapping < visited
+
+
+def test_the_floor_check_catches_other_arithmetic():
+    with pytest.raises(SystemExit, match="not the same arithmetic"):
+        force_evaluation._same_energy("cs", 48, 1.0, 1.0 + 1e-6)
