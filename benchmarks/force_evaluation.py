@@ -1,30 +1,32 @@
 """Cost of one force evaluation of each model beside the floor its arithmetic sets.
 
-For every model (frictionless; CS at ``mu = 1``; GA at ``mu_eff = 1``, ``Na = 16``, the
-asperity-level neighbour list of a relaxation) and size ``N`` the state is the frictionless
-packing of seed 0 at that ``N``; for GA, GA disks of the same outer radii put at it (where
-their asperities do not meet: they interleave) and grown in every length by steps of
-``GA_GROWTH``, each followed by a relaxation (FIRE), then by bisection between the last
-empty and the first jammed size until the relaxed state has ``GA_JAMMED < V/N < 100
-GA_JAMMED``: a jammed GA state just above its onset. Three times per case, each the least
-of ``--repeats``:
+For every model (frictionless; CS at ``mu = 1``; GA at ``mu_eff = 1``, ``Na = 16`` and at
+``mu_eff = 1e-4``, ``Na = 32``, up to ``LARGEST_N``, with the asperity-level neighbour list
+of a relaxation) and size ``N`` the state is the frictionless packing of seed 0 at that
+``N``; for GA, GA disks of the same outer radii put at it (where their asperities do not
+meet: they interleave) and grown in every length by steps that start at ``GA_GROWTH`` and
+double, each followed by a relaxation (FIRE, at most ``STATE_STEPS`` evaluations) from the
+last empty state, then by bisection between the last empty and the first jammed size
+until the relaxed state has ``GA_JAMMED < V/N < 100 GA_JAMMED``: a jammed GA state just
+above its onset. Three times per case, each the least of ``--repeats``:
 
 - ``evaluation``: the relaxation's force kernel alone, called in a compiled loop
   (``disks.energy_forces``, ``cs.energy_forces`` over the candidate pairs of the relaxation's
   skin in their periodic images; ``ga.energy_forces_listed`` over its interaction list);
 - ``floor``: the same interaction arithmetic over the same pairs (GA: listed asperity
   pairs) with every input a pair needs gathered beforehand into contiguous arrays in
-  visiting order (separations in their images, contact distances, history, orientations
-  and lever directions), so that no index is followed and no image is taken; GA's floor
-  includes the ``cos, sin`` of every orientation. The table's ``evaluation / floor`` says
-  how far a kernel is from what its arithmetic needs;
+  visiting order (separations in their images, contact distances, history; GA: the lever
+  directions of both points, with the rim radii and orientations), so that no index is
+  followed and no image is taken; GA's floor includes the ``cos, sin`` of every
+  orientation. The table's ``evaluation / floor`` says how far a kernel is
+  from what its arithmetic needs;
 - ``relaxation step``: microseconds per force evaluation of ``minimize.relax_state`` from
   the state, ``--steps`` evaluations with no stopping rule met (FIRE for GA and
   frictionless disks, damped dynamics for CS): the kernel plus the step, the stopping rule
   and the list refreshes;
 - ``quench``: CPU microseconds per force evaluation of whole quenches at ``N = 48`` (seeds
-  ``0..QUENCH_SEEDS-1``; ``mu`` and ``Na`` as above), what a packing pays, with its
-  short relaxations far below onset.
+  ``0..QUENCH_SEEDS-1``; the first three cases, ``QUENCHED``), what a packing pays, with
+  its short relaxations far below onset.
 
 With ``--against OTHER`` (the ``src/`` of another tree) the relaxation step and the quench
 are also timed under that tree, rounds alternating, in a subprocess with ``PYTHONPATH=OTHER``, and the
@@ -51,12 +53,27 @@ import numpy as np
 from _common import publish  # noqa: E402  (same folder)
 
 RESULTS = Path(__file__).parent / "results" / "force_evaluation.md"
-MODELS = (("frictionless", 0.0, 0), ("cs", 1.0, 0), ("ga", 1.0, 16))
+#: (model, mu, Na): the main point of each model, and GA's dearest point of the default
+#: study (asperities 490 times the rim radius: each pair lists about a hundred)
+MODELS = (("frictionless", 0.0, 0), ("cs", 1.0, 0), ("ga", 1.0, 16), ("ga", 1e-4, 32))
+#: the cases also timed as whole quenches (the last one costs about a minute a packing)
+QUENCHED = MODELS[:3]
+#: the largest N of a case whose states are dear to make (a millisecond an evaluation at 768)
+LARGEST_N = {("ga", 1e-4, 32): 192}
+
+
+def cases(sizes):
+    """``(model, mu, Na, N)`` of every case timed at these sizes, in table order."""
+    return [(m, mu, na, n) for m, mu, na in MODELS for n in sizes
+            if n <= LARGEST_N.get((m, mu, na), n)]
 SIZES = (48, 192, 384, 768)
-#: GA disks grown by steps of this factor from the frictionless packing, each relaxed, then
-#: by bisection until the relaxed energy per particle lies in (GA_JAMMED, 100 GA_JAMMED).
-GA_GROWTH = 1.01
+#: GA disks grown from the frictionless packing by relative steps from GA_GROWTH up, each
+#: doubling, each relaxed, then by bisection until the relaxed energy per particle lies in
+#: (GA_JAMMED, 100 GA_JAMMED).
+GA_GROWTH = 1e-4
 GA_JAMMED = 1e-10
+#: force evaluations at most of each of those relaxations: a state to time, not a minimum
+STATE_STEPS = 50_000
 QUENCH_SEEDS = 3
 
 
@@ -186,42 +203,57 @@ def make_states(path, sizes):
         arrays[f"scale{n}"] = np.array(packing.particles.outer_radius[0])
         theta = np.random.default_rng(1).uniform(0, 2 * np.pi, n)
         arrays[f"smooth{n}"] = np.stack([packing.x, packing.y, theta])
-        empty, jammed = (1.0, np.stack([packing.x, packing.y, theta])), None
-        growth = 1.0
-        for _ in range(60):
-            growth = empty[0] * GA_GROWTH if jammed is None else 0.5 * (empty[0] + jammed[0])
-            arrays[f"growth{n}"] = np.array(growth)
-            p = _particles("ga", 1.0, 16, n, arrays)
-            x, y, th = empty[1].copy()
-            energy, _, _ = minimize.relax_state(
-                "ga", p, x, y, th, relaxation_settings(QuenchParameters(), 0.0),
-                minimize.rotational_masses(p, "ga", 1.0))
-            if energy / n <= GA_JAMMED:
-                empty = (growth, np.stack([x, y, th]))
-            elif energy / n < 100 * GA_JAMMED:
-                break
-            else:
-                jammed = (growth, None)
-        else:
-            raise SystemExit(f"force_evaluation.py: no jammed GA state found at N = {n}")
-        arrays[f"ga{n}"] = np.stack([x, y, th])
-        print(f"state N = {n}: frictionless phi = {packing.phi:.4f} ({packing.status}); GA "
-              f"grown by {growth:.5f}: V/N = {energy / n:.2e}",
+        print(f"state N = {n}: frictionless phi = {packing.phi:.4f} ({packing.status})",
               flush=True)
+        for model, mu, na in MODELS:
+            if model != "ga" or n > LARGEST_N.get((model, mu, na), n):
+                continue
+            key = _key(model, mu, na, n)
+            empty, jammed = (1.0, np.stack([packing.x, packing.y, theta])), None
+            step = GA_GROWTH
+            for _ in range(80):
+                if jammed is None:
+                    growth = empty[0] + step
+                    step *= 2.0
+                else:
+                    growth = 0.5 * (empty[0] + jammed[0])
+                arrays[f"growth_{key}"] = np.array(growth)
+                p = _particles(model, mu, na, n, arrays)
+                x, y, th = empty[1].copy()
+                energy, _, _ = minimize.relax_state(
+                    model, p, x, y, th,
+                    relaxation_settings(QuenchParameters(max_steps=STATE_STEPS), 0.0),
+                    minimize.rotational_masses(p, model, mu))
+                if energy / n <= GA_JAMMED:
+                    empty = (growth, np.stack([x, y, th]))
+                elif energy / n < 100 * GA_JAMMED:
+                    break
+                else:
+                    jammed = (growth, None)
+            else:
+                raise SystemExit(f"force_evaluation.py: no jammed state found for {key}")
+            arrays[key] = np.stack([x, y, th])
+            print(f"  GA mu_eff {mu:g}, Na {na}: grown by {growth:.5f}, V/N = {energy / n:.2e}",
+                  flush=True)
     np.savez(path, **arrays)
+
+
+def _key(model, mu, na, n):
+    """The name of a case's state in the states file."""
+    return f"ga_{mu:g}_{na}_{n}" if model == "ga" else f"smooth{n}"
 
 
 def _particles(model, mu, na, n, states):
     from fricjam import particles
 
     unit = particles.ga_disks(n, mu, na) if model == "ga" else particles.smooth_disks(n)
-    growth = float(states[f"growth{n}"]) if model == "ga" else 1.0
+    growth = float(states[f"growth_{_key(model, mu, na, n)}"]) if model == "ga" else 1.0
     return unit.scaled(growth * float(states[f"scale{n}"]) / unit.outer_radius[0])
 
 
-def _state(model, n, states):
-    """Copies of ``x, y, theta`` of the model's state at ``N = n``."""
-    return (a.copy() for a in states[f"ga{n}" if model == "ga" else f"smooth{n}"])
+def _state(model, mu, na, n, states):
+    """Copies of ``x, y, theta`` of the case's state at ``N = n``."""
+    return (a.copy() for a in states[_key(model, mu, na, n)])
 
 
 def _least(function, args, reps, repeats):
@@ -254,7 +286,7 @@ def kernel_and_floor(model, mu, na, n, states, repeats):
     p = _particles(model, mu, na, n, states)
     sh = minimize.kernel_shapes_of(p)
     s, rim, asp, nasp, core = sh
-    x, y, th = _state(model, n, states)
+    x, y, th = _state(model, mu, na, n, states)
     skin = 0.1 * s.min()  # QuenchParameters.skin, in units of the smallest outer radius
     pi, pj = candidate_pairs(x, y, s, 1.0, 0.0, skin)
     images = pair_images(x, y, 1.0, 0.0, pi, pj)
@@ -311,7 +343,7 @@ def step_cost(model, mu, na, n, states, steps, repeats):
     masses = minimize.rotational_masses(p, model, mu)
     best = math.inf
     for _ in range(repeats + 1):  # the first compiles or loads the cache
-        x, y, th = _state(model, n, states)
+        x, y, th = _state(model, mu, na, n, states)
         ut = np.zeros((n, n)) if model == "cs" else None
         start = time.perf_counter()
         *_, evaluations = minimize.relax_state(model, shapes, x, y, th, settings, masses, ut=ut)
@@ -341,8 +373,8 @@ def _worker(args):
     set_threads(1)
     states = np.load(args.states)
     print(json.dumps([step_cost(m, mu, na, n, states, _steps_of(n, args.steps), args.repeats)
-                      for m, mu, na in MODELS for n in args.sizes]
-                     + [quench_cost(m, mu, na) for m, mu, na in MODELS]))
+                      for m, mu, na, n in cases(args.sizes)]
+                     + [quench_cost(m, mu, na) for m, mu, na in QUENCHED]))
 
 
 def _round(source, args):
@@ -386,8 +418,8 @@ def main():
         args.states = str(Path(folder) / "states.npz")
         make_states(args.states, args.sizes)
         states = np.load(args.states)
-        kernels = {(m, n): kernel_and_floor(m, mu, na, n, states, args.repeats)
-                   for m, mu, na in MODELS for n in args.sizes}
+        kernels = {(m, mu, na, n): kernel_and_floor(m, mu, na, n, states, args.repeats)
+                   for m, mu, na, n in cases(args.sizes)}
         trees = [("this", str(REPO / "src"))] + (
             [("other", str(Path(args.against).resolve()))] if args.against else [])
         least = {name: None for name, _ in trees}
@@ -409,8 +441,8 @@ def main():
                     "| model | this tree us/eval |" + (" other tree us/eval | this / other |"
                                                        if args.against else ""),
                     "|---|---|" + ("---|---|" if args.against else "")]
-    for m, (model, _, _) in enumerate(MODELS):
-        k = len(MODELS) * len(args.sizes) + m
+    for m, (model, _, _) in enumerate(QUENCHED):
+        k = len(cases(args.sizes)) + m
         row = f"| {model} | {least['this'][k]:.3f} |"
         if args.against:
             row += f" {least['other'][k]:.3f} | {least['this'][k] / least['other'][k]:.3f} |"
@@ -421,17 +453,15 @@ def main():
              f"in proportion above), least over {args.rounds} rounds"
              + (f"; other tree: {_commit(args.against)}" if args.against else "") + ".", "",
              head, rule]
-    k = 0
-    for model, _, _ in MODELS:
-        for n in args.sizes:
-            evaluation, floor, pairs, overlapping = kernels[(model, n)]
-            row = (f"| {model} | {n} | {pairs} | {overlapping} | {evaluation:.3f} | "
-                   f"{floor:.3f} | {evaluation / floor:.2f} | {1e3 * evaluation / pairs:.1f} | "
-                   f"{least['this'][k]:.3f} |")
-            if args.against:
-                row += f" {least['other'][k]:.3f} | {least['this'][k] / least['other'][k]:.3f} |"
-            lines.append(row)
-            k += 1
+    for k, (model, mu, na, n) in enumerate(cases(args.sizes)):
+        evaluation, floor, pairs, overlapping = kernels[(model, mu, na, n)]
+        label = model + (f" mu_eff={mu:g} Na={na}" if na else f" mu={mu:g}" if mu else "")
+        row = (f"| {label} | {n} | {pairs} | {overlapping} | {evaluation:.3f} | "
+               f"{floor:.3f} | {evaluation / floor:.2f} | {1e3 * evaluation / pairs:.1f} | "
+               f"{least['this'][k]:.3f} |")
+        if args.against:
+            row += f" {least['other'][k]:.3f} | {least['this'][k] / least['other'][k]:.3f} |"
+        lines.append(row)
     publish(RESULTS, "\n".join(lines + quench_lines) + "\n", keep=not args.no_record)
 
 

@@ -22,11 +22,14 @@ def states(tmp_path_factory):
 def test_the_ga_state_is_jammed_just_above_onset(states):
     from fricjam.protocol import potential_energy
 
-    p = force_evaluation._particles("ga", 1.0, 16, 48, states)
-    x, y, th = force_evaluation._state("ga", 48, states)
-    per_particle = potential_energy("ga", p, x, y, th, 1.0) / 48
-    assert force_evaluation.GA_JAMMED < per_particle < 100 * force_evaluation.GA_JAMMED
-    assert float(states["growth48"]) > 1.0
+    for model, mu, na in force_evaluation.MODELS:
+        if model == "ga":
+            p = force_evaluation._particles(model, mu, na, 48, states)
+            x, y, th = force_evaluation._state(model, mu, na, 48, states)
+            per_particle = potential_energy(model, p, x, y, th, 1.0) / 48
+            assert (force_evaluation.GA_JAMMED < per_particle
+                    < 100 * force_evaluation.GA_JAMMED)
+            assert p.outer_radius[0] > float(states["scale48"])
 
 
 @pytest.mark.parametrize("model, mu, na", force_evaluation.MODELS)
