@@ -68,6 +68,7 @@ def test_open_study_indexes_aggregates_by_model_n_na_mu(tmp_path):
     assert float(phi.sel(model="ga", N=6, Na=16, mu=1.0)) == float(ga["phi_mean"].sel(mu=1.0))
     assert np.isnan(float(phi.sel(model="frictionless", N=6, Na=16, mu=0.1)))
     assert list(study.claims["verdict"]) == ["agrees"]
+    assert fricjam.open_study(tmp_path / "results").points() == study.points()  # either folder
     with pytest.raises(ValueError, match="path: no results folder"):
         fricjam.open_study(tmp_path / "nowhere")
 

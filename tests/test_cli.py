@@ -71,6 +71,20 @@ def test_packing_k_does_not_depend_on_count(runs):
     assert not np.array_equal(a["x"].values[0], a["x"].values[1])
 
 
+def test_info_into_a_closed_pipe_stops_quietly(runs):
+    """``fricjam info FILE | head``: a reader that leaves at once ends the command with the
+    status of a broken pipe (128 + SIGPIPE) and no traceback."""
+    import signal
+
+    files, _ = runs
+    process = start("info", files["a"])
+    process.stdout.close()  # the reader is gone before anything is written
+    stderr = process.stderr.read()
+    process.wait(timeout=600)
+    assert process.returncode == 128 + signal.SIGPIPE
+    assert stderr == ""
+
+
 def test_info_prints_status_counts(runs):
     files, _ = runs
     result = run("info", files["a"])

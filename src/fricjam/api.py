@@ -160,8 +160,11 @@ def _combined(paths: Sequence[Path]):
 
 
 def open_study(path: str | os.PathLike = ".") -> Study:
-    """The results of the workflow run in folder ``path`` (``Study``)."""
+    """The results of the workflow run in folder ``path`` (``Study``); ``path`` may also be
+    that folder's ``results`` itself."""
     root = Path(path)
+    if not (root / "results").is_dir() and (root / "aggregate").is_dir():
+        root = root.parent  # the results folder was given
     results = root / "results"
     if not results.is_dir():
         raise ValueError(f"path: no results folder in {root} (run the workflow there first)")

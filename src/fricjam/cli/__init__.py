@@ -49,6 +49,8 @@ needs them, so ``fricjam --help`` is fast; the options of ``pack`` and ``twins``
 
 from __future__ import annotations
 
+import os
+import signal
 import sys
 
 from . import (analysis, claims, draw, export, figures, finite_size, ga_geometry, packing,
@@ -89,10 +91,17 @@ def main(argv=None) -> int:
     argv = sys.argv[1:] if argv is None else [str(a) for a in argv]
     try:
         args = build_parser(_verb(argv)).parse_args(argv)
-        return int(args.func(args, argv) or 0)
+        status = int(args.func(args, argv) or 0)
+        sys.stdout.flush()  # a reader that left shows here, not in the flush at exit
+        return status
     except CLIError as err:
         print(f"fricjam: error: {' '.join(str(err).split())}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("fricjam: error: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:
+        # the reader left (``fricjam info FILE | head``): stop quietly, as a shell tool does,
+        # and keep the interpreter's final flush from raising again
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 128 + signal.SIGPIPE
