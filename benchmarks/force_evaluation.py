@@ -29,8 +29,8 @@ above its onset. Three times per case, each the least of ``--repeats``:
   its short relaxations far below onset.
 
 With ``--against OTHER`` (the ``src/`` of another tree) the relaxation step and the quench
-are also timed under that tree, rounds alternating, in a subprocess with ``PYTHONPATH=OTHER``, and the
-table gives this tree's time over the other's:
+are also timed under that tree, rounds alternating, in a subprocess with
+``PYTHONPATH=OTHER``, and the table gives this tree's time over the other's:
 
     python benchmarks/force_evaluation.py --against ../before/src --rounds 3
 

@@ -191,8 +191,8 @@ def evaluate(model, x, y, th, shapes, box, offset, neighbours, ut, kt_ratio, mu,
 @jit
 def relax(method, model, x, y, th, shapes, box, offset, ut, mass_r, settings, buf):
     """Relax in place. Returns ``(energy, outcome, force_evaluations)``."""
-    result = relax_with_pairs(method, model, x, y, th, shapes, box, offset, ut, mass_r, settings, buf, empty_neighbours(),
-                              empty_reference(x.shape[0]))
+    result = relax_with_pairs(method, model, x, y, th, shapes, box, offset, ut, mass_r,
+                              settings, buf, empty_neighbours(), empty_reference(x.shape[0]))
     return result.energy, result.outcome, result.evaluations
 
 
