@@ -82,7 +82,6 @@ def _kernels():
     only the stable API)."""
     import numba
 
-    from fricjam.geometry import pair_images  # noqa: F401  (this tree's kernels)
     from fricjam.models import cs, disks, ga
 
     @numba.njit
@@ -279,7 +278,7 @@ def kernel_and_floor(model, mu, na, n, states, repeats):
     """``(evaluation us, floor us, pairs, contacts)``; GA counts listed and overlapping
     asperity pairs."""
     from fricjam import minimize
-    from fricjam.geometry import candidate_pairs, pair_images
+    from fricjam.geometry import candidate_pairs, minimum_image_array, pair_images
     from fricjam.models import MODEL_ID, ga
 
     smooth, listed, smooth_floor, ga_floor = _kernels()
@@ -292,8 +291,7 @@ def kernel_and_floor(model, mu, na, n, states, repeats):
     images = pair_images(x, y, 1.0, 0.0, pi, pj)
     f = [np.zeros(n) for _ in range(5)]
     reps = max(200, int(2e6 / (len(pi) + 1)))
-    dx = x[pj] - x[pi] - images[:, 0] * 0.0 - images[:, 1]
-    dy = y[pj] - y[pi] - images[:, 0]
+    dx, dy = minimum_image_array(x[pj] - x[pi], y[pj] - y[pi], 1.0, 0.0)
     sig = s[pi] + s[pj]
     if model != "ga":
         history = model == "cs"

@@ -20,13 +20,18 @@ CELL_LIST_MIN_N = 128
 
 
 @jit_inline
+def _image(dx, dy, box, offset):
+    """``(row, column)``: the box lengths the minimum image of ``(dx, dy)`` subtracts, first
+    in y (which fixes the Lees-Edwards shift in x), then in x."""
+    row = math.floor(dy / box + 0.5)
+    return row, math.floor((dx - row * offset) / box + 0.5)
+
+
+@jit_inline
 def minimum_image(dx, dy, box, offset):
     """Return the minimum image ``(dx, dy)`` of a separation vector (scalars)."""
-    row = math.floor(dy / box + 0.5)
-    dy -= row * box
-    dx -= row * offset
-    dx -= math.floor(dx / box + 0.5) * box
-    return dx, dy
+    row, column = _image(dx, dy, box, offset)
+    return dx - row * offset - column * box, dy - row * box
 
 
 @jit
@@ -37,11 +42,7 @@ def pair_images(x, y, box, offset, pi, pj):
     images = np.empty((pi.shape[0], 2))
     for p in range(pi.shape[0]):
         i, j = pi[p], pj[p]
-        dy = y[j] - y[i]
-        row = math.floor(dy / box + 0.5)
-        dx = x[j] - x[i] - row * offset
-        images[p, 0] = row
-        images[p, 1] = math.floor(dx / box + 0.5)
+        images[p, 0], images[p, 1] = _image(x[j] - x[i], y[j] - y[i], box, offset)
     return images
 
 
