@@ -1,6 +1,7 @@
 """What the benchmarks share (``benchmarks/*.py`` and ``benchmarks/peers/*.py``): the
-machine, date and commit that head a recorded table, the append-to-results helpers, and
-the ``KEY=VALUE`` protocol overrides of their command lines."""
+machine, date and commit that head a recorded table, the append-to-results helpers, the
+resolutions of the ensemble gates, and the ``KEY=VALUE`` protocol overrides of their
+command lines."""
 
 import datetime
 import os
@@ -39,6 +40,18 @@ def machine() -> str:
     return (f"{datetime.datetime.now().isoformat(timespec='seconds')}, fricjam {__version__}, "
             f"commit {commit()}, {platform.node()} ({cpu_model()}, {os.cpu_count()} cores, "
             f"Python {platform.python_version()})")
+
+
+def resolutions() -> dict:
+    """Observable -> the difference an ensemble comparison calls negligible: the defaults
+    of the speed-accuracy study (workflow/schemas/speed_accuracy.schema.yaml), so that the
+    benchmarks' gates judge at the same resolution as the study."""
+    import yaml
+
+    schema = yaml.safe_load((REPO / "workflow" / "schemas" /
+                             "speed_accuracy.schema.yaml").read_text())
+    return {name: spec["default"]
+            for name, spec in schema["properties"]["resolution"]["properties"].items()}
 
 
 def overrides(items):

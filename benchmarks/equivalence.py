@@ -3,16 +3,18 @@ results (kernel, minimizer, stopping rule, list policy).
 
 Each arm is a set of ``QuenchParameters`` overrides; both arms make the same packings
 ``0..P-1`` of seed 0 (streams ``SeedSequence(0).spawn(P)``), so that any difference is the
-engine's. For every point the script compares the ensembles of status-ok packings:
-``<phi_J>``, ``<z_pp>``, ``<nu>``, ``<Nr/N>`` (constraint-counting rattlers) and the share
-of non-rattler contacts with ``xi >= 0.98`` as the difference of means in units of the
-combined standard error, a two-sample Kolmogorov-Smirnov test on ``phi_J``, and the share
-of status-ok packings that are mechanically stable (the stability stage: dynamical-matrix
-mode count for GA and frictionless disks, force and torque balance for CS; how many
-packings end ``ok`` at all is printed beside it, and is a matter of convergence, not of
-physics). Verdict per point: every
-difference below 2 combined standard errors, ``|delta <phi_J>| < --max-phi-shift``
-(default 0.001; 0 turns it off), KS ``p >= 0.01`` and the stable shares within 1%.
+engine's. For every point the script compares the two ensembles as one family of
+``fricjam.statistics.judge`` (the comparison the speed-accuracy study makes, at the study's
+default resolutions, ``_common.resolutions``): the means over status-ok packings of
+``phi_J``, ``z_pp``, ``nu``, ``Nr/N`` (constraint-counting rattlers) and the share of
+non-rattler contacts with ``xi >= 0.98`` (each where the model has it), the distribution of
+``phi_J`` (two-sample Kolmogorov-Smirnov) and the share of packings lost (status not
+``ok``, or mechanically unstable: the stability stage's dynamical-matrix mode count for GA
+and frictionless disks, force and torque balance for CS). Holm over the family; each
+quantity ``same``, ``differs`` or ``not resolved``, and the point's ``overall`` verdict.
+The gate passes when no quantity differs; ``not resolved`` says the sample is too small
+to call the arms the same at the resolution, and each row prints the difference its
+sample could detect. ``--resolution phi=0.001`` judges a quantity more finely.
 ``--subset previous-ok`` compares both arms on the packings the previous engine brought to
 status ``ok`` only (for an engine that converges more often, so that the comparison is not
 biased by which packings converge); the excluded packings' ``phi`` at the end (the cap) is
@@ -37,15 +39,20 @@ from pathlib import Path
 
 import numpy as np
 
+from fricjam import statistics
 from fricjam.statistics import mean_sem
-from _common import overrides, record  # noqa: E402  (same folder)
+from _common import overrides, record, resolutions  # noqa: E402  (same folder)
 
 RESULTS = Path(__file__).parent / "results" / "equivalence.md"
 ROWS = Path(__file__).parent / "results" / "equivalence_rows.csv"
 # default arms: the engine before the asperity-level neighbour list, and today's default
 PREVIOUS = {"asperity_skin": 0.0}
 POINTS = ("ga:0.1", "ga:1", "frictionless:0")
-METRICS = ("phi", "z_pp", "nu", "rattler_share", "high_xi_share")
+#: Per-packing means compared, with the speed-accuracy observable whose resolution each takes.
+METRICS = {"phi": "phi", "z_pp": "z_pp", "nu": "nu", "rattler_share": "rattler_fraction",
+           "high_xi_share": "p_xi_top"}
+#: The share of packings lost (status not ok, or unstable), and the phi_J distribution.
+LOST, DISTRIBUTION = "lost_fraction", "phi distribution"
 SUBSETS = ("ok", "previous-ok")
 
 
@@ -81,34 +88,73 @@ def one(job):
             "stable": bool(stable), "cpu": cpu, "evaluations": packing.n_force_evaluations}
 
 
-def compare(rows_a, rows_b, subset="ok", max_phi_shift=1e-3):
-    """Per metric ``(mean a, sem a, mean b, sem b, difference / combined sem)``, the KS
-    test on phi_J, stable shares and the verdict, over the status-ok packings of each arm
-    (``subset='previous-ok'``: only packings ``k`` that arm ``a`` brought to ``ok``)."""
-    from scipy.stats import ks_2samp
-
+def compare(rows_a, rows_b, subset="ok", resolution=None, alpha=0.05):
+    """The judged family (``statistics.judge``) of arm ``b`` against arm ``a``: the
+    ``METRICS`` means over status-ok packings (those with a finite value in either arm),
+    the ``phi_J`` distribution and the lost share (``subset='previous-ok'``: only packings
+    ``k`` that arm ``a`` brought to ``ok``); ``resolution``: observable -> negligible
+    difference (default ``_common.resolutions()``)."""
     if subset not in SUBSETS:
         raise ValueError(f"subset must be one of {SUBSETS}, got {subset!r}")
+    resolution = {**resolutions(), **(resolution or {})}
     if subset == "previous-ok":
         kept = {r["k"] for r in rows_a if r["status"] == "ok"}
         rows_b = [r for r in rows_b if r["k"] in kept]
         rows_a = [r for r in rows_a if r["k"] in kept]
     ok_a = [r for r in rows_a if r["status"] == "ok"]
     ok_b = [r for r in rows_b if r["status"] == "ok"]
-    out = {}
-    for name in METRICS:
-        ma, sa = mean_sem([r[name] for r in ok_a])[:2]
-        mb, sb = mean_sem([r[name] for r in ok_b])[:2]
-        combined = math.hypot(sa, sb)
-        out[name] = (ma, sa, mb, sb, (mb - ma) / combined if combined > 0 else 0.0)
-    ks = ks_2samp([r["phi"] for r in ok_a], [r["phi"] for r in ok_b])
-    stable_a = sum(r["stable"] for r in ok_a) / max(len(ok_a), 1)
-    stable_b = sum(r["stable"] for r in ok_b) / max(len(ok_b), 1)
-    passed = (all(abs(out[name][4]) < 2.0 for name in METRICS if math.isfinite(out[name][4]))
-              and (max_phi_shift <= 0 or abs(out["phi"][2] - out["phi"][0]) < max_phi_shift)
-              and ks.pvalue >= 0.01
-              and abs(stable_b - stable_a) <= 0.01)
-    return out, ks, (stable_a, stable_b), passed
+    family = []
+    for name, observable in METRICS.items():
+        a, b = [r[name] for r in ok_a], [r[name] for r in ok_b]
+        if np.isfinite(a + b).any():
+            family.append(statistics.compare_means(name, a, b, resolution[observable]))
+    family.append(statistics.compare_distributions(
+        DISTRIBUTION, [r["phi"] for r in ok_a], [r["phi"] for r in ok_b]))
+    lost_a, lost_b = (sum(r["status"] != "ok" or not r["stable"] for r in rows)
+                      for rows in (rows_a, rows_b))
+    family.append(statistics.compare_shares(LOST, lost_a, len(rows_a), lost_b, len(rows_b),
+                                            resolution[LOST]))
+    return statistics.judge(family, alpha)
+
+
+def resolution_overrides(items):
+    """``{observable: value}`` from ``OBSERVABLE=VALUE`` words (observables of
+    ``_common.resolutions``)."""
+    known, out = resolutions(), {}
+    for item in items:
+        name, sep, value = item.partition("=")
+        try:
+            if not sep or name not in known:
+                raise ValueError
+            out[name] = float(value)
+        except ValueError:
+            raise SystemExit(f"equivalence.py: error: --resolution {item!r} is not "
+                             f"OBSERVABLE=VALUE with OBSERVABLE one of {', '.join(known)}")
+        if not out[name] > 0:
+            raise SystemExit(f"equivalence.py: error: --resolution {name} must be positive")
+    return out
+
+
+def family_lines(family, names):
+    """Markdown rows of a judged family: the two arms' means, the difference with its
+    standard error, what the sample could detect, the Holm p-value and the verdict."""
+    text = statistics.value_error_text
+    lines = ["| quantity | " + " | ".join(names) + " | difference | detectable | resolution "
+             "| p (Holm) | verdict |", "|---|---|---|---|---|---|---|---|"]
+    for c in family:
+        means = ((f"{c.mean_a:.5f}", f"{c.mean_b:.5f}") if c.quantity != DISTRIBUTION else
+                 (f"median {c.mean_a:.5f}", f"median {c.mean_b:.5f}"))
+        difference = (text(c.difference, c.se) if c.quantity != DISTRIBUTION
+                      else f"KS D = {c.difference:.3f}")
+        lines.append(f"| {c.quantity} | {means[0]} | {means[1]} | {difference} | "
+                     f"{c.detectable:.2g} | {c.resolution:g} | {c.p_adjusted:.3g} | "
+                     f"{c.verdict} |")
+    return lines
+
+
+def passes(family) -> bool:
+    """The gate: no quantity of the judged family differs."""
+    return statistics.overall(family) != "differs"
 
 
 def stored_rows(arm, model, n, mu, na, commits=()):
@@ -170,8 +216,9 @@ def main():
                         help="overrides of the candidate (default: none, today's defaults)")
     parser.add_argument("--subset", choices=SUBSETS, default="ok",
                         help="packings compared (module docstring)")
-    parser.add_argument("--max-phi-shift", type=float, default=1e-3,
-                        help="largest |delta <phi_J>| that passes; 0: no such bound")
+    parser.add_argument("--resolution", nargs="*", metavar="OBSERVABLE=VALUE", default=[],
+                        help="the difference called negligible, overriding the speed-accuracy "
+                             f"study's default for {', '.join(resolutions())}")
     parser.add_argument("--reuse", nargs="*", choices=("previous", "candidate"), default=[],
                         help="take this arm's packings from equivalence_rows.csv where an "
                              "earlier run of the same arm made them (valid while that arm's "
@@ -182,6 +229,7 @@ def main():
     arms = {f"previous {' '.join(args.previous) or '(defaults)'}": overrides(args.previous),
             f"candidate {' '.join(args.candidate) or '(defaults)'}": overrides(args.candidate)}
     args.reuse = [name for name in arms if name.split()[0] in args.reuse]
+    resolution = resolution_overrides(args.resolution)
 
     lines = []
     for point in args.points:
@@ -202,22 +250,16 @@ def main():
         results.sort(key=lambda r: r["k"])
         names = list(arms)
         rows = {arm: [r for r in results if r["arm"] == arm] for arm in names}
-        out, ks, stable, passed = compare(rows[names[0]], rows[names[1]], args.subset,
-                                          args.max_phi_shift)
+        family = compare(rows[names[0]], rows[names[1]], args.subset, resolution)
         same = sum(1 for a, b in zip(rows[names[0]], rows[names[1]]) if a["phi"] == b["phi"])
         label = f"{model} N = {args.N}" + (f", Na = {na}, mu_eff = {mu:g}" if na else "")
         if not args.no_record and computed:
             _append_rows(computed)
         how = (f"{wall:.0f} s wall on {args.workers} workers" if computed else
                "every row reused from benchmarks/results/equivalence_rows.csv")
+        first = len(lines)
         lines += [f"### {label}: packings {packings.start}..{packings.stop - 1} per arm, "
-                  f"{how}", "",
-                  "| quantity | " + " | ".join(names) + " | difference / combined sem |",
-                  "|---|---|---|---|"]
-        for name in METRICS:
-            ma, sa, mb, sb, z = out[name]
-            lines.append(f"| <{name}> | {ma:.5f} +- {sa:.5f} | {mb:.5f} +- {sb:.5f} | "
-                         f"{z:+.2f} |")
+                  f"{how}", ""] + family_lines(family, names)
         statuses = {arm: {s: [r["status"] for r in rows[arm]].count(s)
                           for s in sorted({r["status"] for r in rows[arm]})} for arm in names}
         cpu = {arm: np.median([r["cpu"] for r in rows[arm]]) for arm in names}
@@ -225,19 +267,17 @@ def main():
                       for ok in (True, False)} for arm in names}
         lines.append("| <phi> at the end, ok / not ok | " + " | ".join(
             f"{ends[arm][True][0]:.5f} / {ends[arm][False][0]:.5f} +- {ends[arm][False][1]:.5f}"
-            for arm in names) + " | |")
+            for arm in names) + " | |||||")
         lines.append("| largest xi | " + " | ".join(
             f"{max((r['max_xi'] for r in rows[arm] if r['status'] == 'ok'), default=math.nan):.9f}"
-            for arm in names) + " | |")
-        lines += [f"| stable share | {stable[0]:.4f} | {stable[1]:.4f} | "
-                  f"{stable[1] - stable[0]:+.4f} |",
-                  f"| statuses | {statuses[names[0]]} | {statuses[names[1]]} | |",
+            for arm in names) + " | |||||")
+        lines += [f"| statuses | {statuses[names[0]]} | {statuses[names[1]]} | |||||",
                   f"| median CPU s / packing | {cpu[names[0]]:.3f} | {cpu[names[1]]:.3f} | "
-                  f"ratio {cpu[names[0]] / cpu[names[1]]:.2f} |", "",
-                  f"delta <phi_J> = {out['phi'][2] - out['phi'][0]:+.5f}; KS D = "
-                  f"{ks.statistic:.3f}, p = {ks.pvalue:.3f}; identical phi_J seed by seed: "
-                  f"{same} of {args.packings}; gate: {'PASS' if passed else 'FAIL'}", ""]
-        print("\n".join(lines[-(len(METRICS) + 12):]), flush=True)
+                  f"ratio {cpu[names[0]] / cpu[names[1]]:.2f} |||||", "",
+                  f"identical phi_J seed by seed: {same} of {args.packings}; verdict: "
+                  f"{statistics.overall(family)}; gate: "
+                  f"{'PASS' if passes(family) else 'FAIL'}", ""]
+        print("\n".join(lines[first:]), flush=True)
     if not args.no_record:
         record(RESULTS, f"Arms: {'; '.join(arms)}; compared: {args.subset}\n\n"
                + "\n".join(lines))

@@ -6,10 +6,10 @@ with FIRE by default, CS packings with damped dynamics at ``damping = 0.3``. For
 point this script makes the same packings ``0..P-1`` of seed 0 under a reference arm
 (FIRE for GA and frictionless disks, the default damping for CS) and under damped dynamics
 at each ``--damping`` value, and compares every damped arm with the reference exactly as
-``benchmarks/equivalence.py`` does (means of ``phi_J``, ``z_pp``, ``nu``, ``Nr/N`` and the
-``xi >= 0.98`` share within 2 combined standard errors, ``|delta <phi_J>| < 0.001``, KS
-``p >= 0.01`` on ``phi_J``, stable shares within 1%): ``same`` when that gate passes,
-``differs`` when it does not.
+``benchmarks/equivalence.py`` does (one family of ``fricjam.statistics.judge``: the means
+of ``phi_J``, ``z_pp``, ``nu``, ``Nr/N`` and the ``xi >= 0.98`` share, the ``phi_J``
+distribution and the lost share, at the speed-accuracy study's resolutions): the arm's
+verdict is the family's ``overall`` one, ``same``, ``differs`` or ``not resolved``.
 
 The damping is ``gamma = damping / sigma_min`` per unit mass (docs/model.md#relaxation). Its
 scale is the critical damping of one small-small contact: two unit masses on the spring
@@ -33,9 +33,11 @@ import time
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
+from fricjam import statistics
 from fricjam.statistics import mean_sem
 from _common import record  # noqa: E402  (same folder)
-from equivalence import METRICS, _append_rows, compare, one, stored_rows  # noqa: E402
+from equivalence import (DISTRIBUTION, LOST, METRICS, _append_rows, compare, one,  # noqa: E402
+                         stored_rows)
 
 RESULTS = Path(__file__).parent / "results" / "relaxation.md"
 #: CS's default damping (``QuenchParameters.damping``), its reference arm.
@@ -94,19 +96,20 @@ def table_lines(label, rows, arms):
         cpu = sorted(r["cpu"] for r in mine)
         median = cpu[len(cpu) // 2] if cpu else math.nan
         phi, phi_sem = mean_sem([r["phi"] for r in ok])[:2]
-        stable = sum(r["stable"] for r in ok) / max(len(ok), 1)
+        lost = sum(r["status"] != "ok" or not r["stable"] for r in mine) / max(len(mine), 1)
         cells = [label, name, zeta, f"{len(ok)}/{len(mine)}",
-                 f"{phi:.4f} +- {phi_sem:.4f}", f"{stable:.3f}", f"{median:.1f}"]
+                 f"{phi:.4f} +- {phi_sem:.4f}", f"{lost:.3f}", f"{median:.1f}"]
         if name == names[0]:
-            lines.append("| " + " | ".join(cells + ["reference"] + [""] * 6) + " |")
+            lines.append("| " + " | ".join(cells + ["reference"] + [""] * 7) + " |")
             continue
         # the gate needs a comparable sample: the reference cut to the packings of this arm
         kept = {r["k"] for r in mine}
-        out, ks, _, passed = compare([r for r in reference if r["k"] in kept], mine)
-        diffs = [f"{out[m][2] - out[m][0]:+.4f} ({out[m][4]:+.1f})"
-                 if math.isfinite(out[m][2] - out[m][0]) else "" for m in METRICS]
-        lines.append("| " + " | ".join(cells + ["same" if passed else "differs"] + diffs
-                                       + [f"{ks.pvalue:.3f}"]) + " |")
+        family = {c.quantity: c for c in compare([r for r in reference if r["k"] in kept],
+                                                 mine)}
+        diffs = [f"{family[m].difference:+.4f} ({family[m].z:+.1f})" if m in family else ""
+                 for m in (*METRICS, LOST)]
+        lines.append("| " + " | ".join(cells + [statistics.overall(family.values())] + diffs
+                                       + [f"{family[DISTRIBUTION].p:.3f}"]) + " |")
     return lines
 
 
@@ -139,10 +142,10 @@ def main():
     if any(d <= 0 for d in args.damping):
         raise SystemExit("relaxation.py: error: --damping values must be positive")
 
-    header = ("| point | arm | zeta | ok | <phi_J> | stable share | median CPU s | verdict | "
-              "delta phi_J (/ sem) | delta z_pp | delta nu | delta Nr/N | delta xi>=0.98 | "
-              "KS p |")
-    lines = [header, "|" + "---|" * 14]
+    header = ("| point | arm | zeta | ok | <phi_J> | lost share | median CPU s | verdict | "
+              "delta phi_J (z) | delta z_pp | delta nu | delta Nr/N | delta xi>=0.98 | "
+              "delta lost share | KS p |")
+    lines = [header, "|" + "---|" * 15]
     print(header, flush=True)
     for point in args.points:
         model, _, mu = point.partition(":")

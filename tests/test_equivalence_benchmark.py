@@ -24,37 +24,57 @@ def ensemble(count, seed, phi_shift=0.0, unstable=0):
             for k in range(count)]
 
 
+def by_quantity(family):
+    return {c.quantity: c for c in family}
+
+
 def test_same_ensemble_passes():
     rows = ensemble(256, 1)
-    out, ks, stable, passed = equivalence.compare(rows, [dict(r) for r in rows])
-    assert passed and ks.pvalue == 1.0 and stable == (1.0, 1.0)
-    assert all(out[name][4] == 0.0 for name in equivalence.METRICS)
+    family = by_quantity(equivalence.compare(rows, [dict(r) for r in rows]))
+    assert equivalence.passes(family.values())
+    assert family[equivalence.DISTRIBUTION].p == 1.0
+    assert all(family[name].difference == 0.0 for name in equivalence.METRICS)
+    assert family["phi"].verdict == "same"
 
 
 def test_independent_draws_of_one_ensemble_pass():
-    assert equivalence.compare(ensemble(256, 1), ensemble(256, 2))[3]
+    assert equivalence.passes(equivalence.compare(ensemble(256, 1), ensemble(256, 2)))
 
 
-def test_shifted_phi_fails():
-    """A shift of 0.002 in phi_J (3 combined standard errors) fails the gate."""
-    out, _, _, passed = equivalence.compare(ensemble(256, 1), ensemble(256, 2, 0.002))
-    assert not passed and out["phi"][2] - out["phi"][0] > 0.001
+def test_the_gate_judges_at_the_study_resolution():
+    """The speed-accuracy study's resolutions (0.005 in phi_J): a shift of 0.004 (4.5
+    combined standard errors) differs; one of 0.002 (2.3) is within the resolution at 256
+    packings an arm, and not resolved when phi_J is judged to 0.001."""
+    assert not equivalence.passes(equivalence.compare(ensemble(256, 1),
+                                                      ensemble(256, 2, 0.004)))
+    small = by_quantity(equivalence.compare(ensemble(256, 1), ensemble(256, 2, 0.002)))
+    assert small["phi"].resolution == 0.005 and small["phi"].verdict == "same"
+    fine = by_quantity(equivalence.compare(ensemble(256, 1), ensemble(256, 2, 0.002),
+                                           resolution={"phi": 0.001}))
+    assert fine["phi"].verdict == "not resolved"
+    assert equivalence.passes(fine.values())
 
 
-def test_stable_share_two_percent_apart_fails():
-    assert not equivalence.compare(ensemble(256, 1), ensemble(256, 2, unstable=6))[3]
+def test_lost_packings_are_gated_as_a_share():
+    """20 unstable packings of 256 against none differ; 2 do not."""
+    assert not equivalence.passes(equivalence.compare(ensemble(256, 1),
+                                                      ensemble(256, 2, unstable=20)))
+    few = by_quantity(equivalence.compare(ensemble(256, 1), ensemble(256, 2, unstable=2)))
+    assert few[equivalence.LOST].difference == pytest.approx(2 / 256)
+    assert few[equivalence.LOST].verdict != "differs"
 
 
-def test_failed_packings_are_excluded_from_means_and_from_the_stable_share():
-    """Not converging is reported by the statuses; the stable share is over ok packings."""
+def test_failed_packings_are_excluded_from_means_and_counted_lost():
+    """Not converging is a lost packing; the means are over ok packings."""
     rows = ensemble(100, 3, unstable=5)
     broken = [dict(r) for r in rows]
     for r in broken[5:15]:
         r.update(status="not_converged", phi=0.5, stable=False)
-    out, _, stable, _ = equivalence.compare(rows, broken)
-    assert out["phi"][2] == pytest.approx(np.mean([r["phi"] for r in rows
-                                                   if r["k"] not in range(5, 15)]))
-    assert stable == (0.95, 85 / 90)
+    family = by_quantity(equivalence.compare(rows, broken))
+    assert family["phi"].mean_b == pytest.approx(np.mean([r["phi"] for r in rows
+                                                          if r["k"] not in range(5, 15)]))
+    lost = family[equivalence.LOST]
+    assert (lost.mean_a, lost.mean_b) == (0.05, 0.15)
 
 
 def test_previous_ok_subset_drops_what_the_previous_engine_lost():
@@ -66,27 +86,36 @@ def test_previous_ok_subset_drops_what_the_previous_engine_lost():
         r.update(status="not_converged")
     for r in candidate[:40]:
         r.update(phi=0.80)
-    assert not equivalence.compare(previous, candidate)[3]
-    out, _, stable, passed = equivalence.compare(previous, candidate, "previous-ok")
-    assert passed and out["phi"][4] == 0.0 and stable == (1.0, 1.0)
-    for r in candidate[40:43]:
-        r.update(status="not_converged")
-    assert equivalence.compare(previous, candidate, "previous-ok")[2] == (1.0, 1.0)
+    assert not equivalence.passes(equivalence.compare(previous, candidate))
+    family = by_quantity(equivalence.compare(previous, candidate, "previous-ok"))
+    assert equivalence.passes(family.values()) and family["phi"].difference == 0.0
+    assert family[equivalence.LOST].n_a == 160
 
 
-def test_phi_shift_bound_can_be_turned_off():
-    """A 0.0015 shift is under 2 combined standard errors at these widths: only the
-    absolute bound fails it."""
-    a, b = ensemble(64, 5), ensemble(64, 5, 0.0015)
-    assert not equivalence.compare(a, b)[3]
-    assert equivalence.compare(a, b, max_phi_shift=0.0)[3]
+def test_quantities_no_arm_has_are_left_out():
+    """Frictionless rows have no mobilization: no comparison of it, and the family can
+    still be ``same``."""
+    a = [dict(r, high_xi_share=float("nan")) for r in ensemble(2000, 7)]
+    b = [dict(r, high_xi_share=float("nan")) for r in ensemble(2000, 8)]
+    family = equivalence.compare(a, b)
+    assert "high_xi_share" not in by_quantity(family)
+    assert equivalence.statistics.overall(family) == "same"
 
 
 def test_high_mobilization_share_is_gated():
     a = ensemble(128, 6)
     b = [dict(r, high_xi_share=r["high_xi_share"] + 0.02) for r in a]
-    out, _, _, passed = equivalence.compare(a, b)
-    assert not passed and out["high_xi_share"][4] > 2
+    family = by_quantity(equivalence.compare(a, b))
+    assert family["high_xi_share"].verdict == "differs"
+    assert not equivalence.passes(family.values())
+
+
+def test_resolution_overrides_are_checked():
+    assert equivalence.resolution_overrides(["phi=0.001"]) == {"phi": 0.001}
+    with pytest.raises(SystemExit, match="phii"):
+        equivalence.resolution_overrides(["phii=0.001"])
+    with pytest.raises(SystemExit, match="positive"):
+        equivalence.resolution_overrides(["phi=0"])
 
 
 def test_arm_overrides_are_typed_and_checked():
@@ -105,7 +134,8 @@ def test_tiny_run_prints_the_table(tmp_path):
          "--N", "12", "--packings", "2", "--workers", "1", "--no-record"],
         capture_output=True, text=True, timeout=600, cwd=BENCHMARKS)
     assert result.returncode == 0, result.stderr
-    assert "identical phi_J seed by seed: 2 of 2; gate:" in result.stdout
+    assert "identical phi_J seed by seed: 2 of 2; verdict: " in result.stdout
+    assert "| phi distribution |" in result.stdout
 
 
 def test_rows_are_stored_and_reused_typed(tmp_path, monkeypatch):

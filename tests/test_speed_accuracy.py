@@ -58,13 +58,13 @@ def test_the_plan_has_one_independent_arm_per_setting_and_point():
     # the frictionless default arm serves its point (4) and the fidelity entry (5)
     assert by_key[("default", "frictionless", 6, 0, 0.0)].packings == 5
     assert ("skin_0", "cs", 6, 0, 0.5) not in by_key  # a ga-only setting
-    kinds = sorted((c.name, c.kind, c.arm.model, c.reference.model) for c in plan.comparisons)
+    kinds = sorted((c.name, c.kind, c.arm.model, c.reference.model) for c in plan.pairings)
     assert kinds == [("coarse", "protocol", "cs", "cs"),
                      ("coarse", "protocol", "frictionless", "frictionless"),
                      ("coarse", "protocol", "ga", "ga"),
                      ("skin_0", "control", "ga", "ga"),
                      ("smooth", "fidelity", "frictionless", "ga")]
-    for c in plan.comparisons:
+    for c in plan.pairings:
         assert c.reference.setting == "default"
         if c.kind == "fidelity":  # frictionless disks against GA at the entry's mu_eff
             assert (c.arm.mu, c.reference.mu, c.reference.Na) == (0.0, 0.1, 16)
@@ -111,7 +111,7 @@ def constructed(rng, n, shift=0.0, lost=0, model="ga"):
 
 def plan_of(*names, model="ga", n=6):
     ref = sa.Arm("default", model, n, 16 if model == "ga" else 0, 0.1, 1, 64)
-    comparisons = tuple(sa.Comparison(name, kind, sa.Arm(name, model, n, ref.Na, 0.1, k + 2, 64),
+    comparisons = tuple(sa.Pairing(name, kind, sa.Arm(name, model, n, ref.Na, 0.1, k + 2, 64),
                                       ref) for k, (name, kind) in enumerate(names))
     return sa.StudyPlan((ref,) + tuple(c.arm for c in comparisons), comparisons)
 
@@ -208,7 +208,7 @@ def test_the_verb_writes_the_table_the_summary_and_the_figure(study_dir, monkeyp
     plan = sa.plan_study(config)
     observables = {"ga": 6, "cs": 5, "frictionless": 5}  # no nu for CS, no xi for smooth
     assert len(rows) == sum(observables[c.arm.model] if c.kind != "fidelity" else 5
-                            for c in plan.comparisons)
+                            for c in plan.pairings)
     assert {r["verdict"] for r in rows} <= set(("differs", "same", "not resolved"))
     text = (root / "ensemble.md").read_text()
     assert "study hash" in text and "| phi | coarse |" in text

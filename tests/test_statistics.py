@@ -144,3 +144,64 @@ def test_wilson_interval():
     (2.0, math.nan, "2"), (math.nan, 0.1, "-")])
 def test_value_error_text_keeps_the_digits_the_error_justifies(value, error, text):
     assert statistics.value_error_text(value, error) == text
+
+
+def test_compare_means_carries_the_difference_and_its_resolution():
+    rng = np.random.default_rng(8)
+    a, b = rng.normal(0.80, 0.01, 64), rng.normal(0.80, 0.01, 80)
+    c = statistics.compare_means("phi", a, b, 0.005)
+    d = statistics.mean_difference(a, b)
+    assert (c.quantity, c.difference, c.se, c.p, c.n_a, c.n_b) == (
+        "phi", d.difference, d.se, d.p, 64, 80)
+    assert c.resolution == 0.005 and c.verdict == "" and math.isnan(c.p_adjusted)
+    assert c.detectable == pytest.approx(2.8 * d.se)
+
+
+def test_judge_is_holm_over_the_family_then_the_verdict():
+    """A family of one shifted quantity and 19 equal ones: the adjusted p-values are Holm's,
+    the shift differs, and each verdict is ``verdict`` at its own adjusted p-value."""
+    rng = np.random.default_rng(9)
+    family = [statistics.compare_means("shift", rng.normal(0, 1, 400),
+                                       rng.normal(0.5, 1, 400), 0.1)]
+    family += [statistics.compare_means(f"equal {k}", rng.normal(0, 1, 400),
+                                        rng.normal(0, 1, 400), 1.0) for k in range(19)]
+    judged = statistics.judge(family)
+    assert [c.p_adjusted for c in judged] == pytest.approx(
+        holm_reference([c.p for c in family]), abs=1e-15)
+    assert judged[0].verdict == "differs"
+    for c in judged:
+        assert c.verdict == statistics.verdict(c.difference, c.se, c.p_adjusted,
+                                               c.resolution)
+    assert statistics.overall(judged) == "differs"
+    assert statistics.overall(judged[1:]) == "same"
+    with pytest.raises(ValueError, match="judge"):
+        statistics.overall(family)
+
+
+def test_a_distribution_comparison_can_only_differ():
+    """Equal means, different spreads: the means cannot tell, the KS test can; equal
+    samples give p = 1 and a family that is ``same`` by its means alone."""
+    rng = np.random.default_rng(10)
+    narrow, wide = rng.normal(0, 0.1, 500), rng.normal(0, 1.0, 500)
+    ks = statistics.compare_distributions("phi distribution", narrow, wide)
+    assert ks.p < 1e-10 and ks.difference > 0.3 and math.isnan(ks.resolution)
+    family = statistics.judge([statistics.compare_means("phi", narrow, wide, 1.0), ks])
+    assert [c.verdict for c in family] == ["same", "differs"]
+    equal = statistics.judge([statistics.compare_means("phi", narrow, narrow, 1.0),
+                              statistics.compare_distributions("d", narrow, narrow)])
+    assert [c.verdict for c in equal] == ["same", "not resolved"]
+    assert equal[1].p == 1.0 and statistics.overall(equal) == "same"
+    assert statistics.distribution_p(narrow, wide) == ks.p
+    assert math.isnan(statistics.distribution_p([1.0], [1.0, 2.0, math.nan]))
+
+
+def test_shares_are_compared_with_an_honest_error():
+    c = statistics.compare_shares("lost", 0, 128, 7, 128, 0.05)
+    d = statistics.proportion_difference(0, 128, 7, 128)
+    assert (c.difference, c.se, c.p) == (d.difference, d.se, d.p)
+    assert 0.01 < c.p < 0.05  # 7 of 128 lost against none: alone, it differs ...
+    assert statistics.judge([c])[0].verdict == "differs"
+    # ... in a family of five it is not resolved: Holm asks p < 0.01 of it, and
+    # 0.055 + 2 se exceeds the resolution
+    equal = statistics.compare_shares("equal", 3, 128, 3, 128, 0.05)
+    assert [x.verdict for x in statistics.judge([c] + [equal] * 4)][0] == "not resolved"

@@ -1,20 +1,30 @@
 """Ensemble statistics: means with standard errors, differences of two independent
-ensembles, the Holm correction for many comparisons and the verdict of one comparison.
+ensembles, and the one way fricjam compares two ensembles (``Comparison``).
 
 A quench is chaotic, so two settings (or the same setting with two seeds) give two
 different packings; a method is judged by the difference of ensemble averages, never by
-one packing.
+one packing. Every question "do these two ensembles differ?" (the speed-accuracy study,
+the equivalence gate of ``benchmarks/``, the finite-size differences) is answered the same
+way: one ``Comparison`` per quantity (``compare_means``, ``compare_shares``,
+``compare_distributions``), a family of them judged together by ``judge`` (Holm over the
+family's p-values, then ``verdict``), and ``overall`` for the family's one word. The
+verdicts are ``VERDICTS``: ``differs``, ``same`` (the whole 2-standard-error interval of
+the difference inside the quantity's resolution), ``not resolved`` (the sample cannot tell).
 """
 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass, replace
 from typing import NamedTuple, Sequence
 
 import numpy as np
 
-#: Verdicts of ``verdict``.
+#: The verdicts of an ensemble comparison (``verdict``, ``judge``, ``overall``).
 VERDICTS = ("differs", "same", "not resolved")
+#: Half-width of an error bar in standard errors: an interval ``value +- COVERAGE se``
+#: decides ``same`` here and ``agrees`` / ``disagrees`` in the claims.
+COVERAGE = 2.0
 
 
 class Difference(NamedTuple):
@@ -118,9 +128,109 @@ def verdict(difference: float, se: float, p_adjusted: float, resolution: float,
     if math.isfinite(p_adjusted) and p_adjusted < alpha:
         return "differs"
     if (math.isfinite(difference) and math.isfinite(se)
-            and abs(difference) + 2.0 * se <= resolution):
+            and abs(difference) + COVERAGE * se <= resolution):
         return "same"
     return "not resolved"
+
+
+@dataclass(frozen=True)
+class Comparison:
+    """Arm ``b`` against arm ``a`` for one ``quantity``: the means (for a distribution, the
+    medians) and sample sizes, ``difference = mean_b - mean_a`` (for a distribution the
+    Kolmogorov-Smirnov statistic ``D``), its standard error ``se``, ``z`` and the two-sided
+    ``p``, the ``resolution`` it is judged at (the difference called negligible; NaN for a
+    distribution, which can only be found to differ), and, once a family is judged
+    (``judge``), the Holm-adjusted ``p_adjusted`` and the ``verdict``."""
+
+    quantity: str
+    mean_a: float
+    mean_b: float
+    n_a: int
+    n_b: int
+    difference: float
+    se: float
+    z: float
+    p: float
+    resolution: float
+    p_adjusted: float = math.nan
+    verdict: str = ""
+
+    @property
+    def detectable(self) -> float:
+        """The difference this comparison detects with 80% power (``detectable``)."""
+        return detectable(self.se)
+
+
+def _comparison(quantity: str, d: Difference, resolution: float) -> Comparison:
+    return Comparison(quantity, d.mean_a, d.mean_b, d.n_a, d.n_b, d.difference, d.se, d.z,
+                      d.p, float(resolution))
+
+
+def compare_means(quantity: str, a, b, resolution: float) -> Comparison:
+    """The means of two samples (``mean_difference``: finite values, Welch's p)."""
+    return _comparison(quantity, mean_difference(a, b), resolution)
+
+
+def compare_shares(quantity: str, hits_a: int, n_a: int, hits_b: int, n_b: int,
+                   resolution: float) -> Comparison:
+    """Two proportions ``hits / n`` (``proportion_difference``: Agresti-Caffo)."""
+    return _comparison(quantity, proportion_difference(hits_a, n_a, hits_b, n_b), resolution)
+
+
+def compare_estimates(quantity: str, a: tuple[float, float, int], b: tuple[float, float, int],
+                      resolution: float = math.nan) -> Comparison:
+    """Two independent estimates ``(value, standard error, packings)`` that are not sample
+    means (fits, or means already reduced): the difference with the combined standard
+    error and the normal two-sided p-value."""
+    (value_a, se_a, n_a), (value_b, se_b, n_b) = a, b
+    difference, se = value_b - value_a, math.hypot(se_a, se_b)
+    return Comparison(quantity, value_a, value_b, int(n_a), int(n_b), difference, se,
+                      *_z_and_p(difference, se), float(resolution))
+
+
+def distribution_p(a, b) -> float:
+    """The two-sample Kolmogorov-Smirnov p-value of the finite values; NaN when a sample has
+    fewer than two."""
+    return compare_distributions("", a, b).p
+
+
+def compare_distributions(quantity: str, a, b) -> Comparison:
+    """The distributions of two samples (finite values): the two-sample Kolmogorov-Smirnov
+    statistic ``D`` as the difference and its p-value; the medians as the means. No
+    resolution: the comparison can find a difference (``differs``), never sameness."""
+    a = np.asarray(a, dtype=np.float64).ravel()
+    b = np.asarray(b, dtype=np.float64).ravel()
+    a, b = a[np.isfinite(a)], b[np.isfinite(b)]
+    nan = math.nan
+    if a.size < 2 or b.size < 2:
+        return Comparison(quantity, nan, nan, int(a.size), int(b.size), nan, nan, nan, nan, nan)
+    from scipy.stats import ks_2samp
+
+    test = ks_2samp(a, b)
+    return Comparison(quantity, float(np.median(a)), float(np.median(b)), int(a.size),
+                      int(b.size), float(test.statistic), nan, nan, float(test.pvalue), nan)
+
+
+def judge(comparisons: Sequence[Comparison], alpha: float = 0.05) -> list[Comparison]:
+    """The comparisons of one family with ``p_adjusted`` (Holm over the family's finite
+    p-values, so that a family of equal arms says ``differs`` anywhere with probability at
+    most ``alpha``) and their ``verdict``."""
+    adjusted = holm([c.p for c in comparisons])
+    return [replace(c, p_adjusted=float(p),
+                    verdict=verdict(c.difference, c.se, float(p), c.resolution, alpha))
+            for c, p in zip(comparisons, adjusted)]
+
+
+def overall(comparisons: Sequence[Comparison]) -> str:
+    """One verdict for a judged family: ``differs`` when any comparison differs, ``same``
+    when every comparison with a resolution is the same, ``not resolved`` otherwise."""
+    verdicts = [c.verdict for c in comparisons]
+    if "" in verdicts:
+        raise ValueError("overall: judge the comparisons first")
+    if "differs" in verdicts:
+        return "differs"
+    judged = [c.verdict for c in comparisons if math.isfinite(c.resolution)]
+    return "same" if judged and all(v == "same" for v in judged) else "not resolved"
 
 
 def detectable(se: float) -> float:

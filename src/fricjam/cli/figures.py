@@ -217,9 +217,9 @@ def speed_accuracy_verb(args, argv) -> int:
         key, path = next(iter(missing.items()))
         raise CLIError(f"argument --study: arm {key[0]} {key[1]} N={key[2]} Na={key[3]} "
                        f"mu={key[4]:g}: no such file: {path}")
-    full = len(plan.comparisons)
+    full = len(plan.pairings)
     plan = plan.restricted(a.key for a in plan.arms if a.key not in missing)
-    partial = (f"partial: {len(plan.comparisons)} of {full} comparisons, {len(missing)} "
+    partial = (f"partial: {len(plan.pairings)} of {full} comparisons, {len(missing)} "
                "arms missing" if missing else "")
     if partial:
         log(f"fricjam speed-accuracy: {partial}")
@@ -247,7 +247,7 @@ def speed_accuracy_verb(args, argv) -> int:
         text = "\n\n".join([head, sa.summary_markdown(rows), "## Every row",
                               sa.rows_markdown(rows)]) + "\n"
         io.write_text(summary, text)
-    wrote("speed-accuracy", output, f"{len(rows)} rows, {len(plan.comparisons)} comparisons "
+    wrote("speed-accuracy", output, f"{len(rows)} rows, {len(plan.pairings)} comparisons "
           f"of {len(plan.arms)} arms")
     return 0
 

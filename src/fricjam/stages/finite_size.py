@@ -241,6 +241,14 @@ def fit_rows(values: Mapping[tuple, dict], bootstrap: int = 1000, seed: int = 0,
     return rows
 
 
+def _difference_row(mu: float, n: float, ga: tuple, cs: tuple) -> dict:
+    """One ``DIFFERENCE_COLUMNS`` row from the GA and CS ``(phi, se, packings)``."""
+    c = statistics.compare_estimates("phi", cs, ga)
+    return {"mu": mu, "N": n, "phi_ga": c.mean_b, "phi_ga_se": ga[1], "phi_cs": c.mean_a,
+            "phi_cs_se": cs[1], "difference": c.difference, "se": c.se,
+            "packings": c.n_a + c.n_b}
+
+
 def difference_rows(point_table: Sequence[dict], fits: Sequence[dict],
                     fit: str = "fixed") -> list[dict]:
     """GA (``Na = 16`` if present) minus CS ``<phi_J>`` at every ``mu >= DIFFERENCE_MU_MIN``
@@ -261,21 +269,15 @@ def difference_rows(point_table: Sequence[dict], fits: Sequence[dict],
         sizes = sorted({n for m, n in ga if m == mu} & {n for m, n in cs if m == mu})
         for n in sizes:
             a, b = ga[(mu, n)], cs[(mu, n)]
-            out.append({"mu": mu, "N": n, "phi_ga": a["phi_mean"], "phi_ga_se": a["phi_se"],
-                        "phi_cs": b["phi_mean"], "phi_cs_se": b["phi_se"],
-                        "difference": a["phi_mean"] - b["phi_mean"],
-                        "se": math.hypot(a["phi_se"], b["phi_se"]),
-                        "packings": a["kept"] + b["kept"]})
+            out.append(_difference_row(mu, n, (a["phi_mean"], a["phi_se"], a["kept"]),
+                                       (b["phi_mean"], b["phi_se"], b["kept"])))
         limit = {r["model"]: r for r in fits if r["observable"] == "phi" and r["fit"] == fit
                  and r["mu"] == mu and r["model"] in ("ga", "cs")
                  and (r["model"] == "cs" or r["Na"] == na)}
         if len(limit) == 2:
             a, b = limit["ga"], limit["cs"]
-            out.append({"mu": mu, "N": math.inf, "phi_ga": a["value_inf"],
-                        "phi_ga_se": a["se"], "phi_cs": b["value_inf"], "phi_cs_se": b["se"],
-                        "difference": a["value_inf"] - b["value_inf"],
-                        "se": math.hypot(a["se"], b["se"]),
-                        "packings": a["packings"] + b["packings"]})
+            out.append(_difference_row(mu, math.inf, (a["value_inf"], a["se"], a["packings"]),
+                                       (b["value_inf"], b["se"], b["packings"])))
     return out
 
 

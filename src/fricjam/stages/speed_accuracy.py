@@ -24,8 +24,8 @@ random stream.
 means over the *kept* packings (status ``ok`` and mechanically stable) of each arm, their
 difference with the combined standard error, ``z``, the two-sample Kolmogorov-Smirnov
 p-value on ``phi_J``, the share of lost packings (every other one), the median CPU seconds
-and mean force evaluations per packing, and a verdict (``fricjam.statistics.verdict``)
-after the Holm correction over every row of the table.
+and mean force evaluations per packing, and a verdict: the table is one family of
+``fricjam.statistics.judge`` (the Holm correction over every row).
 """
 
 from __future__ import annotations
@@ -85,7 +85,7 @@ class Arm:
 
 
 @dataclass(frozen=True)
-class Comparison:
+class Pairing:
     """``arm`` against ``reference`` (the default setting's arm), named ``name``."""
 
     name: str
@@ -97,14 +97,14 @@ class Comparison:
 @dataclass(frozen=True)
 class StudyPlan:
     arms: tuple[Arm, ...]
-    comparisons: tuple[Comparison, ...]
+    pairings: tuple[Pairing, ...]
 
     def restricted(self, keys) -> "StudyPlan":
-        """The plan of the arms with these keys and the comparisons between them (a
-        study still running)."""
+        """The plan of the arms with these keys and the pairings between them (a study
+        still running)."""
         keys = set(keys)
         return StudyPlan(tuple(a for a in self.arms if a.key in keys),
-                         tuple(c for c in self.comparisons
+                         tuple(c for c in self.pairings
                                if c.arm.key in keys and c.reference.key in keys))
 
 
@@ -171,8 +171,8 @@ def plan_study(study: Mapping) -> StudyPlan:
     if len({arm.seed for arm in arms.values()}) < len(arms):
         raise ValueError(f"seed: two arms get one root seed from seed {study['seed']}; "
                          "choose another study seed")
-    comparisons = tuple(Comparison(name, kind, arms[a], arms[r]) for name, kind, a, r in pairs)
-    return StudyPlan(tuple(arms.values()), comparisons)
+    pairings = tuple(Pairing(name, kind, arms[a], arms[r]) for name, kind, a, r in pairs)
+    return StudyPlan(tuple(arms.values()), pairings)
 
 
 def arm_values(packings, contacts, xi_bins: int = 50) -> dict[str, np.ndarray]:
@@ -184,8 +184,8 @@ def arm_values(packings, contacts, xi_bins: int = 50) -> dict[str, np.ndarray]:
                        [name for name in OBSERVABLES if name != "lost_fraction"], xi_bins)
 
 
-def _applies(observable: str, comparison: Comparison) -> bool:
-    models = [get_model(comparison.arm.model), get_model(comparison.reference.model)]
+def _applies(observable: str, pairing: Pairing) -> bool:
+    models = [get_model(pairing.arm.model), get_model(pairing.reference.model)]
     if observable == "nu":
         return all(m.isostatic for m in models)
     if observable == "p_xi_top":
@@ -193,33 +193,31 @@ def _applies(observable: str, comparison: Comparison) -> bool:
     return True
 
 
-def _row(comparison: Comparison, observable: str, arm: dict, ref: dict,
-         resolution: float) -> dict:
-    from scipy.stats import ks_2samp
+def _comparison(observable: str, arm: dict, ref: dict,
+                resolution: float) -> statistics.Comparison:
+    if observable == "lost_fraction":
+        n_arm, n_ref = arm["kept"].size, ref["kept"].size
+        return statistics.compare_shares(observable, int(n_ref - ref["kept"].sum()), n_ref,
+                                         int(n_arm - arm["kept"].sum()), n_arm, resolution)
+    return statistics.compare_means(observable, ref[observable], arm[observable], resolution)
 
-    a, r = comparison.arm, comparison.reference
+
+def _row(pairing: Pairing, c: statistics.Comparison, arm: dict, ref: dict) -> dict:
+    a, r = pairing.arm, pairing.reference
     n_arm, n_ref = arm["kept"].size, ref["kept"].size
     lost_arm = int(n_arm - arm["kept"].sum())
-    if observable == "lost_fraction":
-        d = statistics.proportion_difference(int(n_ref - ref["kept"].sum()), n_ref,
-                                             lost_arm, n_arm)
-    else:
-        d = statistics.mean_difference(ref[observable], arm[observable])
-    ks_p = math.nan
-    if observable == "phi":
-        x, y = ref["phi"][np.isfinite(ref["phi"])], arm["phi"][np.isfinite(arm["phi"])]
-        if x.size >= 2 and y.size >= 2:
-            ks_p = float(ks_2samp(x, y).pvalue)
+    ks_p = (statistics.distribution_p(ref["phi"], arm["phi"]) if c.quantity == "phi"
+            else math.nan)
     cpu, cpu_ref = float(np.median(arm["cpu_time_s"])), float(np.median(ref["cpu_time_s"]))
     return {
-        "model": r.model, "N": r.N, "Na": r.Na, "mu": r.mu, "setting": comparison.name,
-        "kind": comparison.kind, "arm_model": a.model, "arm_Na": a.Na,
-        "observable": observable, "packings": n_arm, "kept": int(arm["kept"].sum()),
+        "model": r.model, "N": r.N, "Na": r.Na, "mu": r.mu, "setting": pairing.name,
+        "kind": pairing.kind, "arm_model": a.model, "arm_Na": a.Na,
+        "observable": c.quantity, "packings": n_arm, "kept": int(arm["kept"].sum()),
         "reference_packings": n_ref, "reference_kept": int(ref["kept"].sum()),
-        "reference_mean": d.mean_a, "mean": d.mean_b, "difference": d.difference,
-        "se": d.se, "z": d.z, "p": d.p, "p_holm": math.nan, "ks_p": ks_p,
-        "resolution": resolution, "detectable": statistics.detectable(d.se),
-        "verdict": "", "cpu_s_median": cpu, "reference_cpu_s_median": cpu_ref,
+        "reference_mean": c.mean_a, "mean": c.mean_b, "difference": c.difference,
+        "se": c.se, "z": c.z, "p": c.p, "p_holm": c.p_adjusted, "ks_p": ks_p,
+        "resolution": c.resolution, "detectable": c.detectable,
+        "verdict": c.verdict, "cpu_s_median": cpu, "reference_cpu_s_median": cpu_ref,
         "speedup": cpu_ref / cpu if cpu > 0 else math.nan,
         "force_evaluations_mean": float(np.mean(arm["n_force_evaluations"])),
         "lost_fraction": lost_arm / n_arm if n_arm else math.nan,
@@ -228,22 +226,19 @@ def _row(comparison: Comparison, observable: str, arm: dict, ref: dict,
 
 def ensemble_rows(plan: StudyPlan, values: Mapping[tuple, dict],
                   resolution: Mapping[str, float], alpha: float = 0.05) -> list[dict]:
-    """One row (``COLUMNS``) per comparison of ``plan`` and observable that applies to
-    both of its models; ``values``: arm key -> ``arm_values``; ``resolution``:
-    observable -> the difference the study calls negligible. ``p_holm`` is the Holm
-    correction over every row of the table, and ``verdict`` compares it with ``alpha``
-    (``fricjam.statistics.verdict``)."""
+    """One row (``COLUMNS``) per pairing of ``plan`` and observable that applies to both
+    of its models; ``values``: arm key -> ``arm_values``; ``resolution``: observable -> the
+    difference the study calls negligible. The whole table is one family of
+    ``statistics.judge`` (Holm over every row: ``p_holm``, then the verdict); the KS
+    p-value on ``phi_J`` is reported beside it, not judged."""
     missing = [name for name in OBSERVABLES if name not in resolution]
     if missing:
         raise ValueError(f"resolution: no value for the observable {missing[0]!r}")
-    rows = [_row(c, name, values[c.arm.key], values[c.reference.key], resolution[name])
-            for c in plan.comparisons for name in OBSERVABLES if _applies(name, c)]
-    adjusted = statistics.holm([row["p"] for row in rows])
-    for row, p in zip(rows, adjusted):
-        row["p_holm"] = float(p)
-        row["verdict"] = statistics.verdict(row["difference"], row["se"], float(p),
-                                            row["resolution"], alpha)
-    return rows
+    pairs = [(c, name) for c in plan.pairings for name in OBSERVABLES if _applies(name, c)]
+    judged = statistics.judge([_comparison(name, values[c.arm.key], values[c.reference.key],
+                                           resolution[name]) for c, name in pairs], alpha)
+    return [_row(c, comparison, values[c.arm.key], values[c.reference.key])
+            for (c, _), comparison in zip(pairs, judged)]
 
 
 def read_ensemble(path) -> list[dict]:

@@ -1,10 +1,16 @@
-"""The verdict rules of a claims row and the records they read (``fricjam.stages.claims``)."""
+"""The verdict rules of a claims row and the records they read (``fricjam.stages.claims``).
+
+A claim compares a measured value with a paper's value, not two ensembles, so its words are
+its own (``agrees``, ``disagrees``, ``not resolved``); its arithmetic is the ensemble
+comparison's (``fricjam.statistics``): an error bar is ``COVERAGE`` standard errors wide."""
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
 from typing import Callable
+
+from ...statistics import COVERAGE
 
 VERDICTS = ("agrees", "disagrees", "not resolved")
 KINDS = ("value", "above", "below", "exact")
@@ -35,16 +41,16 @@ def verdict(kind: str, measured: float, sem: float, target: float, tolerance: fl
         distance = abs(measured - target)
         if not has_sem:
             return "agrees" if distance <= tolerance else "not resolved"
-        if distance > tolerance + 2 * sem:
+        if distance > tolerance + COVERAGE * sem:
             return "disagrees"
         limit = tolerance if resolution is None else resolution
-        return "agrees" if 2 * sem <= limit else "not resolved"
+        return "agrees" if COVERAGE * sem <= limit else "not resolved"
     if not has_sem:
         return "not resolved"
     sign = 1.0 if kind == "above" else -1.0
-    if sign * (measured - target) > 2 * sem:
+    if sign * (measured - target) > COVERAGE * sem:
         return "agrees"
-    if sign * (target - measured) > 2 * sem:
+    if sign * (target - measured) > COVERAGE * sem:
         return "disagrees"
     return "not resolved"
 
