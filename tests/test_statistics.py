@@ -205,3 +205,11 @@ def test_shares_are_compared_with_an_honest_error():
     # 0.055 + 2 se exceeds the resolution
     equal = statistics.compare_shares("equal", 3, 128, 3, 128, 0.05)
     assert [x.verdict for x in statistics.judge([c] + [equal] * 4)][0] == "not resolved"
+
+
+def test_estimates_are_compared_with_the_combined_error_and_a_normal_p():
+    c = statistics.compare_estimates("phi", (0.75, 0.003, 64), (0.76, 0.004, 32))
+    assert c.difference == pytest.approx(0.01) and c.se == pytest.approx(0.005)
+    assert c.z == pytest.approx(2.0) and c.p == pytest.approx(math.erfc(2 / math.sqrt(2)))
+    assert (c.n_a, c.n_b) == (64, 32) and math.isnan(c.resolution)
+    assert statistics.judge([c])[0].verdict == "differs"
