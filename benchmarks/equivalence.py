@@ -40,6 +40,7 @@ from pathlib import Path
 import numpy as np
 
 from fricjam import statistics
+from fricjam.models import MAIN_NA
 from fricjam.statistics import mean_sem
 from _common import overrides, record, resolutions  # noqa: E402  (same folder)
 
@@ -204,7 +205,7 @@ def main():
     parser.add_argument("--points", nargs="+", default=list(POINTS),
                         help="MODEL:MU items (mu = mu_eff for GA)")
     parser.add_argument("--N", type=int, default=48)
-    parser.add_argument("--Na", type=int, default=16)
+    parser.add_argument("--Na", type=int, default=MAIN_NA)
     parser.add_argument("--packings", type=int, default=256, help="packings per arm")
     parser.add_argument("--first", type=int, default=0,
                         help="first packing index (an independent replicate: --first 256)")

@@ -50,12 +50,14 @@ from pathlib import Path
 
 import numpy as np
 
+from fricjam.models import MAIN_NA
+
 from _common import publish  # noqa: E402  (same folder)
 
 RESULTS = Path(__file__).parent / "results" / "force_evaluation.md"
 #: (model, mu, Na): the main point of each model, and GA's dearest point of the default
 #: study (asperities 490 times the rim radius: each pair lists about a hundred)
-MODELS = (("frictionless", 0.0, 0), ("cs", 1.0, 0), ("ga", 1.0, 16), ("ga", 1e-4, 32))
+MODELS = (("frictionless", 0.0, 0), ("cs", 1.0, 0), ("ga", 1.0, MAIN_NA), ("ga", 1e-4, 32))
 #: the cases also timed as whole quenches (the last one costs about a minute a packing)
 QUENCHED = MODELS[:3]
 #: the largest N of a case whose states are dear to make (a millisecond an evaluation at 768)

@@ -23,6 +23,8 @@ from pathlib import Path
 
 import numpy as np
 
+from fricjam.models import MAIN_NA
+
 from _common import record  # noqa: E402  (same folder)
 from fricjam._numeric import set_threads
 from fricjam.geometry import candidate_pairs, pair_images
@@ -54,7 +56,7 @@ def time_packings(model, n, mu, count, params):
 def time_evaluation(model, n, mu, asperity_skin, repeats=200):
     """Microseconds per force evaluation at phi = 0.8 on random positions; for GA with
     ``asperity_skin > 0`` over the asperity-level list (its build not counted)."""
-    unit = make_particles(model, n, mu, 16)
+    unit = make_particles(model, n, mu, MAIN_NA)
     x, y, theta = initial_state(n, np.random.default_rng(0))
     scale = math.sqrt(0.8 / np.sum(unit.area))
     p = unit.scaled(scale)

@@ -15,6 +15,8 @@ from pathlib import Path
 
 import numpy as np
 
+from fricjam.models import MAIN_NA
+
 from _common import record  # noqa: E402  (same folder)
 
 RESULTS = Path(__file__).parent / "results" / "quench_profile.md"
@@ -49,7 +51,7 @@ def main():
     parser.add_argument("--model", default="ga", choices=("ga", "cs", "frictionless"))
     parser.add_argument("--N", type=int, default=48)
     parser.add_argument("--mu", type=float, nargs="+", default=[0.1])
-    parser.add_argument("--Na", type=int, default=16)
+    parser.add_argument("--Na", type=int, default=MAIN_NA)
     parser.add_argument("--seeds", type=int, nargs="+", default=[0])
     parser.add_argument("--minimizer", default="", help="QuenchParameters.minimizer")
     parser.add_argument("--no-record", action="store_true")

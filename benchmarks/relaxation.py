@@ -34,6 +34,7 @@ from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 from fricjam import statistics
+from fricjam.models import MAIN_NA
 from fricjam.statistics import mean_sem
 from _common import record  # noqa: E402  (same folder)
 from equivalence import (DISTRIBUTION, LOST, METRICS, _append_rows, compare, one,  # noqa: E402
@@ -123,7 +124,7 @@ def main():
     parser.add_argument("--cap", nargs="*", default=[], metavar="DAMPING:PACKINGS",
                         help="fewer packings for a dear damping, e.g. 2.83:16")
     parser.add_argument("--N", type=int, default=48)
-    parser.add_argument("--Na", type=int, default=16)
+    parser.add_argument("--Na", type=int, default=MAIN_NA)
     parser.add_argument("--packings", type=int, default=128, help="packings per arm")
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--reuse", nargs="*", metavar="COMMIT",

@@ -27,6 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
+from fricjam.models import MODELS
 from _common import overrides, publish  # noqa: E402  (same folder)
 from pack_speed import time_evaluation  # noqa: E402
 
@@ -55,7 +56,7 @@ def exponent(n, values):
 def study_table(points, low, high):
     """Per curve: cost at every N and the fitted exponents over ``low <= N <= high``."""
     curves = sorted({(r["model"], int(r["Na"]), r["mu"]) for r in points},
-                    key=lambda k: (("frictionless", "ga", "cs").index(k[0]), k[1], k[2]))
+                    key=lambda k: (MODELS.index(k[0]), k[1], k[2]))
     sizes = sorted({int(r["N"]) for r in points})
     lines = ["CPU s per packing (mean) / force evaluations per packing (mean) / CPU us per "
              "evaluation, and the exponents p of cost ~ N^p over "

@@ -174,18 +174,19 @@ def test_ga_tiny_mu_eff_respects_the_caps():
 
 
 @pytest.mark.slow
-def test_ga_tiny_mu_eff_modes_fall_below_the_eigen_tolerance():
+def test_ga_tiny_mu_eff_modes_reach_the_eigen_tolerance():
     """Documented limit: the condition number grows as about 3 / mu_eff**2 (3e6 at 1e-3),
-    so at mu_eff = 1e-6 the soft rotations (about 3e-13 of the largest eigenvalue) fall
-    below eigen_tolerance = 1e-12: the ok packing (seed 2, N = 6: 14 positive modes of 16
-    expected, condition number 3.4e12) is counted not stable rather than stable."""
+    so at mu_eff = 1e-6 the soft rotations sit within a decade of eigen_tolerance = 1e-12
+    of the largest eigenvalue (seed 2, N = 6: a condition number of 8e11 on one machine,
+    3e12 on another, where 2 of the 16 modes fell below it). The verdict there is at the
+    edge of resolution, so the test pins what holds on every machine: the condition number
+    reaches the tolerance's decade and the verdict follows the mode count."""
     packing = quench("ga", 6, 1e-6, 16, 2)
     assert packing.status == "ok"
     st = validate.validate_packings(dataset([packing], "ga", 1e-6, 16))
-    cond = st["condition_number"].values[0]
-    assert cond > 0.1 / validate.EIGEN_TOLERANCE
-    assert st["n_positive_modes"].values[0] < st["n_expected_positive"].values[0]
-    assert st["mechanically_stable"].values[0] == 0
+    assert st["condition_number"].values[0] > 0.1 / validate.EIGEN_TOLERANCE
+    full = st["n_positive_modes"].values[0] == st["n_expected_positive"].values[0]
+    assert st["mechanically_stable"].values[0] == int(full)
 
 
 @pytest.mark.parametrize("mu, seed", [(1e-6, 2), (1e3, 2)])

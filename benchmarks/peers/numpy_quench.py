@@ -42,7 +42,7 @@ import numpy as np
 from scipy import stats
 
 from fricjam.geometry import candidate_pairs
-from fricjam.models import ga
+from fricjam.models import MAIN_NA, ga
 from fricjam.particles import ga_disks
 from fricjam.protocol import QuenchParameters, initial_state, quench
 
@@ -295,7 +295,7 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--N", type=int, default=24)
     parser.add_argument("--mu", type=float, default=0.1, help="mu_eff")
-    parser.add_argument("--Na", type=int, default=16)
+    parser.add_argument("--Na", type=int, default=MAIN_NA)
     parser.add_argument("--fricjam-packings", type=int, default=40,
                         help="packings with fricjam's defaults")
     parser.add_argument("--fricjam-damped-packings", type=int, default=10,

@@ -57,7 +57,7 @@ import sys
 import tempfile
 import warnings
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, Mapping, Sequence
+from typing import TYPE_CHECKING, Any, Mapping, NamedTuple, Sequence
 
 import numpy as np
 
@@ -553,12 +553,89 @@ def stage_of(ds) -> str:
 
 
 def status_names(ds) -> np.ndarray:
-    """The ``status`` of each packing as strings (decoded with ``flag_meanings``)."""
+    """The ``status`` of each packing as strings (decoded with ``flag_meanings`` and
+    ``flag_values``, which default to ``0, 1, ...``); a value without a meaning reads
+    ``unknown_<value>``. One-line errors for a status variable that cannot be decoded."""
     var = ds["status"]
+    if "flag_meanings" not in var.attrs:
+        raise ValueError(f"{stage_of(ds)} dataset: variable 'status' has no flag_meanings "
+                         "attribute")
     meanings = str(var.attrs["flag_meanings"]).split()
-    values = [int(v) for v in np.asarray(var.attrs["flag_values"]).ravel()]
+    values = var.attrs.get("flag_values", np.arange(len(meanings)))
+    values = [int(v) for v in np.atleast_1d(np.asarray(values)).ravel()]
+    if len(values) != len(meanings):
+        raise ValueError(f"{stage_of(ds)} dataset: status flag_values and flag_meanings "
+                         "differ in length")
     lookup = dict(zip(values, meanings))
-    return np.array([lookup.get(int(v), f"unknown_{int(v)}") for v in var.values], dtype=object)
+    return np.array([lookup.get(int(v), f"unknown_{int(v)}") for v in np.asarray(var.values)],
+                    dtype=object)
+
+
+class Point(NamedTuple):
+    """A parameter point: model, ``N``, ``Na`` (0 for smooth disks) and ``mu``
+    (``mu_eff`` for GA; canonical, ``canonical_mu``)."""
+
+    model: str
+    N: int
+    Na: int
+    mu: float
+
+
+def canonical_mu(mu) -> float:
+    """``mu`` to 12 significant digits, so that a value written ``3.16228`` in one file and
+    computed as ``10**0.5`` in another name the same point."""
+    return float(f"{float(mu):.12g}")
+
+
+def curve_of(ds) -> tuple[str, int, int]:
+    """``(model, N, Na)`` of a dataset: the curve an aggregate file (every ``mu``) is."""
+    try:
+        return str(ds.attrs["model"]), int(ds.attrs["N"]), int(ds.attrs["Na"])
+    except KeyError as err:
+        raise ValueError(f"{stage_of(ds)} dataset lacks the attribute {err.args[0]!r}") from None
+
+
+def point_of(ds) -> Point:
+    """The ``Point`` of a per-point dataset (packing, contacts, stability, modes)."""
+    try:
+        return Point(*curve_of(ds), canonical_mu(ds.attrs["mu"]))
+    except KeyError as err:
+        raise ValueError(f"{stage_of(ds)} dataset lacks the attribute {err.args[0]!r}") from None
+
+
+#: Attributes that must agree between datasets of one run (a packing file and the
+#: stability, contacts or modes file made from it); ``packings`` is the packing count.
+MATCH_KEYS = ("model", "N", "Na", "mu", "seed", "packings", "config_hash")
+
+
+def _differ(a, b) -> bool:
+    if a is None or b is None:
+        return True
+    try:
+        return not float(a) == float(b)
+    except (TypeError, ValueError):
+        return str(a) != str(b)
+
+
+def mismatch(a, b, keys: Sequence[str] = MATCH_KEYS) -> str | None:
+    """Why dataset ``b`` does not belong with dataset ``a`` (``MATCH_KEYS``, or the
+    ``keys`` given), None when it does: the first key whose values differ, named with both
+    values. A key neither dataset has is not compared."""
+    for key in keys:
+        if key == "packings":
+            va, vb = a.sizes.get("packing"), b.sizes.get("packing")
+        else:
+            va, vb = a.attrs.get(key), b.attrs.get(key)
+        if va is None and vb is None:
+            continue
+        if _differ(va, vb):
+            return f"{key} differs: {vb} in the {stage_of(b)} file, {va} in the {stage_of(a)} file"
+    return None
+
+
+def belongs(a, b, keys: Sequence[str] = MATCH_KEYS) -> bool:
+    """Whether ``b`` belongs with ``a`` (``mismatch`` finds no difference)."""
+    return mismatch(a, b, keys) is None
 
 
 @dataclass

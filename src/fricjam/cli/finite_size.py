@@ -93,6 +93,7 @@ def _point_values(args) -> dict:
     """``(model, N, Na, mu)`` -> ``point_values`` of all its files, sorted by point."""
     import numpy as np
 
+    from .. import io
     from ..stages.finite_size import point_values
 
     if len(args.packings) != len(args.contacts):
@@ -102,11 +103,10 @@ def _point_values(args) -> dict:
     for number, (p_path, c_path) in enumerate(zip(args.packings, args.contacts), 1):
         packings = read_stage_file(p_path, "--packings", "packing")
         contacts = read_stage_file(c_path, "--contacts", "contacts")
-        names = ("model", "N", "Na", "mu", "seed")
-        key = tuple(packings.attrs.get(k) for k in names)
-        if tuple(contacts.attrs.get(k) for k in names) != key:
-            raise CLIError(f"argument --contacts: {c_path} does not belong to {p_path}")
-        key = (str(key[0]), int(key[1]), int(key[2]), float(key[3]))
+        why = io.mismatch(packings, contacts)
+        if why is not None:
+            raise CLIError(f"argument --contacts: {c_path} does not belong to {p_path}: {why}")
+        key = tuple(io.point_of(packings))
         try:
             parts.setdefault(key, []).append(point_values(packings, contacts, args.xi_bins))
         except ValueError as err:

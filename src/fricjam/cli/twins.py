@@ -9,6 +9,7 @@ import time
 from ._common import (CLIError, add_eigen_tolerance, add_protocol_arguments, add_rattler_rule,
                       add_verb, at_least, check_output, command_line, duration, integer, log,
                       named, protocol_parameters, wrote)
+from ..models import MAIN_NA
 from .packing import POINT_OPTIONS
 
 
@@ -16,8 +17,8 @@ def add_parsers(verbs, verb) -> None:
     twins = add_verb(verbs, "twins",
                      "first CS and GA packings of one seed with one contact network", twins_verb)
     twins.add_argument("--N", type=integer, default=6, help="number of disks (default: 6)")
-    twins.add_argument("--Na", type=integer, default=16,
-                       help="asperities on a small GA disk, >= 3 (default: 16)")
+    twins.add_argument("--Na", type=integer, default=MAIN_NA,
+                       help=f"asperities on a small GA disk, >= 3 (default: {MAIN_NA})")
     twins.add_argument("--mu", type=float, default=0.3,
                        help="GA mu_eff and CS mu, > 0 (default: 0.3)")
     twins.add_argument("--seed", type=at_least(0), default=0,

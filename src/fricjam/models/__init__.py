@@ -10,7 +10,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+#: The models, in the order tables and figures list them.
 MODELS = ("frictionless", "ga", "cs")
+#: The paper's main asperity number (its Figs. 2-5: N = 48, Na = 16): the GA curve that
+#: figures, claims and the finite-size differences take where a study has several.
+MAIN_NA = 16
 #: CS tangential-to-normal stiffness ratio ``k_t / k_n``, the default of every record and
 #: function that takes one (docs/model.md#cs-model).
 KT_RATIO = 1.0 / 3.0

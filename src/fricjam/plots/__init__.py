@@ -16,6 +16,9 @@ from __future__ import annotations
 
 from typing import Sequence
 
+from ..io import curve_of
+from ..models import MAIN_NA
+
 FIGURES = ("fig1", "fig2", "fig3", "fig4", "fig5", "fig5_cs", "fig3_measured")
 #: Stages (the ``stage`` attribute) of the datasets each figure reads. Aggregate figures get
 #: a ``Selection``; the others get the datasets and the figure's keyword options.
@@ -26,17 +29,6 @@ INPUT_STAGES = {"fig1": ("packing", "contacts"), "fig2": ("aggregate",),
 #: models the study lacks).
 REQUIRED_MODELS = {"fig2": ("ga", "cs"), "fig3": ("ga", "cs"), "fig4": ("ga", "cs"),
                    "fig3_measured": ("ga",), "fig5": ("ga",), "fig5_cs": ("ga", "cs")}
-#: Preferred asperity number of the main (largest N) GA curves (paper: N = 48, Na = 16).
-MAIN_NA = 16
-
-
-def key_of(ds) -> tuple[str, int, int]:
-    """``(model, N, Na)`` of an aggregate dataset."""
-    try:
-        return str(ds.attrs["model"]), int(ds.attrs["N"]), int(ds.attrs["Na"])
-    except KeyError as err:
-        raise ValueError(f"aggregate dataset lacks the attribute {err.args[0]!r} "
-                         "(is it an aggregate file?)") from None
 
 
 class Selection:
@@ -45,7 +37,7 @@ class Selection:
     def __init__(self, datasets: Sequence):
         self.by_key = {}
         for ds in datasets:
-            key = key_of(ds)
+            key = curve_of(ds)
             if key in self.by_key:
                 raise ValueError(f"two aggregate datasets for model={key[0]}, N={key[1]}, "
                                  f"Na={key[2]}")

@@ -7,6 +7,7 @@ present), the frictionless ``D(omega)`` dotted in both.
 
 from __future__ import annotations
 
+from ..models import MAIN_NA
 from . import Selection, style
 from .fig5 import TARGET_MU, chosen_mu, mu_colors
 
@@ -14,7 +15,7 @@ from .fig5 import TARGET_MU, chosen_mu, mu_colors
 TARGETS = TARGET_MU + (10.0,)
 
 
-def _largest(selection, model, na=16):
+def _largest(selection, model, na=MAIN_NA):
     items = selection.model(model)
     if not items:
         raise ValueError(f"fig5_cs needs vibrations aggregates of model {model}")

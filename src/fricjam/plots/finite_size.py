@@ -14,6 +14,7 @@ from typing import Sequence
 
 import numpy as np
 
+from ..models import MODELS
 from . import style
 
 #: Marker of each friction value; mu = 0 (frictionless) draws circles too.
@@ -61,8 +62,8 @@ def make_finite_size_figure(points: Sequence[dict], packings: Sequence[dict],
     if "phi" not in exponents:
         raise ValueError("no frictionless free fit of phi (at least four sizes needed)")
     keys = sorted({_curve_key(r) for r in points},
-                  key=lambda k: (("frictionless", "ga", "cs").index(k[0]), k[1], k[2]))
-    mus = {m: sorted({k[2] for k in keys if k[0] == m}) for m in ("ga", "cs", "frictionless")}
+                  key=lambda k: (MODELS.index(k[0]), k[1], k[2]))
+    mus = {m: sorted({k[2] for k in keys if k[0] == m}) for m in MODELS}
     look = {k: dict(color=_shade(k[0], k[2], mus[k[0]]), marker=_marker(k[2], mus[k[0]]),
                     linestyle=style.MODEL_LINESTYLES[k[0]]) for k in keys}
 

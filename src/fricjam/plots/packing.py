@@ -177,9 +177,9 @@ def one_packing(ds, k: int):
 
 def contacts_mismatch(packing_ds, contacts_ds) -> str | None:
     """Why ``contacts_ds`` does not belong to ``packing_ds`` (None when it does): its stage,
-    its contact table, the key attributes (``stages._common.MATCH_KEYS``: model, ``N``,
-    ``Na``, ``mu``, seed, the number of packings, ``config_hash``) and the statuses."""
-    from ..stages._common import MATCH_KEYS, _differ
+    its contact table, the key attributes (``io.MATCH_KEYS``: model, ``N``, ``Na``,
+    ``mu``, seed, the number of packings, ``config_hash``) and the statuses."""
+    from ..io import mismatch
 
     stage = stage_of(contacts_ds)
     if stage != "contacts":
@@ -187,12 +187,9 @@ def contacts_mismatch(packing_ds, contacts_ds) -> str | None:
     lacking = [name for name in CONTACT_VARIABLES if name not in contacts_ds]
     if lacking:
         return f"it has no {lacking[0]} variable"
-    ours = dict(packing_ds.attrs, packings=packing_ds.sizes["packing"])
-    theirs = dict(contacts_ds.attrs, packings=contacts_ds.sizes["packing"])
-    for key in MATCH_KEYS:
-        a, b = ours.get(key), theirs.get(key)
-        if (a is not None or b is not None) and _differ(a, b):
-            return f"{key} differs: {b} in the contacts file, {a} in the packing file"
+    why = mismatch(packing_ds, contacts_ds)
+    if why is not None:
+        return why
     index = np.asarray(contacts_ds["contact_i"].values)
     other = np.asarray(contacts_ds["contact_j"].values)
     if index.size and max(index.max(), other.max()) >= int(packing_ds.attrs["N"]):

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import math
 
+from ..models import MODELS
 from ..stages.speed_accuracy import OBSERVABLES
 from .style import MODEL_LABELS, new_figure, sequential_colors, style_context, write_figure
 
@@ -73,7 +74,7 @@ def draw(rows):
         raise ValueError("the ensemble table has no rows")
     protocol = [r for r in rows if r["kind"] != "fidelity"]
     fidelity = [r for r in rows if r["kind"] == "fidelity"]
-    models = [m for m in ("ga", "cs", "frictionless") if any(r["model"] == m for r in protocol)]
+    models = [m for m in MODELS if any(r["model"] == m for r in protocol)]
     names = list(dict.fromkeys(r["setting"] for r in rows))
     markers = {name: MARKERS[k % len(MARKERS)] for k, name in enumerate(names)}
     colors = sequential_colors(sorted({r["mu"] for r in rows}))

@@ -13,6 +13,8 @@ import contextlib
 
 import numpy as np
 
+from ..models import MAIN_NA
+
 RC = {
     "font.family": "serif",
     "font.serif": ["DejaVu Serif", "Times New Roman", "Times"],
@@ -128,8 +130,8 @@ def marker_for(n: int, na: int) -> str:
     n, na = int(n), int(na)
     if (n, na) in MARKERS:
         return MARKERS[(n, na)]
-    if na == 0 and (n, 16) in MARKERS:
-        return MARKERS[(n, 16)]
+    if na == 0 and (n, MAIN_NA) in MARKERS:
+        return MARKERS[(n, MAIN_NA)]
     return _FALLBACK_MARKERS[(n * 7 + na) % len(_FALLBACK_MARKERS)]
 
 

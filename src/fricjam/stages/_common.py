@@ -12,10 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..io import stage_of
-
-#: Attributes that must agree between a packing file and its stability file.
-MATCH_KEYS = ("model", "N", "Na", "mu", "seed", "packings", "config_hash")
+from ..io import mismatch, stage_of
 
 
 def packing_offset(packing_ds, k: int) -> float:
@@ -52,15 +49,6 @@ def packing_states(packing_ds):
             yield k, state, packing_offset(packing_ds, k)
 
 
-def _differ(a, b) -> bool:
-    if a is None or b is None:
-        return True
-    try:
-        return not float(a) == float(b)
-    except (TypeError, ValueError):
-        return str(a) != str(b)
-
-
 def stability_mismatch(packing_ds, stability_ds) -> str | None:
     """Why ``stability_ds`` does not belong to ``packing_ds`` (None when it does)."""
     stage = stage_of(stability_ds)
@@ -68,15 +56,9 @@ def stability_mismatch(packing_ds, stability_ds) -> str | None:
         return f"it is a {stage} file, not a stability file"
     if "rattler" not in stability_ds:
         return "it has no rattler variable"
-    for key in MATCH_KEYS:
-        if key == "packings":
-            a, b = packing_ds.sizes["packing"], stability_ds.sizes["packing"]
-        else:
-            a, b = packing_ds.attrs.get(key), stability_ds.attrs.get(key)
-            if a is None and b is None:
-                continue
-        if _differ(a, b):
-            return f"{key} differs: {b} in the stability file, {a} in the packing file"
+    why = mismatch(packing_ds, stability_ds)
+    if why is not None:
+        return why
     if stability_ds.sizes.get("particle") != packing_ds.sizes["particle"]:
         return "particle count differs"
     if not np.array_equal(np.asarray(stability_ds["status"].values),

@@ -58,6 +58,7 @@ from typing import TYPE_CHECKING, Sequence
 
 import numpy as np
 
+from .. import io
 from ..statistics import mean_sem
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -100,28 +101,6 @@ for _suffix in XI_COLUMNS:
 
 _REQUIRED = ("status", "mechanically_stable", "phi", "n_pp", "z_pp", "n_rattlers", "nu",
              "n_single", "n_double", "n_triple", "n_low", "n_high")
-
-
-def _key(ds) -> tuple[str, int, int]:
-    try:
-        return (str(ds.attrs["model"]), int(ds.attrs["N"]), int(ds.attrs["Na"]))
-    except KeyError as err:
-        raise ValueError(f"contacts dataset lacks the attribute {err.args[0]!r}") from None
-
-
-def _status_names(ds) -> np.ndarray:
-    var = ds["status"]
-    if "flag_meanings" not in var.attrs:
-        raise ValueError("contacts dataset: variable 'status' has no flag_meanings attribute")
-    meanings = str(var.attrs["flag_meanings"]).split()
-    values = var.attrs.get("flag_values", np.arange(len(meanings)))
-    values = [int(v) for v in np.atleast_1d(np.asarray(values)).ravel()]
-    if len(values) != len(meanings):
-        raise ValueError("contacts dataset: status flag_values and flag_meanings differ in "
-                         "length")
-    lookup = dict(zip(values, meanings))
-    return np.array([lookup.get(int(v), f"unknown_{int(v)}") for v in np.asarray(var.values)],
-                    dtype=object)
 
 
 def _ratio(num, den) -> np.ndarray:
@@ -210,7 +189,6 @@ def kept_values(packings, contacts, names, xi_bins: int = 50) -> dict[str, np.nd
     stable), ``status``, ``phi_stopped`` (the packing's ``phi`` whatever its status),
     ``cpu_time_s``, ``n_force_evaluations`` and the ``packing_values`` ``names``, NaN
     where a packing is not kept or the model lacks the quantity."""
-    from .. import io
 
     if packings.sizes["packing"] != contacts.sizes["packing"]:
         raise ValueError("packing and contacts datasets differ in their number of packings")
@@ -264,7 +242,7 @@ def _checked_inputs(datasets):
     ``xi_split``."""
     if not datasets:
         raise ValueError("aggregate needs at least one contacts dataset")
-    keys = [_key(ds) for ds in datasets]
+    keys = [io.curve_of(ds) for ds in datasets]
     if len(set(keys)) > 1:
         listing = ", ".join(sorted({f"(model={m}, N={n}, Na={a})" for m, n, a in keys}))
         raise ValueError("aggregate takes contacts datasets of one (model, N, Na); got a mix "
@@ -279,7 +257,7 @@ def _checked_inputs(datasets):
                              f"seed={ds.attrs.get('seed')}) lacks {', '.join(missing)}")
         if "mu" not in ds.attrs:
             raise ValueError(f"contacts dataset {k} lacks the attribute 'mu'")
-        mu = float(f"{float(ds.attrs['mu']):.12g}")
+        mu = io.canonical_mu(ds.attrs["mu"])
         seed = int(ds.attrs.get("seed", -1))
         if (mu, seed) in seen and seed >= 0:
             raise ValueError(f"contacts datasets {seen[(mu, seed)]} and {k} are both "
@@ -317,7 +295,7 @@ def _pooled(groups, mus, status_order, n_particles, xi_bins):
         pooled = {q: [] for q in QUANTITIES}
         xi_values = {suffix: [] for suffix in XI_COLUMNS}
         for ds in groups[mu]:
-            names = _status_names(ds)
+            names = io.status_names(ds)
             ok = names == "ok"
             stable = np.asarray(ds["mechanically_stable"].values) == 1
             include = ok & stable

@@ -54,7 +54,7 @@ from typing import NamedTuple, Sequence
 
 import numpy as np
 
-from ..io import stage_of
+from ..io import canonical_mu, curve_of, stage_of
 from ..statistics import mean_sem
 
 #: The power laws of the low-frequency peak (Fig. 5(d)): fitted over mu_eff <= SLOPE_MU_MAX
@@ -114,21 +114,13 @@ def low_frequency_peak(dos: np.ndarray, edges: np.ndarray) -> dict:
             "omega_dip": float(edges[split + 1]), "peak_fraction": float(fraction)}
 
 
-def _key(ds):
-    return (str(ds.attrs["model"]), int(ds.attrs["N"]), int(ds.attrs["Na"]))
-
-
-def _mu(ds) -> float:
-    return float(f"{float(ds.attrs['mu']):.12g}")
-
-
 def _by_mu(datasets, stage):
     groups: dict[float, list] = {}
     seen = set()
     for ds in datasets:
         if stage_of(ds) != stage:
             raise ValueError(f"expected {stage} datasets, got a {ds.attrs.get('stage')} file")
-        key = (_mu(ds), int(ds.attrs.get("seed", -1)))
+        key = (canonical_mu(ds.attrs["mu"]), int(ds.attrs.get("seed", -1)))
         if key in seen:
             raise ValueError(f"two {stage} datasets are mu={key[0]:g}, seed={key[1]}: an "
                              "input given twice?")
@@ -201,7 +193,7 @@ def aggregate_modes(mode_datasets: Sequence, response_datasets: Sequence = (),
     if not modes:
         raise ValueError("aggregate needs at least one modes dataset")
     edges = frequency_edges(*FREQUENCY_BINS) if edges is None else np.asarray(edges, float)
-    keys = {_key(ds) for ds in modes + responses}
+    keys = {curve_of(ds) for ds in modes + responses}
     if len(keys) > 1:
         raise ValueError("aggregate takes datasets of one (model, N, Na); got "
                          + ", ".join(f"(model={m}, N={n}, Na={a})" for m, n, a in sorted(keys)))

@@ -38,6 +38,7 @@ from typing import Mapping, Sequence
 import numpy as np
 
 from .. import statistics
+from ..models import MAIN_NA, MODELS
 
 #: Observables against N, with their long names.
 OBSERVABLES = {"phi": "<phi_J>", "z_pp": "<z_pp>", "rattler_fraction": "<Nr/N>"}
@@ -251,13 +252,13 @@ def _difference_row(mu: float, n: float, ga: tuple, cs: tuple) -> dict:
 
 def difference_rows(point_table: Sequence[dict], fits: Sequence[dict],
                     fit: str = "fixed") -> list[dict]:
-    """GA (``Na = 16`` if present) minus CS ``<phi_J>`` at every ``mu >= DIFFERENCE_MU_MIN``
+    """GA (``Na = MAIN_NA`` if present) minus CS ``<phi_J>`` at every ``mu >= DIFFERENCE_MU_MIN``
     both have: one row (``DIFFERENCE_COLUMNS``) per ``N`` both have, then ``N = inf`` from
     the ``fit`` rows (independent bootstrap errors added in quadrature)."""
     def by(model):
         rows = [r for r in point_table if r["model"] == model]
         nas = sorted({r["Na"] for r in rows})
-        na = 16 if 16 in nas else (nas[0] if nas else 0)
+        na = MAIN_NA if MAIN_NA in nas else (nas[0] if nas else 0)
         return {(r["mu"], r["N"]): r for r in rows if r["Na"] == na}, na
 
     ga, na = by("ga")
@@ -290,8 +291,8 @@ LOST_TARGET_N_MAX = 192
 
 def size_measures(points: Sequence[dict], n: int) -> dict:
     """``(model, observable, mu)`` -> ``claims.Measure`` of the point means at size ``n``
-    (GA at ``claims.MAIN_NA``), for ``claims.value_claims``."""
-    from .claims import MAIN_NA, Measure
+    (GA at ``models.MAIN_NA``), for ``claims.value_claims``."""
+    from .claims import Measure
 
     out = {}
     for row in points:
@@ -373,7 +374,7 @@ def report_markdown(points: Sequence[dict], fits: Sequence[dict],
              "chi2/dof fixed, free | <z_pp> w fixed | <Nr/N> w fixed |",
              "|---|---|---|---|---|---|---|---|---|"]
     curves = sorted({(r["model"], int(r["Na"]), float(r["mu"])) for r in fits},
-                    key=lambda k: (("frictionless", "ga", "cs").index(k[0]), k[1], k[2]))
+                    key=lambda k: (MODELS.index(k[0]), k[1], k[2]))
     for model, na, mu in curves:
         get = {(r["observable"], r["fit"]): r for r in fits
                if (r["model"], int(r["Na"]), float(r["mu"])) == (model, na, mu)}
@@ -438,7 +439,7 @@ def report_markdown(points: Sequence[dict], fits: Sequence[dict],
               "| model | mu | " + " | ".join(f"N = {n}" for n in sizes) + " |",
               "|---|---|" + "---|" * len(sizes)]
     for model, na, mu in sorted({(r["model"], int(r["Na"]), float(r["mu"])) for r in points},
-                                key=lambda k: (("frictionless", "ga", "cs").index(k[0]),
+                                key=lambda k: (MODELS.index(k[0]),
                                                k[1], k[2])):
         by_n = {int(r["N"]): r for r in points
                 if (r["model"], int(r["Na"]), float(r["mu"])) == (model, na, mu)}

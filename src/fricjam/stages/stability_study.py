@@ -44,18 +44,17 @@ def packing_table(packing_datasets: Sequence, stability_datasets: Sequence) -> l
     Raises ``ValueError`` when the lists differ in length or a stability dataset does not
     belong to its packing dataset (key attributes or statuses differ).
     """
-    from ..io import status_names
+    from ..io import mismatch, point_of, status_names
 
     if len(packing_datasets) != len(stability_datasets):
         raise ValueError(f"{len(packing_datasets)} packing files but "
                          f"{len(stability_datasets)} stability files")
     rows = []
     for pk, st in zip(packing_datasets, stability_datasets):
-        key = {name: pk.attrs.get(name) for name in ("model", "N", "Na", "mu", "seed")}
-        for name, value in key.items():
-            if st.attrs.get(name) != value:
-                raise ValueError(f"stability file of {key} has {name} = "
-                                 f"{st.attrs.get(name)!r}")
+        key = {**point_of(pk)._asdict(), "seed": int(pk.attrs["seed"])}
+        why = mismatch(pk, st)
+        if why is not None:
+            raise ValueError(f"stability file of {key}: {why}")
         status = status_names(pk)
         if list(status) != list(status_names(st)):
             raise ValueError(f"stability file of {key} has other statuses than its packings")
@@ -65,8 +64,7 @@ def packing_table(packing_datasets: Sequence, stability_datasets: Sequence) -> l
         for k, name in enumerate(status):
             category = name if name != "ok" else ("ok" if stable[k] == 1 else "unstable")
             rows.append({
-                "model": str(key["model"]), "N": int(key["N"]), "Na": int(key["Na"]),
-                "mu": float(key["mu"]), "seed": int(key["seed"]), "packing": k,
+                **key, "packing": k,
                 "status": str(name), "category": category,
                 "phi": float(pk["phi"].values[k]),
                 "n_force_evaluations": int(pk["n_force_evaluations"].values[k]),
@@ -141,7 +139,7 @@ def soft_mode_rows(packing_ds, stability_ds, share: float = 0.05) -> list[dict]:
     """
     from ..analysis import ContactSummary
     from ..analysis.modes import dynamical_matrix
-    from ..io import packing_state, status_names
+    from ..io import packing_state, point_of, status_names
     from ._common import packing_offset
 
     if str(packing_ds.attrs.get("model")) != "ga":
@@ -149,8 +147,7 @@ def soft_mode_rows(packing_ds, stability_ds, share: float = 0.05) -> list[dict]:
                          f"{packing_ds.attrs.get('model')!r}")
     tolerance = float(stability_ds.attrs["eigen_tolerance"])
     attrs = packing_ds.attrs
-    key = {"model": "ga", "N": int(attrs["N"]), "Na": int(attrs["Na"]),
-           "mu": float(attrs["mu"]), "seed": int(attrs["seed"])}
+    key = {**point_of(packing_ds)._asdict(), "seed": int(attrs["seed"])}
     stable = np.asarray(stability_ds["mechanically_stable"].values)
     rows = []
     for k, status in enumerate(status_names(packing_ds)):

@@ -38,19 +38,19 @@ ends of the paper's range; "large friction" for GA against CS is the largest ``m
 both models have; the mode claims at "high friction" use ``MODES_HIGH_MU``
 (``measures``). The main
 curves are at ``main_N`` (``figures.main_N``; default the largest ``N``), GA with
-``Na = 16`` (the slopes of Fig. 5: ``Na = 32``, the paper's inset) when present.
+``Na = models.MAIN_NA`` (the slopes of Fig. 5: ``Na = 32``, the paper's inset) when present.
 """
 
 
 from .catalogue import (claim_rows, claims, entries, limit_measures, limit_rows, reading_ids,
                         value_claims)
-from .measures import (MAIN_NA, Measure, Study, crossing_log10, difference, quotient,
+from .measures import (Measure, Study, crossing_log10, difference, quotient,
                        relative_excess)
 from .render import (catalogue_markdown, read_csv, results_markdown, summary, to_csv,
                      to_html, to_markdown)
 from .rules import COLUMNS, KINDS, VERDICTS, Claim, Missing, verdict
 
-__all__ = ["COLUMNS", "KINDS", "MAIN_NA", "VERDICTS", "Claim", "Measure", "Missing", "Study",
+__all__ = ["COLUMNS", "KINDS", "VERDICTS", "Claim", "Measure", "Missing", "Study",
            "catalogue_markdown", "claim_rows", "claims", "crossing_log10", "difference",
            "entries", "limit_measures", "limit_rows", "quotient", "read_csv", "reading_ids",
            "relative_excess", "results_markdown", "summary", "to_csv", "to_html",

@@ -9,7 +9,8 @@ import inspect
 import pathlib
 from typing import NamedTuple, Sequence
 
-from .measures import MAIN_NA, MEASURES, NAMED, TARGETS, VALUE_MEASURES, Study, Values
+from ...models import MAIN_NA
+from .measures import MEASURES, NAMED, TARGETS, VALUE_MEASURES, Study, Values
 from .rules import KINDS, Claim, Measure
 
 _HERE = pathlib.Path(__file__).parent

@@ -9,8 +9,8 @@ from typing import Sequence
 
 import numpy as np
 
-from ...io import stage_of
-from ...models import get_model
+from ...io import curve_of, stage_of
+from ...models import MAIN_NA, get_model
 from ..aggregate_modes import SLOPE_MU_MAX
 from .rules import Measure, Missing
 
@@ -23,11 +23,6 @@ NAMED = {"low": LOW_MU, "high": HIGH_MU, "high_modes": MODES_HIGH_MU,
          "log_mu_star": LOG_MU_STAR}
 #: Bootstrap draws of a crossover's standard error.
 BOOTSTRAP = 2000
-MAIN_NA = 16
-
-
-def _key(ds) -> tuple[str, int, int]:
-    return str(ds.attrs["model"]), int(ds.attrs["N"]), int(ds.attrs["Na"])
 
 
 class Study:
@@ -43,7 +38,7 @@ class Study:
             if store is None:
                 raise ValueError(f"claims read aggregate, vibrations aggregate and Fig. 1 "
                                  f"contacts files, not a {stage or 'packing'} file")
-            key = str(ds.attrs["model"]) if store is self.fig1 else _key(ds)
+            key = str(ds.attrs["model"]) if store is self.fig1 else curve_of(ds)
             if key in store:
                 raise ValueError(f"two {stage} files for {key}")
             store[key] = ds
@@ -74,7 +69,7 @@ class Study:
 
 
 def point_label(ds, mu=None) -> str:
-    model, n, na = _key(ds)
+    model, n, na = curve_of(ds)
     text = f"{model} N{n}" + (f" Na{na}" if na else "")
     return text if mu is None else f"{text} mu={mu:g}"
 
