@@ -72,7 +72,7 @@ def integrate(before, phi, params, steps, every):
                                      before.mu)
             kinetic = 0.5 * (np.sum(mass_t * (v[0]**2 + v[1]**2)) + np.sum(mass_r * v[2]**2))
             print(f"| {step} | {energy / n:.4e} | {fmax / f0:.3e} | {kinetic / n:.3e} | "
-                  f"{table[0].size} | {int(table[5].sum())} | "
+                  f"{table.i.size} | {int(table.sliding.sum())} | "
                   f"{np.abs(ut - previous).max():.2e} |")
             if done:
                 print(f"{'converged' if energy / n >= params.vtol else 'empty'} at step "

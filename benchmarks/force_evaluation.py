@@ -50,7 +50,7 @@ from pathlib import Path
 
 import numpy as np
 
-from fricjam.models import MAIN_NA
+from fricjam.models import KT_RATIO, MAIN_NA
 
 from _common import publish  # noqa: E402  (same folder)
 
@@ -221,10 +221,10 @@ def make_states(path, sizes):
                 arrays[f"growth_{key}"] = np.array(growth)
                 p = _particles(model, mu, na, n, arrays)
                 x, y, th = empty[1].copy()
-                energy, _, _ = minimize.relax_state(
+                energy = minimize.relax_state(
                     model, p, x, y, th,
-                    relaxation_settings(QuenchParameters(max_steps=STATE_STEPS), 0.0),
-                    minimize.rotational_masses(p, model, mu))
+                    relaxation_settings(QuenchParameters(max_steps=STATE_STEPS), model),
+                    minimize.rotational_masses(p, model, mu)).energy
                 if energy / n <= GA_JAMMED:
                     empty = (growth, np.stack([x, y, th]))
                 elif energy / n < 100 * GA_JAMMED:
@@ -339,14 +339,16 @@ def step_cost(model, mu, na, n, states, steps, repeats):
     p = _particles(model, mu, na, n, states)
     shapes = minimize.kernel_shapes_of(p)
     settings = relaxation_settings(QuenchParameters(max_steps=steps, ftol=1e-30, vtol=1e-300),
-                                   mu if model == "cs" else 0.0)
+                                   model)
     masses = minimize.rotational_masses(p, model, mu)
     best = math.inf
     for _ in range(repeats + 1):  # the first compiles or loads the cache
         x, y, th = _state(model, mu, na, n, states)
-        ut = np.zeros((n, n)) if model == "cs" else None
+        history = (minimize.History(np.zeros((n, n)), KT_RATIO, mu) if model == "cs"
+                   else None)
         start = time.perf_counter()
-        *_, evaluations = minimize.relax_state(model, shapes, x, y, th, settings, masses, ut=ut)
+        evaluations = minimize.relax_state(model, shapes, x, y, th, settings, masses,
+                                           history=history).evaluations
         best = min(best, (time.perf_counter() - start) / evaluations)
     return 1e6 * best
 

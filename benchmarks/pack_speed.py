@@ -28,7 +28,9 @@ from fricjam.models import MAIN_NA
 from _common import record  # noqa: E402  (same folder)
 from fricjam._numeric import set_threads
 from fricjam.geometry import candidate_pairs, pair_images
-from fricjam.minimize import evaluate, kernel_shapes_of, pair_neighbours, work_arrays
+from fricjam.minimize import (
+    History, Positions, System, evaluate, kernel_shapes_of, pair_neighbours, workspace,
+)
 from fricjam.models import MODEL_ID, ga
 from fricjam.protocol import QuenchParameters, initial_state, make_particles, quench
 
@@ -76,9 +78,9 @@ def time_evaluation(model, n, mu, asperity_skin, repeats=200):
         ut = np.zeros((n, n)) if model == "cs" else np.zeros((1, 1))
         kernel = evaluate
         shapes = kernel_shapes_of(p)
-        args = (MODEL_ID[model], x, y, theta, shapes, 1.0, 0.0,
-                pair_neighbours(x, y, p.outer_radius, 1.0, 0.0, skin), ut, 1.0 / 3.0, mu,
-                work_arrays(n), False, buf)
+        args = (MODEL_ID[model], Positions(x, y, theta), System(shapes, 1.0, 0.0),
+                pair_neighbours(x, y, p.outer_radius, 1.0, 0.0, skin),
+                History(ut, 1.0 / 3.0, mu), workspace(n, shapes.n_asperities), False)
     kernel(*args)
     start = time.perf_counter()
     for _ in range(repeats):

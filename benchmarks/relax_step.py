@@ -5,7 +5,8 @@ dynamics for CS, no stopping rule met before ``--steps`` evaluations; the least 
 
 A change of the relaxation loop that must not cost speed is compared with the tree before
 it in the same run, rounds alternating between the two (the other one in a subprocess with
-``PYTHONPATH=OTHER``):
+``PYTHONPATH=OTHER``, timed by that tree's own copy of this script, so that the two may call
+the relaxation through different signatures):
 
     python benchmarks/relax_step.py --against ../before/src --rounds 6
 
@@ -35,6 +36,7 @@ def step_cost(model: str, n: int, method: str, steps: int, repeats: int) -> floa
     import numpy as np
 
     from fricjam import minimize, particles
+    from fricjam.models import KT_RATIO
     from fricjam.protocol import QuenchParameters, relaxation_settings
 
     g = np.random.default_rng(1)
@@ -43,17 +45,16 @@ def step_cost(model: str, n: int, method: str, steps: int, repeats: int) -> floa
     shapes = minimize.kernel_shapes_of(p.scaled(scale))
     start = g.uniform(0, 1, n), g.uniform(0, 1, n), np.zeros(n)
     # ftol and vtol out of reach: every relaxation runs its --steps evaluations
-    settings = relaxation_settings(QuenchParameters(max_steps=steps, ftol=1e-30, vtol=1e-300),
-                                   MU if model == "cs" else 0.0)
+    settings = relaxation_settings(QuenchParameters(max_steps=steps, ftol=1e-30, vtol=1e-300,
+                                                    minimizer=method), model)
     masses = minimize.rotational_masses(p, model, MU)
-    kind = minimize.METHODS[method]
     best = float("inf")
     for _ in range(repeats + 1):  # the first compiles or loads the cache
         x, y, th = (a.copy() for a in start)
-        ut = np.zeros((n, n)) if model == "cs" else None
+        history = minimize.History(np.zeros((n, n)), KT_RATIO, MU) if model == "cs" else None
         begin = time.perf_counter()
-        _, _, evaluations = minimize.relax_state(model, shapes, x, y, th, settings, masses,
-                                                 ut=ut, method=kind)
+        evaluations = minimize.relax_state(model, shapes, x, y, th, settings, masses,
+                                           history=history).evaluations
         best = min(best, (time.perf_counter() - begin) / evaluations)
     return 1e6 * best
 
@@ -65,7 +66,8 @@ def _worker(args) -> None:
 
 def _round(source: str, args) -> list[float]:
     env = dict(os.environ, PYTHONPATH=source)
-    command = [sys.executable, __file__, "--worker", "--steps", str(args.steps),
+    script = Path(source).parent / "benchmarks" / Path(__file__).name
+    command = [sys.executable, str(script), "--worker", "--steps", str(args.steps),
                "--repeats", str(args.repeats)]
     out = subprocess.run(command, env=env, capture_output=True, text=True, check=True)
     return json.loads(out.stdout)

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from fricjam import geometry, minimize, particles
-from fricjam.models import KT_RATIO, cs, ga
+from fricjam.models import KT_RATIO, cs
 from fricjam.protocol import QuenchParameters, relaxation_settings
 
 BOX = 1.0
@@ -268,14 +268,14 @@ def test_forget_unlisted_keeps_only_listed_history():
     np.testing.assert_array_equal(ut, expected)
 
 
-def _cs_params(max_steps, mu):
+def _cs_params(max_steps):
     """Every slot of the relaxation's settings (short FIRE start, strong damping)."""
     params = QuenchParameters(max_steps=max_steps, dt_max=0.7, dt_start=0.1, damping=1.0,
                               dt_damped=0.05)
-    return relaxation_settings(params, mu)
+    return relaxation_settings(params, "cs")
 
 
-@pytest.mark.parametrize("method", [minimize.FIRE, minimize.DAMPED])
+@pytest.mark.parametrize("method", ["fire", "damped"])
 def test_relaxed_cs_history_obeys_coulomb_and_reset(method):
     """After a CS relaxation every contact has k_t |u_t| <= mu f_n and open pairs u_t = 0."""
     n, mu = 12, 0.3
@@ -285,10 +285,10 @@ def test_relaxed_cs_history_obeys_coulomb_and_reset(method):
     x, y, th = g.uniform(0, 1, n), g.uniform(0, 1, n), np.zeros(n)
     ut = np.zeros((n, n))
     nasp = np.zeros(n, np.int64)
-    e, outcome, evals = minimize.relax(
-        method, 2, x, y, th, minimize.Shapes(s, s.copy(), np.zeros(n), nasp, s.copy()), BOX, 0.0,
-        ut,
-        np.full(n, 0.5), _cs_params(300_000, mu), ga.scratch_buffer(nasp))
+    settings = _cs_params(300_000)._replace(method=minimize.METHODS[method])
+    e, outcome, evals, _ = minimize.relax_state(
+        "cs", minimize.Shapes(s, s.copy(), np.zeros(n), nasp, s.copy()), x, y, th, settings,
+        np.full(n, 0.5), BOX, history=minimize.History(ut, KT_RATIO, mu))
     assert outcome in (minimize.CONVERGED, minimize.ZERO_ENERGY), (outcome, evals)
     geometry.wrap_positions(x, y, BOX, 0.0)
     for i in range(n - 1):

@@ -20,13 +20,19 @@ def states(tmp_path_factory):
 
 
 def test_the_ga_state_is_jammed_just_above_onset(states):
-    from fricjam.protocol import potential_energy
+    from fricjam.io import PackingState
+    from fricjam.observables import forces
 
     for model, mu, na in force_evaluation.MODELS:
         if model == "ga":
             p = force_evaluation._particles(model, mu, na, 48, states)
             x, y, th = force_evaluation._state(model, mu, na, 48, states)
-            per_particle = potential_energy(model, p, x, y, th, 1.0) / 48
+            state = PackingState(model=model, mu=mu, box_length=1.0, x=x, y=y, theta=th,
+                                 outer_radius=p.outer_radius, rim_radius=p.rim_radius,
+                                 asperity_radius=p.asperity_radius,
+                                 n_asperities=p.n_asperities, ut=None,
+                                 core_radius=p.core_radius)
+            per_particle = forces(model, state).energy / 48
             assert (force_evaluation.GA_JAMMED < per_particle
                     < 100 * force_evaluation.GA_JAMMED)
             assert p.outer_radius[0] > float(states["scale48"])

@@ -8,7 +8,8 @@ import xarray as xr
 
 from fricjam import io
 from fricjam.particles import ga_disks, smooth_disks
-from fricjam.protocol import STATUSES, Packing, QuenchParameters, potential_energy, quench
+from fricjam.observables import forces
+from fricjam.protocol import STATUSES, Packing, QuenchParameters, quench
 from fricjam.stages._common import state_particles
 
 N = 8
@@ -215,8 +216,7 @@ def test_file_alone_rebuilds_the_energy(tmp_path, model, mu, na):
     assert np.all((state.x >= 0) & (state.x < 1) & (state.y >= 0) & (state.y < 1))
     # positions are wrapped into the box after the last relaxation: equal up to rounding
     particles = state_particles(state)
-    energy = potential_energy(model, particles, state.x, state.y, state.theta,
-                              state.box_length, state.ut, state.mu, state.kt_ratio)
+    energy = forces(model, state).energy
     assert energy == pytest.approx(packing.energy, rel=1e-6)
     assert np.sum(particles.area) / state.box_length**2 == pytest.approx(packing.phi, rel=1e-12)
 

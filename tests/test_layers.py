@@ -18,6 +18,7 @@ LAYERS = {
     "fricjam.configuration": BASE, "fricjam.statistics": BASE,
     "fricjam.models.ga": PHYSICS, "fricjam.models.cs": PHYSICS, "fricjam.models.disks": PHYSICS,
     "fricjam.minimize": PHYSICS, "fricjam.protocol": PHYSICS, "fricjam.slide": PHYSICS,
+    "fricjam.observables": PHYSICS,
     "fricjam.analysis": ANALYSIS, "fricjam.saddle": ANALYSIS,
     "fricjam.io": IO,
     "fricjam.stages": STAGES,

@@ -5,8 +5,10 @@ import numpy as np
 import pytest
 
 from fricjam import geometry, particles
-from fricjam.minimize import evaluate, kernel_shapes_of, pair_neighbours, work_arrays
-from fricjam.models import MODEL_ID, ga
+from fricjam.minimize import (
+    History, Positions, System, evaluate, kernel_shapes_of, pair_neighbours, workspace,
+)
+from fricjam.models import MODEL_ID
 
 BOX = 1.0
 N = 24
@@ -30,8 +32,9 @@ def _energy(model, p, x, y, th, ut, offset):
     geometry.wrap_positions(x, y, BOX, offset)
     neighbours = pair_neighbours(x, y, p.outer_radius, BOX, offset, 0.0)
     shapes = kernel_shapes_of(p)
-    return evaluate(MODEL_ID[model], x, y, th.copy(), shapes, BOX, offset, neighbours, ut.copy(),
-                    1.0 / 3.0, 10.0, work_arrays(N), False, ga.scratch_buffer(p.n_asperities))
+    return evaluate(MODEL_ID[model], Positions(x, y, th.copy()), System(shapes, BOX, offset),
+                    neighbours, History(ut.copy(), 1.0 / 3.0, 10.0),
+                    workspace(N, shapes.n_asperities), False)
 
 
 @pytest.mark.parametrize("model", ["frictionless", "ga", "cs"])
@@ -82,6 +85,6 @@ def _pair_energy(model, p, i, j, xs, ys, th, ut):
     shapes = kernel_shapes_of(p.select(idx))
     xs, ys = xs + big / 2, ys + big / 2
     neighbours = pair_neighbours(xs, ys, shapes.outer_radius, big, 0.0, 0.0)
-    return evaluate(MODEL_ID[model], xs, ys, th[idx].copy(), shapes, big,
-                    0.0, neighbours, sub_ut, 1.0 / 3.0, 10.0, work_arrays(2), False,
-                    ga.scratch_buffer(p.n_asperities))
+    return evaluate(MODEL_ID[model], Positions(xs, ys, th[idx].copy()),
+                    System(shapes, big, 0.0), neighbours, History(sub_ut, 1.0 / 3.0, 10.0),
+                    workspace(2, shapes.n_asperities), False)

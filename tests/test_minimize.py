@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from fricjam import geometry, minimize, particles
-from fricjam.models import MODEL_ID, disks, ga
+from fricjam.models import KT_RATIO, MODEL_ID, disks, ga
 from fricjam.protocol import QuenchParameters, quench, relaxation_settings
 from fricjam.stages.validate import validate_packings
 
@@ -18,7 +18,7 @@ def relax_params(max_steps=200_000):
     steps and stronger damping than the defaults, for small test systems)."""
     params = QuenchParameters(max_steps=max_steps, dt_max=0.7, dt_start=0.7, damping=1.0,
                               dt_damped=0.05)
-    return relaxation_settings(params, 0.0)
+    return relaxation_settings(params, "frictionless")
 
 
 def smooth(s):
@@ -42,8 +42,9 @@ def _relax_frictionless(method, phi, seed, n=16):
     th = np.zeros(n)
     pi, pj = geometry.candidate_pairs(x, y, s, BOX, 0.0, 0.0)
     e0 = energy(x, y, s, pi, pj)
-    e, outcome, evals = minimize.relax_state("frictionless", smooth(s), x, y, th,
-                                             relax_params(), np.full(n, 0.5), method=method)
+    settings = relax_params()._replace(method=method)
+    e, outcome, evals, _ = minimize.relax_state("frictionless", smooth(s), x, y, th, settings,
+                                                np.full(n, 0.5))
     return e0, e, outcome, evals, x, y, s
 
 
@@ -84,8 +85,8 @@ def test_relax_max_steps_is_reported():
     p = particles.smooth_disks(n)
     s = p.outer_radius * np.sqrt(0.95 / np.sum(p.area))
     x, y = g.uniform(0, 1, n), g.uniform(0, 1, n)
-    _, outcome, evals = minimize.relax_state("frictionless", smooth(s), x, y, np.zeros(n),
-                                             relax_params(max_steps=5), np.full(n, 0.5))
+    outcome = minimize.relax_state("frictionless", smooth(s), x, y, np.zeros(n),
+                                   relax_params(max_steps=5), np.full(n, 0.5)).outcome
     assert outcome == minimize.MAX_STEPS
 
 
@@ -131,9 +132,10 @@ def _dense_cs(seed, n=16, phi=0.9):
 def _relax_cs(x, y, th, s, mu, projective):
     n = x.size
     ut = np.zeros((n, n))
-    settings = relaxation_settings(QuenchParameters(projective=projective), mu)
-    e, outcome, evals = minimize.relax_state("cs", smooth(s), x, y, th, settings,
-                                             np.full(n, 0.5), ut=ut)
+    settings = relaxation_settings(QuenchParameters(projective=projective), "cs")
+    e, outcome, evals, _ = minimize.relax_state("cs", smooth(s), x, y, th, settings,
+                                                np.full(n, 0.5),
+                                                history=minimize.History(ut, KT_RATIO, mu))
     return e, outcome, evals, ut
 
 
@@ -228,27 +230,31 @@ def test_rotational_masses_follow_their_formula():
 
 
 @pytest.mark.parametrize("model,mu", [("ga", 0.1), ("cs", 0.5)])
-def test_relax_state_is_relax_with_the_models_defaults(model, mu):
-    """``relax_state`` runs the model's default method (FIRE for GA, damped dynamics for CS)
-    on the kernels' flat arrays: the same state bit for bit as ``relax`` called by hand."""
+def test_relax_state_is_the_kernel_with_the_models_defaults(model, mu):
+    """``relaxation_settings`` takes the model's default method (FIRE for GA, damped
+    dynamics for CS), and ``relax_state`` runs it on the kernels' records: the same state
+    bit for bit as ``relax_with_pairs`` called by hand."""
     n = 10
     g = np.random.default_rng(4)
     p = particles.ga_disks(n, mu, 16) if model == "ga" else particles.smooth_disks(n)
     scale = np.sqrt(0.9 / np.sum(p.area))
     shapes = minimize.kernel_shapes_of(p.scaled(scale))
     start = g.uniform(0, 1, n), g.uniform(0, 1, n), g.uniform(0, 6, n)
-    settings = relaxation_settings(QuenchParameters(), mu if model == "cs" else 0.0)
+    settings = relaxation_settings(QuenchParameters(), model)
     masses = minimize.rotational_masses(p, model, mu)
     history = model == "cs"
+    assert settings.method == (minimize.DAMPED if history else minimize.FIRE)
     a = [v.copy() for v in start]
-    ut_a = np.zeros((n, n)) if history else None
-    got = minimize.relax_state(model, shapes, *a, settings, masses, ut=ut_a)
+    ut_a = np.zeros((n, n))
+    got = minimize.relax_state(model, shapes, *a, settings, masses,
+                               history=minimize.History(ut_a, KT_RATIO, mu) if history else None)
     b = [v.copy() for v in start]
-    ut_b = np.zeros((n, n)) if history else np.zeros((1, 1))
-    method = minimize.DAMPED if history else minimize.FIRE
-    want = minimize.relax(method, MODEL_ID[model], *b, shapes, 1.0, 0.0, ut_b,
-                          masses, settings, ga.scratch_buffer(p.n_asperities))
-    assert got == want
+    ut_b = np.zeros((n, n))
+    want = minimize.relax_with_pairs(
+        MODEL_ID[model], minimize.Positions(*b), minimize.System(shapes, 1.0, 0.0),
+        minimize.History(ut_b, KT_RATIO, mu) if history else minimize.no_history(), masses,
+        settings, minimize.empty_neighbours(n), minimize.workspace(n, shapes.n_asperities))
+    assert got[:3] == want[:3]
     for u, v in zip(a, b):
         np.testing.assert_array_equal(u, v)
     if history:
@@ -276,7 +282,7 @@ def naive_stop(energy, f, scale, vtol, ftol, sigma_mean, evaluations, max_steps)
 def test_stop_against_naive(seed):
     g = np.random.default_rng([seed, 11])
     n = 12
-    work = minimize.work_arrays(n)
+    work = minimize.workspace(n, np.zeros(n, np.int64))
     f = g.standard_normal((3, n)) * 10.0 ** g.uniform(-9, -3)
     if seed == 7:
         f[1, 3] = -np.inf
@@ -302,7 +308,7 @@ def test_a_torque_the_coordinate_rule_passes_the_asperity_rule_holds():
     """Forces balanced, one torque below the tolerance as ``tau / s`` but above it as
     ``tau / R`` (``s / R = 100``): the coordinate rule stops, the asperity rule runs on."""
     n = 4
-    work = minimize.work_arrays(n)
+    work = minimize.workspace(n, np.zeros(n, np.int64))
     energy, ftol, sigma_mean = 1e-10 * n, 1e-6, 0.1
     threshold = ftol * np.sqrt(2 * energy / n) / sigma_mean
     work.fu[2] = 0.1 * threshold  # tau / s; tau / R is 10 thresholds
@@ -323,9 +329,9 @@ def _relaxed_ga(rule, seed=4, n=12, mu_eff=1e-3):
         np.asarray(p.n_asperities, np.int64), np.asarray(p.core_radius, float) * scale)
     x, y, th = g.uniform(0, BOX, n), g.uniform(0, BOX, n), g.uniform(0, 2 * np.pi, n)
     params = QuenchParameters(rotation_residual=rule)
-    settings = relaxation_settings(params, 0.0)
+    settings = relaxation_settings(params, "ga")
     masses = minimize.rotational_masses(p, "ga", mu_eff)
-    energy, outcome, _ = minimize.relax_state("ga", shapes, x, y, th, settings, masses)
+    energy, outcome, *_ = minimize.relax_state("ga", shapes, x, y, th, settings, masses)
     assert outcome == minimize.CONVERGED, outcome
     pi, pj = geometry.candidate_pairs(x, y, shapes.outer_radius, BOX, 0.0, 0.0)
     f = [np.zeros(n) for _ in range(3)]
@@ -357,6 +363,6 @@ def test_coincident_disks_end_non_finite(method):
     s = p.outer_radius * np.sqrt(0.5 / np.sum(p.area))
     x = np.array([0.3, 0.3, 0.8, 0.1, 0.6, 0.9])
     y = np.array([0.3, 0.3, 0.8, 0.9, 0.1, 0.4])
-    _, outcome, _ = minimize.relax_state("frictionless", smooth(s), x, y, np.zeros(n),
-                                         relax_params(), np.ones(n), method=method)
+    outcome = minimize.relax_state("frictionless", smooth(s), x, y, np.zeros(n),
+                                   relax_params()._replace(method=method), np.ones(n)).outcome
     assert outcome == minimize.NON_FINITE

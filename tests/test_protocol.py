@@ -114,10 +114,9 @@ def test_capped_packing_reports_the_fraction_it_was_relaxed_at():
     assert p.status == "max_minimizations"
     s = p.particles
     x, y = p.x.copy(), p.y.copy()
-    _, outcome, evaluations = relax_state("frictionless", s, x, y, p.theta.copy(),
-                                          relaxation_settings(QuenchParameters(), 0.0),
-                                          np.ones(12))
-    assert outcome == ZERO_ENERGY and evaluations == 1
+    result = relax_state("frictionless", s, x, y, p.theta.copy(),
+                         relaxation_settings(QuenchParameters(), "frictionless"), np.ones(12))
+    assert result.outcome == ZERO_ENERGY and result.evaluations == 1
 
 
 @pytest.mark.slow

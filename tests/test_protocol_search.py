@@ -16,7 +16,7 @@ def make(model, n=12, mu=0.1, seed=0, **kwargs):
 def onset_slope(packing, model, mu, delta=1e-9):
     """``c = d sqrt(V/N) / d phi`` of a jammed packing: relax it once more at
     ``phi + delta`` (FIRE, the protocol's own relaxation) and difference ``sqrt(V/N)``."""
-    from fricjam.minimize import CONVERGED, FIRE, Shapes, relax_state, rotational_masses
+    from fricjam.minimize import CONVERGED, Shapes, relax_state, rotational_masses
     from fricjam.protocol import relaxation_settings
 
     s = packing.particles
@@ -25,9 +25,10 @@ def onset_slope(packing, model, mu, delta=1e-9):
     x, y, th = packing.x.copy(), packing.y.copy(), packing.theta.copy()
     grown = Shapes(s.outer_radius * grow, s.rim_radius * grow, s.asperity_radius * grow,
                    s.n_asperities, s.core_radius * grow)
-    energy, outcome, _ = relax_state(model, grown, x, y, th,
-                                     relaxation_settings(QuenchParameters(), mu),
-                                     rotational_masses(s, model, mu), method=FIRE)
+    energy, outcome, *_ = relax_state(model, grown, x, y, th,
+                                      relaxation_settings(QuenchParameters(minimizer="fire"),
+                                                          model),
+                                      rotational_masses(s, model, mu))
     assert outcome == CONVERGED
     return (math.sqrt(energy / n) - math.sqrt(packing.energy / n)) / delta
 

@@ -9,9 +9,12 @@ from fricjam.protocol import QuenchParameters
 from fricjam.stages.pack import make_packing
 from fricjam.stages.validate import validate_packings
 
-# A GA packing whose onset state is a saddle: packing 3 of seed 0 (64 packings) at N 48,
-# Na 16, mu_eff 10 under the default engine with the escape off misses one positive mode.
-SADDLE = dict(n=48, mu=10.0, na=16, seed=0, count=64, k=3)
+# The point of the saddles: GA at N 48, Na 16, mu_eff 10, seed 0 (64 packings). Which of its
+# packings has an onset saddle depends on rounding (the machine's libraries as much as the
+# engine), so the tests take the first saddle and the first stable packing of the first
+# SEARCHED packings with the escape off.
+POINT = dict(n=48, mu=10.0, na=16, seed=0, count=64)
+SEARCHED = 32
 
 
 def _packing(escapes, n, mu, na, seed, count, k):
@@ -25,30 +28,40 @@ def _state(p):
 
 
 @pytest.fixture(scope="module")
-def onset_saddle():
-    p = _packing(0, **SADDLE)
-    deficit = saddle.stability_deficit("ga", _state(p))[0]
-    if deficit != 1:  # the engine changed: pick another saddle with the escape off
-        pytest.fail(f"packing {SADDLE} is no longer a saddle (deficit {deficit}): "
-                    "update SADDLE to an unstable packing of the current engine")
-    return p
+def onset():
+    """``{deficit: (k, packing)}``: the first saddle (deficit 1) and the first stable
+    packing (deficit 0) of the point, escape off."""
+    found = {}
+    for k in range(SEARCHED):
+        p = _packing(0, **POINT, k=k)
+        deficit = saddle.stability_deficit("ga", _state(p))[0] if p.status == "ok" else -1
+        if deficit in (0, 1):
+            found.setdefault(deficit, (k, p))
+        if len(found) == 2:
+            return found
+    pytest.fail(f"no saddle and stable packing among the first {SEARCHED} of {POINT}: "
+                f"found deficits {sorted(found)}")
 
 
-def test_the_deficit_is_the_stability_stages_verdict(onset_saddle):
+@pytest.fixture(scope="module")
+def onset_saddle(onset):
+    return onset[1][1]
+
+
+def test_the_deficit_is_the_stability_stages_verdict(onset_saddle, onset):
     """``stability_deficit`` > 0 exactly where ``fricjam validate`` finds a packing unstable
     (the saddle, and a stable packing of the same point)."""
-    stable = _packing(0, **{**SADDLE, "k": 0})
-    for p in (onset_saddle, stable):
+    for p in (onset_saddle, onset[0][1]):
         ds = io.build_dataset([p], {"model": "ga", "Na": 16, "mu": 10.0, "seed": 0},
                               params=QuenchParameters())
         verdict = int(validate_packings(ds)["mechanically_stable"].values[0])
         assert (saddle.stability_deficit("ga", _state(p))[0] > 0) == (verdict == 0)
 
 
-def test_the_quench_escapes_the_saddle_at_the_same_density(onset_saddle):
+def test_the_quench_escapes_the_saddle_at_the_same_density(onset_saddle, onset):
     """With the escape: the same phi_J, the energy in the onset window, every mode of the
     stability count, and the disks that carried the soft mode now rattlers."""
-    escaped = _packing(4, **SADDLE)
+    escaped = _packing(4, **POINT, k=onset[1][0])
     assert escaped.status == "ok"
     assert escaped.phi == onset_saddle.phi
     assert escaped.extra["n_saddle_escapes"] >= 1
@@ -60,8 +73,9 @@ def test_the_quench_escapes_the_saddle_at_the_same_density(onset_saddle):
     assert rattler.sum() > before.sum()
 
 
-def test_a_stable_packing_is_left_as_it_is():
-    a, b = _packing(0, **{**SADDLE, "k": 0}), _packing(4, **{**SADDLE, "k": 0})
+def test_a_stable_packing_is_left_as_it_is(onset):
+    k, a = onset[0]
+    b = _packing(4, **POINT, k=k)
     assert b.extra["n_saddle_escapes"] == 0
     for name in ("x", "y", "theta"):
         np.testing.assert_array_equal(getattr(a, name), getattr(b, name))

@@ -28,11 +28,13 @@ def dataset(packings, model, mu, na):
 
 
 def relax(model, mu, particles, x, y, theta, ut=None, **params):
-    """``minimize.relax_state`` with the model's default method; returns (energy, outcome,
-    evals)."""
+    """``minimize.relax_state`` with the model's default method (CS: the history ``ut``);
+    returns its ``RelaxResult``."""
+    history = None if ut is None else minimize.History(ut, P(**params).kt_ratio, mu)
     return minimize.relax_state(model, particles, x, y, theta,
-                                protocol.relaxation_settings(P(**params), mu),
-                                minimize.rotational_masses(particles, model, mu), ut=ut)
+                                protocol.relaxation_settings(P(**params), model),
+                                minimize.rotational_masses(particles, model, mu),
+                                history=history)
 
 
 def assert_finite_state(packing):
@@ -71,7 +73,7 @@ def test_relaxation_step_cap_returns_max_steps(model):
     particles = protocol.make_particles(model, 12, mu, na).scaled(0.12)
     x, y, theta = protocol.initial_state(12, np.random.default_rng(3))
     ut = np.zeros((12, 12)) if model == "cs" else None
-    energy, outcome, evaluations = relax(model, mu, particles, x, y, theta, ut, max_steps=3)
+    energy, outcome, evaluations, _ = relax(model, mu, particles, x, y, theta, ut, max_steps=3)
     assert outcome == minimize.MAX_STEPS
     assert evaluations == 4
     assert math.isfinite(energy) and energy > 0
@@ -258,7 +260,7 @@ def test_trapped_ga_disk_relaxes_into_the_core_and_is_not_stable():
     V/N = 0.16; relax reports it converged. The validate stage must not call it stable
     (measured: 2 positive modes of 4, condition number inf)."""
     particles, x, y, theta = trapped_pair(1.0)
-    energy, outcome, _ = relax("ga", 1.0, particles, x, y, theta)
+    energy, outcome, *_ = relax("ga", 1.0, particles, x, y, theta)
     assert outcome == minimize.CONVERGED
     assert energy / 2 > 1e-3
     assert math.hypot(x[1] - x[0], y[1] - y[0]) < 1e-3 * particles.rim_radius[1]
@@ -273,7 +275,7 @@ def test_trapped_ga_disk_relaxes_into_the_core_and_is_not_stable():
 def test_trapped_ga_disk_is_expelled_at_small_mu_eff():
     """At mu_eff = 0.1 (a/R = 0.98) the asperities push the disk out: zero energy."""
     particles, x, y, theta = trapped_pair(0.1)
-    energy, outcome, _ = relax("ga", 0.1, particles, x, y, theta)
+    energy, outcome, *_ = relax("ga", 0.1, particles, x, y, theta)
     assert outcome == minimize.ZERO_ENERGY and energy == 0.0
 
 
@@ -319,7 +321,7 @@ def test_relax_with_non_finite_coordinates_is_non_finite(model, bad):
     x, y, theta = protocol.initial_state(12, np.random.default_rng(3))
     x[3] = bad
     ut = np.zeros((12, 12)) if model == "cs" else None
-    _, outcome, _ = relax(model, mu, particles, x, y, theta, ut, max_steps=10_000)
+    outcome = relax(model, mu, particles, x, y, theta, ut, max_steps=10_000).outcome
     assert outcome == minimize.NON_FINITE
 
 

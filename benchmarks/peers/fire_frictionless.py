@@ -6,7 +6,7 @@ with ``V = 1/(2 sigma_ij**2) (sigma_ij - r)**2`` for ``r < sigma_ij`` (unit mass
 code minimizes until the largest force component is below ``--ftol`` (absolute, box and
 energy units):
 
-- fricjam: ``minimize.relax`` with FIRE. Its stopping rule is relative,
+- fricjam: ``minimize.relax_state`` with FIRE. Its stopping rule is relative,
   ``max |F| < ftol_rel * sqrt(2 V / N) / sigma_mean``; a first, untimed run gives the final
   energy, from which ``ftol_rel`` is set so that the threshold equals ``--ftol``.
 - LAMMPS: ``pair_style harmonic/cut`` with ``k = 1/(2 sigma_ij**2)``, ``r_c = sigma_ij``,
@@ -51,8 +51,8 @@ import numpy as np
 
 from fricjam.analysis.rattlers import find_rattlers
 from fricjam.geometry import candidate_pairs, pair_images
-from fricjam.minimize import FIRE, ZERO_ENERGY, Shapes, relax
-from fricjam.models import disks, ga
+from fricjam.minimize import ZERO_ENERGY, Shapes, relax_state
+from fricjam.models import disks
 from fricjam.particles import smooth_disks
 from fricjam.protocol import QuenchParameters, relaxation_settings
 
@@ -89,19 +89,17 @@ class Fricjam:
     def __init__(self, s, ftol, max_steps):
         self.s, self.ftol, self.n = s, ftol, s.shape[0]
         # vtol 1e-300: stop on V = 0 only, an unjammed state
-        self.settings = relaxation_settings(QuenchParameters(max_steps=max_steps, vtol=1e-300),
-                                            0.0)
-        self.buf = ga.scratch_buffer(np.zeros(self.n, np.int64))
+        self.settings = relaxation_settings(
+            QuenchParameters(max_steps=max_steps, vtol=1e-300, minimizer="fire"),
+            "frictionless")
 
     def _relax(self, x, y, ftol_rel):
         n = self.n
         x, y = x.copy(), y.copy()
         start = time.process_time()
-        energy, outcome, evals = relax(
-            FIRE, 0, x, y, np.zeros(n), Shapes(self.s, self.s, np.zeros(n),
-                                               np.zeros(n, np.int64), self.s),
-            1.0, 0.0, np.zeros((1, 1)), np.ones(n),
-            self.settings._replace(ftol=ftol_rel), self.buf)
+        energy, outcome, evals, _ = relax_state(
+            "frictionless", Shapes(self.s, self.s, np.zeros(n), np.zeros(n, np.int64), self.s),
+            x, y, np.zeros(n), self.settings._replace(ftol=ftol_rel), np.ones(n))
         return x, y, evals, time.process_time() - start, energy, outcome
 
     def calibrate(self, x, y):

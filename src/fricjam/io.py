@@ -26,7 +26,7 @@ by ``fricjam pack`` used the random stream ``numpy.random.SeedSequence(seed).spa
   ``i``, then ``j``.
 
 ``pressure``: ``Packing.extra['pressure']``, the virial pressure the protocol computes of
-the final state (``protocol.virial_pressure``); NaN when it has none (a quench that could
+the final state (``observables.virial_pressure``); NaN when it has none (a quench that could
 not start). io computes no physics quantity itself.
 
 Units: quantities in the model's reduced units carry ``units = "1"`` and a
@@ -642,7 +642,7 @@ def belongs(a, b, keys: Sequence[str] = MATCH_KEYS) -> bool:
 class PackingState:
     """The stored arrays of packing ``k`` of a dataset: enough to rebuild its particles
     (``particles.Particles.from_radii``) and evaluate its energy
-    (``protocol.potential_energy``)."""
+    (``observables.forces``)."""
 
     model: str
     mu: float

@@ -33,10 +33,12 @@ Stopping rules (checked after every force evaluation):
 
 CS history advances with the displacement of every step.
 
-The kernels take small records: ``Shapes`` (particle sizes), ``RelaxSettings``,
-``Neighbours`` (the lists a relaxation reuses) and ``Work`` (forces, velocities, the last
-step); ``relax_with_pairs`` returns a ``RelaxResult``. ``relax_state`` is the plain-Python
-entry for callers outside the quench loop.
+The kernels take small records: ``Positions`` (the coordinates they move), ``System``
+(``Shapes``, the particle sizes, with the box and its Lees-Edwards offset), ``History`` (the
+CS tangential history and its law), ``RelaxSettings``, ``Neighbours`` (the lists a
+relaxation reuses, with the state they were built at) and ``Work`` (forces, velocities, the
+last step, scratch); every relaxation returns a ``RelaxResult``. ``relax_state`` is the
+plain-Python entry for callers outside the quench loop.
 """
 
 import math
@@ -84,10 +86,11 @@ class Shapes(NamedTuple):
 
 class RelaxSettings(NamedTuple):
     """The settings of one relaxation, as the kernels read them (``protocol.
-    relaxation_settings`` builds them from a ``QuenchParameters``): the stopping rules
+    relaxation_settings`` builds them from a ``QuenchParameters``): the ``method``
+    (``FIRE`` or ``DAMPED``); the stopping rules
     ``vtol``, ``ftol`` and ``max_steps``; FIRE's ``dt_max`` and ``dt_start`` and the damped
     dynamics' ``damping`` and ``dt_damped`` (time steps in units of ``sigma_min``); the pair
-    list ``skin`` (units of the smallest outer radius); CS ``kt_ratio`` and Coulomb ``mu``;
+    list ``skin`` (units of the smallest outer radius);
     ``asperity_skin`` > 0 makes GA use the asperity-level neighbour list with that skin (in
     units of ``_asperity_skin_unit``, capped at the pair skin), 0 searches asperity windows
     at every evaluation; ``projective`` > 0, the longest projective step of the damped
@@ -96,6 +99,7 @@ class RelaxSettings(NamedTuple):
     ``asperity_residual``: the stopping rule judges GA rotations by ``|tau| / R`` (module
     docstring), else by ``|F_u| = |tau| / s``."""
 
+    method: int
     vtol: float
     ftol: float
     max_steps: int
@@ -104,8 +108,6 @@ class RelaxSettings(NamedTuple):
     damping: float
     dt_damped: float
     skin: float
-    kt_ratio: float
-    mu: float
     asperity_skin: float
     projective: float
     fire_max_resets: int
@@ -117,7 +119,9 @@ class Neighbours(NamedTuple):
     pj`` (``geometry.candidate_pairs``), their periodic ``images`` at the present positions
     (``geometry.pair_images``, shape ``(P, 2)``) and, for GA with ``asperity_skin`` > 0,
     their asperity-level list ``first``, ``kind``, ``lever``
-    (``models.ga.interaction_list``)."""
+    (``models.ga.interaction_list``), and the ``reference`` they were built at: positions
+    ``(x, y, theta)`` and outer radii ``s`` (``empty_reference``), which a rebuild
+    overwrites."""
 
     pi: np.ndarray
     pj: np.ndarray
@@ -125,12 +129,15 @@ class Neighbours(NamedTuple):
     first: np.ndarray
     kind: np.ndarray
     lever: np.ndarray
+    reference: tuple
 
 
 class Work(NamedTuple):
-    """Per-particle arrays of a force evaluation and a step, shape ``(N,)``: generalized
-    forces ``f*``, velocities ``v*`` and the last step's displacement ``dd*`` (which the CS
-    history advances by); ``work_arrays`` makes them."""
+    """Scratch of a relaxation, allocated once per state size (``workspace``): per-particle
+    arrays of shape ``(N,)``, the generalized forces ``f*``, velocities ``v*``, the last
+    step's displacement ``dd*`` (which the CS history advances by) and ``cos``, ``sin`` of
+    the orientations (GA's listed evaluation); ``buf``, GA's pair buffer
+    (``models.ga.scratch_buffer``)."""
 
     fx: np.ndarray
     fy: np.ndarray
@@ -141,11 +148,42 @@ class Work(NamedTuple):
     ddx: np.ndarray
     ddy: np.ndarray
     ddu: np.ndarray
+    cos_theta: np.ndarray
+    sin_theta: np.ndarray
+    buf: np.ndarray
+
+
+class Positions(NamedTuple):
+    """The coordinates a relaxation moves, in place: centres ``x``, ``y`` and orientations
+    ``theta``, arrays of shape ``(N,)``."""
+
+    x: np.ndarray
+    y: np.ndarray
+    theta: np.ndarray
+
+
+class System(NamedTuple):
+    """What the particles are and where they live: their ``Shapes``, the periodic box
+    length and the Lees-Edwards ``offset``."""
+
+    shapes: Shapes
+    box: float
+    offset: float
+
+
+class History(NamedTuple):
+    """The CS tangential history ``ut`` (shape ``(N, N)``, read at ``[i, j]`` with
+    ``i < j``; advanced in place) and its law, ``kt_ratio = k_t / k_n`` and the Coulomb
+    ``mu``. The other models read none of it (``no_history``)."""
+
+    ut: np.ndarray
+    kt_ratio: float
+    mu: float
 
 
 class RelaxResult(NamedTuple):
-    """What ``relax_with_pairs`` ends with: the energy, the stopping rule met (``outcome``),
-    the force evaluations and the neighbour lists for the next relaxation."""
+    """What a relaxation ends with: the energy, the stopping rule met (``outcome``), the
+    force evaluations and the neighbour lists for the next relaxation."""
 
     energy: float
     outcome: int
@@ -162,38 +200,52 @@ JUMP_LENGTH = 1e-3
 
 
 @jit
-def work_arrays(n):
-    """A ``Work`` record of zeros for ``n`` particles."""
+def workspace(n, n_asperities):
+    """A ``Work`` record of zeros for ``n`` particles whose asperity counts are
+    ``n_asperities`` (zeros for smooth disks)."""
     return Work(np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n),
-                np.zeros(n), np.zeros(n), np.zeros(n))
+                np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n),
+                ga.scratch_buffer(n_asperities))
+
+
+def no_history() -> History:
+    """The ``History`` of a model without one."""
+    return History(np.zeros((1, 1)), 0.0, 0.0)
 
 
 @jit_inline
-def evaluate(model, x, y, th, shapes, box, offset, neighbours, ut, kt_ratio, mu, work,
-             update, buf):
+def evaluate(model, positions, system, neighbours, history, work, update):
     """Energy of the model ``Model.id`` ``model`` (``GA_ID``, ``FRICTIONLESS_ID`` or
-    ``CS_ID``) over the candidate pairs of ``neighbours`` (a ``Neighbours``; GA searches
-    the asperity windows of each pair), its generalized forces written to ``work.f*``;
-    ``shapes``: a ``Shapes``; CS reads the history ``ut`` and, when ``update``, advances it
-    by the step ``work.dd*``; ``buf``: ``models.ga.scratch_buffer``."""
-    s, rim, asp, nasp, core = shapes
+    ``CS_ID``) at ``positions`` (``Positions``) in ``system`` (``System``) over the
+    candidate pairs of ``neighbours`` (a ``Neighbours``; GA searches the asperity windows of
+    each pair), its generalized forces written to ``work.f*``; CS reads ``history`` and,
+    when ``update``, advances it by the step ``work.dd*``."""
+    x, y, th = positions
+    (s, rim, asp, nasp, core), box, offset = system
     pi, pj, images = neighbours.pi, neighbours.pj, neighbours.images
     if model == GA_ID:
         return ga.energy_forces(x, y, th, s, rim, asp, core, nasp, box, offset, pi, pj,
-                                work.fx, work.fy, work.fu, buf)
+                                work.fx, work.fy, work.fu, work.buf)
     if model == FRICTIONLESS_ID:
         return disks.energy_forces(x, y, s, box, offset, pi, pj, images, work.fx, work.fy,
                                    work.fu)
-    return cs.energy_forces(x, y, s, box, offset, pi, pj, images, ut, kt_ratio, mu, work.fx,
-                            work.fy, work.fu, work.ddx, work.ddy, work.ddu, update)
+    return cs.energy_forces(x, y, s, box, offset, pi, pj, images, history.ut,
+                            history.kt_ratio, history.mu, work.fx, work.fy, work.fu, work.ddx,
+                            work.ddy, work.ddu, update)
 
 
-@jit
-def relax(method, model, x, y, th, shapes, box, offset, ut, mass_r, settings, buf):
-    """Relax in place. Returns ``(energy, outcome, force_evaluations)``."""
-    result = relax_with_pairs(method, model, x, y, th, shapes, box, offset, ut, mass_r,
-                              settings, buf, empty_neighbours(), empty_reference(x.shape[0]))
-    return result.energy, result.outcome, result.evaluations
+@jit_inline
+def _evaluate_listed(listed, model, positions, system, neighbours, history, work, update):
+    """``evaluate``, or GA's evaluation over the asperity-level list of ``neighbours``
+    when ``listed``."""
+    if not listed:
+        return evaluate(model, positions, system, neighbours, history, work, update)
+    x, y, th = positions
+    (s, rim, asp, _, core), box, offset = system
+    pi, pj, images, first, kind, lever, _ = neighbours
+    return ga.energy_forces_listed(x, y, th, s, rim, asp, core, box, offset, pi, pj, images,
+                                   first, kind, lever, work.fx, work.fy, work.fu,
+                                   work.cos_theta, work.sin_theta)
 
 
 @jit
@@ -211,35 +263,38 @@ def _asperity_skin_unit(rim, asp):
 
 
 @jit
-def empty_neighbours():
-    """Empty ``Neighbours``, which the first relaxation rebuilds."""
+def empty_reference(n):
+    """Positions ``(x, y, theta)`` and outer radii ``s`` that lists were built at, for
+    lists not built yet: sizes ``-inf`` force the first rebuild."""
+    return np.zeros(n), np.zeros(n), np.zeros(n), np.full(n, -np.inf)
+
+
+@jit
+def empty_neighbours(n):
+    """Empty ``Neighbours`` of ``n`` particles, which the first relaxation rebuilds."""
     return Neighbours(np.empty(0, np.int64), np.empty(0, np.int64), np.empty((0, 2)),
-                      np.zeros(1, np.int64), np.empty(0, np.int64), np.empty((0, 4)))
+                      np.zeros(1, np.int64), np.empty(0, np.int64), np.empty((0, 4)),
+                      empty_reference(n))
 
 
 @jit
 def pair_neighbours(x, y, s, box, offset, skin):
     """``Neighbours`` with the candidate pairs (``geometry.candidate_pairs``) and their
-    images at these positions, without an asperity-level list."""
+    images at these positions, without an asperity-level list (and with a reference that
+    makes a relaxation rebuild them)."""
     pi, pj = candidate_pairs(x, y, s, box, offset, skin)
-    empty = empty_neighbours()
+    empty = empty_neighbours(x.shape[0])
     return Neighbours(pi, pj, pair_images(x, y, box, offset, pi, pj), empty.first,
-                      empty.kind, empty.lever)
+                      empty.kind, empty.lever, empty.reference)
 
 
 @jit
-def empty_reference(n):
-    """Positions ``(x, y, theta)`` and outer radii ``s`` the lists were built at: sizes
-    ``-inf`` force the first rebuild."""
-    return np.zeros(n), np.zeros(n), np.zeros(n), np.full(n, -np.inf)
-
-
-@jit
-def _rebuild(x, y, th, shapes, box, offset, skin, asperity_skin, buf, ref):
+def _rebuild(positions, system, skin, asperity_skin, buf, reference):
     """``Neighbours`` with the asperity-level list at the current state, which becomes
-    ``ref``."""
-    s, rim, asp, nasp, core = shapes
-    xref, yref, thref, sref = ref
+    their ``reference`` (the arrays ``reference``, overwritten)."""
+    x, y, th = positions
+    (s, rim, asp, nasp, core), box, offset = system
+    xref, yref, thref, sref = reference
     xref[:] = x
     yref[:] = y
     thref[:] = th
@@ -247,21 +302,27 @@ def _rebuild(x, y, th, shapes, box, offset, skin, asperity_skin, buf, ref):
     pi, pj = candidate_pairs(x, y, s, box, offset, skin)
     first, kind, lever = ga.interaction_list(x, y, th, s, rim, asp, core, nasp, box, offset,
                                              pi, pj, asperity_skin, buf)
-    return Neighbours(pi, pj, pair_images(x, y, box, offset, pi, pj), first, kind, lever)
+    return Neighbours(pi, pj, pair_images(x, y, box, offset, pi, pj), first, kind, lever,
+                      reference)
 
 
 @jit
-def _rebuild_pairs(model, x, y, s, box, offset, skin, ut, ref):
-    """``pair_neighbours`` of the present state, which becomes the reference ``ref``; CS
-    history of pairs that left the list is cleared (``cs.forget_unlisted``)."""
-    xref, yref, _, sref = ref
+def _rebuild_pairs(model, positions, system, skin, ut, reference):
+    """``pair_neighbours`` of the present state, which becomes their ``reference`` (the
+    arrays ``reference``, overwritten); CS history of pairs that left the list is cleared
+    (``cs.forget_unlisted``)."""
+    x, y, _ = positions
+    s, box, offset = system.shapes.outer_radius, system.box, system.offset
+    xref, yref, _, sref = reference
     xref[:] = x
     yref[:] = y
     sref[:] = s
-    neighbours = pair_neighbours(x, y, s, box, offset, skin)
+    pi, pj = candidate_pairs(x, y, s, box, offset, skin)
     if model == CS_ID:
-        cs.forget_unlisted(ut, neighbours.pi, neighbours.pj)
-    return neighbours
+        cs.forget_unlisted(ut, pi, pj)
+    empty = empty_neighbours(0)
+    return Neighbours(pi, pj, pair_images(x, y, box, offset, pi, pj), empty.first,
+                      empty.kind, empty.lever, reference)
 
 
 @jit
@@ -447,139 +508,174 @@ def _projective_jump(window, work, x, y, th, s, sigma_min, most, xref, yref):
 
 
 @jit
-def relax_with_pairs(method, model, x, y, th, shapes, box, offset, ut, mass_r,
-                     settings, buf, neighbours, ref):
-    """``relax`` reusing ``neighbours`` (``Neighbours``, see ``empty_neighbours``) built at
-    the state ``ref`` (see ``empty_reference``; updated in place on rebuild); returns a
-    ``RelaxResult``.
+def _finite(x, y, th):
+    """Whether every coordinate is finite."""
+    for i in range(x.shape[0]):
+        if not (math.isfinite(x[i]) and math.isfinite(y[i]) and math.isfinite(th[i])):
+            return False
+    return True
 
-    Each step: the stopping rules (``_stop``); a FIRE step (``_fire_step``) or a damped one,
-    with the projective steps (the window's sums, a jump every ``SETTLE`` steps:
-    ``_projective_jump``); the lists refreshed when they may miss an interaction (the
-    asperity-level list, GA with ``asperity_skin`` > 0, when ``_stale`` says so; else the
-    pair list once twice the largest displacement plus twice the largest radius growth
-    exceeds the skin); the forces evaluated. The damped step, the window's sums and the
-    refresh stay written out in this loop: as inlined helpers their arrays cost reference
-    counting at every step, which shows at small N (``benchmarks/relax_step.py``).
-    """
-    s, rim, asp, _, core = shapes
-    xref, yref, _, sref = ref
+
+@jit
+def _lists_at_start(model, listed, positions, system, ut, skin, asperity_skin, neighbours,
+                    buf):
+    """The lists a relaxation starts from, with the largest growth of an outer radius since
+    they were built: rebuilt when they may miss an interaction (``_stale`` for the
+    asperity-level list; the pair list once twice the growth exceeds the skin), else the
+    same pairs in their images at the present (wrapped) positions."""
+    x, y, th = positions
+    s, rim = system.shapes.outer_radius, system.shapes.rim_radius
+    reference = neighbours.reference
+    growth = 0.0
+    for i in range(x.shape[0]):
+        growth = max(growth, s[i] - reference[3][i])
+    if listed and _stale(x, y, th, rim, growth, skin, asperity_skin, reference):
+        return _rebuild(positions, system, skin, asperity_skin, buf, reference), 0.0
+    if not listed and 2.0 * growth > skin:
+        return _rebuild_pairs(model, positions, system, skin, ut, reference), 0.0
+    pi, pj = neighbours.pi, neighbours.pj
+    images = pair_images(x, y, system.box, system.offset, pi, pj)
+    return Neighbours(pi, pj, images, neighbours.first, neighbours.kind, neighbours.lever,
+                      reference), growth
+
+
+@jit_inline
+def _refresh(model, listed, positions, system, ut, skin, asperity_skin, neighbours, growth,
+             moved2, buf):
+    """The lists after a step, with the growth since their build: the asperity-level list
+    rebuilt when ``_stale`` says so, the pair list once twice the largest displacement
+    ``sqrt(moved2)`` plus twice the growth exceeds the skin."""
+    x, y, th = positions
+    if listed:
+        if _stale(x, y, th, system.shapes.rim_radius, growth, skin, asperity_skin,
+                  neighbours.reference):
+            return _rebuild(positions, system, skin, asperity_skin, buf,
+                            neighbours.reference), 0.0
+    elif 2.0 * (math.sqrt(moved2) + growth) > skin:
+        return _rebuild_pairs(model, positions, system, skin, ut, neighbours.reference), 0.0
+    return neighbours, growth
+
+
+@jit_inline
+def _damped_step(work, positions, s, mass_r, rotates, dt, decay, xref, yref):
+    """One step of the damped dynamics, in one pass (a particle's velocities and position
+    depend on it alone); returns the largest squared displacement since the pair list was
+    built."""
+    x, y, th = positions
+    fx, fy, fu, vx, vy, vu = work.fx, work.fy, work.fu, work.vx, work.vy, work.vu
+    moved2 = 0.0
+    for i in range(x.shape[0]):
+        vx[i] = decay * vx[i] + dt * fx[i]
+        vy[i] = decay * vy[i] + dt * fy[i]
+        if rotates:
+            vu[i] = decay * vu[i] + dt * fu[i] / mass_r[i]
+        moved2 = max(moved2, _advance(i, dt, work, x, y, th, s, xref, yref))
+    return moved2
+
+
+@jit
+def _projective_window(window, work, positions, s, sigma_min, most, reference, since_jump,
+                       moved2):
+    """The last step added to the half window it falls in; at the window's end
+    (``SETTLE`` steps) the jump (``_projective_jump``, at most ``most`` steps). Returns
+    ``(since_jump, steps, moved2)``: the steps jumped (0 without a jump) and the largest
+    squared displacement since the pair list was built."""
+    x, y, th = positions
+    d1x, d1y, d1u, d2x, d2y, d2u = window
+    since_jump += 1
+    if since_jump <= SETTLE // 2:
+        d1x += work.ddx
+        d1y += work.ddy
+        d1u += work.ddu
+    else:
+        d2x += work.ddx
+        d2y += work.ddy
+        d2u += work.ddu
+    if since_jump < SETTLE:
+        return since_jump, 0.0, moved2
+    steps, jumped2 = _projective_jump(window, work, x, y, th, s, sigma_min, most,
+                                      reference[0], reference[1])
+    return 0, steps, max(moved2, jumped2)
+
+
+@jit
+def relax_with_pairs(model, positions, system, history, mass_r, settings, neighbours, work):
+    """Relax ``positions`` (``Positions``, in place) of the model ``Model.id`` ``model``
+    in ``system`` (``System``) by ``settings.method``, reusing ``neighbours`` (see
+    ``empty_neighbours``), with the rotational masses ``mass_r`` (shape ``(N,)``) and the
+    scratch ``work`` (``workspace``); CS advances ``history``. Returns a ``RelaxResult``.
+    Each step: the stopping rules (``_stop``); a FIRE step (``_fire_step``) or a damped one
+    (``_damped_step``; projective steps: ``_projective_window``); the lists refreshed when
+    they may miss an interaction (``_refresh``); the forces evaluated."""
+    x, y, th = positions
+    s, rim, asp, _, _ = system.shapes
     n = x.shape[0]
     skin = settings.skin * np.min(s)  # in units of the smallest outer radius
     sigma_min = 2.0 * np.min(s)
     sigma_mean = 2.0 * np.mean(s)
     rotates = model != FRICTIONLESS_ID
     rotation_scale = _rotation_scale(model, s, rim, settings.asperity_residual)
-    work = work_arrays(n)
-    fx, fy, fu, vx, vy, vu, ddx, ddy, ddu = work
+    work.vx[:] = 0.0
+    work.vy[:] = 0.0
+    work.vu[:] = 0.0
     listed = model == GA_ID and settings.asperity_skin > 0.0
     asperity_skin = min(settings.asperity_skin * _asperity_skin_unit(rim, asp), skin)
     # a non-finite coordinate would never enter a pair and pass for an empty state
-    for i in range(n):
-        if not (math.isfinite(x[i]) and math.isfinite(y[i]) and math.isfinite(th[i])):
-            return RelaxResult(math.nan, NON_FINITE, 0, neighbours)
+    if not _finite(x, y, th):
+        return RelaxResult(math.nan, NON_FINITE, 0, neighbours)
     # Wrapping only here, at a fixed point of the protocol, keeps rounding independent of
     # when the pair list happens to be rebuilt.
-    wrap_positions(x, y, box, offset)
-    growth = 0.0
-    for i in range(n):
-        growth = max(growth, s[i] - sref[i])
-    if listed and _stale(x, y, th, rim, growth, skin, asperity_skin, ref):
-        neighbours = _rebuild(x, y, th, shapes, box, offset, skin, asperity_skin, buf, ref)
-        growth = 0.0
-    elif not listed and 2.0 * growth > skin:
-        growth = 0.0
-        neighbours = _rebuild_pairs(model, x, y, s, box, offset, skin, ut, ref)
-    else:  # the wrap may have moved particles to other images
-        neighbours = Neighbours(neighbours.pi, neighbours.pj,
-                                pair_images(x, y, box, offset, neighbours.pi, neighbours.pj),
-                                neighbours.first, neighbours.kind, neighbours.lever)
-    pi, pj, images, first, kind, lever = neighbours
-
+    wrap_positions(x, y, system.box, system.offset)
+    neighbours, growth = _lists_at_start(model, listed, positions, system, history.ut, skin,
+                                         asperity_skin, neighbours, work.buf)
+    xref, yref = neighbours.reference[0], neighbours.reference[1]
+    fire = settings.method == FIRE
     dt_max = settings.dt_max * sigma_min
-    dt = (settings.dt_start if method == FIRE else settings.dt_damped) * sigma_min
+    dt = (settings.dt_start if fire else settings.dt_damped) * sigma_min
     decay = math.exp(-settings.damping * dt / sigma_min)
     alpha = FIRE_ALPHA_START
-    n_positive = 0
-    resets_at_max = 0
-    projective = settings.projective if method == DAMPED else 0.0
-    since_jump = 0
+    n_positive = resets_at_max = since_jump = 0
+    projective = 0.0 if fire else settings.projective
     jump_scale = 1.0
     energy_before_jump = math.inf
     # displacements summed over the two halves of a projective window
     window = (np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n))
-    d1x, d1y, d1u, d2x, d2y, d2u = window
-    cth = np.empty(n)
-    sth = np.empty(n)
-    if listed:
-        energy = ga.energy_forces_listed(x, y, th, s, rim, asp, core, box, offset, pi, pj,
-                                         images, first, kind, lever, fx, fy, fu, cth, sth)
-    else:
-        energy = evaluate(model, x, y, th, shapes, box, offset, neighbours, ut,
-                          settings.kt_ratio, settings.mu, work, False, buf)
+    energy = _evaluate_listed(listed, model, positions, system, neighbours, history, work,
+                              False)
     evaluations = 1
     while True:
         outcome = _stop(energy, work, rotation_scale, settings.vtol, settings.ftol,
                         sigma_mean, evaluations, settings.max_steps)
         if outcome != RUNNING:
             return RelaxResult(energy, outcome, evaluations, neighbours)
-        if method == FIRE:
+        if fire:
             at_max = dt >= dt_max
-            dt, alpha, n_positive, moved2, reset = _fire_step(work, x, y, th, s,
-                                                              mass_r, rotates, dt, dt_max,
-                                                              alpha, n_positive, xref, yref)
+            dt, alpha, n_positive, moved2, reset = _fire_step(work, x, y, th, s, mass_r,
+                                                              rotates, dt, dt_max, alpha,
+                                                              n_positive, xref, yref)
             if reset and at_max and settings.fire_max_resets > 0:
                 resets_at_max += 1
                 if resets_at_max == settings.fire_max_resets:
                     resets_at_max = 0
                     dt_max *= FIRE_F_MAX
-        else:  # damped: one pass, a particle's velocities and position depend on it alone
-            moved2 = 0.0
-            for i in range(n):
-                vx[i] = decay * vx[i] + dt * fx[i]
-                vy[i] = decay * vy[i] + dt * fy[i]
-                if rotates:
-                    vu[i] = decay * vu[i] + dt * fu[i] / mass_r[i]
-                moved2 = max(moved2, _advance(i, dt, work, x, y, th, s, xref, yref))
+        else:
+            moved2 = _damped_step(work, positions, s, mass_r, rotates, dt, decay, xref, yref)
             if projective > 0.0:
-                if energy_before_jump < math.inf:  # judge the previous jump
-                    if energy > energy_before_jump:
-                        jump_scale *= 0.5  # it raised the energy: halve the next one
+                if energy_before_jump < math.inf:  # judge the previous jump: halve the next
+                    if energy > energy_before_jump:  # one if it raised the energy
+                        jump_scale *= 0.5
                     else:
                         jump_scale = min(1.0, 2.0 * jump_scale)
                     energy_before_jump = math.inf
-                since_jump += 1
-                if since_jump <= SETTLE // 2:
-                    d1x += ddx
-                    d1y += ddy
-                    d1u += ddu
-                else:
-                    d2x += ddx
-                    d2y += ddy
-                    d2u += ddu
-                if since_jump == SETTLE:
-                    since_jump = 0
-                    steps, jumped2 = _projective_jump(window, work, x, y, th, s, sigma_min,
-                                                      projective * jump_scale, xref, yref)
-                    moved2 = max(moved2, jumped2)
-                    if steps >= 1.0:
-                        energy_before_jump = energy
-        # refresh the lists, evaluate the forces
-        if listed:
-            if _stale(x, y, th, rim, growth, skin, asperity_skin, ref):
-                neighbours = _rebuild(x, y, th, shapes, box, offset, skin, asperity_skin, buf,
-                                      ref)
-                pi, pj, images, first, kind, lever = neighbours
-                growth = 0.0
-            energy = ga.energy_forces_listed(x, y, th, s, rim, asp, core, box, offset, pi,
-                                             pj, images, first, kind, lever, fx, fy, fu, cth,
-                                             sth)
-        else:
-            if 2.0 * (math.sqrt(moved2) + growth) > skin:
-                growth = 0.0
-                neighbours = _rebuild_pairs(model, x, y, s, box, offset, skin, ut, ref)
-            energy = evaluate(model, x, y, th, shapes, box, offset, neighbours, ut,
-                              settings.kt_ratio, settings.mu, work, True, buf)
+                since_jump, steps, moved2 = _projective_window(
+                    window, work, positions, s, sigma_min, projective * jump_scale,
+                    neighbours.reference, since_jump, moved2)
+                if steps >= 1.0:
+                    energy_before_jump = energy
+        neighbours, growth = _refresh(model, listed, positions, system, history.ut, skin,
+                                      asperity_skin, neighbours, growth, moved2, work.buf)
+        energy = _evaluate_listed(listed, model, positions, system, neighbours, history,
+                                  work, True)
         evaluations += 1
 
 
@@ -600,24 +696,26 @@ def kernel_shapes_of(shapes) -> Shapes:
 
 
 def relax_state(model, shapes, x, y, theta, settings: RelaxSettings, rotational_mass,
-                box: float = 1.0, offset: float = 0.0, ut=None, method: int | None = None):
-    """Relax one state in place (``x``, ``y``, ``theta``: float64 arrays of shape ``(N,)``;
-    ``ut``: the CS history, shape ``(N, N)``, advanced in place) and return ``(energy,
-    outcome, force_evaluations)``; for callers outside the quench loop.
+                box: float = 1.0, offset: float = 0.0,
+                history: History | None = None) -> RelaxResult:
+    """Relax one state in place (``x``, ``y``, ``theta``: float64 arrays of shape ``(N,)``)
+    by ``settings.method`` and return its ``RelaxResult``; for callers outside the quench
+    loop.
 
     ``model``: a name or a ``models.Model``; ``shapes``: a ``Shapes`` or anything with its
     fields (a ``particles.Particles``, an ``io.PackingState``); ``rotational_mass``: shape
-    ``(N,)`` (``rotational_masses``); translational masses are 1; ``method``: ``FIRE`` or
-    ``DAMPED``, by default the model's (``default_method``); ``offset``: Lees-Edwards
-    shift.
+    ``(N,)`` (``rotational_masses``); translational masses are 1; ``offset``: Lees-Edwards
+    shift; ``history``: the CS ``History`` (its ``ut`` advanced in place), none for the
+    other models.
     """
     m = get_model(model)
-    history = np.zeros((1, 1)) if ut is None else ut
     kernel_shapes = kernel_shapes_of(shapes)
-    return relax(default_method(m) if method is None else method, m.id, x, y, theta,
-                 kernel_shapes, float(box), float(offset), history,
-                 np.asarray(rotational_mass, dtype=np.float64), settings,
-                 ga.scratch_buffer(kernel_shapes.n_asperities))
+    return relax_with_pairs(m.id, Positions(x, y, theta),
+                            System(kernel_shapes, float(box), float(offset)),
+                            no_history() if history is None else history,
+                            np.asarray(rotational_mass, dtype=np.float64), settings,
+                            empty_neighbours(len(x)),
+                            workspace(len(x), kernel_shapes.n_asperities))
 
 
 def rotational_masses(particles, model, mu: float) -> np.ndarray:

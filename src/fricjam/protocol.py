@@ -48,11 +48,12 @@ import numpy as np
 from ._numeric import jit
 from .geometry import candidate_pairs, minimum_image, minimum_image_array, wrap_positions
 from .minimize import (
-    FRICTIONLESS_ID, GA_ID, MAX_STEPS, METHODS, NON_FINITE, RelaxSettings, Shapes,
-    default_method, empty_neighbours, empty_reference, evaluate, kernel_shapes_of,
-    pair_neighbours, relax_with_pairs, rotational_masses, work_arrays,
+    FRICTIONLESS_ID, GA_ID, MAX_STEPS, METHODS, NON_FINITE, History, Positions, RelaxSettings,
+    Shapes, System, default_method, empty_neighbours, relax_with_pairs, rotational_masses,
+    no_history, workspace,
 )
 from .models import KT_RATIO, cs, disks, ga, get_model
+from .observables import virial_pressure
 from .particles import GAGeometry, Particles, ga_disks, smooth_disks, validate_size
 from .status import STATUSES
 
@@ -228,21 +229,25 @@ def _touch_scale(x, y, s_unit, box):
 
 
 @jit
-def mean_overlap(model, x, y, th, s, rim, asp, core, nasp, box, offset, pi, pj, ut, kt_ratio,
-                 mu, buf):
+def mean_overlap(model, positions, system, neighbours, history, buf):
     """Mean overlap ``d0 - r`` (box units) over overlapping interactions (GA: asperity level)
-    of the model ``Model.id`` ``model``."""
+    of the model ``Model.id`` ``model`` among the candidate pairs of ``neighbours``;
+    ``buf``: ``models.ga.scratch_buffer``."""
+    x, y, th = positions
+    (s, rim, asp, nasp, core), box, offset = system
+    pi, pj = neighbours.pi, neighbours.pj
     if model == GA_ID:
         tab = ga.contact_table(x, y, th, s, rim, asp, core, nasp, box, offset, pi, pj, buf)
-        ci, cj, relative = tab[0], tab[1], tab[7]
-        count = np.sum(tab[2]) + np.sum(tab[3]) + np.sum(tab[4])
+        ci, cj, relative = tab.i, tab.j, tab.overlap
+        count = np.sum(tab.n_aa) + np.sum(tab.n_ac) + np.sum(tab.n_ca)
     elif model == FRICTIONLESS_ID:
         tab = disks.contact_table(x, y, s, box, offset, pi, pj)
-        ci, cj, relative = tab[0], tab[1], tab[4]
+        ci, cj, relative = tab.i, tab.j, tab.overlap
         count = ci.shape[0]
     else:
-        tab = cs.contact_table(x, y, s, box, offset, pi, pj, ut, kt_ratio, mu)
-        ci, cj, relative = tab[0], tab[1], tab[6]
+        tab = cs.contact_table(x, y, s, box, offset, pi, pj, history.ut, history.kt_ratio,
+                               history.mu)
+        ci, cj, relative = tab.i, tab.j, tab.overlap
         count = ci.shape[0]
     total = 0.0
     for c in range(ci.shape[0]):
@@ -268,66 +273,143 @@ def _secant_guess(p1, g1, p2, g2, n_jammed, target):
     return p2 + (target - g2) / slope
 
 
+class QuenchResult(NamedTuple):
+    """What ``_quench`` ends with: ``phi`` of the last relaxed state (whatever the status),
+    its energy, the status (``status.STATUSES`` index), the relaxations and force
+    evaluations, the mean overlap of the last state it was measured at, and the force
+    evaluations spent after the first overshoot (the search)."""
+
+    phi: float
+    energy: float
+    status: int
+    n_minimizations: int
+    n_force_evaluations: int
+    mean_overlap: float
+    n_force_evaluations_search: int
+
+
 @jit
-def _quench(method, model, x, y, th, ut, shapes, box, mass_r, settings, search,
-            trace):
-    """The quench loop of the particles ``shapes`` (``UnitShapes``) under the
+def _first_grid_point(x, y, shapes, box, search):
+    """The grid point ``k`` (``phi = k dphi``) the quench starts at: 1 from zero, else the
+    last one below the first contact."""
+    if search.start_zero:
+        return 1
+    touch = _touch_scale(x, y, shapes.outer_radius, box)
+    return max(int(math.floor(touch ** 2 * shapes.area / (box * box) / search.dphi)), 1)
+
+
+@jit
+def _sized(shapes, phi, box):
+    """The ``minimize.System`` of the unit-scale ``shapes`` (``UnitShapes``) grown to the
+    packing fraction ``phi``."""
+    scale = math.sqrt(phi * box * box / shapes.area)
+    return System(Shapes(shapes.outer_radius * scale, shapes.rim_radius * scale,
+                         shapes.asperity_radius * scale, shapes.n_asperities,
+                         shapes.core_radius * scale), box, 0.0)
+
+
+@jit
+def _outcome_status(outcome):
+    """The quench status that a relaxation's outcome ends the quench with, or ``-1``."""
+    if outcome == NON_FINITE:
+        return NON_FINITE_STATE
+    if outcome == MAX_STEPS:
+        return NOT_CONVERGED
+    return -1
+
+
+@jit
+def _budget_status(n_min, n_eval, dphi, phi, search):
+    """The status a spent budget or an underflowing step ends the quench with, or ``-1``."""
+    if n_min >= search.max_minimizations:
+        return MAX_MINIMIZATIONS
+    if n_eval >= search.max_force_evaluations:
+        return MAX_FORCE_EVALUATIONS
+    if dphi < 1e-15 * phi:
+        return DPHI_UNDERFLOW
+    return -1
+
+
+@jit
+def _compress(phi, dphi, direction, halved, k, stride, dphi0):
+    """The next, denser state after an empty one: ``dphi`` halved at a change of direction;
+    before the first overshoot (not ``halved``) ``stride`` grid points on, after it
+    ``dphi`` on. Returns ``(phi, dphi, direction, k)``."""
+    if direction < 0:
+        dphi *= 0.5
+        direction = 1
+    if halved:
+        return phi + dphi, dphi, direction, k
+    k += stride
+    return k * dphi0, dphi, direction, k
+
+
+@jit
+def _decompress(phi, dphi, direction, lo, jammed, per_particle, target, secant):
+    """The next, looser state after a jammed one: ``dphi`` halved at a change of direction;
+    with ``secant``, the secant step to the root of the line through the two latest jammed
+    states ``jammed = (p1, g1, p2, g2, count)`` when it lies above the latest empty ``lo``.
+    Returns ``(phi, dphi, direction, jammed)``."""
+    if direction > 0:
+        dphi *= 0.5
+        direction = -1
+    if secant:
+        _, _, p2, g2, count = jammed
+        jammed = (p2, g2, phi, math.sqrt(per_particle), count + 1)
+        guess = _secant_guess(*jammed, target)
+        if lo < guess < phi:  # NaN fails too: then a bisection step
+            dphi = phi - guess
+    return phi - dphi, dphi, direction, jammed
+
+
+@jit
+def _copy_state(to, source):
+    """Copy the state ``source`` = ``(x, y, theta, ut)`` into the arrays ``to``."""
+    to[0][:] = source[0]
+    to[1][:] = source[1]
+    to[2][:] = source[2]
+    to[3][:] = source[3]
+
+
+@jit
+def _quench(model, positions, history, shapes, box, mass_r, settings, search, trace):
+    """The quench loop of the particles ``shapes`` (``UnitShapes``) from ``positions``
+    (``minimize.Positions``, moved in place; the CS ``history`` advanced in place) under the
     ``SearchSettings`` ``search`` (``secant``: the secant search after the first overshoot,
     else bisection; module docstring). Row ``m`` of ``trace`` (shape ``(rows, 3)``, may have
     no rows) receives ``phi``, ``V/N`` and the force evaluations of relaxation ``m``.
-
-    Returns ``(phi, energy, status, n_min, n_eval, mean_overlap, n_eval_search)``: ``phi``
-    of the last relaxed state (whatever the status), and the force evaluations spent after
-    the first decompression (the search).
+    Returns a ``QuenchResult``.
     """
-    s_unit, rim_unit, asp_unit, nasp, core_unit, area_unit = shapes
-    dphi0, window, max_overlap, start_zero, max_min, max_eval, secant, approach = search
+    x, y, th = positions
+    ut = history.ut
     n = x.shape[0]
     vtol = settings.vtol
-    buf = ga.scratch_buffer(nasp)
-    if start_zero:
-        k = 1
-    else:
-        k = max(int(math.floor(_touch_scale(x, y, s_unit, box) ** 2 * area_unit
-                               / (box * box) / dphi0)), 1)
-    phi = k * dphi0
-    dphi = dphi0
-    halved = False
-    direction = 1
-    n_min = 0
-    n_eval = 0
-    energy = 0.0
-    overlap = 0.0
+    work = workspace(n, shapes.n_asperities)
+    smax = np.max(shapes.outer_radius)
+    k = _first_grid_point(x, y, shapes, box, search)
+    phi = phi_relaxed = k * search.dphi  # phi_relaxed: where the state was last relaxed
+    dphi, halved, direction = search.dphi, False, 1
+    n_min = n_eval = 0
+    energy = overlap = 0.0
     eval_at_overshoot = -1
-    smax = np.max(s_unit)
-    phi_relaxed = phi  # the packing fraction the returned state was relaxed at
-    neighbours = empty_neighbours()
-    ref = empty_reference(n)
+    neighbours = empty_neighbours(n)
     # secant search: the latest empty phi, the two latest jammed (phi, sqrt(V/N))
-    target = math.sqrt(vtol) * 0.5 * (1.0 + math.sqrt(window))
+    target = math.sqrt(vtol) * 0.5 * (1.0 + math.sqrt(search.window))
     lo = 0.0
-    p1 = g1 = p2 = g2 = 0.0
-    n_jammed = 0
+    jammed = (0.0, 0.0, 0.0, 0.0, 0)  # (p1, g1, p2, g2, count)
     # the approach: the latest empty state (at grid point k_empty), to go back to at its
     # first overshoot; the start counts as empty at the grid point below it
-    coarse = approach > 1
+    coarse = search.approach > 1
     k_empty = k - 1
-    x_empty = x.copy()
-    y_empty = y.copy()
-    th_empty = th.copy()
-    ut_empty = ut.copy() if coarse else ut[:0, :0].copy()
-    while True:
-        scale = math.sqrt(phi * box * box / area_unit)
-        if 2.0 * smax * scale >= 0.5 * box:
-            return (phi_relaxed, energy, MINIMUM_IMAGE, n_min, n_eval, overlap,
-                    _search(n_eval, eval_at_overshoot))
-        s = s_unit * scale
-        rim = rim_unit * scale
-        asp = asp_unit * scale
-        core = core_unit * scale
+    empty = (x.copy(), y.copy(), th.copy(), ut.copy() if coarse else ut[:0, :0].copy())
+    status = -1
+    while status < 0:
+        if 2.0 * smax * math.sqrt(phi * box * box / shapes.area) >= 0.5 * box:
+            status = MINIMUM_IMAGE
+            break
+        system = _sized(shapes, phi, box)
         energy, outcome, evals, neighbours = relax_with_pairs(
-            method, model, x, y, th, Shapes(s, rim, asp, nasp, core), box, 0.0, ut, mass_r,
-            settings, buf, neighbours, ref)
+            model, positions, system, history, mass_r, settings, neighbours, work)
         if n_min < trace.shape[0]:
             trace[n_min, 0] = phi
             trace[n_min, 1] = energy / n
@@ -335,76 +417,41 @@ def _quench(method, model, x, y, th, ut, shapes, box, mass_r, settings, search,
         n_min += 1
         n_eval += evals
         phi_relaxed = phi
-        if outcome == NON_FINITE:
-            return (phi_relaxed, energy, NON_FINITE_STATE, n_min, n_eval, overlap,
-                    _search(n_eval, eval_at_overshoot))
-        if outcome == MAX_STEPS:
-            return (phi_relaxed, energy, NOT_CONVERGED, n_min, n_eval, overlap,
-                    _search(n_eval, eval_at_overshoot))
+        status = _outcome_status(outcome)
         per_particle = energy / n
-        if vtol < per_particle < window * vtol:
-            overlap = mean_overlap(model, x, y, th, s, rim, asp, core, nasp, box, 0.0,
-                                   neighbours.pi, neighbours.pj, ut,
-                                   settings.kt_ratio, settings.mu, buf)
-            if overlap < max_overlap:
-                return (phi_relaxed, energy, OK, n_min, n_eval, overlap,
-                        _search(n_eval, eval_at_overshoot))
+        if status >= 0:
+            break
+        if vtol < per_particle < search.window * vtol:
+            overlap = mean_overlap(model, positions, system, neighbours, history, work.buf)
+            if overlap < search.max_overlap:
+                status = OK
+                break
         if per_particle < vtol:
             lo = phi
-            if direction < 0:
-                dphi *= 0.5
-                direction = 1
-            if halved:
-                phi += dphi
-            elif coarse:
+            if coarse and not halved:
                 k_empty = k
-                x_empty[:] = x
-                y_empty[:] = y
-                th_empty[:] = th
-                ut_empty[:] = ut
-                k += approach
-                phi = k * dphi0
-            else:
-                k += 1
-                phi = k * dphi0
+                _copy_state(empty, (x, y, th, ut))
+            phi, dphi, direction, k = _compress(phi, dphi, direction, halved, k,
+                                                search.approach if coarse else 1, search.dphi)
         elif coarse:  # the approach overshot: back to its latest empty state, single steps
             coarse = False
-            x[:] = x_empty
-            y[:] = y_empty
-            th[:] = th_empty
-            ut[:] = ut_empty
-            neighbours = empty_neighbours()
-            ref = empty_reference(n)
+            _copy_state((x, y, th, ut), empty)
+            neighbours = empty_neighbours(n)
             k = k_empty + 1
-            phi = k * dphi0
-            phi_relaxed = k_empty * dphi0
+            phi = k * search.dphi
+            phi_relaxed = k_empty * search.dphi
         else:
-            if direction > 0:
-                dphi *= 0.5
-                direction = -1
-                if not halved:
-                    eval_at_overshoot = n_eval
+            if not halved:
+                eval_at_overshoot = n_eval
                 halved = True
-            if secant:
-                p1, g1 = p2, g2
-                p2, g2 = phi, math.sqrt(per_particle)
-                n_jammed += 1
-                guess = _secant_guess(p1, g1, p2, g2, n_jammed, target)
-                if lo < guess < phi:  # NaN fails too: then a bisection step
-                    dphi = phi - guess
-            phi -= dphi
+            phi, dphi, direction, jammed = _decompress(phi, dphi, direction, lo, jammed,
+                                                       per_particle, target, search.secant)
             if phi <= 0.0:  # jammed at every size: disks inside one another
-                return (phi_relaxed, energy, INTERPENETRATED, n_min, n_eval, overlap,
+                status = INTERPENETRATED
+                break
+        status = _budget_status(n_min, n_eval, dphi, phi, search)
+    return QuenchResult(phi_relaxed, energy, status, n_min, n_eval, overlap,
                         _search(n_eval, eval_at_overshoot))
-        if n_min >= max_min:
-            return (phi_relaxed, energy, MAX_MINIMIZATIONS, n_min, n_eval, overlap,
-                    _search(n_eval, eval_at_overshoot))
-        if n_eval >= max_eval:
-            return (phi_relaxed, energy, MAX_FORCE_EVALUATIONS, n_min, n_eval, overlap,
-                    _search(n_eval, eval_at_overshoot))
-        if dphi < 1e-15 * phi:
-            return (phi_relaxed, energy, DPHI_UNDERFLOW, n_min, n_eval, overlap,
-                    _search(n_eval, eval_at_overshoot))
 
 
 def trapped(particles: Particles, x, y, theta, box: float) -> bool:
@@ -439,132 +486,16 @@ def trapped(particles: Particles, x, y, theta, box: float) -> bool:
     return False
 
 
-class ContactTable(NamedTuple):
-    """Contacting pairs ``i < j`` of one state, the same columns for every model; every
-    array has shape ``(M,)``.
-
-    - ``i``, ``j``: the disks (int64);
-    - ``dx``, ``dy``: the minimum-image separation ``r_j - r_i``;
-    - ``fx``, ``fy``: the total force ``F`` on ``j`` from ``i``;
-    - ``f_n = F.n``, ``f_t = F.t``: its components along ``n = (dx, dy) / r`` and
-      ``t = (-n_y, n_x)`` (the CS kernel gives these, and ``F`` follows from them; the
-      other kernels give ``F``);
-    - ``n_aa``, ``n_ac``, ``n_ca``: GA asperity-level interactions by kind (zeros for smooth
-      disks); ``n_asperity_contacts``: their sum for GA, 1 for smooth disks;
-    - ``sliding``: CS contacts at the Coulomb limit, False otherwise;
-    - ``overlap``: relative overlap, summed over the pair's interactions for GA
-      (``sum (d0 - r) / sigma_ij``), ``(sigma_ij - r_ij) / sigma_ij`` for smooth disks.
-    """
-
-    i: np.ndarray
-    j: np.ndarray
-    dx: np.ndarray
-    dy: np.ndarray
-    fx: np.ndarray
-    fy: np.ndarray
-    f_n: np.ndarray
-    f_t: np.ndarray
-    n_aa: np.ndarray
-    n_ac: np.ndarray
-    n_ca: np.ndarray
-    n_asperity_contacts: np.ndarray
-    sliding: np.ndarray
-    overlap: np.ndarray
-
-
-def contact_table(model, shapes, x, y, theta, box: float, offset: float = 0.0, ut=None,
-                  kt_ratio: float = KT_RATIO, mu: float = 0.0) -> ContactTable:
-    """The ``ContactTable`` of a state as given (positions are not wrapped, the CS history
-    ``ut`` is read, not advanced).
-
-    ``model``: a name or a ``models.Model``; ``shapes``: anything with ``outer_radius``,
-    ``rim_radius``, ``asperity_radius`` and ``n_asperities`` of shape ``(N,)`` (a
-    ``particles.Particles``, an ``io.PackingState``); ``ut``: the CS history, shape
-    ``(N, N)``; ``kt_ratio``, ``mu``: CS ``k_t/k_n`` and Coulomb coefficient (read by CS
-    only); ``offset``: Lees-Edwards shift.
-    """
-    m = get_model(model)
-    x = np.ascontiguousarray(x, dtype=float)
-    y = np.ascontiguousarray(y, dtype=float)
-    s = np.ascontiguousarray(shapes.outer_radius, dtype=float)
-    pi, pj = candidate_pairs(x, y, s, box, offset, 0.0)
-    if m.asperities:
-        nasp = np.ascontiguousarray(shapes.n_asperities, dtype=np.int64)
-        ci, cj, n_aa, n_ac, n_ca, fx, fy, overlap = ga.contact_table(
-            x, y, np.ascontiguousarray(theta, dtype=float), s,
-            np.ascontiguousarray(shapes.rim_radius, dtype=float),
-            np.ascontiguousarray(shapes.asperity_radius, dtype=float),
-            np.ascontiguousarray(shapes.core_radius, dtype=float), nasp, box, offset,
-            pi, pj, ga.scratch_buffer(nasp))
-        sliding = np.zeros(len(ci), dtype=bool)
-    elif m.history:
-        n = len(x)
-        if ut is None or np.shape(ut) != (n, n):
-            raise ValueError(f"a CS packing needs its tangential history ut of shape ({n}, {n})")
-        ci, cj, f_n, f_t, _, sliding, overlap = cs.contact_table(
-            x, y, s, box, offset, pi, pj, np.ascontiguousarray(ut, dtype=float),
-            float(kt_ratio), float(mu))
-    else:
-        ci, cj, fx, fy, overlap = disks.contact_table(x, y, s, box, offset, pi, pj)
-        sliding = np.zeros(len(ci), dtype=bool)
-    dx, dy = minimum_image_array(x[cj] - x[ci], y[cj] - y[ci], box, offset)
-    r = np.hypot(dx, dy)
-    nx, ny = dx / r, dy / r
-    if m.history:
-        fx = f_n * nx - f_t * ny
-        fy = f_n * ny + f_t * nx
-    else:
-        f_n = fx * nx + fy * ny
-        f_t = -fx * ny + fy * nx
-    if m.asperities:
-        n_contacts = n_aa + n_ac + n_ca
-    else:
-        count = len(ci)
-        n_aa = np.zeros(count, np.int64)
-        n_ac = np.zeros(count, np.int64)
-        n_ca = np.zeros(count, np.int64)
-        n_contacts = np.ones(count, np.int64)
-    return ContactTable(i=ci, j=cj, dx=dx, dy=dy, fx=fx, fy=fy, f_n=f_n, f_t=f_t, n_aa=n_aa,
-                        n_ac=n_ac, n_ca=n_ca, n_asperity_contacts=n_contacts,
-                        sliding=sliding, overlap=overlap)
-
-
-def potential_energy(model, particles: Particles, x, y, theta, box: float, ut=None,
-                     mu: float = 0.0, kt_ratio: float = KT_RATIO, offset: float = 0.0
-                     ) -> float:
-    """Total potential energy ``V`` of a state as stored: no relaxation, and the CS history
-    ``ut`` is read, not advanced."""
-    m = get_model(model)
-    p = particles
-    n = len(x)
-    x, y = np.array(x, dtype=np.float64), np.array(y, dtype=np.float64)
-    neighbours = pair_neighbours(x, y, np.asarray(p.outer_radius, dtype=np.float64), box,
-                                 offset, 0.0)
-    history = np.array(ut, dtype=np.float64) if ut is not None else np.zeros((1, 1))
-    shapes = kernel_shapes_of(p)
-    return float(evaluate(m.id, x, y, np.array(theta, dtype=np.float64),
-                          shapes, box, offset, neighbours, history, kt_ratio,
-                          mu if m.history else 0.0, work_arrays(n), False,
-                          ga.scratch_buffer(p.n_asperities)))
-
-
-def virial_pressure(model, particles: Particles, x, y, theta, box: float, ut=None,
-                    mu: float = 0.0, kt_ratio: float = KT_RATIO) -> float:
-    """``P = sum_pairs (r_j - r_i) . F_ij / (2 L**2)`` with ``F_ij`` the force on ``j``."""
-    tab = contact_table(model, particles, x, y, theta, box, 0.0, ut, kt_ratio, mu)
-    return float(np.sum(tab.dx * tab.fx + tab.dy * tab.fy) / (2.0 * box * box))
-
-
-def relaxation_settings(params: QuenchParameters, mu: float) -> RelaxSettings:
-    """The ``minimize.RelaxSettings`` of ``params`` at friction ``mu`` (CS Coulomb
-    coefficient; 0 for the other models)."""
+def relaxation_settings(params: QuenchParameters, model) -> RelaxSettings:
+    """The ``minimize.RelaxSettings`` of ``params`` for ``model`` (a name or a
+    ``models.Model``: its default minimizer unless ``params.minimizer`` names one)."""
     return RelaxSettings(
+        method=METHODS[params.resolved_minimizer(get_model(model))],
         vtol=float(params.vtol), ftol=float(params.ftol), max_steps=int(params.max_steps),
         dt_max=float(params.dt_max), dt_start=float(params.dt_start),
         damping=float(params.damping), dt_damped=float(params.dt_damped),
-        skin=float(params.skin), kt_ratio=float(params.kt_ratio), mu=float(mu),
-        asperity_skin=float(params.asperity_skin), projective=float(params.projective),
-        fire_max_resets=int(params.fire_max_resets),
+        skin=float(params.skin), asperity_skin=float(params.asperity_skin),
+        projective=float(params.projective), fire_max_resets=int(params.fire_max_resets),
         asperity_residual=params.rotation_residual == "asperity")
 
 
@@ -582,18 +513,19 @@ def quench(model, n_particles: int, mu: float, n_asperities: int,
     m = get_model(model)
     unit = make_particles(m, n_particles, mu, n_asperities, params.ga_geometry)
     x, y, theta = initial_state(n_particles, rng, box)
-    ut = np.zeros((n_particles, n_particles)) if m.history else np.zeros((1, 1))
-    method = METHODS[params.resolved_minimizer(m)]
     mass_r = rotational_masses(unit, m, mu)
     mu = mu if m.friction is not None else 0.0
-    settings = relaxation_settings(params, mu)
+    history = (History(np.zeros((n_particles, n_particles)), float(params.kt_ratio), mu)
+               if m.history else no_history())
+    packing = Packing(particles=unit, x=x, y=y, theta=theta, phi=math.nan, energy=math.nan,
+                      status=STATUSES[NON_FINITE_STATE], n_minimizations=0,
+                      n_force_evaluations=0, wall_time_s=0.0, mean_overlap=math.nan,
+                      box_length=box, model=m.name, mu=mu, kt_ratio=params.kt_ratio,
+                      ut=history.ut if m.history else None,
+                      extra={"n_force_evaluations_search": 0, "pressure": math.nan,
+                             "cpu_time_s": 0.0})
     if not all(np.all(np.isfinite(a)) for a in (x, y, theta)):
-        return Packing(
-            particles=unit, x=x, y=y, theta=theta, phi=math.nan, energy=math.nan,
-            status=STATUSES[NON_FINITE_STATE], n_minimizations=0, n_force_evaluations=0,
-            wall_time_s=0.0, mean_overlap=math.nan, box_length=box, model=m.name,
-            mu=mu, kt_ratio=params.kt_ratio, ut=ut if m.history else None,
-            extra={"n_force_evaluations_search": 0, "pressure": math.nan, "cpu_time_s": 0.0})
+        return packing
     shapes = UnitShapes(unit.outer_radius, unit.rim_radius, unit.asperity_radius,
                         unit.n_asperities, unit.core_radius, float(np.sum(unit.area)))
     search = SearchSettings(float(params.dphi), float(params.window),
@@ -602,22 +534,22 @@ def quench(model, n_particles: int, mu: float, n_asperities: int,
                             params.search == "secant", int(params.approach))
     start = time.perf_counter()
     cpu_start = time.process_time()
-    phi, energy, status, n_min, n_eval, overlap, n_search = _quench(
-        method, m.id, x, y, theta, ut, shapes, box, mass_r, settings, search,
-        np.zeros((0, 3)) if trace is None else trace)
-    wall = time.perf_counter() - start
-    cpu = time.process_time() - cpu_start  # unlike wall time, not stretched by other load
-    scale = math.sqrt(phi * box * box / shapes.area)
+    result = _quench(m.id, Positions(x, y, theta), history, shapes, box, mass_r,
+                     relaxation_settings(params, m), search,
+                     np.zeros((0, 3)) if trace is None else trace)
+    packing.wall_time_s = time.perf_counter() - start
+    # unlike wall time, CPU time is not stretched by other load
+    packing.extra["cpu_time_s"] = time.process_time() - cpu_start
     wrap_positions(x, y, box, 0.0)
-    particles = unit.scaled(scale)
-    if status == OK and m.asperities and trapped(particles, x, y, theta, box):
+    packing.particles = unit.scaled(math.sqrt(result.phi * box * box / shapes.area))
+    status = result.status
+    if status == OK and m.asperities and trapped(packing.particles, x, y, theta, box):
         status = INTERPENETRATED  # held by asperities on a core it sits inside
-    pressure = virial_pressure(m, particles, x, y, theta, box, ut, mu, params.kt_ratio)
-    return Packing(
-        particles=particles, x=x, y=y, theta=theta, phi=phi, energy=energy,
-        status=STATUSES[status], n_minimizations=n_min, n_force_evaluations=n_eval,
-        wall_time_s=wall, mean_overlap=overlap, box_length=box, model=m.name,
-        mu=mu, kt_ratio=params.kt_ratio, ut=ut if m.history else None,
-        extra={"n_force_evaluations_search": n_search, "pressure": pressure,
-               "cpu_time_s": cpu},
-    )
+    packing.phi, packing.energy, packing.status = result.phi, result.energy, STATUSES[status]
+    packing.n_minimizations = result.n_minimizations
+    packing.n_force_evaluations = result.n_force_evaluations
+    packing.mean_overlap = result.mean_overlap
+    packing.extra["n_force_evaluations_search"] = result.n_force_evaluations_search
+    packing.extra["pressure"] = virial_pressure(m, packing.particles, x, y, theta, box,
+                                                history.ut, mu, params.kt_ratio)
+    return packing

@@ -84,7 +84,7 @@ class _GAPair:
         return 0.5 * (lo + hi)
 
     def ratio(self, overlap, angle, phase):
-        from .protocol import contact_table
+        from .observables import contact_table
 
         distance = self.distance_at_overlap(overlap, angle, phase)
         if math.isnan(distance):
@@ -123,7 +123,7 @@ def sliding_curve(model, pair="small-small", mu=0.1, n_asperities=16, overlap=1e
 
 
 def _cs_curve(pair, mu, overlap, n_points, kt_ratio=KT_RATIO):
-    from .protocol import contact_table
+    from .observables import contact_table
     from .geometry import pair_images
     from .models import cs
     from .particles import smooth_disks

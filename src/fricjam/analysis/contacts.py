@@ -20,8 +20,8 @@ their smooth surfaces (CS, frictionless) overlap). Columns:
 - ``overlap``: relative overlap, summed over the pair's interactions for GA
   (``sum (d0 - r) / sigma_ij``), ``(sigma_ij - r_ij) / sigma_ij`` for smooth disks.
 
-The bond table is read off ``protocol.contact_table``, the per-pair table of every model in
-one layout (``protocol.ContactTable``).
+The bond table is read off ``observables.contact_table``, the per-pair table of every model
+in one layout (``observables.ContactTable``).
 
 ``ContactSummary().compute(model, packing)`` adds rattlers and the per-packing counts:
 ``N'``, ``Nr``, ``Npp``, ``z_pp``, ``Ncaa``, ``nu``, single/double/triple asperity contacts
@@ -36,7 +36,7 @@ import numpy as np
 from ..geometry import wrap_positions
 from ..models import KT_RATIO, get_model
 from ..particles import mu_eff_from_rho
-from ..protocol import contact_table
+from ..observables import contact_table
 from .rattlers import RULES, free_rotations, rattlers_by_rule
 
 #: Mobilization threshold between low (``xi < XI_C``) and high (``xi >= XI_C``) contacts.

@@ -17,12 +17,28 @@ unchanged.
 """
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 
 from .._numeric import jit
 from ..geometry import minimum_image, pair_separation
 from .disks import add_pair_block
+
+
+class CSContacts(NamedTuple):
+    """Overlapping CS pairs, arrays of shape ``(M,)``: the disks ``i < j`` (int64), the
+    force on ``j`` along ``n`` and ``t`` (``f_n``, ``f_t``), the history ``u_t``, whether
+    the contact slides (``k_t |u_t| = mu f_n`` to 1e-9) and the relative overlap
+    ``(sigma_ij - r_ij) / sigma_ij``."""
+
+    i: np.ndarray
+    j: np.ndarray
+    f_n: np.ndarray
+    f_t: np.ndarray
+    u_t: np.ndarray
+    sliding: np.ndarray
+    overlap: np.ndarray
 
 
 @jit
@@ -89,8 +105,7 @@ def forget_unlisted(ut, pi, pj):
 
 @jit
 def contact_table(x, y, s, box, offset, pi, pj, ut, kt_ratio, mu):
-    """Per overlapping pair: ``i, j``, ``f_n``, ``f_t`` (force on ``j`` along ``n``, ``t``),
-    ``u_t``, a sliding flag (``k_t |u_t| = mu f_n`` to 1e-9) and the relative overlap."""
+    """The ``CSContacts`` of the overlapping pairs among the candidates ``pi``, ``pj``."""
     npairs = pi.shape[0]
     ci = np.empty(npairs, np.int64)
     cj = np.empty(npairs, np.int64)
@@ -119,8 +134,8 @@ def contact_table(x, y, s, box, offset, pi, pj, ut, kt_ratio, mu):
         sliding[c] = abs(ft) >= mu * fn * (1.0 - 1e-9)
         overlap[c] = (sig - r) / sig
         c += 1
-    return (ci[:c].copy(), cj[:c].copy(), fn_out[:c].copy(), ft_out[:c].copy(),
-            u_out[:c].copy(), sliding[:c].copy(), overlap[:c].copy())
+    return CSContacts(ci[:c].copy(), cj[:c].copy(), fn_out[:c].copy(), ft_out[:c].copy(),
+                      u_out[:c].copy(), sliding[:c].copy(), overlap[:c].copy())
 
 
 @jit

@@ -4,11 +4,24 @@ The ``mu = 0`` reference. Only translations carry forces; ``fu`` is zero.
 """
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 
 from .._numeric import jit, jit_inline
 from ..geometry import minimum_image, pair_separation
+
+
+class DiskContacts(NamedTuple):
+    """Overlapping pairs of smooth disks, arrays of shape ``(M,)``: the disks ``i < j``
+    (int64), the force ``fx``, ``fy`` on ``j`` from ``i`` and the relative overlap
+    ``(sigma_ij - r_ij) / sigma_ij``."""
+
+    i: np.ndarray
+    j: np.ndarray
+    fx: np.ndarray
+    fy: np.ndarray
+    overlap: np.ndarray
 
 
 @jit_inline
@@ -86,7 +99,7 @@ def hessian(x, y, s, box, offset, pi, pj, index):
 
 @jit
 def contact_table(x, y, s, box, offset, pi, pj):
-    """Per overlapping pair: ``i, j``, force on ``j`` from ``i`` and relative overlap."""
+    """The ``DiskContacts`` of the overlapping pairs among the candidates ``pi``, ``pj``."""
     npairs = pi.shape[0]
     ci = np.empty(npairs, np.int64)
     cj = np.empty(npairs, np.int64)
@@ -109,4 +122,5 @@ def contact_table(x, y, s, box, offset, pi, pj):
         fyj[c] = mag * dy
         overlap[c] = (sig - r) / sig
         c += 1
-    return ci[:c].copy(), cj[:c].copy(), fxj[:c].copy(), fyj[:c].copy(), overlap[:c].copy()
+    return DiskContacts(ci[:c].copy(), cj[:c].copy(), fxj[:c].copy(), fyj[:c].copy(),
+                        overlap[:c].copy())

@@ -24,6 +24,7 @@ listed points at each evaluation), with the same energy and forces to rounding.
 """
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 
@@ -39,6 +40,22 @@ N_COLUMNS = 15
 KIND_ASPERITY_ASPERITY, KIND_ASPERITY_CORE, KIND_CORE_ASPERITY = 0, 1, 2
 
 TWO_PI = 2.0 * math.pi
+
+
+class GAContacts(NamedTuple):
+    """Contacting GA pairs, arrays of shape ``(M,)``: the disks ``i < j`` (int64), their
+    asperity-level interactions by kind (``n_aa``, ``n_ac``, ``n_ca``, int64), the total
+    force ``fx``, ``fy`` on ``j`` from ``i`` and ``overlap``, the sum of ``(d0 - r) /
+    sigma_ij`` over the pair's interactions."""
+
+    i: np.ndarray
+    j: np.ndarray
+    n_aa: np.ndarray
+    n_ac: np.ndarray
+    n_ca: np.ndarray
+    fx: np.ndarray
+    fy: np.ndarray
+    overlap: np.ndarray
 
 
 @jit
@@ -409,12 +426,7 @@ def hessian(x, y, th, s, rim, asp, core, nasp, box, offset, pi, pj, index, buf):
 
 @jit
 def contact_table(x, y, th, s, rim, asp, core, nasp, box, offset, pi, pj, buf):
-    """Per contacting pair: ``i, j``, interaction counts by kind and the total force on ``j``.
-
-    Returns ``(ci, cj, n_aa, n_ac, n_ca, fx, fy, overlap_sum)`` where
-    ``fx, fy`` is the total force exerted by ``i`` on ``j`` and ``overlap_sum`` sums
-    ``(d0 - r) / sigma_ij`` over the pair's interactions.
-    """
+    """The ``GAContacts`` of the contacting pairs among the candidates ``pi``, ``pj``."""
     npairs = pi.shape[0]
     ci = np.empty(npairs, np.int64)
     cj = np.empty(npairs, np.int64)
@@ -441,5 +453,6 @@ def contact_table(x, y, th, s, rim, asp, core, nasp, box, offset, pi, pj, buf):
             force[c, 1] -= k * gap * buf[row, DY] / r
             overlap[c] += gap / sig
         c += 1
-    return (ci[:c].copy(), cj[:c].copy(), counts[:c, 0].copy(), counts[:c, 1].copy(),
-            counts[:c, 2].copy(), force[:c, 0].copy(), force[:c, 1].copy(), overlap[:c].copy())
+    return GAContacts(ci[:c].copy(), cj[:c].copy(), counts[:c, 0].copy(),
+                      counts[:c, 1].copy(), counts[:c, 2].copy(), force[:c, 0].copy(),
+                      force[:c, 1].copy(), overlap[:c].copy())

@@ -135,9 +135,10 @@ def make_packing(model, n_particles: int, mu: float, na: int, rng, params):
     ``pressure`` are those of the final state, ``cpu_time_s`` the quench's alone."""
     from ..geometry import wrap_positions
     from ..io import PackingState
-    from ..minimize import CONVERGED, METHODS, relax_state, rotational_masses
+    from ..minimize import CONVERGED, relax_state, rotational_masses
     from ..models import get_model
-    from ..protocol import potential_energy, quench, relaxation_settings, virial_pressure
+    from ..observables import forces, virial_pressure
+    from ..protocol import quench, relaxation_settings
     from ..saddle import escape_saddles
 
     packing = quench(model, n_particles, mu, na, rng, params)
@@ -146,15 +147,13 @@ def make_packing(model, n_particles: int, mu: float, na: int, rng, params):
     if not (packing.status == "ok" and m.hessian and params.saddle_escapes):
         return packing
     p, box, mu = packing.particles, packing.box_length, float(packing.mu)
-    settings = relaxation_settings(params, mu)
-    method = METHODS[params.resolved_minimizer(m)]
+    settings = relaxation_settings(params, m)
     masses = rotational_masses(p, m, mu)
     state = PackingState.of_packing(packing)
 
     def relax(x, y, theta):
-        energy, outcome, _ = relax_state(m, p, x, y, theta, settings, masses, box,
-                                         method=method)
-        return energy, outcome
+        result = relax_state(m, p, x, y, theta, settings, masses, box)
+        return result.energy, result.outcome
 
     def jammed(energy, outcome):
         return (outcome == CONVERGED
@@ -164,8 +163,7 @@ def make_packing(model, n_particles: int, mu: float, na: int, rng, params):
     packing.extra["n_saddle_escapes"] = escapes
     if escapes:
         wrap_positions(packing.x, packing.y, box, 0.0)
-        packing.energy = potential_energy(m, p, packing.x, packing.y, packing.theta, box,
-                                          mu=mu)
+        packing.energy = forces(m, PackingState.of_packing(packing)).energy
         packing.extra["pressure"] = virial_pressure(m, p, packing.x, packing.y,
                                                     packing.theta, box, None, mu,
                                                     params.kt_ratio)

@@ -84,7 +84,7 @@ class _Relaxer:
         mu = float(state.mu) if get_model(model).asperities else 0.0
         # vtol far below any state: only the force criterion stops a relaxation
         self.settings = relaxation_settings(QuenchParameters(
-            ftol=params.ftol, vtol=1e-300, max_steps=params.max_steps), 0.0)
+            ftol=params.ftol, vtol=1e-300, max_steps=params.max_steps), model)
         self.mass_r = rotational_masses(state_particles(state), model, mu)
         n = self.x.size
         self.disp = np.zeros((3, n))  # unwrapped dx, dy, s dtheta since the start
@@ -110,8 +110,8 @@ class _Relaxer:
 
         x0, y0, th0 = self.x.copy(), self.y.copy(), self.th.copy()
         shapes = Shapes(self.s, self.rim, self.asp, self.nasp, self.core)
-        _, outcome, _ = relax_state(self.model, shapes, self.x, self.y, self.th,
-                                    self.settings, self.mass_r, self.box, self.offset)
+        outcome = relax_state(self.model, shapes, self.x, self.y, self.th, self.settings,
+                              self.mass_r, self.box, self.offset).outcome
         dx, dy = minimum_image_array(self.x - x0, self.y - y0, self.box, self.offset)
         self.disp[0] += dx
         self.disp[1] += dy

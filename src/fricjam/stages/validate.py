@@ -24,7 +24,7 @@ the paper's literal rule, for comparison) and checks that the non-rattlers are h
   stable iff exactly ``2N' - 2`` positive modes.
 - CS: no Hessian (``n_modes = 0``; the tangential springs make the state path dependent).
   The net generalized forces at the stored state with the stored history, held fixed
-  (``models.cs.energy_forces(..., update=False)`` on a copy of ``ut``), give
+  (``observables.forces``), give
   ``force_residual = max |F_i|`` and ``torque_residual = max |tau_i / s_i|`` over the
   non-rattlers, both divided by the mean ``f_n`` of the contacts between non-rattlers.
   Stable iff both are below ``BALANCE_TOLERANCE`` (attribute ``balance_tolerance``).
@@ -170,11 +170,14 @@ def _counts(eig: np.ndarray, eigen_tolerance: float) -> dict:
 def balance_residuals(state, rattler, bonds=None, offset: float = 0.0) -> tuple[float, float]:
     """CS ``(force_residual, torque_residual)`` of the non-rattlers (module docstring).
 
-    The history ``state.ut`` is held fixed (a copy is passed with ``update=False``).
-    ``bonds``: the packing's ``BondTable`` (computed when None), for the mean ``f_n``.
+    The forces are those at the wrapped positions with the history ``state.ut`` held fixed
+    (``observables.forces``). ``bonds``: the packing's ``BondTable`` (computed when None), for the mean ``f_n``.
     """
+    from dataclasses import replace
+
     from ..analysis import contact_bonds
-    from ..models import cs
+    from ..geometry import wrap_positions
+    from ..observables import forces
 
     rattler = np.asarray(rattler, dtype=bool)
     if bonds is None:
@@ -183,20 +186,12 @@ def balance_residuals(state, rattler, bonds=None, offset: float = 0.0) -> tuple[
     if not kept.any() or rattler.all():
         return math.nan, math.nan
     scale = float(np.mean(np.abs(bonds.f_n[kept])))
-    n = state.n
-    from ..analysis.modes import positions_and_pairs
-    from ..geometry import pair_images
-
-    x, y, s, box, pi, pj = positions_and_pairs(state, offset)
-    ut = np.array(state.ut, dtype=float)
-    fx, fy, fu = np.zeros(n), np.zeros(n), np.zeros(n)
-    zero = np.zeros(n)
-    cs.energy_forces(x, y, s, box, offset, pi, pj, pair_images(x, y, box, offset, pi, pj), ut,
-                     float(state.kt_ratio), float(state.mu),
-                     fx, fy, fu, zero, zero, zero, False)
+    x, y = np.array(state.x, dtype=float), np.array(state.y, dtype=float)
+    wrap_positions(x, y, float(state.box_length), offset)
+    net = forces("cs", replace(state, x=x, y=y), offset)
     held = ~rattler
-    force = float(np.max(np.hypot(fx[held], fy[held])))
-    torque = float(np.max(np.abs(fu[held])))
+    force = float(np.max(np.hypot(net.fx[held], net.fy[held])))
+    torque = float(np.max(np.abs(net.fu[held])))
     if not scale > 0:
         return math.inf, math.inf
     return force / scale, torque / scale
@@ -212,87 +207,31 @@ def _check_packing_ds(packing_ds) -> str:
     return str(get_model(packing_ds.attrs["model"]).name)
 
 
-def validate_packings(packing_ds, rattler_rule: str = "constraints",
-                      eigen_tolerance: float = EIGEN_TOLERANCE, free_rotations: str = "exempt",
-                      *, command: str | None = None):
-    """The stability dataset of a packing dataset (module docstring).
-
-    ``rattler_rule``: ``constraints`` (default; the model's iterated constraint count) or
-    ``paper``; ``eigen_tolerance``: relative threshold of a positive eigenvalue, in (0, 1);
-    ``free_rotations``: ``exempt`` (default) or ``unstable`` (``FREE_ROTATION_RULES``).
-    ``command`` goes into the new ``history`` line.
-    """
-    import xarray as xr
-
-    from .. import io
-    from ..analysis import ContactSummary
-
-    eigen_tolerance = float(eigen_tolerance)
-    StabilityParameters(rattler_rule, eigen_tolerance, free_rotations).validate()
-    model = _check_packing_ds(packing_ds)
+def _judge(model, state, offset, summary, eigen_tolerance, free_rotations):
+    """``(values, stable)`` of one ``ok`` packing (module docstring): its mode numbers, or
+    for CS its balance residuals, keyed by variable name, and 1 when it is stable."""
     descriptor = get_model(model)
-    count = packing_ds.sizes["packing"]
-    n = packing_ds.sizes["particle"]
-    statuses = io.status_names(packing_ds)
+    kept = summary.n_nonrattlers
+    if not descriptor.hessian:
+        force, torque = balance_residuals(state, summary.rattlers, summary.bonds, offset)
+        values = {"n_modes": 0, "force_residual": force, "torque_residual": torque}
+        return values, int(kept > 0 and force < BALANCE_TOLERANCE
+                           and torque < BALANCE_TOLERANCE)
+    expected = expected_positive_modes(
+        descriptor.dofs, kept, summary.n_free_rotations if free_rotations == "exempt" else 0)
+    hess = dynamical_matrix(model, state, summary.rattlers, offset)
+    eig = np.linalg.eigvalsh(hess) if hess.shape[0] else np.zeros(0)
+    counts = _counts(eig, eigen_tolerance)
+    values = {**counts, "condition_number": condition_number(eig),
+              "n_expected_positive": expected}
+    return values, int(kept > 0 and counts["n_positive_modes"] == expected)
 
-    rattler = np.zeros((count, n), np.int8)
-    rattler_paper = np.zeros((count, n), np.int8)
-    free_rotation = np.zeros((count, n), np.int8)
-    ints = {name: np.full(count, -1, np.int32)
-            for name in ("n_rattlers", "n_rattlers_paper", "n_nonrattlers", "n_free_rotations")}
-    floats = {name: np.full(count, math.nan)
-              for name in ("n_modes", "n_positive_modes", "n_expected_positive",
-                           "min_positive_eigenvalue", "max_eigenvalue", "condition_number",
-                           "force_residual", "torque_residual")}
-    stable = np.zeros(count, np.int8)
 
-    for k, state, offset in packing_states(packing_ds):
-        summary = ContactSummary().compute(model, state, rule=rattler_rule, offset=offset)
-        mask = summary.rattlers
-        rattler[k] = mask
-        rattler_paper[k] = summary.rattlers_paper
-        ints["n_rattlers"][k] = summary.n_rattlers
-        ints["n_rattlers_paper"][k] = summary.n_rattlers_paper
-        ints["n_nonrattlers"][k] = summary.n_nonrattlers
-        free_rotation[k] = summary.free_rotations
-        ints["n_free_rotations"][k] = summary.n_free_rotations
-        if statuses[k] != "ok":
-            continue
-        kept = summary.n_nonrattlers
-        if not descriptor.hessian:
-            floats["n_modes"][k] = 0
-            force, torque = balance_residuals(state, mask, summary.bonds, offset)
-            floats["force_residual"][k] = force
-            floats["torque_residual"][k] = torque
-            stable[k] = int(kept > 0 and force < BALANCE_TOLERANCE
-                            and torque < BALANCE_TOLERANCE)
-            continue
-        expected = expected_positive_modes(
-            descriptor.dofs, kept, summary.n_free_rotations if free_rotations == "exempt" else 0)
-        hess = dynamical_matrix(model, state, mask, offset)
-        eig = np.linalg.eigvalsh(hess) if hess.shape[0] else np.zeros(0)
-        counts = _counts(eig, eigen_tolerance)
-        for name, value in counts.items():
-            floats[name][k] = value
-        floats["condition_number"][k] = condition_number(eig)
-        floats["n_expected_positive"][k] = expected
-        stable[k] = int(kept > 0 and counts["n_positive_modes"] == expected)
+def _attributes(packing_ds, model, rattler_rule, eigen_tolerance, free_rotations, command):
+    """The stability dataset's attributes: the packing file's, the rules it was judged by,
+    and its ``history`` with the new line first."""
+    from .. import io
 
-    data_vars = status_variable(packing_ds)
-    pp = ("packing", "particle")
-    data_vars["rattler"] = (pp, rattler, VARIABLES["rattler"])
-    data_vars["rattler_paper"] = (pp, rattler_paper, VARIABLES["rattler_paper"])
-    data_vars["free_rotation"] = (pp, free_rotation, VARIABLES["free_rotation"])
-    for name, values in ints.items():
-        data_vars[name] = (("packing",), values, VARIABLES[name])
-    for name in ("n_modes", "n_positive_modes", "n_expected_positive",
-                 "min_positive_eigenvalue", "max_eigenvalue", "condition_number"):
-        data_vars[name] = (("packing",), floats[name], VARIABLES[name])
-    data_vars["mechanically_stable"] = (("packing",), stable, VARIABLES["mechanically_stable"])
-    for name in ("force_residual", "torque_residual"):
-        data_vars[name] = (("packing",), floats[name], VARIABLES[name])
-    coords = {"packing": packing_ds["packing"]}
-    ds = xr.Dataset(data_vars, coords=coords)
     attrs = dict(packing_ds.attrs)
     previous = str(attrs.get("history", "") or "")
     line = io.history_line(command or "fricjam.stages.validate.validate_packings("
@@ -313,5 +252,73 @@ def validate_packings(packing_ds, rattler_rule: str = "constraints",
                                      "both below balance_tolerance",
         "history": line + ("\n" + previous if previous else ""),
     })
-    ds.attrs.update(attrs)
+    return attrs
+
+
+def validate_packings(packing_ds, rattler_rule: str = "constraints",
+                      eigen_tolerance: float = EIGEN_TOLERANCE, free_rotations: str = "exempt",
+                      *, command: str | None = None):
+    """The stability dataset of a packing dataset (module docstring).
+
+    ``rattler_rule``: ``constraints`` (default; the model's iterated constraint count) or
+    ``paper``; ``eigen_tolerance``: relative threshold of a positive eigenvalue, in (0, 1);
+    ``free_rotations``: ``exempt`` (default) or ``unstable`` (``FREE_ROTATION_RULES``).
+    ``command`` goes into the new ``history`` line.
+    """
+    import xarray as xr
+
+    from .. import io
+    from ..analysis import ContactSummary
+
+    eigen_tolerance = float(eigen_tolerance)
+    StabilityParameters(rattler_rule, eigen_tolerance, free_rotations).validate()
+    model = _check_packing_ds(packing_ds)
+    count = packing_ds.sizes["packing"]
+    n = packing_ds.sizes["particle"]
+    statuses = io.status_names(packing_ds)
+
+    rattler = np.zeros((count, n), np.int8)
+    rattler_paper = np.zeros((count, n), np.int8)
+    free_rotation = np.zeros((count, n), np.int8)
+    ints = {name: np.full(count, -1, np.int32)
+            for name in ("n_rattlers", "n_rattlers_paper", "n_nonrattlers", "n_free_rotations")}
+    floats = {name: np.full(count, math.nan)
+              for name in ("n_modes", "n_positive_modes", "n_expected_positive",
+                           "min_positive_eigenvalue", "max_eigenvalue", "condition_number",
+                           "force_residual", "torque_residual")}
+    stable = np.zeros(count, np.int8)
+
+    for k, state, offset in packing_states(packing_ds):
+        summary = ContactSummary().compute(model, state, rule=rattler_rule, offset=offset)
+        rattler[k] = summary.rattlers
+        rattler_paper[k] = summary.rattlers_paper
+        ints["n_rattlers"][k] = summary.n_rattlers
+        ints["n_rattlers_paper"][k] = summary.n_rattlers_paper
+        ints["n_nonrattlers"][k] = summary.n_nonrattlers
+        free_rotation[k] = summary.free_rotations
+        ints["n_free_rotations"][k] = summary.n_free_rotations
+        if statuses[k] != "ok":
+            continue
+        values, stable[k] = _judge(model, state, offset, summary, eigen_tolerance,
+                                   free_rotations)
+        for name, value in values.items():
+            floats[name][k] = value
+
+    data_vars = status_variable(packing_ds)
+    pp = ("packing", "particle")
+    data_vars["rattler"] = (pp, rattler, VARIABLES["rattler"])
+    data_vars["rattler_paper"] = (pp, rattler_paper, VARIABLES["rattler_paper"])
+    data_vars["free_rotation"] = (pp, free_rotation, VARIABLES["free_rotation"])
+    for name, values in ints.items():
+        data_vars[name] = (("packing",), values, VARIABLES[name])
+    for name in ("n_modes", "n_positive_modes", "n_expected_positive",
+                 "min_positive_eigenvalue", "max_eigenvalue", "condition_number"):
+        data_vars[name] = (("packing",), floats[name], VARIABLES[name])
+    data_vars["mechanically_stable"] = (("packing",), stable, VARIABLES["mechanically_stable"])
+    for name in ("force_residual", "torque_residual"):
+        data_vars[name] = (("packing",), floats[name], VARIABLES[name])
+    coords = {"packing": packing_ds["packing"]}
+    ds = xr.Dataset(data_vars, coords=coords)
+    ds.attrs.update(_attributes(packing_ds, model, rattler_rule, eigen_tolerance,
+                                free_rotations, command))
     return ds
