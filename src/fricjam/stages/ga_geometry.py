@@ -43,6 +43,7 @@ from typing import Mapping, NamedTuple, Sequence
 import numpy as np
 
 from .. import statistics
+from ._markdown import table as markdown_table
 from ..models import get_model
 from .claims.rules import KINDS, Missing, verdict
 from .contacts import PAIR_TYPES, pair_friction
@@ -410,10 +411,8 @@ def statements_markdown(table: Sequence[dict]) -> str:
     if not table:
         return ""
     columns = list(table[0])
-    lines = ["| " + " | ".join(columns) + " |", "|" + "---|" * len(columns)]
-    lines += ["| " + " | ".join(str(row[c]).replace("|", "/") for c in columns) + " |"
-              for row in table]
-    return "\n".join(lines)
+    return "\n".join(markdown_table(columns, [[str(row[c]).replace("|", "/") for c in columns]
+                                             for row in table]))
 
 
 #: Columns of ``arms_markdown``: heading, and the table column (with ``_mean``/``_sem``, a
@@ -430,8 +429,7 @@ def arms_markdown(rows: Sequence[dict]) -> str:
     """One Markdown row per arm of a table (``table.csv`` rows): counts, shares and means
     as ``value ± error``, the mean CPU seconds per packing and the measured friction of
     each pair type."""
-    lines = ["| reading | model | N | Na | mu | " + " | ".join(h for h, _ in ARM_COLUMNS)
-             + " |", "|" + "---|" * (5 + len(ARM_COLUMNS))]
+    arms = []
     for row in rows:
         cells = [f"{int(row['kept'])} / {int(row['packings'])}"]
         for _, column in ARM_COLUMNS[1:-2]:
@@ -444,9 +442,10 @@ def arms_markdown(rows: Sequence[dict]) -> str:
         cells.append(" / ".join(statistics.value_error_text(row[f"measured_mu_eff_{pair}"],
                                                             math.nan)
                                 for pair in PAIR_TYPES))
-        lines.append(f"| {row['reading']} | {row['model']} | {int(row['N'])} | "
-                     f"{int(row['Na'])} | {row['mu']:g} | " + " | ".join(cells) + " |")
-    return "\n".join(lines)
+        arms.append([row["reading"], row["model"], int(row["N"]), int(row["Na"]),
+                     f"{row['mu']:g}", *cells])
+    header = ["reading", "model", "N", "Na", "mu"] + [heading for heading, _ in ARM_COLUMNS]
+    return "\n".join(markdown_table(header, arms))
 
 
 def report_markdown(rows: Sequence[dict]) -> str:
