@@ -14,6 +14,7 @@ from fricjam.cli import main
 from fricjam.protocol import QuenchParameters
 from fricjam.stages import claims
 from fricjam.stages import finite_size as fs
+from fricjam.stages import finite_size_report as report
 from fricjam.stages.contacts import contact_dataset
 from fricjam.stages.pack import pack_batch
 from fricjam.stages.validate import validate_packings
@@ -274,14 +275,14 @@ def test_the_verb_refuses_mismatched_files(files, capsys):
 def test_the_report_reads_each_claim_against_n_and_at_the_limit(tmp_path):
     values = ensembles(lose=3)
     points, fits = fs.point_rows(values), fs.fit_rows(values, 100, 0)
-    text = fs.report_markdown(points, fits, fs.difference_rows(points, fits), main_n=48)
+    text = report.report_markdown(points, fits, fs.difference_rows(points, fits), main_n=48)
     # GA phi at mu_eff = 1e-3 tends to 0.838 (paper: 0.84 +- 0.005) from 0.838 - 0.25/48^0.7
     line = next(ln for ln in text.splitlines() if ln.startswith("| phi_low_friction_ga |"))
     assert "**disagrees**" in line and line.endswith("finite-size effect |")
     # 3 of 64 lost at every point: above 1 in 32 up to N = 192 (four sizes, four curves)
     assert text.count("| not_converged:3 |") == 4 * 4
-    assert fs.reading("disagrees", "disagrees", 48) == "remains at N -> inf"
-    assert fs.reading("agrees", "agrees", 48) == "agrees at N = 48, agrees at N -> inf"
+    assert report.reading("disagrees", "disagrees", 48) == "remains at N -> inf"
+    assert report.reading("agrees", "agrees", 48) == "agrees at N = 48, agrees at N -> inf"
     readme = tmp_path / "doc.md"
     readme.write_text("a\n<!-- finite-size:begin -->\nold\n<!-- finite-size:end -->\nb\n")
     io.replace_block(readme, "finite-size", text)
@@ -292,7 +293,7 @@ def test_the_report_reads_each_claim_against_n_and_at_the_limit(tmp_path):
 def test_the_brief_report_has_one_line_per_claim_at_both_sizes():
     values = ensembles()
     points, fits = fs.point_rows(values), fs.fit_rows(values, 100, 0)
-    lines = fs.brief_markdown(points, fits, 48).splitlines()
+    lines = report.brief_markdown(points, fits, 48).splitlines()
     assert lines and all(line.startswith("- `") for line in lines)
     assert any("phi_low_friction_ga" in ln and "finite-size effect" in ln for ln in lines)
-    assert "| ga Na 16 | 0.001 | 1 s, 1 |" in fs.report_markdown(points, fits, [], 48)
+    assert "| ga Na 16 | 0.001 | 1 s, 1 |" in report.report_markdown(points, fits, [], 48)

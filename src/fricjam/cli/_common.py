@@ -143,11 +143,13 @@ def wrote(verb: str, outputs, summary: str = "") -> None:
     log(f"fricjam {verb}: wrote {paths}" + (f": {summary}" if summary else ""))
 
 
-def write_stage(verb: str, output: str, make, describe=None, blame: str | None = None):
-    """Run a stage and write its dataset: ``make()`` (a ``ValueError`` it raises becomes the
+def write_stage(verb: str, output, make, describe=None, blame: str | None = None,
+                write=None):
+    """Run a stage and write its result: ``make()`` (a ``ValueError`` it raises becomes the
     CLI error ``argument BLAME: ...`` when ``blame`` is given), written to ``output``
-    (``io.write_dataset``) and logged by ``wrote`` with ``describe(dataset)`` and the time
-    taken. Returns the dataset."""
+    (``io.write_dataset``; a side study's tables by ``write(output, result)``, ``output``
+    then a path or several) and logged by ``wrote`` with ``describe(result)`` and the time
+    taken. Returns the result."""
     import time
 
     from .. import io
@@ -155,7 +157,7 @@ def write_stage(verb: str, output: str, make, describe=None, blame: str | None =
     start = time.perf_counter()
     with blamed(blame) if blame else contextlib.nullcontext():
         ds = make()
-    io.write_dataset(output, ds)
+    (write or io.write_dataset)(output, ds)
     text = describe(ds) if describe is not None else ""
     wrote(verb, output, ", ".join(t for t in (text, duration(time.perf_counter() - start))
                                   if t))

@@ -7,11 +7,10 @@ import math
 
 from ._common import (CLIError, add_actions, add_output, add_report_action, add_verb,
                       at_least, blamed, check_output, log, read_stage_file, report_text,
-                      wrote)
+                      write_stage, wrote)
 
 #: Text columns of the study's tables.
 TEXT = ("model", "observable", "fit", "lost_statuses", "status")
-PACKING_COLUMNS = ("model", "N", "Na", "mu", "kept", "status", "phi_stopped")
 
 
 def add_parsers(verbs, verb) -> None:
@@ -89,34 +88,6 @@ def _read(path: str, label: str, column: str) -> list[dict]:
         raise CLIError(f"argument {label}: {err}") from None
 
 
-def _point_values(args) -> dict:
-    """``(model, N, Na, mu)`` -> ``point_values`` of all its files, sorted by point."""
-    import numpy as np
-
-    from .. import io
-    from ..stages.finite_size import point_values
-
-    if len(args.packings) != len(args.contacts):
-        raise CLIError(f"argument --contacts: {len(args.contacts)} files for "
-                       f"{len(args.packings)} packing files")
-    parts: dict[tuple, list] = {}
-    for number, (p_path, c_path) in enumerate(zip(args.packings, args.contacts), 1):
-        packings = read_stage_file(p_path, "--packings", "packing")
-        contacts = read_stage_file(c_path, "--contacts", "contacts")
-        why = io.mismatch(packings, contacts)
-        if why is not None:
-            raise CLIError(f"argument --contacts: {c_path} does not belong to {p_path}: {why}")
-        key = tuple(io.point_of(packings))
-        try:
-            parts.setdefault(key, []).append(point_values(packings, contacts, args.xi_bins))
-        except ValueError as err:
-            raise CLIError(f"argument --contacts: {c_path}: {err}") from None
-        if number % 20 == 0 or number == len(args.packings):
-            log(f"fricjam finite-size: {number}/{len(args.packings)} files read")
-    return {key: {name: np.concatenate([p[name] for p in values]) for name in values[0]}
-            for key, values in sorted(parts.items())}
-
-
 def finite_size_verb(args, argv) -> int:
     """fit: the per-point table, the per-packing table, the fits q_inf - A N^-w of <phi_J>,
     <z_pp> and Nr/N (w free, and w fixed at the frictionless curve's; bootstrap standard
@@ -127,10 +98,12 @@ def finite_size_verb(args, argv) -> int:
     from ..stages import finite_size as fs
 
     if args.action == "report":
+        from ..stages import finite_size_report as report
+
         tables = _tables(args, ("points", "fits", "differences"))
-        text = (fs.brief_markdown(tables["points"], tables["fits"], args.main_N) if args.brief
-                else fs.report_markdown(tables["points"], tables["fits"],
-                                        tables["differences"], args.main_N))
+        text = (report.brief_markdown(tables["points"], tables["fits"], args.main_N)
+                if args.brief else report.report_markdown(tables["points"], tables["fits"],
+                                                          tables["differences"], args.main_N))
         return report_text(text, args.source, args.into, "finite-size", "finite-size")
     if args.action == "figure":
         tables = _tables(args, ("points", "table", "fits", "differences"))
@@ -151,24 +124,24 @@ def finite_size_verb(args, argv) -> int:
         io.write_text(output, to_csv(rows))
         wrote("finite-size", output, f"{len(rows)} rows")
         return 0
-    outputs = [check_output(path, label) for path, label in (
-        (args.output, "-o"), (args.points, "--points"), (args.table, "--table"),
-        (args.differences, "--differences"))]
-    values = _point_values(args)
-    points = fs.point_rows(values)
-    table = [{"model": key[0], "N": key[1], "Na": key[2], "mu": key[3], "kept": int(k),
-              "status": str(s), "phi_stopped": float(p)}
-             for key, v in values.items()
-             for k, s, p in zip(v["kept"], v["status"], v["phi_stopped"])]
-    fits = fs.fit_rows(values, args.bootstrap, args.seed)
-    differences = fs.difference_rows(points, fits)
-    for path, rows, columns in zip(outputs, (fits, points, table, differences),
-                                   (fs.FIT_COLUMNS, fs.POINT_COLUMNS, PACKING_COLUMNS,
-                                    fs.DIFFERENCE_COLUMNS)):
-        io.write_rows(path, rows, columns)
-    lost = sum(r["lost"] for r in points)
-    wrote("finite-size", outputs, f"{len(points)} points, {len(table)} packings ({lost} "
-          f"lost), {len(fits)} fits")
-    if any(not math.isfinite(r["se"]) for r in fits):
+    outputs = {name: check_output(path, label) for name, path, label in (
+        ("fits", args.output, "-o"), ("points", args.points, "--points"),
+        ("packings", args.table, "--table"), ("differences", args.differences,
+                                              "--differences"))}
+
+    def read(path, stage):
+        return read_stage_file(path, "--packings" if stage == "packing" else "--contacts",
+                               stage)
+
+    def write(_, tables):
+        for name, path in outputs.items():
+            io.write_rows(path, getattr(tables, name), fs.TABLE_COLUMNS[name])
+
+    # --contacts: a contacts file that does not belong to its packing file
+    tables = write_stage("finite-size", list(outputs.values()), lambda: fs.study_tables(
+        args.packings, args.contacts, args.xi_bins, args.bootstrap, args.seed, read=read,
+        note=lambda text: log(f"fricjam finite-size: {text}")),
+        fs.FiniteSizeTables.describe, blame="--contacts", write=write)
+    if any(not math.isfinite(r["se"]) for r in tables.fits):
         log("fricjam finite-size: some fits have no standard error (too few replicates)")
     return 0

@@ -1,5 +1,6 @@
 """What every per-packing stage shares: checking that a stability file belongs to its
-packing file, the rebuilt states, and the assembly of the output dataset.
+packing file, the rebuilt states, and the assembly of the output dataset; and how the
+side studies read their inputs (``read_source``).
 
 A stage over packing files has one shape: ``check_inputs`` (the model of the packing file
 and the stability file that belongs to it), a loop over ``packing_states`` or the stored
@@ -13,6 +14,29 @@ from __future__ import annotations
 import numpy as np
 
 from ..io import mismatch, stage_of
+
+
+def read_source(source, stage: str):
+    """The dataset of ``stage`` that ``source`` is, or that the file at path ``source``
+    holds (``io.read_packings``); ``ValueError`` when there is no such file or it is of
+    another stage. The side studies read their files one at a time through a function of
+    this shape, so the command line can put its own error lines in its place."""
+    import os
+
+    from .. import io
+
+    if isinstance(source, (str, os.PathLike)):
+        if not os.path.isfile(source):
+            raise ValueError(f"no such file: {os.fspath(source)}")
+        dataset = io.read_packings(source)
+        found = stage_of(dataset)
+        if found != stage:
+            raise ValueError(f"{os.fspath(source)} is a {found} file, not a {stage} file")
+        return dataset
+    found = stage_of(source)
+    if found != stage:
+        raise ValueError(f"a {found} dataset, not a {stage} dataset")
+    return source
 
 
 def packing_offset(packing_ds, k: int) -> float:

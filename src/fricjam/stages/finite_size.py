@@ -27,18 +27,25 @@ original weights; a ``fixed`` fit takes, in each replicate, the frictionless rep
 
 ``difference_rows``: GA minus CS ``<phi_J>`` at the friction values both have (``mu >=
 1``), per ``N`` and at ``N -> inf`` (the ``fixed`` fits).
+
+``study_tables`` is the whole study from its files (``fricjam finite-size fit``,
+``fricjam.finite_size``): ``study_values`` groups the files by point, then the tables
+above and ``packing_rows``, one row per packing. ``finite_size_report`` reads the tables
+as text.
 """
 
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass
-from typing import Mapping, Sequence
+from typing import Callable, Mapping, Sequence
 
 import numpy as np
 
-from .. import statistics
-from ..models import MAIN_NA, MODELS
+from .. import io, statistics
+from ..models import MAIN_NA
+from ._common import read_source
 
 #: Observables against N, with their long names.
 OBSERVABLES = {"phi": "<phi_J>", "z_pp": "<z_pp>", "rattler_fraction": "<Nr/N>"}
@@ -55,6 +62,11 @@ FIT_COLUMNS = ("model", "mu", "Na", "observable", "fit", "value_inf", "se", "w",
                "A_se", "chi2_per_dof", "points", "N_min", "N_max", "packings", "lost")
 DIFFERENCE_COLUMNS = ("mu", "N", "phi_ga", "phi_ga_se", "phi_cs", "phi_cs_se", "difference",
                       "se", "packings")
+PACKING_COLUMNS = ("model", "N", "Na", "mu", "kept", "status", "phi_stopped")
+#: The tables of a study (``FiniteSizeTables``, ``results/finite_size/{name}.csv``) and
+#: their columns.
+TABLE_COLUMNS = {"fits": FIT_COLUMNS, "points": POINT_COLUMNS, "packings": PACKING_COLUMNS,
+                 "differences": DIFFERENCE_COLUMNS}
 
 
 def point_values(packings, contacts, xi_bins: int = 50) -> dict[str, np.ndarray]:
@@ -282,169 +294,80 @@ def difference_rows(point_table: Sequence[dict], fits: Sequence[dict],
     return out
 
 
-# --------------------------------------------------------------------------- report
-
-#: Largest share of lost packings the study aims at, up to ``LOST_TARGET_N_MAX``.
-LOST_TARGET = 1 / 32
-LOST_TARGET_N_MAX = 192
+# --------------------------------------------------------------------------- the study
 
 
-def size_measures(points: Sequence[dict], n: int) -> dict:
-    """``(model, observable, mu)`` -> ``claims.Measure`` of the point means at size ``n``
-    (GA at ``models.MAIN_NA``), for ``claims.value_claims``."""
-    from .claims import Measure
-
-    out = {}
-    for row in points:
-        if int(row["N"]) != n or (row["model"] == "ga" and int(row["Na"]) != MAIN_NA):
-            continue
-        for q in OBSERVABLES:
-            out[(str(row["model"]), q, float(row["mu"]))] = Measure(
-                float(row[f"{q}_mean"]), float(row[f"{q}_se"]), int(row["kept"]),
-                [f"{row['model']} N{n} mu={float(row['mu']):g}"])
-    return out
+def _source_name(source, stage: str, number: int) -> str:
+    """A source in an error message: its path, or which dataset of the list it is."""
+    if isinstance(source, (str, os.PathLike)):
+        return os.fspath(source)
+    return f"{stage} dataset {number}"
 
 
-def claims_by_size(points: Sequence[dict], fits: Sequence[dict], fit: str = "fixed"
-                   ) -> dict[str, dict]:
-    """The value claims (``claims.value_claims``) judged at every size of the study and at
-    ``N -> inf``: claim id -> {``N`` or ``math.inf``: claims row}."""
-    from . import claims
+def study_values(packings: Sequence, contacts: Sequence, xi_bins: int = 50,
+                 read: Callable = read_source,
+                 note: Callable[[str], None] | None = None) -> dict[tuple, dict]:
+    """``(model, N, Na, mu)`` -> ``point_values`` of all its files, sorted by point.
 
-    table: dict[str, dict] = {}
-    sizes = sorted({int(r["N"]) for r in points})
-    judged = [(n, claims.value_claims(size_measures(points, n), f" at N = {n}", ""))
-              for n in sizes]
-    judged.append((math.inf, claims.value_claims(claims.limit_measures(fits, fit),
-                                                 " at N -> inf", "")))
-    for n, items in judged:
-        for claim in items:
-            row = claim.row()
-            if row["note"].startswith("missing"):
-                continue
-            table.setdefault(claim.claim, {})[n] = row
-    return table
-
-
-def reading(at_main: str, at_limit: str, main_n: int) -> str:
-    """What the verdicts at the main size ``main_n`` and at ``N -> inf`` say about a
-    disagreement with the paper."""
-    if at_main == "disagrees":
-        return {"disagrees": "remains at N -> inf",
-                "agrees": "finite-size effect"}.get(at_limit, "finite-size effect or "
-                                                               "not resolved at N -> inf")
-    if at_limit == "disagrees":
-        return "appears at N -> inf"
-    return f"{at_main} at N = {main_n}, {at_limit} at N -> inf"
-
-
-def _pm(value, se, digits=4) -> str:
-    if not math.isfinite(value):
-        return "-"
-    return f"{value:.{digits}g} ± {se:.2g}" if math.isfinite(se) else f"{value:.{digits}g}"
+    ``packings`` and ``contacts`` are paired sources (datasets or paths), read one pair at
+    a time by ``read(source, stage)`` so that only the values stay in memory; ``note(text)``
+    hears how many were read, every 20 pairs and at the end. Raises ``ValueError`` when the
+    lists differ in length or a contacts source does not belong to its packing source
+    (``io.mismatch``, ``aggregate.kept_values``).
+    """
+    if len(packings) != len(contacts):
+        raise ValueError(f"{len(contacts)} files for {len(packings)} packing files")
+    parts: dict[tuple, list] = {}
+    for number, (p_source, c_source) in enumerate(zip(packings, contacts), 1):
+        packing_ds, contacts_ds = read(p_source, "packing"), read(c_source, "contacts")
+        c_name = _source_name(c_source, "contacts", number)
+        why = io.mismatch(packing_ds, contacts_ds)
+        if why is not None:
+            raise ValueError(f"{c_name} does not belong to "
+                             f"{_source_name(p_source, 'packing', number)}: {why}")
+        key = tuple(io.point_of(packing_ds))
+        try:
+            parts.setdefault(key, []).append(point_values(packing_ds, contacts_ds, xi_bins))
+        except ValueError as err:
+            raise ValueError(f"{c_name}: {err}") from None
+        if note is not None and (number % 20 == 0 or number == len(packings)):
+            note(f"{number}/{len(packings)} files read")
+    return {key: {name: np.concatenate([p[name] for p in values]) for name in values[0]}
+            for key, values in sorted(parts.items())}
 
 
-def brief_markdown(points: Sequence[dict], fits: Sequence[dict], main_n: int = 48,
-                   fit: str = "fixed") -> str:
-    """The value claims at ``N -> inf`` with, where the study has it, the value at
-    ``main_n`` and the reading of the two verdicts; one line each (for a README)."""
-    lines = []
-    for claim, row in claims_by_size(points, fits, fit).items():
-        main, limit = row.get(main_n), row.get(math.inf)
-        if limit is None:
-            continue
-        at_limit = f"{_pm(limit['measured'], limit['sem'])} at N -> inf ({limit['verdict']})"
-        if main is None:
-            lines.append(f"- `{claim}`: {at_limit}; no N = {main_n} point in this run.")
-        else:
-            lines.append(f"- `{claim}`: {_pm(main['measured'], main['sem'])} at N = {main_n} "
-                         f"({main['verdict']}), {at_limit}: "
-                         f"{reading(main['verdict'], limit['verdict'], main_n)}.")
-    return "\n".join(lines)
+def packing_rows(values: Mapping[tuple, dict]) -> list[dict]:
+    """One row (``PACKING_COLUMNS``) per packing of every point (``study_values``): kept or
+    lost, its status and its ``phi`` when it stopped."""
+    return [{"model": key[0], "N": key[1], "Na": key[2], "mu": key[3], "kept": int(k),
+             "status": str(s), "phi_stopped": float(p)}
+            for key, v in values.items()
+            for k, s, p in zip(v["kept"], v["status"], v["phi_stopped"])]
 
 
-def report_markdown(points: Sequence[dict], fits: Sequence[dict],
-                    differences: Sequence[dict], main_n: int = 48,
-                    fit: str = "fixed") -> str:
-    """The Markdown summary of a finite-size study's tables (docs/finite_size.md): limits,
-    the value claims against N, lost packings, GA minus CS and the cost per packing."""
-    short = {"agrees": "agrees", "disagrees": "**disagrees**", "not resolved": "n.r."}
-    lines = ["### Limits N -> inf", "",
-             "| curve | N | packings (lost) | <phi_J> w fixed | <phi_J> w free | w free | "
-             "chi2/dof fixed, free | <z_pp> w fixed | <Nr/N> w fixed |",
-             "|---|---|---|---|---|---|---|---|---|"]
-    curves = sorted({(r["model"], int(r["Na"]), float(r["mu"])) for r in fits},
-                    key=lambda k: (MODELS.index(k[0]), k[1], k[2]))
-    for model, na, mu in curves:
-        get = {(r["observable"], r["fit"]): r for r in fits
-               if (r["model"], int(r["Na"]), float(r["mu"])) == (model, na, mu)}
-        own = "free" if model == "frictionless" else fit
-        phi = get.get(("phi", own)) or get.get(("phi", "free"))
-        if phi is None:
-            continue
-        free = get.get(("phi", "free"), {})
-        cells = [f"{model}" + (f" Na {na}" if na else "") + (f" mu {mu:g}" if mu else ""),
-                 f"{int(phi['N_min'])}-{int(phi['N_max'])}",
-                 f"{int(phi['packings'])} ({int(phi['lost'])})",
-                 _pm(phi["value_inf"], phi["se"]),
-                 _pm(free.get("value_inf", math.nan), free.get("se", math.nan)),
-                 _pm(free.get("w", math.nan), free.get("w_se", math.nan), 3),
-                 f"{phi['chi2_per_dof']:.2g}, {free.get('chi2_per_dof', math.nan):.2g}",
-                 _pm(get.get(("z_pp", own), {}).get("value_inf", math.nan),
-                     get.get(("z_pp", own), {}).get("se", math.nan)),
-                 _pm(get.get(("rattler_fraction", own), {}).get("value_inf", math.nan),
-                     get.get(("rattler_fraction", own), {}).get("se", math.nan), 3)]
-        lines.append("| " + " | ".join(cells) + " |")
-    table = claims_by_size(points, fits, fit)
-    sizes = sorted({n for row in table.values() for n in row if math.isfinite(n)})
-    lines += ["", "### The paper's values against N", "",
-              "| claim | " + " | ".join(f"N = {n}" for n in sizes) + " | N -> inf | reading |",
-              "|---|" + "---|" * (len(sizes) + 2)]
-    for claim, row in table.items():
-        cells = [claim]
-        for n in sizes + [math.inf]:
-            r = row.get(n)
-            cells.append("-" if r is None else
-                         f"{_pm(r['measured'], r['sem'])} {short[r['verdict']]}")
-        main, limit = row.get(main_n), row.get(math.inf)
-        cells.append(reading(main["verdict"], limit["verdict"], main_n)
-                     if main and limit else "-")
-        lines.append("| " + " | ".join(cells) + " |")
-    missed = [r for r in points if int(r["N"]) <= LOST_TARGET_N_MAX
-              and r["lost"] > LOST_TARGET * r["packings"]]
-    lost = sum(int(r["lost"]) for r in points)
-    total = sum(int(r["packings"]) for r in points)
-    lines += ["", "### Lost packings", "",
-              f"{lost} of {total} packings lost (status other than ok, or unstable). Points "
-              f"up to N = {LOST_TARGET_N_MAX} losing more than 1 in {round(1 / LOST_TARGET)}: "
-              f"{len(missed) or 'none'}" + ("." if not missed else ":")]
-    if missed:
-        lines += ["", "| point | lost | statuses | phi at stop (mean) | kept <phi_J> |",
-                  "|---|---|---|---|---|"]
-        lines += [f"| {r['model']} N {int(r['N'])} mu {float(r['mu']):g} | {int(r['lost'])} of "
-                  f"{int(r['packings'])} | {r['lost_statuses']} | {r['lost_phi_mean']:.4f} | "
-                  f"{r['phi_mean']:.4f} |" for r in missed]
-    if differences:
-        lines += ["", "### GA minus CS <phi_J>", "", "| mu | N | GA | CS | GA - CS |",
-                  "|---|---|---|---|---|"]
-        for r in differences:
-            n = "inf" if not math.isfinite(r["N"]) else str(int(r["N"]))
-            lines.append(f"| {r['mu']:g} | {n} | {_pm(r['phi_ga'], r['phi_ga_se'])} | "
-                         f"{_pm(r['phi_cs'], r['phi_cs_se'])} | "
-                         f"{_pm(r['difference'], r['se'], 3)} |")
-    cpu = sum(float(r["cpu_s_total"]) for r in points)
-    lines += ["", "### CPU seconds per packing (one thread)", "",
-              f"{cpu:,.0f} CPU s of quenches over {total} packings ({len(points)} points); "
-              "mean, and the mean force evaluations, per point:", "",
-              "| model | mu | " + " | ".join(f"N = {n}" for n in sizes) + " |",
-              "|---|---|" + "---|" * len(sizes)]
-    for model, na, mu in sorted({(r["model"], int(r["Na"]), float(r["mu"])) for r in points},
-                                key=lambda k: (MODELS.index(k[0]),
-                                               k[1], k[2])):
-        by_n = {int(r["N"]): r for r in points
-                if (r["model"], int(r["Na"]), float(r["mu"])) == (model, na, mu)}
-        cells = [f"{r['cpu_s_mean']:.3g} s, {r['force_evaluations_mean']:.2g}"
-                 if (r := by_n.get(n)) else "-" for n in sizes]
-        lines.append(f"| {model}{f' Na {na}' if na else ''} | {mu:g} | " + " | ".join(cells)
-                     + " |")
-    return "\n".join(lines)
+@dataclass
+class FiniteSizeTables:
+    """The tables of a finite-size study (``TABLE_COLUMNS``): rows of ``fits``, ``points``,
+    ``packings`` and ``differences``."""
+
+    fits: list[dict]
+    points: list[dict]
+    packings: list[dict]
+    differences: list[dict]
+
+    def describe(self) -> str:
+        lost = sum(r["lost"] for r in self.points)
+        return (f"{len(self.points)} points, {len(self.packings)} packings ({lost} lost), "
+                f"{len(self.fits)} fits")
+
+
+def study_tables(packings: Sequence, contacts: Sequence, xi_bins: int = 50,
+                 bootstrap: int = 1000, seed: int = 0, read: Callable = read_source,
+                 note: Callable[[str], None] | None = None) -> FiniteSizeTables:
+    """Every table of the study whose packing and contacts sources are paired in
+    ``packings`` and ``contacts`` (``study_values``, which says what ``read`` and ``note``
+    are and what is refused); ``bootstrap`` and ``seed`` as in ``fit_rows``."""
+    values = study_values(packings, contacts, xi_bins, read, note)
+    points = point_rows(values)
+    fits = fit_rows(values, bootstrap, seed)
+    return FiniteSizeTables(fits, points, packing_rows(values), difference_rows(points, fits))
