@@ -3,14 +3,13 @@ side studies behind them."""
 
 from __future__ import annotations
 
-import datetime
 import math
 import os
 
 from ._common import (CLIError, add_actions, add_geometry_arguments, add_output,
                       add_report_action, add_verb, at_least, blamed, check_output,
                       geometry_of, log, read_dataset, read_stage_file, report_text, stage_of,
-                      study_argument, wrote)
+                      study_argument, write_stage, wrote)
 
 FIGURES = ("fig1", "fig2", "fig3", "fig4", "fig5", "fig5_cs", "fig3_measured")
 
@@ -204,51 +203,17 @@ def speed_accuracy_verb(args, argv) -> int:
     study = study_argument(args.study)
     output = check_output(args.output)
     summary = check_output(args.summary, "--summary") if args.summary else None
-    try:
-        plan = sa.plan_study(study)
-    except (KeyError, TypeError, ValueError) as err:
-        raise CLIError(f"argument --study: {err!r}") from None
-    missing = {}  # arm key -> its first missing file
-    for arm in plan.arms:
-        for path in (arm.path("packings"), arm.path("contacts")):
-            if not os.path.isfile(path):
-                missing.setdefault(arm.key, path)
-    if missing and not args.available:  # every file first: fail before any work
-        key, path = next(iter(missing.items()))
-        raise CLIError(f"argument --study: arm {key[0]} {key[1]} N={key[2]} Na={key[3]} "
-                       f"mu={key[4]:g}: no such file: {path}")
-    full = len(plan.pairings)
-    plan = plan.restricted(a.key for a in plan.arms if a.key not in missing)
-    partial = (f"partial: {len(plan.pairings)} of {full} comparisons, {len(missing)} "
-               "arms missing" if missing else "")
-    if partial:
-        log(f"fricjam speed-accuracy: {partial}")
-    values = {}
-    for number, arm in enumerate(plan.arms, 1):
-        packings = read_stage_file(arm.path("packings"), "--study", "packing")
-        contacts = read_stage_file(arm.path("contacts"), "--study", "contacts")
-        try:
-            values[arm.key] = sa.arm_values(packings, contacts, args.xi_bins)
-        except ValueError as err:
-            raise CLIError(f"argument --study: {arm.path('contacts')}: {err}") from None
-        log(f"fricjam speed-accuracy: {number}/{len(plan.arms)} arms read")
-    try:
-        rows = sa.ensemble_rows(plan, values, study["resolution"], study["alpha"])
-    except (KeyError, ValueError) as err:
-        raise CLIError(f"argument --study: {err}") from None
-    io.write_rows(output, rows, sa.COLUMNS)
-    if summary:
-        from .. import __version__
 
-        stamp = datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
-        head = (f"# Speed against accuracy on ensembles\n\nWritten {stamp} by fricjam "
-                f"{__version__}, study hash {io.config_hash(study)}; verdicts per kind: "
-                f"{sa.verdict_counts(rows)}" + (f"; {partial}" if partial else ""))
-        text = "\n\n".join([head, sa.summary_markdown(rows), "## Every row",
-                              sa.rows_markdown(rows)]) + "\n"
-        io.write_text(summary, text)
-    wrote("speed-accuracy", output, f"{len(rows)} rows, {len(plan.pairings)} comparisons "
-          f"of {len(plan.arms)} arms")
+    def write(path, table):
+        io.write_rows(path, table.rows, sa.COLUMNS)
+        if summary:
+            io.write_text(summary, sa.summary_document(study, table))
+
+    write_stage("speed-accuracy", output, lambda: sa.ensemble(
+        study, args.xi_bins, args.available,
+        read=lambda path, stage: read_stage_file(path, "--study", stage),
+        note=lambda text: log(f"fricjam speed-accuracy: {text}")),
+        sa.Ensemble.describe, blame="--study", write=write)
     return 0
 
 

@@ -19,6 +19,11 @@ random stream.
   ``Na``, or frictionless disks) compared with the default arm of the entry's ``against``
   point at the same ``mu``.
 
+``ensemble`` is the whole study from its files (``fricjam speed-accuracy ensemble``,
+``fricjam.speed_accuracy``): the plan, the arms whose files are missing (an error, or left
+out of a study still running), every arm read and the table; ``summary_document`` is its
+Markdown summary with every row.
+
 ``arm_values`` reads one arm's packing and contacts files into per-packing values;
 ``ensemble_rows`` makes one row per comparison and observable (``OBSERVABLES``):
 means over the *kept* packings (status ``ok`` and mechanically stable) of each arm, their
@@ -31,14 +36,18 @@ and mean force evaluations per packing, and a verdict: the table is one family o
 from __future__ import annotations
 
 import math
+import os
 import zlib
 from dataclasses import dataclass
-from typing import Mapping, Sequence
+from typing import Callable, Mapping, Sequence
 
 import numpy as np
 
 from .. import statistics
 from ..models import get_model
+from ..statistics import value_error_text
+from ._common import read_source
+from ._markdown import table as markdown_table
 
 #: Observables compared, with their long names; ``nu`` only where both models are
 #: isostatic (GA, frictionless), ``p_xi_top`` only where both have friction.
@@ -241,6 +250,98 @@ def ensemble_rows(plan: StudyPlan, values: Mapping[tuple, dict],
             for (c, _), comparison in zip(pairs, judged)]
 
 
+def missing_files(plan: StudyPlan, root="") -> dict[tuple, str]:
+    """Arm key -> the first of its packing and contacts files that does not exist, for
+    every arm of ``plan`` that misses one (paths ``Arm.path`` under the folder ``root``)."""
+    missing = {}
+    for arm in plan.arms:
+        for stage in ("packings", "contacts"):
+            path = os.path.join(root, arm.path(stage))
+            if not os.path.isfile(path):
+                missing.setdefault(arm.key, path)
+    return missing
+
+
+@dataclass
+class Ensemble:
+    """An ensemble table (``rows``, ``COLUMNS``) with what it covers: ``comparisons`` of
+    the ``planned`` ones, between ``arms`` arms, ``missing`` arms left out."""
+
+    rows: list[dict]
+    arms: int
+    comparisons: int
+    planned: int
+    missing: int
+
+    @property
+    def partial(self) -> str:
+        """What a study still running left out, or ``""``."""
+        if not self.missing:
+            return ""
+        return (f"partial: {self.comparisons} of {self.planned} comparisons, {self.missing} "
+                "arms missing")
+
+    def describe(self) -> str:
+        return f"{len(self.rows)} rows, {self.comparisons} comparisons of {self.arms} arms"
+
+
+def ensemble(study: Mapping, xi_bins: int = 50, available: bool = False, root="",
+             read: Callable = read_source,
+             note: Callable[[str], None] | None = None) -> Ensemble:
+    """The ensemble table of a validated study file from the files of its arms under the
+    folder ``root`` (``plan_study``, ``arm_values``, ``ensemble_rows``).
+
+    Every file is looked for before any is read: a missing one is a ``ValueError``, or
+    with ``available`` its arm and the comparisons it is in are left out (``note(text)``
+    hears how many, then of every arm read). ``read(path, stage)`` reads a file. Any fault
+    of the study file or the files is a ``ValueError``.
+    """
+    try:
+        plan = plan_study(study)
+    except (KeyError, TypeError, ValueError) as err:
+        raise ValueError(repr(err)) from None  # the repr names the key or type at fault
+    missing = missing_files(plan, root)
+    if missing and not available:
+        key, path = next(iter(missing.items()))
+        raise ValueError(f"arm {key[0]} {key[1]} N={key[2]} Na={key[3]} mu={key[4]:g}: "
+                         f"no such file: {path}")
+    compared = plan.restricted(a.key for a in plan.arms if a.key not in missing)
+    table = Ensemble([], len(compared.arms), len(compared.pairings), len(plan.pairings),
+                     len(missing))
+    if table.partial and note is not None:
+        note(table.partial)
+    values = {}
+    for number, arm in enumerate(compared.arms, 1):
+        packings = read(os.path.join(root, arm.path("packings")), "packing")
+        contacts_path = os.path.join(root, arm.path("contacts"))
+        try:
+            values[arm.key] = arm_values(packings, read(contacts_path, "contacts"), xi_bins)
+        except ValueError as err:
+            raise ValueError(f"{contacts_path}: {err}") from None
+        if note is not None:
+            note(f"{number}/{len(compared.arms)} arms read")
+    try:
+        table.rows = ensemble_rows(compared, values, study["resolution"], study["alpha"])
+    except KeyError as err:
+        raise ValueError(str(err)) from None
+    return table
+
+
+def summary_document(study: Mapping, table: Ensemble) -> str:
+    """``ensemble.md``: when and by what the table was written, the study's hash, the
+    verdicts per kind and what was left out, the summary and every row."""
+    import datetime
+
+    from .. import __version__, io
+
+    stamp = datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")
+    head = (f"# Speed against accuracy on ensembles\n\nWritten {stamp} by fricjam "
+            f"{__version__}, study hash {io.config_hash(study)}; verdicts per kind: "
+            f"{verdict_counts(table.rows)}" + (f"; {table.partial}" if table.partial else ""))
+    return "\n\n".join([head, summary_markdown(table.rows), "## Every row",
+                         rows_markdown(table.rows)]) + "\n"
+
+
 def read_ensemble(path) -> list[dict]:
     """The rows of an ``ensemble.csv`` with numbers as numbers."""
     from .. import io
@@ -305,12 +406,11 @@ def summary_markdown(rows: Sequence[dict]) -> str:
     over the points); then the cheapest setting and simplest model that are ``same``
     at every point."""
     entries = cheapest_same(rows)
-    lines = ["| observable | setting or model | points | same | not resolved | differs | "
-             "speedup |", "|---|---|---|---|---|---|---|"]
-    for e in entries:
-        lines.append(f"| {e['observable']} | {e['name']} | {e['points']} | {e['same']} | "
-                     f"{e['not_resolved']} | {e['differs']} | {_fmt(e['speedup_min'], 2)}-"
-                     f"{_fmt(e['speedup_max'], 2)} |")
+    lines = markdown_table(
+        ["observable", "setting or model", "points", "same", "not resolved", "differs",
+         "speedup"],
+        [[e["observable"], e["name"], e["points"], e["same"], e["not_resolved"], e["differs"],
+          f"{_fmt(e['speedup_min'], 2)}-{_fmt(e['speedup_max'], 2)}"] for e in entries])
     lunches = same_everywhere(rows)
     offered = [f"{name} (x{_fmt(speedup, 2)})" for name, smallest, speedup in lunches
                if smallest >= OFFER_PACKINGS]
@@ -353,20 +453,19 @@ def brief_markdown(rows: Sequence[dict]) -> str:
 
 
 def rows_markdown(rows: Sequence[dict]) -> str:
-    """Every row of the table as Markdown (difference +- se, verdict, cost)."""
-    lines = ["| model | Na | mu | setting | kind | observable | packings (kept) | reference "
-             "| difference +- se | detectable | p_holm | KS p | verdict | CPU s | speedup |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    """Every row of the table as Markdown (difference ± se, verdict, cost)."""
+    cells = []
     for r in rows:
         arm = r["setting"] if r["kind"] != "fidelity" else f"{r['setting']} ({r['arm_model']})"
-        lines.append(
-            f"| {r['model']} | {int(r['Na'])} | {r['mu']:g} | {arm} | {r['kind']} | "
-            f"{r['observable']} | {int(r['packings'])} ({int(r['kept'])}) | "
-            f"{_fmt(r['reference_mean'], 4)} | {_fmt(r['difference'], 2)} +- "
-            f"{_fmt(r['se'], 2)} | {_fmt(r['detectable'], 2)} | {_fmt(r['p_holm'], 2)} | "
-            f"{_fmt(r['ks_p'], 2)} | {r['verdict']} | {_fmt(r['cpu_s_median'], 3)} | "
-            f"{_fmt(r['speedup'], 2)} |")
-    return "\n".join(lines)
+        cells.append([r["model"], int(r["Na"]), f"{r['mu']:g}", arm, r["kind"],
+                      r["observable"], f"{int(r['packings'])} ({int(r['kept'])})",
+                      _fmt(r["reference_mean"], 4), value_error_text(r["difference"], r["se"]),
+                      _fmt(r["detectable"], 2), _fmt(r["p_holm"], 2), _fmt(r["ks_p"], 2),
+                      r["verdict"], _fmt(r["cpu_s_median"], 3), _fmt(r["speedup"], 2)])
+    return "\n".join(markdown_table(
+        ["model", "Na", "mu", "setting", "kind", "observable", "packings (kept)", "reference",
+         "difference ± se", "detectable", "p_holm", "KS p", "verdict", "CPU s", "speedup"],
+        cells))
 
 
 def verdict_counts(rows: Sequence[dict]) -> dict:
