@@ -184,3 +184,20 @@ def contacts_ds(model="ga", n=12, na=16, mu=0.1, seed=0, count=5, rng=None,
                "config_hash": f"hash-{mu:g}-{seed}"},
     )
     return ds
+
+
+def assert_frame_is_table(frame, rows):
+    """A ``pandas.DataFrame`` of the API holds the rows of the CSV table the CLI wrote
+    (``io.read_rows``: text as text, numbers as floats), value for value, NaN for NaN."""
+    import math
+
+    assert len(frame) == len(rows)
+    if rows:
+        assert list(frame.columns) == list(rows[0])
+    for made, written in zip(frame.to_dict("records"), rows):
+        for name, value in written.items():
+            if isinstance(value, float):
+                assert (math.isnan(value) and math.isnan(made[name])) or \
+                    float(made[name]) == value, name
+            else:
+                assert str(made[name]) == value, name

@@ -19,6 +19,8 @@ from fricjam.stages.contacts import contact_dataset
 from fricjam.stages.pack import pack_batch
 from fricjam.stages.validate import validate_packings
 
+from helpers import assert_frame_is_table
+
 SIZES = np.array([24, 48, 96, 192, 384.0])
 
 
@@ -258,6 +260,27 @@ def test_the_verb_writes_tables_claims_and_the_figure(files):
     assert main(["finite-size", "figure", "--points", out["points"], "--table", out["table"],
                  "--fits", out["fits"], "--differences", out["diff"], "-o", str(figure)]) == 0
     assert figure.stat().st_size > 0
+
+
+def test_the_api_returns_the_tables_the_verb_writes(files):
+    import fricjam
+
+    root, packings, contacts = files
+    paths = {name: str(root / f"api_{name}.csv") for name in fs.TABLE_COLUMNS}
+    assert main(["finite-size", "fit", "--packings", *packings, "--contacts", *contacts,
+                 "--bootstrap", "20", "--points", paths["points"], "--table",
+                 paths["packings"], "--differences", paths["differences"],
+                 "-o", paths["fits"]]) == 0
+    tables = fricjam.finite_size(packings, contacts, bootstrap=20)
+    text = ("model", "observable", "fit", "lost_statuses", "status")
+    for name, path in paths.items():
+        assert_frame_is_table(tables[name], io.read_rows(path, text, name,
+                                                         fs.TABLE_COLUMNS[name][0]))
+    with pytest.raises(ValueError, match="contacts: no such file: nowhere.nc"):
+        fricjam.finite_size(packings[:1], ["nowhere.nc"])
+    with pytest.raises(ValueError, match="contacts dataset 1 does not belong to packing "
+                                         "dataset 1"):
+        fricjam.finite_size([io.read_packings(packings[0])], [io.read_packings(contacts[1])])
 
 
 def test_the_verb_refuses_mismatched_files(files, capsys):

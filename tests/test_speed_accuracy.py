@@ -9,6 +9,7 @@ import os
 import numpy as np
 import pytest
 
+import fricjam
 from fricjam import io
 from fricjam.cli import main
 from fricjam.protocol import QuenchParameters, quench
@@ -16,6 +17,8 @@ from fricjam.stages import speed_accuracy as sa
 from fricjam.stages.aggregate import aggregate
 from fricjam.stages.contacts import contact_dataset
 from fricjam.stages.validate import validate_packings
+
+from helpers import assert_frame_is_table
 
 RESOLUTION = {"phi": 0.005, "z_pp": 0.05, "rattler_fraction": 0.01, "p_xi_top": 0.02,
               "nu": 0.01, "lost_fraction": 0.05}
@@ -212,6 +215,8 @@ def test_the_verb_writes_the_table_the_summary_and_the_figure(study_dir, monkeyp
     assert {r["verdict"] for r in rows} <= set(("differs", "same", "not resolved"))
     text = (root / "ensemble.md").read_text()
     assert "study hash" in text and "| phi | coarse |" in text
+    assert "| difference ± se |" in text
+    assert_frame_is_table(fricjam.speed_accuracy(config, root=root), rows)
     readme = root / "README.md"
     readme.write_text("intro\n<!-- speed-accuracy:begin -->\nold\n<!-- speed-accuracy:end -->"
                       "\nrest\n")
@@ -240,6 +245,9 @@ def test_the_verb_names_a_missing_arm_and_a_bad_study(study_dir, monkeypatch, ca
     rows = sa.read_ensemble(root / "part.csv")  # the extra point's arms are all missing
     assert len(rows) == 6 + 6 + 5 + 5 + 5 and {r["N"] for r in rows} == {6}
     assert "partial: 5 of 7 comparisons, 3 arms missing" in (root / "part.md").read_text()
+    assert_frame_is_table(fricjam.speed_accuracy(extra, root=root, available=True), rows)
+    with pytest.raises(ValueError, match="arm coarse ga N=8 Na=16 mu=1: no such file"):
+        fricjam.speed_accuracy(extra, root=root)
     capsys.readouterr()
     assert main(["speed-accuracy", "ensemble", "--study", "{", "-o", "x.csv"]) == 2
     assert "argument --study: not JSON text" in capsys.readouterr().err

@@ -1,14 +1,16 @@
 """fricjam: static packings of frictional disks (GA and Cundall-Strack models) at jamming onset.
 
 The Python interface (``fricjam.pack``, ``validate``, ``contacts``, ``modes``,
-``aggregate``, ``open_study``) lives in ``fricjam.api`` (docs/api.md) and loads on first
+``aggregate``, ``open_study`` and the side studies ``finite_size``, ``speed_accuracy``,
+``stability_study``) lives in ``fricjam.api`` (docs/api.md) and loads on first
 use, so ``import fricjam`` stays fast.
 """
 
 __version__ = "0.1.0"
 
 #: Names of ``fricjam.api`` served from the package.
-API = ("pack", "validate", "contacts", "modes", "aggregate", "open_study", "Study")
+API = ("pack", "validate", "contacts", "modes", "aggregate", "open_study", "Study",
+       "finite_size", "speed_accuracy", "stability_study")
 
 
 def __getattr__(name):

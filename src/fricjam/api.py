@@ -11,10 +11,18 @@ the checks the CLI uses; a bad parameter raises ``ValueError`` naming it.
 - ``aggregate(contacts_list)``: averages against ``mu`` of one ``(model, N, Na)``
   (``fricjam aggregate``);
 - ``open_study(path)``: a workflow run's aggregates, vibrations aggregates and claims,
-  indexed by ``(model, N, Na, mu)``.
+  indexed by ``(model, N, Na, mu)``;
+- ``finite_size(packings, contacts)``: the finite-size study's tables (``fricjam
+  finite-size fit``);
+- ``speed_accuracy(study, root=...)``: the speed-accuracy study's ensemble table
+  (``fricjam speed-accuracy ensemble``);
+- ``stability_study(packings, stability)``: the stability study's per-packing table
+  (``fricjam stability-study figure --table``).
 
 ``packings``, ``stability`` and ``contacts`` arguments take a dataset or the path of a
-file of that stage. Heavy modules load on first use, so ``import fricjam`` stays fast.
+file of that stage (the studies: a list of them). The studies' tables are
+``pandas.DataFrame``s with the columns of their CSV files. Heavy modules load on first use,
+so ``import fricjam`` stays fast.
 """
 
 from __future__ import annotations
@@ -25,21 +33,27 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Sequence
 
-from .io import stage_of
-
 
 def _dataset(value, stage: str, name: str):
     """A dataset of ``stage`` from a dataset or a path; ``ValueError`` naming ``name``."""
-    from . import io
+    from .stages._common import read_source
 
-    if isinstance(value, (str, os.PathLike)):
-        if not os.path.isfile(value):
-            raise ValueError(f"{name}: no such file: {value}")
-        value = io.read_packings(value)
-    found = stage_of(value)
-    if found != stage:
-        raise ValueError(f"{name}: a {found} dataset, not a {stage} dataset")
-    return value
+    try:
+        return read_source(value, stage)
+    except ValueError as err:
+        raise ValueError(f"{name}: {err}") from None
+
+
+def _source_reader(names: dict):
+    """A ``read(source, stage)`` for the side studies' stages whose errors name the
+    argument ``names[stage]``."""
+    return lambda source, stage: _dataset(source, stage, names[stage])
+
+
+def _frame(rows: Sequence[dict], columns: Sequence[str]):
+    import pandas
+
+    return pandas.DataFrame(list(rows), columns=list(columns))
 
 
 def quench_parameters(**protocol):
@@ -177,3 +191,49 @@ def open_study(path: str | os.PathLike = ".") -> Study:
 
         claims = pandas.read_csv(results / "claims.csv")
     return Study(root, _combined(contacts_files), _combined(modes_files), claims)
+
+
+def finite_size(packings: Sequence, contacts: Sequence, *, xi_bins: int = 50,
+                bootstrap: int = 1000, seed: int = 0) -> dict:
+    """The finite-size study's tables from the paired packing and contacts datasets (or
+    files) of its points, any number per point (``fricjam finite-size fit``): ``fits``,
+    ``points``, ``packings`` and ``differences`` -> ``pandas.DataFrame``
+    (``stages.finite_size.TABLE_COLUMNS``); ``bootstrap`` replicates with ``seed`` give the
+    fits' standard errors."""
+    from .stages import finite_size as fs
+
+    for name, value, low in (("xi_bins", xi_bins, 1), ("seed", seed, 0)):
+        if int(value) != value or value < low:
+            raise ValueError(f"{name} must be an integer >= {low}, got {value!r}")
+    tables = fs.study_tables(list(packings), list(contacts), int(xi_bins), bootstrap,
+                             int(seed), read=_source_reader({"packing": "packings",
+                                                             "contacts": "contacts"}))
+    return {name: _frame(getattr(tables, name), columns)
+            for name, columns in fs.TABLE_COLUMNS.items()}
+
+
+def speed_accuracy(study: dict, *, root: str | os.PathLike = ".", xi_bins: int = 50,
+                   available: bool = False):
+    """The speed-accuracy study's ensemble table (``fricjam speed-accuracy ensemble``) as a
+    ``pandas.DataFrame`` (``stages.speed_accuracy.COLUMNS``): ``study`` as the workflow
+    completes it (``config/speed_accuracy.yaml`` with the schema's defaults), its arms'
+    files under ``root/results/speed_accuracy/``; a missing file raises ``ValueError``
+    unless ``available``, which leaves its arm out."""
+    from .stages import speed_accuracy as sa
+
+    if int(xi_bins) != xi_bins or xi_bins < 1:
+        raise ValueError(f"xi_bins must be an integer >= 1, got {xi_bins!r}")
+    table = sa.ensemble(study, int(xi_bins), available, root=root,
+                        read=_source_reader({"packing": "study", "contacts": "study"}))
+    return _frame(table.rows, sa.COLUMNS)
+
+
+def stability_study(packings: Sequence, stability: Sequence):
+    """The stability study's per-packing table (``stages.stability_study.TABLE_COLUMNS``:
+    status, category, iterations, condition number) of paired packing and stability
+    datasets (or files) as a ``pandas.DataFrame``."""
+    from .stages import stability_study as study
+
+    rows = study.packing_table([_dataset(p, "packing", "packings") for p in packings],
+                               [_dataset(s, "stability", "stability") for s in stability])
+    return _frame(rows, study.TABLE_COLUMNS)
