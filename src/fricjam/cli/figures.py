@@ -254,9 +254,9 @@ def stability_study_verb(args, argv) -> int:
             raise CLIError(f"argument --overlap: must be a positive finite number, got "
                            f"{args.overlap:g}")
         output = check_output(args.output)
-        rows = study.friction_rows(args.Na, args.mu, args.overlap, geometry_of(args))
-        io.write_rows(output, rows, study.FRICTION_COLUMNS)
-        wrote("stability-study", output, f"{len(rows)} rows")
+        write_stage("stability-study", output, lambda: study.friction_rows(
+            args.Na, args.mu, args.overlap, geometry_of(args)), lambda rows: f"{len(rows)} rows",
+            write=lambda path, rows: io.write_rows(path, rows, study.FRICTION_COLUMNS))
         return 0
     if len(args.packings) != len(args.stability):
         raise CLIError(f"argument --stability: {len(args.stability)} files for "

@@ -3,7 +3,8 @@
 
 Each stage reads datasets (or parameters), computes with the physics and analysis layers,
 and returns a new dataset that ``fricjam.io`` writes; none of them parses arguments or
-prints. ``_common`` holds what the per-packing stages share.
+prints. ``_common`` holds what the per-packing stages share, ``_markdown`` the table
+layout of the side studies' Markdown.
 
 - ``pack``: a batch of packings of one parameter point and seed (``results/packings``).
 - ``validate``: rattlers and mechanical stability (``results/stability``).
@@ -20,6 +21,8 @@ prints. ``_common`` holds what the per-packing stages share.
   paper's statements judged per reading (``figs/ga_geometry.pdf``).
 - ``stability_study``: statuses, iterations and condition numbers against friction, and
   the sliding test's friction tables (``figs/stability.pdf``).
+- ``finite_size``: the observables against ``N``, their fits and limits ``N -> inf``
+  (``figs/finite_size.pdf``); ``finite_size_report`` reads its tables as text.
 - ``claims``: the paper's headline claims measured on a study's aggregates.
 - ``info``: the summary ``fricjam info`` prints of any dataset.
 - ``export``: one packing as extended XYZ or LAMMPS data text (docs/export.md).
