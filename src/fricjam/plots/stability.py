@@ -70,57 +70,64 @@ def draw(rows: Sequence[dict], friction: Sequence[dict], lost: Sequence[dict] = 
     if lost:
         _lost_panel(fig.add_subplot(grid[5, :]), lost)
     for c, (model, na) in enumerate(cols):
-        keys = sorted(k for k in stats if k[0] == model and k[1] == na)
-        mus = sorted({k[3] for k in keys})
-        title = f"GA, $N_a={na}$" if model == "ga" else "CS"
-        axes[0, c].set_title(title)
-        # row 0: category fractions pooled over N, stacked bars on a log axis
-        ax = axes[0, c]
-        bottom = np.zeros(len(mus))
-        for cat in CATEGORIES:
-            frac = []
-            for mu in mus:
-                pooled = [stats[k] for k in keys if k[3] == mu]
-                total = sum(p["count"] for p in pooled)
-                frac.append(sum(p["categories"][cat] for p in pooled) / total)
-            frac = np.array(frac)
-            if np.any(frac > 0):
-                widths = np.array(mus) * 0.9
-                ax.bar(np.array(mus) / 1.6, frac, width=widths, bottom=bottom, align="edge",
-                       color=CATEGORY_COLORS[cat], label=cat.replace("_", " "),
-                       linewidth=0)
-                bottom += frac
-        ax.set_ylim(0, 1)
-        for n_row in range(1, 5):
-            axes[n_row, c].set_xscale("log")
-        ax.set_xscale("log")
-        # rows 1-4: per N
-        for n in sizes:
-            at = [k for k in keys if k[2] == n]
-            if not at:
-                continue
-            mu = np.array([k[3] for k in at])
-            fail = [1.0 - stats[k]["categories"]["ok"] / stats[k]["count"] for k in at]
-            axes[1, c].plot(mu, fail, marker="o", color=colors[n], label=f"$N={n}$",
-                            markersize=3)
-            _range_plot(axes[2, c], mu, [stats[k]["n_force_evaluations"] for k in at],
-                        colors[n], f"$N={n}$")
-            _range_plot(axes[3, c], mu, [stats[k]["n_minimizations"] for k in at],
-                        colors[n], f"$N={n}$")
-            cond = [(k[3], stats[k]["condition_number"]) for k in at
-                    if stats[k]["condition_number"] is not None]
-            if model == "ga" and cond:
-                _range_plot(axes[4, c], [m for m, _ in cond], [t for _, t in cond],
-                            colors[n], f"$N={n}$")
-        axes[1, c].set_ylim(-0.03, 1.03)
-        for r in (2, 3):
-            axes[r, c].set_yscale("log")
-        if model == "ga":
-            axes[4, c].set_yscale("log")
-            axes[4, c].set_xlabel(r"$\mu_{\rm eff}$")
-        else:
-            _friction_panel(axes[4, c], friction)
-    mu_all = [r["mu"] for r in rows]
+        _column(axes[:, c], model, na, stats, sizes, colors, friction)
+    _axes_and_legends(fig, axes, cols, [r["mu"] for r in rows])
+    return fig
+
+
+def _column(axes, model: str, na: int, stats: dict, sizes, colors, friction) -> None:
+    """The five panels of one column (``axes``, top to bottom) of ``model`` at ``na``."""
+    keys = sorted(k for k in stats if k[0] == model and k[1] == na)
+    mus = sorted({k[3] for k in keys})
+    axes[0].set_title(f"GA, $N_a={na}$" if model == "ga" else "CS")
+    # row 0: category fractions pooled over N, stacked bars on a log axis
+    ax = axes[0]
+    bottom = np.zeros(len(mus))
+    for cat in CATEGORIES:
+        frac = []
+        for mu in mus:
+            pooled = [stats[k] for k in keys if k[3] == mu]
+            total = sum(p["count"] for p in pooled)
+            frac.append(sum(p["categories"][cat] for p in pooled) / total)
+        frac = np.array(frac)
+        if np.any(frac > 0):
+            widths = np.array(mus) * 0.9
+            ax.bar(np.array(mus) / 1.6, frac, width=widths, bottom=bottom, align="edge",
+                   color=CATEGORY_COLORS[cat], label=cat.replace("_", " "), linewidth=0)
+            bottom += frac
+    ax.set_ylim(0, 1)
+    for n_row in range(1, 5):
+        axes[n_row].set_xscale("log")
+    ax.set_xscale("log")
+    # rows 1-4: per N
+    for n in sizes:
+        at = [k for k in keys if k[2] == n]
+        if not at:
+            continue
+        mu = np.array([k[3] for k in at])
+        fail = [1.0 - stats[k]["categories"]["ok"] / stats[k]["count"] for k in at]
+        axes[1].plot(mu, fail, marker="o", color=colors[n], label=f"$N={n}$", markersize=3)
+        _range_plot(axes[2], mu, [stats[k]["n_force_evaluations"] for k in at], colors[n],
+                    f"$N={n}$")
+        _range_plot(axes[3], mu, [stats[k]["n_minimizations"] for k in at], colors[n],
+                    f"$N={n}$")
+        cond = [(k[3], stats[k]["condition_number"]) for k in at
+                if stats[k]["condition_number"] is not None]
+        if model == "ga" and cond:
+            _range_plot(axes[4], [m for m, _ in cond], [t for _, t in cond], colors[n],
+                        f"$N={n}$")
+    axes[1].set_ylim(-0.03, 1.03)
+    for r in (2, 3):
+        axes[r].set_yscale("log")
+    if model == "ga":
+        axes[4].set_yscale("log")
+        axes[4].set_xlabel(r"$\mu_{\rm eff}$")
+    else:
+        _friction_panel(axes[4], friction)
+
+
+def _axes_and_legends(fig, axes, cols, mu_all) -> None:
+    """The common friction range, the axis labels and the two legends on top."""
     for ax in axes[:4].ravel():
         ax.set_xlim(min(mu_all) / 3, max(mu_all) * 3)
     for ax in axes[4, [c for c, (model, _) in enumerate(cols) if model == "ga"]]:
@@ -139,7 +146,6 @@ def draw(rows: Sequence[dict], friction: Sequence[dict], lost: Sequence[dict] = 
                 handles.setdefault(lab, h)
         fig.legend(list(handles.values()), list(handles), loc="lower center",
                    ncol=len(handles), bbox_to_anchor=(0.5, anchor), fontsize=7)
-    return fig
 
 
 def _lost_panel(ax, lost):
