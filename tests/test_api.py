@@ -45,6 +45,11 @@ def test_pack_returns_what_the_cli_writes(tmp_path):
     (lambda: fricjam.contacts(fricjam.pack("frictionless", 6),
                               fricjam.validate(fricjam.pack("frictionless", 6)), xi_split=-1),
      "xi_split must be a positive"),
+    (lambda: fricjam.finite_size([], [], seed=-1), "seed must be an integer >= 0"),
+    (lambda: fricjam.finite_size(["missing.nc"], []), "0 files for 1 packing files"),
+    (lambda: fricjam.speed_accuracy({}, xi_bins=0), "xi_bins must be an integer >= 1"),
+    (lambda: fricjam.speed_accuracy({"points": []}), "KeyError"),
+    (lambda: fricjam.stability_study(["missing.nc"], []), "packings: no such file"),
 ])
 def test_bad_parameters_raise_value_errors_naming_them(call, message):
     with pytest.raises(ValueError, match=message):

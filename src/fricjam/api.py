@@ -44,6 +44,13 @@ def _dataset(value, stage: str, name: str):
         raise ValueError(f"{name}: {err}") from None
 
 
+def _integer(name: str, value, low: int) -> int:
+    """``value`` as an integer no smaller than ``low``; ``ValueError`` naming ``name``."""
+    if int(value) != value or value < low:
+        raise ValueError(f"{name} must be an integer >= {low}, got {value!r}")
+    return int(value)
+
+
 def _source_reader(names: dict):
     """A ``read(source, stage)`` for the side studies' stages whose errors name the
     argument ``names[stage]``."""
@@ -84,12 +91,10 @@ def pack(model: str, N: int, *, mu: float | None = None, Na: int | None = None,
     from .stages.pack import Point, pack_batch
 
     params = quench_parameters(**protocol)
-    for name, value, low in (("count", count, 1), ("seed", seed, 0)):
-        if int(value) != value or value < low:
-            raise ValueError(f"{name} must be an integer >= {low}, got {value!r}")
+    count, seed = _integer("count", count, 1), _integer("seed", seed, 0)
     point = Point(model, N, mu, Na).resolved(params.ga_geometry)
     set_threads(threads)
-    return pack_batch(point.model, point.N, point.mu, point.Na, int(seed), int(count), params,
+    return pack_batch(point.model, point.N, point.mu, point.Na, seed, count, params,
                       command="fricjam.pack")
 
 
@@ -202,12 +207,10 @@ def finite_size(packings: Sequence, contacts: Sequence, *, xi_bins: int = 50,
     fits' standard errors."""
     from .stages import finite_size as fs
 
-    for name, value, low in (("xi_bins", xi_bins, 1), ("seed", seed, 0)):
-        if int(value) != value or value < low:
-            raise ValueError(f"{name} must be an integer >= {low}, got {value!r}")
-    tables = fs.study_tables(list(packings), list(contacts), int(xi_bins), bootstrap,
-                             int(seed), read=_source_reader({"packing": "packings",
-                                                             "contacts": "contacts"}))
+    tables = fs.study_tables(list(packings), list(contacts), _integer("xi_bins", xi_bins, 1),
+                             bootstrap, _integer("seed", seed, 0),
+                             read=_source_reader({"packing": "packings",
+                                                  "contacts": "contacts"}))
     return {name: _frame(getattr(tables, name), columns)
             for name, columns in fs.TABLE_COLUMNS.items()}
 
@@ -221,9 +224,7 @@ def speed_accuracy(study: dict, *, root: str | os.PathLike = ".", xi_bins: int =
     unless ``available``, which leaves its arm out."""
     from .stages import speed_accuracy as sa
 
-    if int(xi_bins) != xi_bins or xi_bins < 1:
-        raise ValueError(f"xi_bins must be an integer >= 1, got {xi_bins!r}")
-    table = sa.ensemble(study, int(xi_bins), available, root=root,
+    table = sa.ensemble(study, _integer("xi_bins", xi_bins, 1), available, root=root,
                         read=_source_reader({"packing": "study", "contacts": "study"}))
     return _frame(table.rows, sa.COLUMNS)
 
