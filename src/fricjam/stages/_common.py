@@ -11,6 +11,8 @@ dataset.
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 
 from ..io import mismatch, stage_of
@@ -21,8 +23,6 @@ def read_source(source, stage: str):
     holds (``io.read_packings``); ``ValueError`` when there is no such file or it is of
     another stage. The side studies read their files one at a time through a function of
     this shape, so the command line can put its own error lines in its place."""
-    import os
-
     from .. import io
 
     if isinstance(source, (str, os.PathLike)):
