@@ -14,9 +14,12 @@ from fricjam.cli import main
 from fricjam.protocol import QuenchParameters
 from fricjam.stages import claims
 from fricjam.stages import finite_size as fs
+from fricjam.stages import finite_size_report as report
 from fricjam.stages.contacts import contact_dataset
 from fricjam.stages.pack import pack_batch
 from fricjam.stages.validate import validate_packings
+
+from helpers import assert_frame_is_table
 
 SIZES = np.array([24, 48, 96, 192, 384.0])
 
@@ -259,6 +262,27 @@ def test_the_verb_writes_tables_claims_and_the_figure(files):
     assert figure.stat().st_size > 0
 
 
+def test_the_api_returns_the_tables_the_verb_writes(files):
+    import fricjam
+
+    root, packings, contacts = files
+    paths = {name: str(root / f"api_{name}.csv") for name in fs.TABLE_COLUMNS}
+    assert main(["finite-size", "fit", "--packings", *packings, "--contacts", *contacts,
+                 "--bootstrap", "20", "--points", paths["points"], "--table",
+                 paths["packings"], "--differences", paths["differences"],
+                 "-o", paths["fits"]]) == 0
+    tables = fricjam.finite_size(packings, contacts, bootstrap=20)
+    text = ("model", "observable", "fit", "lost_statuses", "status")
+    for name, path in paths.items():
+        assert_frame_is_table(tables[name], io.read_rows(path, text, name,
+                                                         fs.TABLE_COLUMNS[name][0]))
+    with pytest.raises(ValueError, match="contacts: no such file: nowhere.nc"):
+        fricjam.finite_size(packings[:1], ["nowhere.nc"])
+    with pytest.raises(ValueError, match="contacts dataset 1 does not belong to packing "
+                                         "dataset 1"):
+        fricjam.finite_size([io.read_packings(packings[0])], [io.read_packings(contacts[1])])
+
+
 def test_the_verb_refuses_mismatched_files(files, capsys):
     root, packings, contacts = files
     args = ["finite-size", "fit", "--points", str(root / "p.csv"), "--table",
@@ -274,14 +298,14 @@ def test_the_verb_refuses_mismatched_files(files, capsys):
 def test_the_report_reads_each_claim_against_n_and_at_the_limit(tmp_path):
     values = ensembles(lose=3)
     points, fits = fs.point_rows(values), fs.fit_rows(values, 100, 0)
-    text = fs.report_markdown(points, fits, fs.difference_rows(points, fits), main_n=48)
+    text = report.report_markdown(points, fits, fs.difference_rows(points, fits), main_n=48)
     # GA phi at mu_eff = 1e-3 tends to 0.838 (paper: 0.84 +- 0.005) from 0.838 - 0.25/48^0.7
     line = next(ln for ln in text.splitlines() if ln.startswith("| phi_low_friction_ga |"))
     assert "**disagrees**" in line and line.endswith("finite-size effect |")
     # 3 of 64 lost at every point: above 1 in 32 up to N = 192 (four sizes, four curves)
     assert text.count("| not_converged:3 |") == 4 * 4
-    assert fs.reading("disagrees", "disagrees", 48) == "remains at N -> inf"
-    assert fs.reading("agrees", "agrees", 48) == "agrees at N = 48, agrees at N -> inf"
+    assert report.reading("disagrees", "disagrees", 48) == "remains at N -> inf"
+    assert report.reading("agrees", "agrees", 48) == "agrees at N = 48, agrees at N -> inf"
     readme = tmp_path / "doc.md"
     readme.write_text("a\n<!-- finite-size:begin -->\nold\n<!-- finite-size:end -->\nb\n")
     io.replace_block(readme, "finite-size", text)
@@ -292,7 +316,7 @@ def test_the_report_reads_each_claim_against_n_and_at_the_limit(tmp_path):
 def test_the_brief_report_has_one_line_per_claim_at_both_sizes():
     values = ensembles()
     points, fits = fs.point_rows(values), fs.fit_rows(values, 100, 0)
-    lines = fs.brief_markdown(points, fits, 48).splitlines()
+    lines = report.brief_markdown(points, fits, 48).splitlines()
     assert lines and all(line.startswith("- `") for line in lines)
     assert any("phi_low_friction_ga" in ln and "finite-size effect" in ln for ln in lines)
-    assert "| ga Na 16 | 0.001 | 1 s, 1 |" in fs.report_markdown(points, fits, [], 48)
+    assert "| ga Na 16 | 0.001 | 1 s, 1 |" in report.report_markdown(points, fits, [], 48)
