@@ -5,8 +5,11 @@ benchmarks/results/scaling.md:
 
 - ``--points CSV`` (default ``results/finite_size/points.csv``, the finite-size study's
   per-point table): mean CPU seconds and force evaluations per packing and CPU
-  microseconds per evaluation for every curve, against N, and the exponents ``p`` of
-  ``cost ~ N^p`` fitted on log-log axes over ``--fit-range`` (default 96 to 768);
+  microseconds per evaluation for every curve, against N, the exponents ``p`` of
+  ``cost ~ N^p`` fitted on log-log axes over ``--fit-range`` (default 96 to 768), and per
+  model the bound ``a N^p`` on the CPU seconds per packing that sets the cluster's time
+  limits (``fricjam.cluster.PACKING_COST``, ``packing_cost_bound``). ``--points`` may also
+  name a recorded ``scaling.md``, whose latest study table is read back;
 - ``--measure``: the engine's targets measured directly (one thread, ``--packings`` each,
   means): GA ``Na = 16`` at ``N = 384``, ``mu_eff = 0.1`` (target 10 s), frictionless
   ``N = 384`` (4 s), CS ``N = 192``, ``mu = 1`` (20 s), and the cost of one force
@@ -18,6 +21,7 @@ benchmarks/results/scaling.md:
     python benchmarks/scaling.py                        # the study's table
     python benchmarks/scaling.py --measure --packings 2 # also the targets
     python benchmarks/scaling.py --points '' --measure --candidate approach=10
+    python benchmarks/scaling.py --points benchmarks/results/scaling.md --no-record
 """
 
 import argparse
@@ -39,6 +43,10 @@ TARGET_EXPONENT = 1.5
 
 
 def read_points(path):
+    """Rows of the finite-size study's ``points.csv``, or those of the latest study table
+    recorded in a ``scaling.md`` (``recorded_points``)."""
+    if str(path).endswith(".md"):
+        return recorded_points(Path(path).read_text())
     with open(path, newline="") as handle:
         return [{k: (v if k in ("model", "lost_statuses") else float(v or "nan"))
                  for k, v in row.items()} for row in csv.DictReader(handle)]
@@ -51,6 +59,51 @@ def exponent(n, values):
     if keep.sum() < 2:
         return math.nan
     return float(np.polyfit(np.log(n[keep]), np.log(values[keep]), 1)[0])
+
+
+def recorded_points(text):
+    """The rows (``model``, ``Na``, ``mu``, ``N``, ``cpu_s_mean``,
+    ``force_evaluations_mean``) of the last table ``study_table`` wrote into ``text``, at
+    the precision it printed them."""
+    table = text[text.rindex("| curve | N = "):].split("\n\n")[0].splitlines()
+    sizes = [int(cell.removeprefix("N = ")) for cell in table[0].split(" | ")[1:-3]]
+    rows = []
+    for line in table[2:]:
+        cells = [cell.strip() for cell in line.strip("| ").split(" | ")]
+        words = cells[0].split()
+        curve = {"model": words[0], "Na": float(words[words.index("Na") + 1])
+                 if "Na" in words else 0.0,
+                 "mu": float(words[words.index("mu") + 1]) if "mu" in words else 0.0}
+        for n, cell in zip(sizes, cells[1:1 + len(sizes)]):
+            if cell != "-":
+                cpu, evals, _ = (float(value) for value in cell.split(" / "))
+                rows.append(curve | {"N": float(n), "cpu_s_mean": cpu,
+                                     "force_evaluations_mean": evals})
+    return rows
+
+
+def _round_up(value, digits):
+    """``value`` rounded up to ``digits`` significant digits."""
+    scale = 10 ** (digits - 1 - math.floor(math.log10(value)))
+    return math.ceil(value * scale - 1e-9) / scale
+
+
+def packing_cost_bound(points, low, high):
+    """Model -> ``(a, p)``: the least ``a N^p`` at or above the mean CPU seconds per packing
+    of every point of the model, ``p`` the largest exponent of its curves fitted over
+    ``low <= N <= high`` (rounded up to 2 decimals) and ``a`` rounded up to 3 significant
+    digits, so that the bound stays above every point it was fitted to."""
+    bound = {}
+    for model in sorted({r["model"] for r in points}, key=MODELS.index):
+        rows = [r for r in points if r["model"] == model]
+        slopes = []
+        for curve in {(r["Na"], r["mu"]) for r in rows}:
+            fit = [r for r in rows if (r["Na"], r["mu"]) == curve and low <= r["N"] <= high]
+            slopes.append(exponent([r["N"] for r in fit], [r["cpu_s_mean"] for r in fit]))
+        p = math.ceil(100 * max(s for s in slopes if math.isfinite(s)) - 1e-9) / 100
+        a = max(r["cpu_s_mean"] / r["N"] ** p for r in rows)
+        bound[model] = (_round_up(a, 3), p)
+    return bound
 
 
 def study_table(points, low, high):
@@ -85,6 +138,10 @@ def study_table(points, low, high):
         name = f"{model}" + (f" Na {na}" if na else "") + (f" mu {mu:g}" if mu else "")
         lines.append(f"| {name} | " + " | ".join(cells) + f" | {p[0]:.2f}{flag} | "
                      f"{p[1]:.2f} | {p[2]:.2f} |")
+    # fitted to the table as printed, so that the record's table gives back its bound
+    bound = packing_cost_bound(recorded_points("\n".join(lines)), low, high)
+    lines += ["", f"Bound a N^p on the CPU s per packing, per model (fricjam.cluster."
+              f"PACKING_COST): {bound}"]
     return "\n".join(lines) + "\n"
 
 

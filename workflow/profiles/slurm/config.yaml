@@ -50,17 +50,16 @@ default-resources:
 
 # Per-rule resources. Expressions are Python, evaluated per job with `wildcards` (model, N,
 # Na, mu, seed), `input` (its size_mb) and `attempt` (1, then 2 after a retry).
-# Packing cost per packing on one core, bounding the means the finite-size study measured
-# from N = 24 to 768 (docs/finite_size.md, cost table; heavy tails are what the factor 2
-# below is for): GA 0.003 N^1.7 (0.75 + Na/64) s (Na = 16: N = 48 2.2 s, 384 74 s, 768
-# 240 s), CS 0.0045 N^2 s (N = 192: 166 s; damped dynamics slows down with N and mu),
-# frictionless 0.0013 N^1.5 s (N = 768: 28 s).
-# The factor 100 is the batch, packings_per_seed of config/paper.yaml: set it to the batch
+# The time limits of pack and response are fricjam.cluster.job_minutes: 5 minutes of
+# start-up and margin plus twice an upper estimate of the batch's CPU seconds, from the
+# cost per packing that benchmarks/scaling.py fits to the finite-size study
+# (fricjam.cluster.PACKING_COST), doubled by `attempt` on the retry.
+# packings=100 is the batch, packings_per_seed of config/paper.yaml: set it to the batch
 # of another study in a copy of this profile (docs/cluster.md).
 set-resources:
   pack:
-    # minutes: 5 of start-up and margin plus twice the estimate for 100 packings
-    runtime: "attempt * (5 + int(2 * 100 * (0.003 * int(wildcards.N) ** 1.7 * (0.75 + int(wildcards.Na) / 64) if wildcards.model == 'ga' else 0.0045 * int(wildcards.N) ** 2 if wildcards.model == 'cs' else 0.0013 * int(wildcards.N) ** 1.5) / 60))"
+    # minutes (above)
+    runtime: &batch_minutes "__import__('fricjam.cluster').cluster.job_minutes(wildcards.model, int(wildcards.N), int(wildcards.Na), packings=100, attempt=attempt)"
     # MB; a batch keeps only its finished packings (a few kB each) in memory
     mem_mb: 1000
     # the rule runs `fricjam pack --threads 1`
@@ -89,7 +88,7 @@ set-resources:
   response:
     # minutes: quasistatic compression and shear with relaxations, given the pack time
     # limit (not yet measured; an upper bound)
-    runtime: "attempt * (5 + int(2 * 100 * (0.003 * int(wildcards.N) ** 1.7 * (0.75 + int(wildcards.Na) / 64) if wildcards.model == 'ga' else 0.0045 * int(wildcards.N) ** 2 if wildcards.model == 'cs' else 0.0013 * int(wildcards.N) ** 1.5) / 60))"
+    runtime: *batch_minutes
     # MB
     mem_mb: 2000
     # single process

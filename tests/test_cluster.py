@@ -1,0 +1,65 @@
+"""fricjam.cluster: the cost per packing is the bound benchmarks/scaling.py fits to its
+recorded table, it lies above every point of that table, and the SLURM profile's time
+limits are its job_minutes."""
+
+import sys
+from types import SimpleNamespace
+
+import pytest
+import yaml
+
+from fricjam import cluster
+from helpers import ROOT
+
+sys.path.insert(0, str(ROOT / "benchmarks"))
+import scaling  # noqa: E402
+
+RECORD = ROOT / "benchmarks" / "results" / "scaling.md"
+PROFILE = ROOT / "workflow" / "profiles" / "slurm" / "config.yaml"
+
+
+def recorded_points():
+    return scaling.read_points(RECORD)
+
+
+def test_packing_cost_is_the_bound_fitted_to_the_latest_record():
+    assert cluster.PACKING_COST == scaling.packing_cost_bound(recorded_points(), 96, 768)
+
+
+def test_the_bound_lies_above_every_recorded_mean():
+    for row in recorded_points():
+        assert cluster.packing_seconds(row["model"], row["N"], 16) >= row["cpu_s_mean"], row
+
+
+def test_a_bound_refitted_to_dearer_packings_is_higher():
+    dearer = [row | {"cpu_s_mean": 2 * row["cpu_s_mean"]} if row["model"] == "cs" else row
+              for row in recorded_points()]
+    bound = scaling.packing_cost_bound(dearer, 96, 768)
+    assert bound["cs"][0] > cluster.PACKING_COST["cs"][0]
+    assert bound["ga"] == cluster.PACKING_COST["ga"]
+
+
+def test_recorded_points_read_back_the_table_study_table_writes():
+    points = recorded_points()
+    again = scaling.recorded_points(scaling.study_table(points, 96, 768))
+    assert again == points
+
+
+def test_job_minutes_pays_start_up_and_twice_the_batch_and_doubles_on_retry():
+    seconds = cluster.packing_seconds("cs", 96, 0)
+    assert cluster.job_minutes("cs", 96, 0, 100) == 5 + int(2 * 100 * seconds / 60)
+    assert cluster.job_minutes("cs", 96, 0, 100, attempt=2) == 2 * cluster.job_minutes(
+        "cs", 96, 0, 100)
+    assert cluster.packing_seconds("ga", 48, 32) == pytest.approx(
+        1.25 * cluster.packing_seconds("ga", 48, 16))
+
+
+@pytest.mark.parametrize("rule", ["pack", "response"])
+def test_the_slurm_profile_time_limit_is_job_minutes_of_the_paper_batch(rule):
+    expression = yaml.safe_load(PROFILE.read_text())["set-resources"][rule]["runtime"]
+    batch = yaml.safe_load((ROOT / "config" / "paper.yaml").read_text())["packings_per_seed"]
+    for model, n, na in (("ga", 96, 32), ("cs", 48, 0), ("frictionless", 24, 0)):
+        wildcards = SimpleNamespace(model=model, N=str(n), Na=str(na), mu="1", seed="0")
+        for attempt in (1, 2):
+            assert eval(expression, {"wildcards": wildcards, "attempt": attempt}) == (
+                cluster.job_minutes(model, n, na, batch, attempt))
