@@ -1,0 +1,66 @@
+"""Blocks of the documents copied from the recorded runs of ``benchmarks/results``.
+
+A block between ``<!-- record FILE KEY:begin -->`` and ``<!-- record FILE KEY:end -->`` in a
+Markdown file holds one section of the record ``benchmarks/results/FILE``: the one whose
+``## `` heading (machine, date and commit, as ``benchmarks/_common.record`` writes it)
+contains ``KEY``, or the last one for the key ``latest``, under a line naming the file
+and that heading. ``fill`` writes every such block of a document from the records;
+``tests/test_records.py`` checks that the documents hold what it writes, so a number in
+a block is the record's. After recording a run, or to add a block:
+
+    python -m fricjam.records README.md config/README.md docs/performance.md
+"""
+
+import re
+import sys
+from pathlib import Path
+
+#: Folder of the records, from the repository's root.
+RECORDS = Path("benchmarks") / "results"
+#: A block's begin marker: the record's file name and the key of its section.
+MARKER = re.compile(r"<!-- record (\S+) (.+?):begin -->")
+
+
+def sections(text: str) -> list[tuple[str, str]]:
+    """``(heading, body)`` of every ``## `` section of a record, in order; the heading
+    without its ``## ``, the body stripped."""
+    parts = re.split(r"^## (.*)$", text, flags=re.MULTILINE)
+    return [(heading.strip(), body.strip()) for heading, body in zip(parts[1::2], parts[2::2])]
+
+
+def section(text: str, key: str) -> tuple[str, str]:
+    """The section of a record whose heading contains ``key`` (exactly one), or the last
+    one for ``latest``; ``ValueError`` otherwise."""
+    found = sections(text)
+    if key != "latest":
+        found = [s for s in found if key in s[0]]
+    if not found or (key != "latest" and len(found) > 1):
+        raise ValueError(f"{len(found)} sections with {key!r} in their heading, not one")
+    return found[-1]
+
+
+def block_text(root, record: str, key: str) -> str:
+    """What the block ``record key`` holds: the naming line and the section's body."""
+    path = RECORDS / record
+    heading, body = section((Path(root) / path).read_text(), key)
+    return f"From `{path.as_posix()}`, {heading}:\n\n{body}"
+
+
+def fill(path, root=".") -> None:
+    """Write every record block of the Markdown file ``path`` (``io.replace_block``)."""
+    from .io import replace_block
+
+    text = Path(path).read_text()
+    for record, key in MARKER.findall(text):
+        replace_block(path, f"record {record} {key}", block_text(root, record, key))
+
+
+def main(argv=None) -> int:
+    for path in (argv if argv is not None else sys.argv[1:]):
+        fill(path)
+        print(f"filled the record blocks of {path}", file=sys.stderr)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
