@@ -23,7 +23,8 @@ LAYERS = {
     "fricjam.io": IO,
     "fricjam.stages": STAGES,
     "fricjam.plots": PLOTS,
-    "fricjam.cli": CLI, "fricjam.__main__": CLI, "fricjam.api": CLI,
+    "fricjam.cli": CLI, "fricjam.__main__": CLI, "fricjam.api": CLI, "fricjam.records": CLI,
+    "fricjam.cluster": BASE,
 }
 
 
