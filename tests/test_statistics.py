@@ -34,10 +34,10 @@ def test_mean_sem_on_zero_one_and_many_values():
     assert sem == pytest.approx(np.std(values, ddof=1) / math.sqrt(10), rel=1e-15)
 
 
-def test_mean_difference_has_the_combined_standard_error():
+def test_compare_means_has_the_combined_standard_error():
     rng = np.random.default_rng(1)
     a, b = rng.normal(0.0, 1.0, 50), rng.normal(0.5, 2.0, 80)
-    d = statistics.mean_difference(a, b)
+    d = statistics.compare_means("x", a, b, math.nan)
     se = math.sqrt(np.var(a, ddof=1) / 50 + np.var(b, ddof=1) / 80)
     assert d.difference == pytest.approx(b.mean() - a.mean(), rel=1e-14)
     assert d.se == pytest.approx(se, rel=1e-14)
@@ -48,9 +48,9 @@ def test_mean_difference_has_the_combined_standard_error():
 
 
 def test_constant_samples_are_equal_or_surely_different():
-    same = statistics.mean_difference([1.0] * 5, [1.0] * 7)
+    same = statistics.compare_means("x", [1.0] * 5, [1.0] * 7, math.nan)
     assert (same.difference, same.se, same.z, same.p) == (0.0, 0.0, 0.0, 1.0)
-    other = statistics.mean_difference([1.0] * 5, [2.0] * 7)
+    other = statistics.compare_means("x", [1.0] * 5, [2.0] * 7, math.nan)
     assert other.p == 0.0 and other.z == math.inf
 
 
@@ -65,7 +65,7 @@ def test_holm_matches_the_naive_procedure_and_skips_nan():
 
 
 def _verdict(a, b, resolution, m=1):
-    d = statistics.mean_difference(a, b)
+    d = statistics.compare_means("x", a, b, math.nan)
     p = statistics.holm([d.p] + [1.0] * (m - 1))[0]
     return statistics.verdict(d.difference, d.se, p, resolution)
 
@@ -92,7 +92,7 @@ def test_a_tiny_sample_is_not_resolved():
 
 def test_holm_holds_the_false_alarm_rate_of_many_equal_arms():
     """2000 tables of 100 comparisons of equal ensembles (64 packings per arm, Welch
-    p-values as mean_difference makes them): the share of tables with any 'differs' row
+    p-values as compare_means makes them): the share of tables with any 'differs' row
     stays near alpha = 0.05 (Holm's bound is 0.05, about 0.049 for independent rows; the
     band is 3 binomial sigmas, 0.0146, around it), where an uncorrected |z| > 2 would flag
     about 5 rows of every table."""
@@ -103,7 +103,7 @@ def test_holm_holds_the_false_alarm_rate_of_many_equal_arms():
     se = np.sqrt(a.var(axis=2, ddof=1) / 64 + b.var(axis=2, ddof=1) / 64)
     z = (b.mean(axis=2) - a.mean(axis=2)) / se
     p = ttest_ind(b, a, axis=2, equal_var=False).pvalue
-    one = statistics.mean_difference(a[0, 0], b[0, 0]).p
+    one = statistics.compare_means("x", a[0, 0], b[0, 0], math.nan).p
     assert one == pytest.approx(p[0, 0], rel=1e-10)
     alarms = np.array([np.any(statistics.holm(row) < 0.05) for row in p])
     assert 0.035 <= alarms.mean() <= 0.065, alarms.mean()
@@ -111,13 +111,13 @@ def test_holm_holds_the_false_alarm_rate_of_many_equal_arms():
 
 
 def test_proportions_without_hits_keep_an_honest_error():
-    none = statistics.proportion_difference(0, 64, 0, 64)
+    none = statistics.compare_shares("x", 0, 64, 0, 64, math.nan)
     assert none.difference == 0.0 and none.se > 0.02 and none.p == 1.0
     assert statistics.verdict(none.difference, none.se, none.p, 0.05) == "same"
     assert statistics.verdict(none.difference, none.se, none.p, 0.02) == "not resolved"
-    many = statistics.proportion_difference(0, 128, 20, 128)
+    many = statistics.compare_shares("x", 0, 128, 20, 128, math.nan)
     assert many.difference == pytest.approx(20 / 128) and many.p < 1e-4
-    empty = statistics.proportion_difference(0, 0, 1, 4)
+    empty = statistics.compare_shares("x", 0, 0, 1, 4, math.nan)
     assert math.isnan(empty.difference) and math.isnan(empty.p)
 
 
@@ -150,11 +150,12 @@ def test_compare_means_carries_the_difference_and_its_resolution():
     rng = np.random.default_rng(8)
     a, b = rng.normal(0.80, 0.01, 64), rng.normal(0.80, 0.01, 80)
     c = statistics.compare_means("phi", a, b, 0.005)
-    d = statistics.mean_difference(a, b)
-    assert (c.quantity, c.difference, c.se, c.p, c.n_a, c.n_b) == (
-        "phi", d.difference, d.se, d.p, 64, 80)
+    se = math.hypot(a.std(ddof=1) / 8, b.std(ddof=1) / math.sqrt(80))
+    assert (c.quantity, c.n_a, c.n_b) == ("phi", 64, 80)
+    assert c.difference == pytest.approx(b.mean() - a.mean(), rel=1e-12)
+    assert c.se == pytest.approx(se, rel=1e-12)
     assert c.resolution == 0.005 and c.verdict == "" and math.isnan(c.p_adjusted)
-    assert c.detectable == pytest.approx(2.8 * d.se)
+    assert c.detectable == pytest.approx(2.8 * se)
 
 
 def test_judge_is_holm_over_the_family_then_the_verdict():
@@ -197,8 +198,9 @@ def test_a_distribution_comparison_can_only_differ():
 
 def test_shares_are_compared_with_an_honest_error():
     c = statistics.compare_shares("lost", 0, 128, 7, 128, 0.05)
-    d = statistics.proportion_difference(0, 128, 7, 128)
-    assert (c.difference, c.se, c.p) == (d.difference, d.se, d.p)
+    adjusted = 1 / 130, 8 / 130  # one hit and one miss added to each
+    se = math.sqrt(sum(q * (1 - q) / 130 for q in adjusted))
+    assert c.difference == 7 / 128 and c.se == pytest.approx(se, rel=1e-12)
     assert 0.01 < c.p < 0.05  # 7 of 128 lost against none: alone, it differs ...
     assert statistics.judge([c])[0].verdict == "differs"
     # ... in a family of five it is not resolved: Holm asks p < 0.01 of it, and

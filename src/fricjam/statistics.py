@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
-from typing import NamedTuple, Sequence
+from typing import Sequence
 
 import numpy as np
 
@@ -25,20 +25,6 @@ VERDICTS = ("differs", "same", "not resolved")
 #: Half-width of an error bar in standard errors: an interval ``value +- COVERAGE se``
 #: decides ``same`` here and ``agrees`` / ``disagrees`` in the claims.
 COVERAGE = 2.0
-
-
-class Difference(NamedTuple):
-    """``mean_b - mean_a`` of two independent samples: ``difference``, its standard error
-    ``se``, ``z = difference / se`` and the two-sided ``p``; the means and sizes."""
-
-    mean_a: float
-    mean_b: float
-    n_a: int
-    n_b: int
-    difference: float
-    se: float
-    z: float
-    p: float
 
 
 def mean_sem(values) -> tuple[float, float, int]:
@@ -69,38 +55,6 @@ def _z_and_p(difference: float, se: float, dof: float = math.inf) -> tuple[float
     from scipy.stats import t
 
     return z, float(2.0 * t.sf(abs(z), dof))
-
-
-def mean_difference(a, b) -> Difference:
-    """Difference of the means of two independent samples (finite values only), with the
-    combined standard error ``sqrt(sem_a**2 + sem_b**2)`` and Welch's two-sided p-value
-    (t with the Welch-Satterthwaite degrees of freedom: the normal tail would call equal
-    ensembles of 64 different too often at the small thresholds of a corrected table);
-    NaN where a sample has fewer than two finite values."""
-    mean_a, sem_a, n_a = mean_sem(a)
-    mean_b, sem_b, n_b = mean_sem(b)
-    difference = mean_b - mean_a
-    se = math.hypot(sem_a, sem_b)
-    dof = math.inf
-    if se > 0:
-        dof = se**4 / (sem_a**4 / max(n_a - 1, 1) + sem_b**4 / max(n_b - 1, 1))
-    return Difference(mean_a, mean_b, n_a, n_b, difference, se,
-                      *_z_and_p(difference, se, dof))
-
-
-def proportion_difference(hits_a: int, n_a: int, hits_b: int, n_b: int) -> Difference:
-    """Difference of two proportions ``hits / n``, with the Agresti-Caffo standard error
-    (one hit and one miss added to each sample), which stays honest when a sample has no
-    hits at all: 0 of 64 does not mean a rate known to be 0. ``z`` and ``p`` compare the
-    adjusted proportions; ``difference`` is of the raw ones. NaN when a sample is empty."""
-    if n_a <= 0 or n_b <= 0:
-        nan = math.nan
-        return Difference(nan, nan, int(n_a), int(n_b), nan, nan, nan, nan)
-    pa, pb = hits_a / n_a, hits_b / n_b
-    ta, tb = (hits_a + 1) / (n_a + 2), (hits_b + 1) / (n_b + 2)
-    se = math.sqrt(ta * (1 - ta) / (n_a + 2) + tb * (1 - tb) / (n_b + 2))
-    z, p = _z_and_p(tb - ta, se)
-    return Difference(pa, pb, int(n_a), int(n_b), pb - pa, se, z, p)
 
 
 def holm(p_values: Sequence[float]) -> np.ndarray:
@@ -161,20 +115,39 @@ class Comparison:
         return detectable(self.se)
 
 
-def _comparison(quantity: str, d: Difference, resolution: float) -> Comparison:
-    return Comparison(quantity, d.mean_a, d.mean_b, d.n_a, d.n_b, d.difference, d.se, d.z,
-                      d.p, float(resolution))
-
-
 def compare_means(quantity: str, a, b, resolution: float) -> Comparison:
-    """The means of two samples (``mean_difference``: finite values, Welch's p)."""
-    return _comparison(quantity, mean_difference(a, b), resolution)
+    """The means of two independent samples (finite values only): their difference with
+    the combined standard error ``sqrt(sem_a**2 + sem_b**2)`` and Welch's two-sided p-value
+    (t with the Welch-Satterthwaite degrees of freedom: the normal tail would call equal
+    ensembles of 64 different too often at the small thresholds of a corrected table);
+    NaN where a sample has fewer than two finite values."""
+    mean_a, sem_a, n_a = mean_sem(a)
+    mean_b, sem_b, n_b = mean_sem(b)
+    difference = mean_b - mean_a
+    se = math.hypot(sem_a, sem_b)
+    dof = math.inf
+    if se > 0:
+        dof = se**4 / (sem_a**4 / max(n_a - 1, 1) + sem_b**4 / max(n_b - 1, 1))
+    return Comparison(quantity, mean_a, mean_b, n_a, n_b, difference, se,
+                      *_z_and_p(difference, se, dof), float(resolution))
 
 
 def compare_shares(quantity: str, hits_a: int, n_a: int, hits_b: int, n_b: int,
                    resolution: float) -> Comparison:
-    """Two proportions ``hits / n`` (``proportion_difference``: Agresti-Caffo)."""
-    return _comparison(quantity, proportion_difference(hits_a, n_a, hits_b, n_b), resolution)
+    """Two proportions ``hits / n``, with the Agresti-Caffo standard error (one hit and one
+    miss added to each sample), which stays honest when a sample has no hits at all: 0 of
+    64 does not mean a rate known to be 0. ``z`` and ``p`` compare the adjusted
+    proportions; ``difference`` is of the raw ones. NaN when a sample is empty."""
+    if n_a <= 0 or n_b <= 0:
+        nan = math.nan
+        return Comparison(quantity, nan, nan, int(n_a), int(n_b), nan, nan, nan, nan,
+                          float(resolution))
+    pa, pb = hits_a / n_a, hits_b / n_b
+    ta, tb = (hits_a + 1) / (n_a + 2), (hits_b + 1) / (n_b + 2)
+    se = math.sqrt(ta * (1 - ta) / (n_a + 2) + tb * (1 - tb) / (n_b + 2))
+    z, p = _z_and_p(tb - ta, se)
+    return Comparison(quantity, pa, pb, int(n_a), int(n_b), pb - pa, se, z, p,
+                      float(resolution))
 
 
 def compare_estimates(quantity: str, a: tuple[float, float, int], b: tuple[float, float, int],
