@@ -81,6 +81,13 @@ def record(path, text: str) -> None:
     print(f"recorded in {path}")
 
 
+def add_row(lines: list, row: str) -> None:
+    """Append a table row to ``lines`` and print it at once, so a long run shows its
+    progress."""
+    lines.append(row)
+    print(row, flush=True)
+
+
 def publish(path, text: str, keep: bool = True) -> None:
     """Print ``text`` and, when ``keep``, ``record`` it in ``path``."""
     print(text)

@@ -25,7 +25,7 @@ import numpy as np
 
 from fricjam.models import MAIN_NA
 
-from _common import record  # noqa: E402  (same folder)
+from _common import add_row, record  # noqa: E402  (same folder)
 from fricjam._numeric import set_threads
 from fricjam.geometry import candidate_pairs, pair_images
 from fricjam.minimize import (
@@ -140,8 +140,7 @@ def main():
                     row = (f"| {model} | {_engine(model, skin, cs_engine)} | {n} | {mu:g} | "
                            f"{args.packings} | {cpu:.3f} | {wall:.3f} | {evals:.0f} | "
                            f"{per_eval:.2f} | {counts} |")
-                    lines.append(row)
-                    print(row, flush=True)
+                    add_row(lines, row)
     lines += ["", "Force evaluation cost on random configurations at phi = 0.8:", "",
               "| model | engine | N | mu | us/eval | us/eval/particle |",
               "|---|---|---|---|---|---|"]
@@ -151,8 +150,7 @@ def main():
                 cost = time_evaluation(model, n, mu, skin)
                 row = (f"| {model} | {_engine(model, skin)} | {n} | {mu:g} | {cost:.2f} | "
                        f"{cost / n:.4f} |")
-                lines.append(row)
-                print(row, flush=True)
+                add_row(lines, row)
     if not args.no_record:
         record(RESULTS, "\n".join(lines) + "\n")
 

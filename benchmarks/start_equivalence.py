@@ -13,9 +13,10 @@ from pathlib import Path
 import numpy as np
 
 from fricjam._numeric import set_threads
+from fricjam.models import MAIN_NA
 from fricjam.protocol import QuenchParameters, quench
 
-from _common import record  # noqa: E402  (same folder)
+from _common import add_row, record  # noqa: E402  (same folder)
 
 RESULTS = Path(__file__).parent / "results" / "start_equivalence.md"
 
@@ -28,13 +29,13 @@ def main():
     args = parser.parse_args()
     set_threads(1)
     points = [("frictionless", 1.0), ("ga", 0.1), ("ga", 1.0), ("cs", 0.1), ("cs", 1.0)]
-    lines = [f"N = {args.N}, Na = 16, seeds 0..{args.seeds - 1}", "",
+    lines = [f"N = {args.N}, Na = {MAIN_NA}, seeds 0..{args.seeds - 1}", "",
              "| model | mu | same phi_J | max abs dphi_J | mean phi_J zero | mean phi_J jump | "
              "relaxations zero/jump | time zero/jump |", "|---|---|---|---|---|---|---|---|"]
     for model, mu in points:
         same, dphi, phis, mins, times = 0, [], [[], []], [[], []], [[], []]
         for seed in range(args.seeds):
-            runs = [quench(model, args.N, mu, 16, np.random.default_rng(seed),
+            runs = [quench(model, args.N, mu, MAIN_NA, np.random.default_rng(seed),
                            QuenchParameters(start=start)) for start in ("zero", "contact")]
             for k, run in enumerate(runs):
                 phis[k].append(run.phi)
@@ -46,8 +47,7 @@ def main():
                f"{np.mean(phis[0]):.5f} | {np.mean(phis[1]):.5f} | "
                f"{np.mean(mins[0]) / np.mean(mins[1]):.3f} | "
                f"{np.sum(times[0]) / np.sum(times[1]):.3f} |")
-        lines.append(row)
-        print(row, flush=True)
+        add_row(lines, row)
     if not args.no_record:
         record(RESULTS, "\n".join(lines) + "\n")
 

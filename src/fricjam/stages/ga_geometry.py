@@ -38,7 +38,7 @@ from __future__ import annotations
 import itertools
 import math
 from dataclasses import dataclass
-from typing import Mapping, NamedTuple, Sequence
+from typing import ClassVar, Mapping, NamedTuple, Sequence
 
 import numpy as np
 
@@ -47,7 +47,7 @@ from ._markdown import table as markdown_table
 from ..models import get_model
 from .claims.rules import KINDS, Missing, verdict
 from .contacts import PAIR_TYPES, pair_friction
-from .speed_accuracy import arm_seed, scaled_count
+from .speed_accuracy import StudyArm, arm_seed, scaled_count
 
 #: The reading of the arms of models without asperities (the geometry does not apply).
 REFERENCE = "reference"
@@ -82,27 +82,14 @@ WILSON_Z = 1.96
 
 
 @dataclass(frozen=True)
-class Arm:
-    """One ensemble: ``packings`` packings of ``reading`` at ``(model, N, Na, mu)`` (``Na =
-    0`` without asperities, ``mu = 0`` for frictionless disks) from root seed ``seed``."""
+class Arm(StudyArm):
+    """An arm of the GA-geometry study: its variant is a ``reading`` of the geometry."""
 
-    reading: str
-    model: str
-    N: int
-    Na: int
-    mu: float
-    seed: int
-    packings: int
+    STUDY: ClassVar[str] = "ga_geometry"
 
     @property
-    def key(self) -> tuple:
-        return (self.reading, self.model, self.N, self.Na, self.mu)
-
-    def path(self, stage: str) -> str:
-        """``results/ga_geometry/{stage}/{reading}/{model}/N{N}_Na{Na}_mu{mu}/seed{seed}.nc``
-        (``stage``: packings, stability or contacts)."""
-        return (f"results/ga_geometry/{stage}/{self.reading}/{self.model}/"
-                f"N{self.N}_Na{self.Na}_mu{self.mu:g}/seed{self.seed}.nc")
+    def reading(self) -> str:
+        return self.variant
 
 
 def reading_protocol(study: Mapping, reading: str) -> dict:

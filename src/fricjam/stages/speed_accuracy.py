@@ -39,7 +39,7 @@ import math
 import os
 import zlib
 from dataclasses import dataclass
-from typing import Callable, Mapping, Sequence
+from typing import Callable, ClassVar, Mapping, Sequence
 
 import numpy as np
 
@@ -70,11 +70,14 @@ COLUMNS = ("model", "N", "Na", "mu", "setting", "kind", "arm_model", "arm_Na", "
 
 
 @dataclass(frozen=True)
-class Arm:
-    """One ensemble: packings of ``setting`` at ``(model, N, Na, mu)`` (``Na = 0`` without
-    asperities, ``mu = 0`` for frictionless disks) from root seed ``seed``."""
+class StudyArm:
+    """One ensemble of a side study: ``packings`` packings of its ``variant`` (a protocol
+    setting, a GA reading) at ``(model, N, Na, mu)`` (``Na = 0`` without asperities,
+    ``mu = 0`` for frictionless disks) from root seed ``seed``; ``STUDY`` is the study's
+    folder under ``results/``."""
 
-    setting: str
+    STUDY: ClassVar[str] = ""
+    variant: str
     model: str
     N: int
     Na: int
@@ -84,13 +87,24 @@ class Arm:
 
     @property
     def key(self) -> tuple:
-        return (self.setting, self.model, self.N, self.Na, self.mu)
+        return (self.variant, self.model, self.N, self.Na, self.mu)
 
     def path(self, stage: str) -> str:
-        """``results/speed_accuracy/{stage}/{setting}/{model}/N{N}_Na{Na}_mu{mu}/seed{seed}.nc``
+        """``results/{STUDY}/{stage}/{variant}/{model}/N{N}_Na{Na}_mu{mu}/seed{seed}.nc``
         (``stage``: packings, stability or contacts)."""
-        return (f"results/speed_accuracy/{stage}/{self.setting}/{self.model}/"
+        return (f"results/{self.STUDY}/{stage}/{self.variant}/{self.model}/"
                 f"N{self.N}_Na{self.Na}_mu{self.mu:g}/seed{self.seed}.nc")
+
+
+@dataclass(frozen=True)
+class Arm(StudyArm):
+    """An arm of the speed-accuracy study: its variant is a protocol ``setting``."""
+
+    STUDY: ClassVar[str] = "speed_accuracy"
+
+    @property
+    def setting(self) -> str:
+        return self.variant
 
 
 @dataclass(frozen=True)
