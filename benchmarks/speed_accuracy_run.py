@@ -27,10 +27,12 @@ from _common import publish  # noqa: E402  (same folder)
 RESULTS = Path(__file__).parent / "results" / "speed_accuracy.md"
 
 
-def run(directory: Path, cores: int, config: list[str]) -> tuple[float, float]:
-    """Wall and CPU seconds (snakemake and its jobs) of the study in ``directory``."""
+def run(directory: Path, cores: int, config: list[str],
+        targets: tuple[str, ...] = ("figs/speed_accuracy.pdf",)) -> tuple[float, float]:
+    """Wall and CPU seconds (snakemake and its jobs) of ``snakemake targets`` in
+    ``directory`` (no targets: the workflow's default, the default study)."""
     command = [str(directory / ".venv" / "bin" / "snakemake"), "--cores", str(cores),
-               "--workflow-profile", "workflow/profiles/default", "figs/speed_accuracy.pdf"]
+               "--workflow-profile", "workflow/profiles/default", *targets]
     if config:
         command += ["--config", *config]
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
@@ -42,12 +44,12 @@ def run(directory: Path, cores: int, config: list[str]) -> tuple[float, float]:
     return wall, cpu
 
 
-def quench_cpu(directory: Path) -> dict[str, tuple[int, float]]:
-    """Model -> (packings, sum of their quench CPU seconds)."""
+def quench_cpu(pattern: str) -> dict[str, tuple[int, float]]:
+    """Model -> (packings, sum of their quench CPU seconds) over the packing files that
+    match the glob ``pattern``."""
     import xarray as xr
 
     out: dict[str, tuple[int, float]] = {}
-    pattern = str(directory / "results" / "speed_accuracy" / "packings" / "*" / "*" / "*" / "*.nc")
     for path in glob.glob(pattern):
         with xr.open_dataset(path) as ds:
             model = str(ds.attrs["model"])
@@ -85,7 +87,8 @@ def main():
     from fricjam.stages import speed_accuracy as sa
 
     rows = sa.read_ensemble(directory / "results" / "speed_accuracy" / "ensemble.csv")
-    quench = quench_cpu(directory)
+    quench = quench_cpu(str(directory / "results" / "speed_accuracy" / "packings" / "*" / "*"
+                            / "*" / "*.nc"))
     packings = sum(count for count, _ in quench.values())
     lines = [
         f"Study of commit {commit_of(directory)}, `snakemake --cores {args.cores} "

@@ -1,0 +1,76 @@
+"""Run the default study (config/config.yaml) in a clone and record its cost.
+
+Runs the README's main job, ``snakemake --cores C --workflow-profile
+workflow/profiles/default``, in DIRECTORY (a fresh clone, with the package installed in
+DIRECTORY/.venv), measures its wall time and the CPU time of snakemake and every job, and
+appends to benchmarks/results/default_study.md: the machine, date and commit, the times,
+the jobs run and the quench CPU seconds per model (the packings' ``cpu_time_s``). The
+README and config/README.md show the latest record (``python -m fricjam.records``).
+
+    python benchmarks/default_study.py /path/to/clone --cores 2
+    python benchmarks/default_study.py /path/to/clone --no-run --wall 2132 --cpu 4008 \\
+        --jobs 239 --note "how the run was made"   # record a run made by hand
+"""
+
+import argparse
+import re
+from pathlib import Path
+
+from _common import publish  # noqa: E402  (same folder)
+from speed_accuracy_run import commit_of, quench_cpu, run  # noqa: E402
+
+RESULTS = Path(__file__).parent / "results" / "default_study.md"
+
+
+def jobs_done(directory: Path) -> int | None:
+    """The jobs of the latest snakemake log in ``directory`` (its last ``N of M steps``
+    line); None without a log."""
+    logs = sorted((directory / ".snakemake" / "log").glob("*.snakemake.log"))
+    if not logs:
+        return None
+    steps = re.findall(r"(\d+) of (\d+) steps", logs[-1].read_text())
+    return int(steps[-1][0]) if steps else None
+
+
+def summary(commit: str, cores: int, wall: float, cpu: float, jobs: int | None,
+            quench: dict[str, tuple[int, float]], note: str = "") -> str:
+    """The record's text: what ran, the times, the jobs and the quench CPU per model."""
+    total = sum(t for _, t in quench.values())
+    minutes, seconds = divmod(round(wall), 60)
+    per_model = ", ".join(f"{model} {t:.0f} s for {count}"
+                          for model, (count, t) in sorted(quench.items()))
+    share = f", {100 * total / cpu:.0f}% of the CPU time" if cpu > 0 else ""
+    return (f"Default study of commit {commit}, `snakemake --cores {cores} --workflow-profile "
+            f"workflow/profiles/default` from a fresh clone. {note}".strip() + "\n\n"
+            + f"{minutes} min {seconds} s wall, {cpu / 60:.1f} CPU-minutes (user + sys of "
+            f"Snakemake and its jobs), {jobs if jobs is not None else 'unknown'} jobs. The "
+            f"quenches' own CPU time is {total:.0f} s{share}: {per_model}.\n")
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("directory", type=Path, help="a clone with .venv installed")
+    parser.add_argument("--cores", type=int, default=2)
+    parser.add_argument("--no-run", action="store_true",
+                        help="record the study already in DIRECTORY (give --wall, --cpu)")
+    parser.add_argument("--wall", type=float, help="wall seconds of a run made by hand")
+    parser.add_argument("--cpu", type=float, help="CPU seconds of a run made by hand")
+    parser.add_argument("--jobs", type=int, help="jobs of a run made by hand")
+    parser.add_argument("--note", default="", help="a line on how the run was made")
+    parser.add_argument("--no-record", action="store_true")
+    args = parser.parse_args()
+    directory = args.directory.resolve()
+    if args.no_run:
+        if args.wall is None or args.cpu is None:
+            parser.error("--no-run needs --wall and --cpu")
+        wall, cpu, jobs = args.wall, args.cpu, args.jobs
+    else:
+        wall, cpu = run(directory, args.cores, [], targets=())
+        jobs = jobs_done(directory)
+    quench = quench_cpu(str(directory / "results" / "packings" / "*" / "*" / "*.nc"))
+    publish(RESULTS, summary(commit_of(directory), args.cores, wall, cpu, jobs, quench,
+                             args.note), keep=not args.no_record)
+
+
+if __name__ == "__main__":
+    main()
