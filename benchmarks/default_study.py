@@ -12,12 +12,11 @@ README and config/README.md show the latest record (``python -m fricjam.records`
         --jobs 239 --note "how the run was made"   # record a run made by hand
 """
 
-import argparse
 import re
 from pathlib import Path
 
 from _common import publish  # noqa: E402  (same folder)
-from speed_accuracy_run import commit_of, quench_cpu, run  # noqa: E402
+from speed_accuracy_run import commit_of, quench_cpu, run_parser, times  # noqa: E402
 
 RESULTS = Path(__file__).parent / "results" / "default_study.md"
 
@@ -48,25 +47,12 @@ def summary(commit: str, cores: int, wall: float, cpu: float, jobs: int | None,
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("directory", type=Path, help="a clone with .venv installed")
-    parser.add_argument("--cores", type=int, default=2)
-    parser.add_argument("--no-run", action="store_true",
-                        help="record the study already in DIRECTORY (give --wall, --cpu)")
-    parser.add_argument("--wall", type=float, help="wall seconds of a run made by hand")
-    parser.add_argument("--cpu", type=float, help="CPU seconds of a run made by hand")
+    parser = run_parser(__doc__.splitlines()[0])
     parser.add_argument("--jobs", type=int, help="jobs of a run made by hand")
-    parser.add_argument("--note", default="", help="a line on how the run was made")
-    parser.add_argument("--no-record", action="store_true")
     args = parser.parse_args()
     directory = args.directory.resolve()
-    if args.no_run:
-        if args.wall is None or args.cpu is None:
-            parser.error("--no-run needs --wall and --cpu")
-        wall, cpu, jobs = args.wall, args.cpu, args.jobs
-    else:
-        wall, cpu = run(directory, args.cores, [], targets=())
-        jobs = jobs_done(directory)
+    wall, cpu = times(parser, args, [], ())
+    jobs = args.jobs if args.no_run else jobs_done(directory)
     quench = quench_cpu(str(directory / "results" / "packings" / "*" / "*" / "*.nc"))
     publish(RESULTS, summary(commit_of(directory), args.cores, wall, cpu, jobs, quench,
                              args.note), keep=not args.no_record)

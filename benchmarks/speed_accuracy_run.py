@@ -63,26 +63,36 @@ def commit_of(directory: Path) -> str:
                           capture_output=True, text=True, check=True).stdout.strip()
 
 
-def main():
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+def run_parser(description: str) -> argparse.ArgumentParser:
+    """The options of a recorded study run: the clone, the cores, a run made by hand."""
+    parser = argparse.ArgumentParser(description=description)
     parser.add_argument("directory", type=Path, help="a clone with .venv installed")
     parser.add_argument("--cores", type=int, default=2)
-    parser.add_argument("--config", nargs="*", default=[],
-                        help="snakemake --config items, e.g. 'speed_accuracy={scale: 0.25}'")
     parser.add_argument("--no-run", action="store_true",
                         help="record the study already in DIRECTORY (give --wall, --cpu)")
     parser.add_argument("--wall", type=float, help="wall seconds of a run made by hand")
     parser.add_argument("--cpu", type=float, help="CPU seconds of a run made by hand")
     parser.add_argument("--note", default="", help="a line on how the run was made")
     parser.add_argument("--no-record", action="store_true")
+    return parser
+
+
+def times(parser, args, config: list[str], targets: tuple[str, ...]) -> tuple[float, float]:
+    """Wall and CPU seconds: of the run made now, or given for a run made by hand."""
+    if not args.no_run:
+        return run(args.directory.resolve(), args.cores, config, targets)
+    if args.wall is None or args.cpu is None:
+        parser.error("--no-run needs --wall and --cpu")
+    return args.wall, args.cpu
+
+
+def main():
+    parser = run_parser(__doc__.splitlines()[0])
+    parser.add_argument("--config", nargs="*", default=[],
+                        help="snakemake --config items, e.g. 'speed_accuracy={scale: 0.25}'")
     args = parser.parse_args()
     directory = args.directory.resolve()
-    if args.no_run:
-        if args.wall is None or args.cpu is None:
-            parser.error("--no-run needs --wall and --cpu")
-        wall, cpu = args.wall, args.cpu
-    else:
-        wall, cpu = run(directory, args.cores, args.config)
+    wall, cpu = times(parser, args, args.config, ("figs/speed_accuracy.pdf",))
 
     from fricjam.stages import speed_accuracy as sa
 

@@ -215,25 +215,17 @@ def ga_energy_loops(x, y, th, s, rim, asp, core, nasp, box, offset):
             pts_j = asperity_centres(x[j], y[j], th[j], rim[j], nasp[j])
             sig = s[i] + s[j]
             c = [0, 0, 0]
-            for (px, py) in pts_i:
-                for (qx, qy) in pts_j:
-                    dx, dy = _simple_min_image(px - qx, py - qy, box, offset)
-                    r = math.hypot(dx, dy)
-                    d0 = asp[i] + asp[j]
-                    total += _harmonic(d0, r, sig)
-                    c[0] += r < d0
-            for (px, py) in pts_i if core[j] > 0 else ():  # asperities of i, core of j
-                dx, dy = _simple_min_image(px - x[j], py - y[j], box, offset)
+            # (kind, point of i's side, point of j's side, contact distance)
+            terms = [(0, p, q, asp[i] + asp[j]) for p in pts_i for q in pts_j]
+            if core[j] > 0:  # asperities of i, core of j
+                terms += [(1, p, (x[j], y[j]), asp[i] + core[j]) for p in pts_i]
+            if core[i] > 0:  # asperities of j, core of i
+                terms += [(2, q, (x[i], y[i]), core[i] + asp[j]) for q in pts_j]
+            for kind, (px, py), (qx, qy), d0 in terms:
+                dx, dy = _simple_min_image(px - qx, py - qy, box, offset)
                 r = math.hypot(dx, dy)
-                d0 = asp[i] + core[j]
                 total += _harmonic(d0, r, sig)
-                c[1] += r < d0
-            for (qx, qy) in pts_j if core[i] > 0 else ():  # asperities of j, core of i
-                dx, dy = _simple_min_image(qx - x[i], qy - y[i], box, offset)
-                r = math.hypot(dx, dy)
-                d0 = core[i] + asp[j]
-                total += _harmonic(d0, r, sig)
-                c[2] += r < d0
+                c[kind] += r < d0
             if sum(c):
                 counts[(i, j)] = c
     return total, counts

@@ -183,6 +183,14 @@ def add_output(parser, metavar: str = "FILE", what: str = "netCDF file to write"
                         help=f"{what} (parent directories are created)")
 
 
+def add_study_option(parser, config: str) -> None:
+    """``--study JSON``: a side study's configuration ``config`` as the workflow completes
+    and checks it."""
+    parser.add_argument("--study", required=True, metavar="JSON",
+                        help=f"the study as the workflow completes and checks it ({config} "
+                             "with the schema's defaults), as JSON text")
+
+
 def add_packings_and_stability(parser) -> None:
     parser.add_argument("packings", metavar="PACKINGS", help="a packing file (fricjam pack)")
     parser.add_argument("stability", metavar="STABILITY",

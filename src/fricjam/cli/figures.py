@@ -7,9 +7,9 @@ import math
 import os
 
 from ._common import (CLIError, add_actions, add_geometry_arguments, add_output,
-                      add_report_action, add_verb, at_least, blamed, check_output,
-                      geometry_of, log, read_dataset, read_stage_file, report_text, stage_of,
-                      study_argument, write_stage, wrote)
+                      add_report_action, add_study_option, add_verb, at_least, blamed,
+                      check_output, geometry_of, log, read_dataset, read_stage_file,
+                      report_text, stage_of, study_argument, write_stage, wrote)
 
 FIGURES = ("fig1", "fig2", "fig3", "fig4", "fig5", "fig5_cs", "fig3_measured")
 
@@ -41,10 +41,7 @@ def _add_speed_accuracy_parser(verbs) -> None:
         description="Read every arm of a speed-accuracy study (its packing and contacts "
                     "files under results/speed_accuracy/) and write one row per comparison "
                     "and observable (fricjam.stages.speed_accuracy).")
-    ensemble.add_argument("--study", required=True, metavar="JSON",
-                          help="the study as the workflow completes and checks it "
-                               "(config/speed_accuracy.yaml with the schema's defaults), "
-                               "as JSON text")
+    add_study_option(ensemble, "config/speed_accuracy.yaml")
     ensemble.add_argument("--xi-bins", type=at_least(1), default=50,
                           help="bins of A(xi); the last one is the xi = 1 peak "
                                "(default: %(default)s)")

@@ -5,9 +5,9 @@ from __future__ import annotations
 
 import os
 
-from ._common import (CLIError, add_actions, add_output, add_report_action, add_verb,
-                      blamed, check_output, read_stage_file, report_text, study_argument,
-                      wrote)
+from ._common import (CLIError, add_actions, add_output, add_report_action, add_study_option,
+                      add_verb, blamed, check_output, read_stage_file, report_text,
+                      study_argument, wrote)
 
 
 def add_parsers(verbs, verb) -> None:
@@ -19,10 +19,7 @@ def add_parsers(verbs, verb) -> None:
         description="Read every arm of a GA-geometry study (its packing and contacts files "
                     "under results/ga_geometry/) and write one row per arm "
                     "(fricjam.stages.ga_geometry).")
-    table.add_argument("--study", required=True, metavar="JSON",
-                       help="the study as the workflow completes and checks it "
-                            "(config/ga_geometry.yaml with the schema's defaults), as JSON "
-                            "text")
+    add_study_option(table, "config/ga_geometry.yaml")
     add_output(table, metavar="CSV", what="table to write")
     statements = actions.add_parser(
         "statements", help="the paper's statements judged per reading (CSV, Markdown)",

@@ -21,9 +21,9 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .._numeric import jit
-from ..geometry import minimum_image, pair_separation
-from .disks import add_pair_block
+from .._numeric import jit, jit_inline
+from ..geometry import pair_separation
+from .disks import add_pair_block, pair_geometry
 
 
 class CSContacts(NamedTuple):
@@ -39,6 +39,16 @@ class CSContacts(NamedTuple):
     u_t: np.ndarray
     sliding: np.ndarray
     overlap: np.ndarray
+
+
+@jit_inline
+def _contact_frame(dx, dy, r, sig, kt_ratio):
+    """A contact's normal ``n`` (along ``r_j - r_i = (dx, dy)``, ``|r| = r``), tangent
+    ``t = (-n_y, n_x)``, springs ``k_n = 1 / sigma**2`` and ``k_t = kt_ratio k_n`` and
+    normal force ``f_n = k_n (sigma - r)``: ``(nx, ny, tx, ty, kn, kt, fn)``."""
+    nx, ny = dx / r, dy / r
+    kn = 1.0 / (sig * sig)
+    return nx, ny, -ny, nx, kn, kt_ratio * kn, kn * (sig - r)
 
 
 @jit
@@ -64,11 +74,7 @@ def energy_forces(x, y, s, box, offset, pi, pj, images, ut, kt_ratio, mu, fx, fy
             ut[i, j] = 0.0
             continue
         r = math.sqrt(r2)
-        nx, ny = dx / r, dy / r
-        tx, ty = -ny, nx
-        kn = 1.0 / (sig * sig)
-        kt = kt_ratio * kn
-        fn = kn * (sig - r)
+        nx, ny, tx, ty, kn, kt, fn = _contact_frame(dx, dy, r, sig, kt_ratio)
         u = ut[i, j]
         if update:
             u += (ddx[i] - ddx[j]) * tx + (ddy[i] - ddy[j]) * ty + ddu[i] + ddu[j]
@@ -117,9 +123,7 @@ def contact_table(x, y, s, box, offset, pi, pj, ut, kt_ratio, mu):
     c = 0
     for p in range(npairs):
         i, j = pi[p], pj[p]
-        dx, dy = minimum_image(x[j] - x[i], y[j] - y[i], box, offset)
-        sig = s[i] + s[j]
-        r2 = dx * dx + dy * dy
+        dx, dy, sig, r2 = pair_geometry(x, y, s, i, j, box, offset)
         if r2 >= sig * sig:
             continue
         r = math.sqrt(r2)
@@ -163,17 +167,11 @@ def stiffness(x, y, s, box, offset, pi, pj, ut, kt_ratio, mu, index):
         i, j = pi[p], pj[p]
         if index[i] < 0 or index[j] < 0:
             continue
-        dx, dy = minimum_image(x[j] - x[i], y[j] - y[i], box, offset)
-        sig = s[i] + s[j]
-        r2 = dx * dx + dy * dy
+        dx, dy, sig, r2 = pair_geometry(x, y, s, i, j, box, offset)
         if r2 >= sig * sig:
             continue
         r = math.sqrt(r2)
-        nx, ny = dx / r, dy / r
-        tx, ty = -ny, nx
-        kn = 1.0 / (sig * sig)
-        kt = kt_ratio * kn
-        fn = kn * (sig - r)
+        nx, ny, tx, ty, kn, kt, fn = _contact_frame(dx, dy, r, sig, kt_ratio)
         ft = kt * ut[i, j]
         sliding = abs(ft) >= mu * fn * (1.0 - 1e-9)
         ktt = -fn / r if sliding else kt - fn / r

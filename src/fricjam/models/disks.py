@@ -25,6 +25,15 @@ class DiskContacts(NamedTuple):
 
 
 @jit_inline
+def pair_geometry(x, y, s, i, j, box, offset):
+    """``(dx, dy, sigma_ij, r**2)`` of the pair ``i, j`` of smooth disks (outer radii ``s``)
+    by the minimum image ``r_j - r_i``; they overlap when ``r**2 < sigma_ij**2``."""
+    dx, dy = minimum_image(x[j] - x[i], y[j] - y[i], box, offset)
+    sig = s[i] + s[j]
+    return dx, dy, sig, dx * dx + dy * dy
+
+
+@jit_inline
 def add_pair_block(matrix, a, b, block):
     """Add a pair's 2x2 translational block: ``+block`` on the diagonal blocks at rows
     ``a`` and ``b``, ``-block`` on the two off-diagonal ones."""
@@ -79,9 +88,7 @@ def hessian(x, y, s, box, offset, pi, pj, index):
         i, j = pi[p], pj[p]
         if index[i] < 0 or index[j] < 0:
             continue
-        dx, dy = minimum_image(x[j] - x[i], y[j] - y[i], box, offset)
-        sig = s[i] + s[j]
-        r2 = dx * dx + dy * dy
+        dx, dy, sig, r2 = pair_geometry(x, y, s, i, j, box, offset)
         if r2 >= sig * sig:
             continue
         r = math.sqrt(r2)
@@ -109,9 +116,7 @@ def contact_table(x, y, s, box, offset, pi, pj):
     c = 0
     for p in range(npairs):
         i, j = pi[p], pj[p]
-        dx, dy = minimum_image(x[j] - x[i], y[j] - y[i], box, offset)
-        sig = s[i] + s[j]
-        r2 = dx * dx + dy * dy
+        dx, dy, sig, r2 = pair_geometry(x, y, s, i, j, box, offset)
         if r2 >= sig * sig:
             continue
         r = math.sqrt(r2)
