@@ -29,7 +29,7 @@ from _common import add_row, record  # noqa: E402  (same folder)
 from fricjam._numeric import set_threads
 from fricjam.geometry import candidate_pairs, pair_images
 from fricjam.minimize import (
-    History, Positions, System, evaluate, kernel_shapes_of, pair_neighbours, workspace,
+    History, Positions, System, evaluate, kernel_shapes_of, pair_neighbours, work_arrays,
 )
 from fricjam.models import MODEL_ID, ga
 from fricjam.protocol import QuenchParameters, initial_state, make_particles, quench
@@ -80,7 +80,7 @@ def time_evaluation(model, n, mu, asperity_skin, repeats=200):
         shapes = kernel_shapes_of(p)
         args = (MODEL_ID[model], Positions(x, y, theta), System(shapes, 1.0, 0.0),
                 pair_neighbours(x, y, p.outer_radius, 1.0, 0.0, skin),
-                History(ut, 1.0 / 3.0, mu), workspace(n, shapes.n_asperities), False)
+                History(ut, 1.0 / 3.0, mu), work_arrays(n), False, buf)
     kernel(*args)
     start = time.perf_counter()
     for _ in range(repeats):

@@ -6,9 +6,9 @@ import pytest
 
 from fricjam import geometry, particles
 from fricjam.minimize import (
-    History, Positions, System, evaluate, kernel_shapes_of, pair_neighbours, workspace,
+    History, Positions, System, evaluate, kernel_shapes_of, pair_neighbours, work_arrays,
 )
-from fricjam.models import MODEL_ID
+from fricjam.models import MODEL_ID, ga
 
 BOX = 1.0
 N = 24
@@ -34,7 +34,7 @@ def _energy(model, p, x, y, th, ut, offset):
     shapes = kernel_shapes_of(p)
     return evaluate(MODEL_ID[model], Positions(x, y, th.copy()), System(shapes, BOX, offset),
                     neighbours, History(ut.copy(), 1.0 / 3.0, 10.0),
-                    workspace(N, shapes.n_asperities), False)
+                    work_arrays(N), False, ga.scratch_buffer(shapes.n_asperities))
 
 
 @pytest.mark.parametrize("model", ["frictionless", "ga", "cs"])
@@ -87,4 +87,4 @@ def _pair_energy(model, p, i, j, xs, ys, th, ut):
     neighbours = pair_neighbours(xs, ys, shapes.outer_radius, big, 0.0, 0.0)
     return evaluate(MODEL_ID[model], Positions(xs, ys, th[idx].copy()),
                     System(shapes, big, 0.0), neighbours, History(sub_ut, 1.0 / 3.0, 10.0),
-                    workspace(2, shapes.n_asperities), False)
+                    work_arrays(2), False, ga.scratch_buffer(shapes.n_asperities))

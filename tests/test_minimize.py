@@ -253,7 +253,7 @@ def test_relax_state_is_the_kernel_with_the_models_defaults(model, mu):
     want = minimize.relax_with_pairs(
         MODEL_ID[model], minimize.Positions(*b), minimize.System(shapes, 1.0, 0.0),
         minimize.History(ut_b, KT_RATIO, mu) if history else minimize.no_history(), masses,
-        settings, minimize.empty_neighbours(n), minimize.workspace(n, shapes.n_asperities))
+        settings, minimize.empty_neighbours(n), ga.scratch_buffer(shapes.n_asperities))
     assert got[:3] == want[:3]
     for u, v in zip(a, b):
         np.testing.assert_array_equal(u, v)
@@ -282,7 +282,7 @@ def naive_stop(energy, f, scale, vtol, ftol, sigma_mean, evaluations, max_steps)
 def test_stop_against_naive(seed):
     g = np.random.default_rng([seed, 11])
     n = 12
-    work = minimize.workspace(n, np.zeros(n, np.int64))
+    work = minimize.work_arrays(n)
     f = g.standard_normal((3, n)) * 10.0 ** g.uniform(-9, -3)
     if seed == 7:
         f[1, 3] = -np.inf
@@ -308,7 +308,7 @@ def test_a_torque_the_coordinate_rule_passes_the_asperity_rule_holds():
     """Forces balanced, one torque below the tolerance as ``tau / s`` but above it as
     ``tau / R`` (``s / R = 100``): the coordinate rule stops, the asperity rule runs on."""
     n = 4
-    work = minimize.workspace(n, np.zeros(n, np.int64))
+    work = minimize.work_arrays(n)
     energy, ftol, sigma_mean = 1e-10 * n, 1e-6, 0.1
     threshold = ftol * np.sqrt(2 * energy / n) / sigma_mean
     work.fu[2] = 0.1 * threshold  # tau / s; tau / R is 10 thresholds

@@ -37,7 +37,7 @@ The kernels take small records: ``Positions`` (the coordinates they move), ``Sys
 (``Shapes``, the particle sizes, with the box and its Lees-Edwards offset), ``History`` (the
 CS tangential history and its law), ``RelaxSettings``, ``Neighbours`` (the lists a
 relaxation reuses, with the state they were built at) and ``Work`` (forces, velocities, the
-last step, scratch); every relaxation returns a ``RelaxResult``. ``relax_state`` is the
+last step); every relaxation returns a ``RelaxResult``. ``relax_state`` is the
 plain-Python entry for callers outside the quench loop.
 """
 
@@ -133,11 +133,9 @@ class Neighbours(NamedTuple):
 
 
 class Work(NamedTuple):
-    """Scratch of a relaxation, allocated once per state size (``workspace``): per-particle
-    arrays of shape ``(N,)``, the generalized forces ``f*``, velocities ``v*``, the last
-    step's displacement ``dd*`` (which the CS history advances by) and ``cos``, ``sin`` of
-    the orientations (GA's listed evaluation); ``buf``, GA's pair buffer
-    (``models.ga.scratch_buffer``)."""
+    """Per-particle arrays of a force evaluation and a step, shape ``(N,)``: generalized
+    forces ``f*``, velocities ``v*`` and the last step's displacement ``dd*`` (which the CS
+    history advances by); ``work_arrays`` makes them."""
 
     fx: np.ndarray
     fy: np.ndarray
@@ -148,9 +146,6 @@ class Work(NamedTuple):
     ddx: np.ndarray
     ddy: np.ndarray
     ddu: np.ndarray
-    cos_theta: np.ndarray
-    sin_theta: np.ndarray
-    buf: np.ndarray
 
 
 class Positions(NamedTuple):
@@ -200,12 +195,10 @@ JUMP_LENGTH = 1e-3
 
 
 @jit
-def workspace(n, n_asperities):
-    """A ``Work`` record of zeros for ``n`` particles whose asperity counts are
-    ``n_asperities`` (zeros for smooth disks)."""
+def work_arrays(n):
+    """A ``Work`` record of zeros for ``n`` particles."""
     return Work(np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n),
-                np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n),
-                ga.scratch_buffer(n_asperities))
+                np.zeros(n), np.zeros(n), np.zeros(n))
 
 
 def no_history() -> History:
@@ -214,38 +207,25 @@ def no_history() -> History:
 
 
 @jit_inline
-def evaluate(model, positions, system, neighbours, history, work, update):
+def evaluate(model, positions, system, neighbours, history, work, update, buf):
     """Energy of the model ``Model.id`` ``model`` (``GA_ID``, ``FRICTIONLESS_ID`` or
     ``CS_ID``) at ``positions`` (``Positions``) in ``system`` (``System``) over the
     candidate pairs of ``neighbours`` (a ``Neighbours``; GA searches the asperity windows of
     each pair), its generalized forces written to ``work.f*``; CS reads ``history`` and,
-    when ``update``, advances it by the step ``work.dd*``."""
+    when ``update``, advances it by the step ``work.dd*``; ``buf``:
+    ``models.ga.scratch_buffer``."""
     x, y, th = positions
     (s, rim, asp, nasp, core), box, offset = system
     pi, pj, images = neighbours.pi, neighbours.pj, neighbours.images
     if model == GA_ID:
         return ga.energy_forces(x, y, th, s, rim, asp, core, nasp, box, offset, pi, pj,
-                                work.fx, work.fy, work.fu, work.buf)
+                                work.fx, work.fy, work.fu, buf)
     if model == FRICTIONLESS_ID:
         return disks.energy_forces(x, y, s, box, offset, pi, pj, images, work.fx, work.fy,
                                    work.fu)
     return cs.energy_forces(x, y, s, box, offset, pi, pj, images, history.ut,
                             history.kt_ratio, history.mu, work.fx, work.fy, work.fu, work.ddx,
                             work.ddy, work.ddu, update)
-
-
-@jit_inline
-def _evaluate_listed(listed, model, positions, system, neighbours, history, work, update):
-    """``evaluate``, or GA's evaluation over the asperity-level list of ``neighbours``
-    when ``listed``."""
-    if not listed:
-        return evaluate(model, positions, system, neighbours, history, work, update)
-    x, y, th = positions
-    (s, rim, asp, _, core), box, offset = system
-    pi, pj, images, first, kind, lever, _ = neighbours
-    return ga.energy_forces_listed(x, y, th, s, rim, asp, core, box, offset, pi, pj, images,
-                                   first, kind, lever, work.fx, work.fy, work.fu,
-                                   work.cos_theta, work.sin_theta)
 
 
 @jit
@@ -539,85 +519,35 @@ def _lists_at_start(model, listed, positions, system, ut, skin, asperity_skin, n
                       reference), growth
 
 
-@jit_inline
-def _refresh(model, listed, positions, system, ut, skin, asperity_skin, neighbours, growth,
-             moved2, buf):
-    """The lists after a step, with the growth since their build: the asperity-level list
-    rebuilt when ``_stale`` says so, the pair list once twice the largest displacement
-    ``sqrt(moved2)`` plus twice the growth exceeds the skin."""
-    x, y, th = positions
-    if listed:
-        if _stale(x, y, th, system.shapes.rim_radius, growth, skin, asperity_skin,
-                  neighbours.reference):
-            return _rebuild(positions, system, skin, asperity_skin, buf,
-                            neighbours.reference), 0.0
-    elif 2.0 * (math.sqrt(moved2) + growth) > skin:
-        return _rebuild_pairs(model, positions, system, skin, ut, neighbours.reference), 0.0
-    return neighbours, growth
-
-
-@jit_inline
-def _damped_step(work, positions, s, mass_r, rotates, dt, decay, xref, yref):
-    """One step of the damped dynamics, in one pass (a particle's velocities and position
-    depend on it alone); returns the largest squared displacement since the pair list was
-    built."""
-    x, y, th = positions
-    fx, fy, fu, vx, vy, vu = work.fx, work.fy, work.fu, work.vx, work.vy, work.vu
-    moved2 = 0.0
-    for i in range(x.shape[0]):
-        vx[i] = decay * vx[i] + dt * fx[i]
-        vy[i] = decay * vy[i] + dt * fy[i]
-        if rotates:
-            vu[i] = decay * vu[i] + dt * fu[i] / mass_r[i]
-        moved2 = max(moved2, _advance(i, dt, work, x, y, th, s, xref, yref))
-    return moved2
-
-
 @jit
-def _projective_window(window, work, positions, s, sigma_min, most, reference, since_jump,
-                       moved2):
-    """The last step added to the half window it falls in; at the window's end
-    (``SETTLE`` steps) the jump (``_projective_jump``, at most ``most`` steps). Returns
-    ``(since_jump, steps, moved2)``: the steps jumped (0 without a jump) and the largest
-    squared displacement since the pair list was built."""
-    x, y, th = positions
-    d1x, d1y, d1u, d2x, d2y, d2u = window
-    since_jump += 1
-    if since_jump <= SETTLE // 2:
-        d1x += work.ddx
-        d1y += work.ddy
-        d1u += work.ddu
-    else:
-        d2x += work.ddx
-        d2y += work.ddy
-        d2u += work.ddu
-    if since_jump < SETTLE:
-        return since_jump, 0.0, moved2
-    steps, jumped2 = _projective_jump(window, work, x, y, th, s, sigma_min, most,
-                                      reference[0], reference[1])
-    return 0, steps, max(moved2, jumped2)
-
-
-@jit
-def relax_with_pairs(model, positions, system, history, mass_r, settings, neighbours, work):
+def relax_with_pairs(model, positions, system, history, mass_r, settings, neighbours, buf):
     """Relax ``positions`` (``Positions``, in place) of the model ``Model.id`` ``model``
     in ``system`` (``System``) by ``settings.method``, reusing ``neighbours`` (see
-    ``empty_neighbours``), with the rotational masses ``mass_r`` (shape ``(N,)``) and the
-    scratch ``work`` (``workspace``); CS advances ``history``. Returns a ``RelaxResult``.
-    Each step: the stopping rules (``_stop``); a FIRE step (``_fire_step``) or a damped one
-    (``_damped_step``; projective steps: ``_projective_window``); the lists refreshed when
-    they may miss an interaction (``_refresh``); the forces evaluated."""
+    ``empty_neighbours``), with the rotational masses ``mass_r`` (shape ``(N,)``) and GA's
+    ``buf`` (``models.ga.scratch_buffer``); CS advances ``history``. Returns a
+    ``RelaxResult``.
+
+    Each step: the stopping rules (``_stop``); a FIRE step (``_fire_step``) or a damped one,
+    with the projective steps (the window's sums, a jump every ``SETTLE`` steps:
+    ``_projective_jump``); the lists refreshed when they may miss an interaction (the
+    asperity-level list, GA with ``asperity_skin`` > 0, when ``_stale`` says so; else the
+    pair list once twice the largest displacement plus twice the largest radius growth
+    exceeds the skin); the forces evaluated. The damped step, the window's sums, the
+    refresh and the evaluation stay written out in this loop, over 80 lines: as inlined
+    helpers their records' arrays cost reference counting at every step, 1.1 to 1.3 times
+    the step at N 24 to 48 (``benchmarks/relax_step.py``).
+    """
     x, y, th = positions
-    s, rim, asp, _, _ = system.shapes
+    (s, rim, asp, nasp, core), box, offset = system
     n = x.shape[0]
     skin = settings.skin * np.min(s)  # in units of the smallest outer radius
     sigma_min = 2.0 * np.min(s)
     sigma_mean = 2.0 * np.mean(s)
     rotates = model != FRICTIONLESS_ID
     rotation_scale = _rotation_scale(model, s, rim, settings.asperity_residual)
-    work.vx[:] = 0.0
-    work.vy[:] = 0.0
-    work.vu[:] = 0.0
+    work = work_arrays(n)
+    fx, fy, fu, vx, vy, vu, ddx, ddy, ddu = work
+    ut, kt_ratio, mu = history
     listed = model == GA_ID and settings.asperity_skin > 0.0
     asperity_skin = min(settings.asperity_skin * _asperity_skin_unit(rim, asp), skin)
     # a non-finite coordinate would never enter a pair and pass for an empty state
@@ -625,10 +555,11 @@ def relax_with_pairs(model, positions, system, history, mass_r, settings, neighb
         return RelaxResult(math.nan, NON_FINITE, 0, neighbours)
     # Wrapping only here, at a fixed point of the protocol, keeps rounding independent of
     # when the pair list happens to be rebuilt.
-    wrap_positions(x, y, system.box, system.offset)
-    neighbours, growth = _lists_at_start(model, listed, positions, system, history.ut, skin,
-                                         asperity_skin, neighbours, work.buf)
-    xref, yref = neighbours.reference[0], neighbours.reference[1]
+    wrap_positions(x, y, box, offset)
+    neighbours, growth = _lists_at_start(model, listed, positions, system, ut, skin,
+                                         asperity_skin, neighbours, buf)
+    reference = neighbours.reference
+    xref, yref = reference[0], reference[1]
     fire = settings.method == FIRE
     dt_max = settings.dt_max * sigma_min
     dt = (settings.dt_start if fire else settings.dt_damped) * sigma_min
@@ -640,10 +571,21 @@ def relax_with_pairs(model, positions, system, history, mass_r, settings, neighb
     energy_before_jump = math.inf
     # displacements summed over the two halves of a projective window
     window = (np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n))
-    energy = _evaluate_listed(listed, model, positions, system, neighbours, history, work,
-                              False)
-    evaluations = 1
-    while True:
+    d1x, d1y, d1u, d2x, d2y, d2u = window
+    cth = np.empty(n)
+    sth = np.empty(n)
+    evaluations = 0
+    while True:  # evaluate (the first evaluation reads the CS history, every later one
+        # advances it), stop, step, refresh the lists
+        if listed:
+            energy = ga.energy_forces_listed(
+                x, y, th, s, rim, asp, core, box, offset, neighbours.pi, neighbours.pj,
+                neighbours.images, neighbours.first, neighbours.kind, neighbours.lever, fx, fy,
+                fu, cth, sth)
+        else:
+            energy = evaluate(model, positions, system, neighbours, history, work,
+                              evaluations > 0, buf)
+        evaluations += 1
         outcome = _stop(energy, work, rotation_scale, settings.vtol, settings.ftol,
                         sigma_mean, evaluations, settings.max_steps)
         if outcome != RUNNING:
@@ -658,25 +600,44 @@ def relax_with_pairs(model, positions, system, history, mass_r, settings, neighb
                 if resets_at_max == settings.fire_max_resets:
                     resets_at_max = 0
                     dt_max *= FIRE_F_MAX
-        else:
-            moved2 = _damped_step(work, positions, s, mass_r, rotates, dt, decay, xref, yref)
+        else:  # damped: one pass, a particle's velocities and position depend on it alone
+            moved2 = 0.0
+            for i in range(n):
+                vx[i] = decay * vx[i] + dt * fx[i]
+                vy[i] = decay * vy[i] + dt * fy[i]
+                if rotates:
+                    vu[i] = decay * vu[i] + dt * fu[i] / mass_r[i]
+                moved2 = max(moved2, _advance(i, dt, work, x, y, th, s, xref, yref))
             if projective > 0.0:
                 if energy_before_jump < math.inf:  # judge the previous jump: halve the next
-                    if energy > energy_before_jump:  # one if it raised the energy
+                    if energy > energy_before_jump:  # one when it raised the energy
                         jump_scale *= 0.5
                     else:
                         jump_scale = min(1.0, 2.0 * jump_scale)
                     energy_before_jump = math.inf
-                since_jump, steps, moved2 = _projective_window(
-                    window, work, positions, s, sigma_min, projective * jump_scale,
-                    neighbours.reference, since_jump, moved2)
-                if steps >= 1.0:
-                    energy_before_jump = energy
-        neighbours, growth = _refresh(model, listed, positions, system, history.ut, skin,
-                                      asperity_skin, neighbours, growth, moved2, work.buf)
-        energy = _evaluate_listed(listed, model, positions, system, neighbours, history,
-                                  work, True)
-        evaluations += 1
+                since_jump += 1
+                if since_jump <= SETTLE // 2:
+                    d1x += ddx
+                    d1y += ddy
+                    d1u += ddu
+                else:
+                    d2x += ddx
+                    d2y += ddy
+                    d2u += ddu
+                if since_jump == SETTLE:
+                    since_jump = 0
+                    steps, jumped2 = _projective_jump(window, work, x, y, th, s, sigma_min,
+                                                      projective * jump_scale, xref, yref)
+                    moved2 = max(moved2, jumped2)
+                    if steps >= 1.0:
+                        energy_before_jump = energy
+        if listed:  # refresh the lists
+            if _stale(x, y, th, rim, growth, skin, asperity_skin, reference):
+                neighbours = _rebuild(positions, system, skin, asperity_skin, buf, reference)
+                growth = 0.0
+        elif 2.0 * (math.sqrt(moved2) + growth) > skin:
+            neighbours = _rebuild_pairs(model, positions, system, skin, ut, reference)
+            growth = 0.0
 
 
 def default_method(model) -> int:
@@ -715,7 +676,7 @@ def relax_state(model, shapes, x, y, theta, settings: RelaxSettings, rotational_
                             no_history() if history is None else history,
                             np.asarray(rotational_mass, dtype=np.float64), settings,
                             empty_neighbours(len(x)),
-                            workspace(len(x), kernel_shapes.n_asperities))
+                            ga.scratch_buffer(kernel_shapes.n_asperities))
 
 
 def rotational_masses(particles, model, mu: float) -> np.ndarray:

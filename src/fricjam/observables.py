@@ -11,7 +11,7 @@ import numpy as np
 from .geometry import candidate_pairs, minimum_image_array
 from .minimize import (
     History, Positions, System, evaluate, kernel_shapes_of, no_history, pair_neighbours,
-    workspace,
+    work_arrays,
 )
 from .models import KT_RATIO, cs, disks, ga, get_model
 
@@ -40,11 +40,11 @@ def forces(model, state, offset: float = 0.0) -> Forces:
     if m.history:
         history = History(np.array(state.ut, dtype=np.float64), float(state.kt_ratio),
                           float(state.mu))
-    work = workspace(len(x), shapes.n_asperities)
+    work = work_arrays(len(x))
     energy = evaluate(m.id, Positions(x, y, np.array(state.theta, dtype=np.float64)),
                       System(shapes, box, float(offset)),
                       pair_neighbours(x, y, shapes.outer_radius, box, offset, 0.0), history,
-                      work, False)
+                      work, False, ga.scratch_buffer(shapes.n_asperities))
     return Forces(float(energy), work.fx, work.fy, work.fu)
 
 

@@ -50,7 +50,7 @@ from .geometry import candidate_pairs, minimum_image, minimum_image_array, wrap_
 from .minimize import (
     FRICTIONLESS_ID, GA_ID, MAX_STEPS, METHODS, NON_FINITE, History, Positions, RelaxSettings,
     Shapes, System, default_method, empty_neighbours, relax_with_pairs, rotational_masses,
-    no_history, workspace,
+    no_history, work_arrays,
 )
 from .models import KT_RATIO, cs, disks, ga, get_model
 from .observables import virial_pressure
@@ -384,7 +384,7 @@ def _quench(model, positions, history, shapes, box, mass_r, settings, search, tr
     ut = history.ut
     n = x.shape[0]
     vtol = settings.vtol
-    work = workspace(n, shapes.n_asperities)
+    buf = ga.scratch_buffer(shapes.n_asperities)
     smax = np.max(shapes.outer_radius)
     k = _first_grid_point(x, y, shapes, box, search)
     phi = phi_relaxed = k * search.dphi  # phi_relaxed: where the state was last relaxed
@@ -409,7 +409,7 @@ def _quench(model, positions, history, shapes, box, mass_r, settings, search, tr
             break
         system = _sized(shapes, phi, box)
         energy, outcome, evals, neighbours = relax_with_pairs(
-            model, positions, system, history, mass_r, settings, neighbours, work)
+            model, positions, system, history, mass_r, settings, neighbours, buf)
         if n_min < trace.shape[0]:
             trace[n_min, 0] = phi
             trace[n_min, 1] = energy / n
@@ -422,7 +422,7 @@ def _quench(model, positions, history, shapes, box, mass_r, settings, search, tr
         if status >= 0:
             break
         if vtol < per_particle < search.window * vtol:
-            overlap = mean_overlap(model, positions, system, neighbours, history, work.buf)
+            overlap = mean_overlap(model, positions, system, neighbours, history, buf)
             if overlap < search.max_overlap:
                 status = OK
                 break
