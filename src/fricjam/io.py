@@ -633,11 +633,6 @@ def mismatch(a, b, keys: Sequence[str] = MATCH_KEYS) -> str | None:
     return None
 
 
-def belongs(a, b, keys: Sequence[str] = MATCH_KEYS) -> bool:
-    """Whether ``b`` belongs with ``a`` (``mismatch`` finds no difference)."""
-    return mismatch(a, b, keys) is None
-
-
 @dataclass
 class PackingState:
     """The stored arrays of packing ``k`` of a dataset: enough to rebuild its particles

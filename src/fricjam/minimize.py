@@ -258,14 +258,19 @@ def empty_neighbours(n):
 
 
 @jit
-def pair_neighbours(x, y, s, box, offset, skin):
+def _pairs_at(x, y, s, box, offset, skin, reference):
     """``Neighbours`` with the candidate pairs (``geometry.candidate_pairs``) and their
-    images at these positions, without an asperity-level list (and with a reference that
-    makes a relaxation rebuild them)."""
+    images at these positions, without an asperity-level list, built at ``reference``."""
     pi, pj = candidate_pairs(x, y, s, box, offset, skin)
-    empty = empty_neighbours(x.shape[0])
-    return Neighbours(pi, pj, pair_images(x, y, box, offset, pi, pj), empty.first,
-                      empty.kind, empty.lever, empty.reference)
+    return Neighbours(pi, pj, pair_images(x, y, box, offset, pi, pj), np.zeros(1, np.int64),
+                      np.empty(0, np.int64), np.empty((0, 4)), reference)
+
+
+@jit
+def pair_neighbours(x, y, s, box, offset, skin):
+    """``_pairs_at`` these positions, with a reference that makes a relaxation rebuild
+    them."""
+    return _pairs_at(x, y, s, box, offset, skin, empty_reference(x.shape[0]))
 
 
 @jit
@@ -297,12 +302,10 @@ def _rebuild_pairs(model, positions, system, skin, ut, reference):
     xref[:] = x
     yref[:] = y
     sref[:] = s
-    pi, pj = candidate_pairs(x, y, s, box, offset, skin)
+    neighbours = _pairs_at(x, y, s, box, offset, skin, reference)
     if model == CS_ID:
-        cs.forget_unlisted(ut, pi, pj)
-    empty = empty_neighbours(0)
-    return Neighbours(pi, pj, pair_images(x, y, box, offset, pi, pj), empty.first,
-                      empty.kind, empty.lever, reference)
+        cs.forget_unlisted(ut, neighbours.pi, neighbours.pj)
+    return neighbours
 
 
 @jit
@@ -538,7 +541,8 @@ def relax_with_pairs(model, positions, system, history, mass_r, settings, neighb
     the step at N 24 to 48 (``benchmarks/relax_step.py``).
     """
     x, y, th = positions
-    (s, rim, asp, nasp, core), box, offset = system
+    s, rim, asp, _, core = system.shapes
+    box, offset = system.box, system.offset
     n = x.shape[0]
     skin = settings.skin * np.min(s)  # in units of the smallest outer radius
     sigma_min = 2.0 * np.min(s)
@@ -547,7 +551,7 @@ def relax_with_pairs(model, positions, system, history, mass_r, settings, neighb
     rotation_scale = _rotation_scale(model, s, rim, settings.asperity_residual)
     work = work_arrays(n)
     fx, fy, fu, vx, vy, vu, ddx, ddy, ddu = work
-    ut, kt_ratio, mu = history
+    ut = history.ut
     listed = model == GA_ID and settings.asperity_skin > 0.0
     asperity_skin = min(settings.asperity_skin * _asperity_skin_unit(rim, asp), skin)
     # a non-finite coordinate would never enter a pair and pass for an empty state

@@ -49,8 +49,8 @@ from ._numeric import jit
 from .geometry import candidate_pairs, minimum_image, minimum_image_array, wrap_positions
 from .minimize import (
     FRICTIONLESS_ID, GA_ID, MAX_STEPS, METHODS, NON_FINITE, History, Positions, RelaxSettings,
-    Shapes, System, default_method, empty_neighbours, relax_with_pairs, rotational_masses,
-    no_history, work_arrays,
+    Shapes, System, default_method, empty_neighbours, no_history, relax_with_pairs,
+    rotational_masses,
 )
 from .models import KT_RATIO, cs, disks, ga, get_model
 from .observables import virial_pressure
@@ -299,10 +299,9 @@ def _first_grid_point(x, y, shapes, box, search):
 
 
 @jit
-def _sized(shapes, phi, box):
-    """The ``minimize.System`` of the unit-scale ``shapes`` (``UnitShapes``) grown to the
-    packing fraction ``phi``."""
-    scale = math.sqrt(phi * box * box / shapes.area)
+def _sized(shapes, scale, box):
+    """The ``minimize.System`` of the unit-scale ``shapes`` (``UnitShapes``) grown by
+    ``scale``."""
     return System(Shapes(shapes.outer_radius * scale, shapes.rim_radius * scale,
                          shapes.asperity_radius * scale, shapes.n_asperities,
                          shapes.core_radius * scale), box, 0.0)
@@ -404,10 +403,11 @@ def _quench(model, positions, history, shapes, box, mass_r, settings, search, tr
     empty = (x.copy(), y.copy(), th.copy(), ut.copy() if coarse else ut[:0, :0].copy())
     status = -1
     while status < 0:
-        if 2.0 * smax * math.sqrt(phi * box * box / shapes.area) >= 0.5 * box:
+        scale = math.sqrt(phi * box * box / shapes.area)
+        if 2.0 * smax * scale >= 0.5 * box:
             status = MINIMUM_IMAGE
             break
-        system = _sized(shapes, phi, box)
+        system = _sized(shapes, scale, box)
         energy, outcome, evals, neighbours = relax_with_pairs(
             model, positions, system, history, mass_r, settings, neighbours, buf)
         if n_min < trace.shape[0]:
