@@ -186,8 +186,9 @@ def test_a_free_rotation_is_exempt_from_the_mode_count(free_rotation_file):
     """The free rotation's exact zero mode is expected under ``exempt`` (3N' - 2 - F positive
     modes, stable) and makes the packing unstable under ``unstable``; the soft-mode table
     then names the free disk as the carrier of the whole soft subspace."""
-    from fricjam.stages.stability_study import soft_mode_rows
+    from fricjam.stages import stability_study as study
 
+    soft_mode_rows = study.soft_mode_rows
     ds = free_rotation_file
     assert io.status_names(ds)[0] == "ok"
     exempt = validate.validate_packings(ds)
@@ -213,6 +214,35 @@ def test_a_free_rotation_is_exempt_from_the_mode_count(free_rotation_file):
         assert row["asperity_asperity"] == row["own_on_cores"] == 0
         assert row["others_on_core"] >= max(row["neighbours"], 3)
     assert sum(r["weight"] for r in rows) == pytest.approx(1.0, abs=1e-9)
+    assert study.soft_modes([ds, ds], [exempt, strict]) == rows
+    with pytest.raises(ValueError, match="^must lie in"):
+        study.soft_modes([ds], [strict], share=0.0)
+
+
+def test_soft_modes_verb_writes_the_carriers(free_rotation_file, tmp_path, capsys):
+    """``fricjam stability-study soft-modes``: the table of the stage, one row per carrier;
+    a stability file of another packing file is refused in one line."""
+    from fricjam.cli import main
+    from fricjam.stages import stability_study as study
+
+    ds = free_rotation_file
+    strict = validate.validate_packings(ds, free_rotations="unstable")
+    paths = {}
+    for name, data in (("packings", ds), ("strict", strict)):
+        paths[name] = str(tmp_path / f"{name}.nc")
+        io.write_dataset(paths[name], data)
+    table = tmp_path / "soft.csv"
+    assert main(["stability-study", "soft-modes", "--packings", paths["packings"],
+                 "--stability", paths["strict"], "-o", str(table)]) == 0
+    written = io.read_rows(table, ("model", "species"), "a soft-mode table", "disk")
+    assert [int(r["disk"]) for r in written] == [r["disk"] for r in study.soft_modes(
+        [ds], [strict])]
+    other, _ = write_file(tmp_path / "other.nc", "ga", 6, 0.1, 16, seeds=(3,))
+    capsys.readouterr()
+    assert main(["stability-study", "soft-modes", "--packings", str(tmp_path / "other.nc"),
+                 "--stability", paths["strict"], "-o", str(tmp_path / "x.csv")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "argument --stability: stability file of" in err
 
 
 def test_bad_free_rotation_rule_is_refused():

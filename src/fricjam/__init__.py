@@ -2,7 +2,7 @@
 
 The Python interface (``fricjam.pack``, ``validate``, ``contacts``, ``modes``,
 ``aggregate``, ``open_study`` and the side studies ``finite_size``, ``speed_accuracy``,
-``stability_study``) lives in ``fricjam.api`` (docs/api.md) and loads on first
+``stability_study``, ``soft_modes``) lives in ``fricjam.api`` (docs/api.md) and loads on first
 use, so ``import fricjam`` stays fast.
 """
 
@@ -10,7 +10,7 @@ __version__ = "0.1.0"
 
 #: Names of ``fricjam.api`` served from the package.
 API = ("pack", "validate", "contacts", "modes", "aggregate", "open_study", "Study",
-       "finite_size", "speed_accuracy", "stability_study")
+       "finite_size", "speed_accuracy", "stability_study", "soft_modes")
 
 
 def __getattr__(name):

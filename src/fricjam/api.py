@@ -17,7 +17,9 @@ the checks the CLI uses; a bad parameter raises ``ValueError`` naming it.
 - ``speed_accuracy(study, root=...)``: the speed-accuracy study's ensemble table
   (``fricjam speed-accuracy ensemble``);
 - ``stability_study(packings, stability)``: the stability study's per-packing table
-  (``fricjam stability-study figure --table``).
+  (``fricjam stability-study figure --table``), and ``soft_modes(packings, stability,
+  share=...)`` the disks that carry the soft modes of its unstable GA packings
+  (``fricjam stability-study soft-modes``).
 
 ``packings``, ``stability`` and ``contacts`` arguments take a dataset or the path of a
 file of that stage (the studies: a list of them). The studies' tables are
@@ -238,3 +240,14 @@ def stability_study(packings: Sequence, stability: Sequence):
     rows = study.packing_table([_dataset(p, "packing", "packings") for p in packings],
                                [_dataset(s, "stability", "stability") for s in stability])
     return _frame(rows, study.TABLE_COLUMNS)
+
+
+def soft_modes(packings: Sequence, stability: Sequence, share: float = 0.05):
+    """The disks that carry at least ``share`` of the soft modes of the unstable ``ok`` GA
+    packings of paired packing and stability datasets (or files), as a
+    ``pandas.DataFrame`` (``stages.stability_study.SOFT_MODE_COLUMNS``)."""
+    from .stages import stability_study as study
+
+    rows = study.soft_modes([_dataset(p, "packing", "packings") for p in packings],
+                            [_dataset(s, "stability", "stability") for s in stability], share)
+    return _frame(rows, study.SOFT_MODE_COLUMNS)

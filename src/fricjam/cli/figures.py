@@ -217,20 +217,20 @@ def speed_accuracy_verb(args, argv) -> int:
 def _soft_modes(args, study) -> int:
     from .. import io
 
-    if not (math.isfinite(args.share) and 0 < args.share <= 1):
-        raise CLIError(f"argument --share: must lie in (0, 1], got {args.share:g}")
+    with blamed("--share"):
+        study.check_share(args.share)
     output = check_output(args.output)
-    rows = []
-    for packing_path, stability_path in zip(args.packings, args.stability):
-        packings = read_stage_file(packing_path, "--packings", "packing")
-        stability = read_stage_file(stability_path, "--stability", "stability")
-        with blamed("--stability"):
-            study.packing_table([packings], [stability])  # the pair belongs together
-        with blamed("--packings"):
-            rows += study.soft_mode_rows(packings, stability, args.share)
-    io.write_rows(output, rows, study.SOFT_MODE_COLUMNS)
-    unstable = len({(r["N"], r["mu"], r["seed"], r["packing"]) for r in rows})
-    wrote("stability-study", output, f"{len(rows)} disks of {unstable} unstable packings")
+    packings = [read_stage_file(p, "--packings", "packing") for p in args.packings]
+    stability = [read_stage_file(p, "--stability", "stability") for p in args.stability]
+
+    def describe(rows):
+        unstable = len({(r["N"], r["mu"], r["seed"], r["packing"]) for r in rows})
+        return f"{len(rows)} disks of {unstable} unstable packings"
+
+    write_stage("stability-study", output,
+                lambda: study.soft_modes(packings, stability, args.share), describe,
+                blame="--stability",
+                write=lambda path, rows: io.write_rows(path, rows, study.SOFT_MODE_COLUMNS))
     return 0
 
 

@@ -10,7 +10,7 @@ ranges per point, and ``friction_rows`` the two-disk sliding test's measured eff
 friction of the three GA pair types at every nominal ``mu_eff`` (CSV columns ``Na, mu_eff,
 pair, measured``).
 
-``soft_mode_rows`` says why GA packings fail: for every ``ok`` packing that is not stable,
+``soft_mode_rows`` (``soft_modes`` for many files) says why GA packings fail: for every ``ok`` packing that is not stable,
 the soft modes of its dynamical matrix (eigenvalues at or below ``eigen_tolerance`` times
 the largest, the two global translations projected out), and one row per disk that carries
 at least ``share`` of their weight, with its contacts by kind (``SOFT_MODE_COLUMNS``).
@@ -184,6 +184,23 @@ def soft_mode_rows(packing_ds, stability_ds, share: float = 0.05) -> list[dict]:
                 "own_on_cores": int(bonds.n_ac[first].sum() + bonds.n_ca[second].sum()),
             })
     return rows
+
+
+def check_share(share: float) -> None:
+    """``ValueError`` unless ``share`` (the least share of the soft modes a listed disk
+    carries) lies in ``(0, 1]``."""
+    if not (math.isfinite(share) and 0 < share <= 1):
+        raise ValueError(f"must lie in (0, 1], got {share:g}")
+
+
+def soft_modes(packing_datasets: Sequence, stability_datasets: Sequence,
+               share: float = 0.05) -> list[dict]:
+    """``soft_mode_rows`` of every pair of packing and stability datasets, the pairs checked
+    as ``packing_table`` checks them (``ValueError`` when they do not belong together)."""
+    check_share(share)
+    packing_table(packing_datasets, stability_datasets)
+    return [row for packings, stability in zip(packing_datasets, stability_datasets)
+            for row in soft_mode_rows(packings, stability, share)]
 
 
 def _soft_basis(vectors: np.ndarray) -> np.ndarray:
