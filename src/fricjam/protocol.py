@@ -34,6 +34,15 @@ A compression from an empty state is always the bisection's, so a state whose hi
 moved its onset (CS creep, rearrangements) is searched as robustly as by bisection. Both
 searches stop on the same criterion and end with the same statuses.
 
+Expansion (``expand = f > 1``; off by default): the bisection's bracket assumes the onset
+stays where it was found. Under CS history it can move on: a jammed state, decompressed and
+compressed back, can come back empty at the density it was jammed at (its contacts slid), and
+the search then crawls upward by its last, halved ``dphi``, tens of thousands of relaxations
+until the packing jams again. With ``expand``, a relaxed empty state at or above the latest
+jammed density (within a quarter step) multiplies ``dphi`` by ``f`` before the next
+compression, up to the first ``dphi``; the next overshoot halves it again as before. A
+bracket that holds never meets the condition, so only searches whose onset moved change.
+
 ``saddle_escapes`` is read by the pack stage, not here: ``stages.pack.make_packing`` follows
 the quench with the saddle escape (``fricjam.saddle``), which needs the stability analysis.
 """
@@ -93,6 +102,7 @@ class QuenchParameters:
     asperity_skin: float = 0.05  # GA asperity-level neighbour list; 0: windows (previous)
     projective: float = 1e5  # damped dynamics: longest projective step, in steps; 0: off
     approach: int = 1  # steps of dphi per compression before the first overshoot; 1: off
+    expand: float = 1.0  # dphi factor per compression above a broken bracket's top; 1: off
     fire_max_resets: int = 0  # FIRE resets at the largest step before it shrinks; 0: never
     rotation_residual: str = "coordinate"  # GA rotations judged as tau / s; "asperity": tau / R
     saddle_escapes: int = 4  # kicks along a soft mode of an unstable onset state; 0: off
@@ -116,6 +126,8 @@ class QuenchParameters:
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
                 raise ValueError(f"{name} must be a number >= 0, got {value!r}")
+        if not (isinstance(self.expand, (int, float)) and 1 <= self.expand < math.inf):
+            raise ValueError(f"expand must be a number >= 1, got {self.expand!r}")
         if not self.window > 1:
             raise ValueError(f"window must be > 1, got {self.window!r}")
         for name in ("max_steps", "max_minimizations", "max_force_evaluations", "approach"):
@@ -156,7 +168,8 @@ class UnitShapes(NamedTuple):
 class SearchSettings(NamedTuple):
     """The ``QuenchParameters`` that steer the quench loop (``_quench``), as numba reads
     them: the first ``dphi``, the energy window, the overlap bound, a start from
-    ``phi = dphi`` (else at first contact), the two budgets and the secant search."""
+    ``phi = dphi`` (else at first contact), the two budgets, the secant search, the
+    approach's stride and the expansion factor."""
 
     dphi: float
     window: float
@@ -166,6 +179,7 @@ class SearchSettings(NamedTuple):
     max_force_evaluations: int
     secant: bool
     approach: int
+    expand: float
 
 
 @dataclass
@@ -396,6 +410,7 @@ def _quench(model, positions, history, shapes, box, mass_r, settings, search, tr
     target = math.sqrt(vtol) * 0.5 * (1.0 + math.sqrt(search.window))
     lo = 0.0
     jammed = (0.0, 0.0, 0.0, 0.0, 0)  # (p1, g1, p2, g2, count)
+    hi = math.inf  # the latest jammed phi, the top of the bisection's bracket
     # the approach: the latest empty state (at grid point k_empty), to go back to at its
     # first overshoot; the start counts as empty at the grid point below it
     coarse = search.approach > 1
@@ -428,6 +443,9 @@ def _quench(model, positions, history, shapes, box, mass_r, settings, search, tr
                 break
         if per_particle < vtol:
             lo = phi
+            if search.expand > 1.0 and halved and phi >= hi - 0.25 * dphi:  # the bracket
+                # broke: the onset moved
+                dphi = min(dphi * search.expand, search.dphi)
             if coarse and not halved:
                 k_empty = k
                 _copy_state(empty, (x, y, th, ut))
@@ -444,6 +462,7 @@ def _quench(model, positions, history, shapes, box, mass_r, settings, search, tr
             if not halved:
                 eval_at_overshoot = n_eval
                 halved = True
+            hi = phi
             phi, dphi, direction, jammed = _decompress(phi, dphi, direction, lo, jammed,
                                                        per_particle, target, search.secant)
             if phi <= 0.0:  # jammed at every size: disks inside one another
@@ -531,7 +550,8 @@ def quench(model, n_particles: int, mu: float, n_asperities: int,
     search = SearchSettings(float(params.dphi), float(params.window),
                             float(params.max_overlap), params.start == "zero",
                             int(params.max_minimizations), int(params.max_force_evaluations),
-                            params.search == "secant", int(params.approach))
+                            params.search == "secant", int(params.approach),
+                            float(params.expand))
     start = time.perf_counter()
     cpu_start = time.process_time()
     result = _quench(m.id, Positions(x, y, theta), history, shapes, box, mass_r,

@@ -246,6 +246,9 @@ PROTOCOL_HELP = {
                      "same forces to rounding)",
     "approach": "grid steps of dphi per compression before the first overshoot, which "
                 "returns to the latest empty state and steps on by dphi; 1 = off",
+    "expand": "dphi factor per compression from an empty state at or above the latest "
+              "jammed density (the search's bracket broke: CS creep moved the onset), up "
+              "to the first dphi; 1 = off",
     "projective": "damped dynamics: longest projective step along a steady drift, in time "
                   "steps; 0 integrates every step explicitly",
     "fire_max_resets": "FIRE: velocity resets at the largest time step after which that "
