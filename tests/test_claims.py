@@ -335,7 +335,8 @@ def test_the_results_document_reads_every_number_from_the_data(tmp_path, capsys)
     text = out.read_text()
     assert "run of today" in text and "### ga N48 Na16" in text and "### cs N48" in text
     assert "### ga N24" not in text  # main curves at the largest N only
-    first = f"| 0.001 | 64 / 70 | {float(datasets[0]['phi_mean'][0]):.4g} ± 0.001 |"
+    # the error to 2 significant digits, the value to its decimal
+    first = f"| 0.001 | 64 / 70 | {float(datasets[0]['phi_mean'][0]):.4f} ± 0.0010 |"
     assert first in text
     rows = claims.read_csv(table)
     assert f"{claims.summary(rows)}." in text

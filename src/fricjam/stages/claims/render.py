@@ -11,6 +11,7 @@ from typing import Sequence
 import numpy as np
 
 from ...io import stage_of
+from ...statistics import value_error_text
 from .catalogue import entries, reading_ids, statement_of
 from .measures import packing_count, point_label
 from .rules import COLUMNS, VERDICTS
@@ -55,10 +56,10 @@ def read_csv(path) -> list[dict]:
 
 
 def _measured(row) -> str:
+    """The measured value of a claims row with its standard error (``value_error_text``)."""
     value, sem = row["measured"], row["sem"]
-    if value == "":
-        return "-"
-    return f"{float(value):.4g} +- {float(sem):.2g}" if sem != "" else f"{float(value):.4g}"
+    return value_error_text(float(value) if value != "" else math.nan,
+                            float(sem) if sem != "" else math.nan)
 
 
 def to_markdown(rows: Sequence[dict]) -> str:
@@ -117,9 +118,8 @@ def _curve_table(ds) -> list[str]:
     for k, mu in enumerate(np.asarray(ds["mu"].values, dtype=float)):
         cells = [f"{mu:g}", f"{packing_count(ds, k)} / {int(ds['n_packings'].values[k])}"]
         for q in names:
-            m, s = float(ds[f"{q}_mean"].values[k]), float(ds[f"{q}_sem"].values[k])
-            cells.append("-" if not math.isfinite(m) else
-                         f"{m:.4g} ± {s:.2g}" if math.isfinite(s) else f"{m:.4g}")
+            cells.append(value_error_text(float(ds[f"{q}_mean"].values[k]),
+                                          float(ds[f"{q}_sem"].values[k])))
         lines.append("| " + " | ".join(cells) + " |")
     return lines
 
