@@ -69,6 +69,7 @@ def test_smallest_boxes_stop_at_the_minimum_image_limit():
     ({"start": "middle"}, "start"), ({"minimizer": "newton"}, "minimizer"),
     ({"max_steps": 0}, "max_steps"), ({"asperity_skin": -0.1}, "asperity_skin"),
     ({"asperity_skin": float("nan")}, "asperity_skin"),
+    ({"expand": 0.5}, "expand"), ({"expand": float("inf")}, "expand"),
 ])
 def test_bad_parameters_name_the_key(bad, message):
     """Bad protocol parameters fail before any work, naming the parameter."""

@@ -71,3 +71,18 @@ def test_a_key_naming_no_section_or_several_is_refused(root, key, count):
     document.write_text(f"<!-- record bench.md {key}:begin -->\n<!-- record bench.md {key}:end -->\n")
     with pytest.raises(ValueError, match=f"{count} sections with '{key}'"):
         records.fill(document, root)
+
+
+def test_a_key_may_name_the_line_under_the_heading(root):
+    """The peers' records state their date on the line under a shared heading."""
+    (root / records.RECORDS / "peers.md").write_text(
+        "## Peer run\n\n2026-12-01T10:00:00, commit aaaaaaa\n\n| a |\n\n"
+        "## Peer run\n\n2026-12-02T10:00:00, commit bbbbbbb\n\n| b |\n")
+    document = root / "doc.md"
+    document.write_text("<!-- record peers.md 2026-12-01T10:00:00:begin -->\n"
+                        "<!-- record peers.md 2026-12-01T10:00:00:end -->\n")
+    records.fill(document, root)
+    assert document.read_text() == (
+        "<!-- record peers.md 2026-12-01T10:00:00:begin -->\nFrom `benchmarks/results/"
+        "peers.md`, Peer run:\n\n2026-12-01T10:00:00, commit aaaaaaa\n\n| a |\n"
+        "<!-- record peers.md 2026-12-01T10:00:00:end -->\n")

@@ -2,9 +2,10 @@
 
 A block between ``<!-- record FILE KEY:begin -->`` and ``<!-- record FILE KEY:end -->`` in a
 Markdown file holds one section of the record ``benchmarks/results/FILE``: the one whose
-``## `` heading (machine, date and commit, as ``benchmarks/_common.record`` writes it)
-contains ``KEY``, or the last one for the key ``latest``, under a line naming the file
-and that heading. ``fill`` writes every such block of a document from the records;
+``## `` heading (machine, date and commit, as ``benchmarks/_common.record`` writes it) or
+the line under it (where a record states its date there, as the peers' do) contains
+``KEY``, or the last one for the key ``latest``, under a line naming the file and that
+heading. ``fill`` writes every such block of a document from the records;
 ``tests/test_records.py`` checks that the documents hold what it writes, so a number in
 a block is the record's. After recording a run, or to add a block:
 
@@ -29,11 +30,11 @@ def sections(text: str) -> list[tuple[str, str]]:
 
 
 def section(text: str, key: str) -> tuple[str, str]:
-    """The section of a record whose heading contains ``key`` (exactly one), or the last
-    one for ``latest``; ``ValueError`` otherwise."""
+    """The section of a record whose heading or first line contains ``key`` (exactly one),
+    or the last one for ``latest``; ``ValueError`` otherwise."""
     found = sections(text)
     if key != "latest":
-        found = [s for s in found if key in s[0]]
+        found = [s for s in found if key in s[0] or key in s[1].split("\n", 1)[0]]
     if not found or (key != "latest" and len(found) > 1):
         raise ValueError(f"{len(found)} sections with {key!r} in their heading, not one")
     return found[-1]
