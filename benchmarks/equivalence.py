@@ -183,21 +183,30 @@ def stored_rows(arm, model, n, mu, na, commits=()):
 
 
 def _append_rows(results):
+    """Add ``results`` (with the commit) to ``ROWS``. The file is rewritten, since older rows
+    lack newer columns: under an exclusive lock and by an atomic replace, so that runs
+    appending at the same time keep each other's rows."""
     import csv
+    import fcntl
+    import os
 
     from _common import commit
 
-    fields = ["commit"] + list(results[0])
-    old = []
-    if ROWS.exists():
-        with ROWS.open(newline="") as existing:
-            old = list(csv.DictReader(existing))
-        fields += [f for f in (old[0] if old else {}) if f not in fields]
-    with ROWS.open("w", newline="") as out:  # rewritten: older rows lack newer columns
-        writer = csv.DictWriter(out, fields, restval="")
-        writer.writeheader()
-        writer.writerows(old)
-        writer.writerows({"commit": commit(), **row} for row in results)
+    with open(ROWS.parent / ".equivalence_rows.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        fields = ["commit"] + list(results[0])
+        old = []
+        if ROWS.exists():
+            with ROWS.open(newline="") as existing:
+                old = list(csv.DictReader(existing))
+            fields += [f for f in (old[0] if old else {}) if f not in fields]
+        partial = ROWS.with_suffix(".csv.partial")
+        with partial.open("w", newline="") as out:
+            writer = csv.DictWriter(out, fields, restval="")
+            writer.writeheader()
+            writer.writerows(old)
+            writer.writerows({"commit": commit(), **row} for row in results)
+        os.replace(partial, ROWS)
 
 
 def main():

@@ -1,6 +1,7 @@
 """benchmarks/equivalence.py: the gate's verdict on constructed ensembles, its arm
 options, and one tiny run end to end."""
 
+import csv
 import subprocess
 import sys
 from pathlib import Path
@@ -158,3 +159,25 @@ def test_rows_are_stored_and_reused_typed(tmp_path, monkeypatch):
     assert got == row
     assert equivalence.stored_rows("previous x=1", "cs", 96, 1.0, 0) == {}
     assert equivalence.stored_rows("candidate", "cs", 48, 1.0, 0) == {}
+
+
+def _append_one(args):
+    """Worker of the concurrency test: append one row to the rows file ``path``."""
+    path, k = args
+    sys.path.insert(0, str(BENCHMARKS))
+    import equivalence as bench
+
+    bench.ROWS = Path(path)
+    bench._append_rows([{"arm": "a", "model": "cs", "N": 48, "Na": 0, "mu": 1.0, "k": k,
+                         "status": "ok", "phi": 0.7}])
+
+
+def test_runs_appending_at_once_keep_every_row(tmp_path):
+    """Processes adding rows to one file at the same time (two benchmark runs) lose none:
+    the rewrite is locked and atomic."""
+    from concurrent.futures import ProcessPoolExecutor
+
+    rows = tmp_path / "rows.csv"
+    with ProcessPoolExecutor(4) as pool:
+        list(pool.map(_append_one, [(str(rows), k) for k in range(40)]))
+    assert sorted(int(r["k"]) for r in csv.DictReader(rows.open())) == list(range(40))
