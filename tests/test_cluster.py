@@ -63,3 +63,27 @@ def test_the_slurm_profile_time_limit_is_job_minutes_of_the_paper_batch(rule):
         for attempt in (1, 2):
             assert eval(expression, {"wildcards": wildcards, "attempt": attempt}) == (
                 cluster.job_minutes(model, n, na, batch, attempt))
+
+
+def test_study_cost_sums_every_seed_of_every_point_at_its_bound():
+    config = {"seeds": 3, "packings_per_seed": 4,
+              "studies": [{"model": "ga", "N": [12, 24], "Na": [16], "mu": [0.1, 1]},
+                          {"model": "cs", "N": [12], "mu": [1], "packings_per_seed": 2}]}
+    cost = cluster.study_cost(config)
+    seconds = 3 * (4 * 2 * (cluster.packing_seconds("ga", 12, 16)
+                            + cluster.packing_seconds("ga", 24, 16))
+                   + 2 * cluster.packing_seconds("cs", 12, 0))
+    assert cost == {"points": 5, "packings": 3 * (4 * 4 + 2),
+                    "cpu_hours": pytest.approx(seconds / 3600)}
+
+
+def test_the_cluster_document_states_the_paper_grid_s_cost(tmp_path, monkeypatch):
+    """docs/cluster.md's cluster-cost block is what python -m fricjam.cluster writes."""
+    import shutil
+
+    monkeypatch.chdir(ROOT)
+    copy = tmp_path / "cluster.md"
+    shutil.copy(ROOT / "docs" / "cluster.md", copy)
+    cluster.main(["config/paper.yaml", str(copy)])
+    assert copy.read_text() == (ROOT / "docs" / "cluster.md").read_text(), (
+        "docs/cluster.md is stale: run python -m fricjam.cluster")

@@ -33,3 +33,58 @@ def job_minutes(model: str, N: int, Na: int, packings: int, attempt: int = 1) ->
     ``START_MINUTES`` plus ``TAIL_FACTOR`` times the estimate of its packings."""
     return attempt * (START_MINUTES
                       + int(TAIL_FACTOR * packings * packing_seconds(model, N, Na) / 60))
+
+
+def study_cost(config) -> dict:
+    """The size of a validated workflow config (``fricjam.configuration.validate_config``
+    with ``workflow/schemas/config.schema.yaml``): its ``points``, ``packings`` (every seed
+    of every point) and ``cpu_hours``, the packings at ``packing_seconds`` each: an upper
+    estimate of the quenches' CPU time, as the bound is on the mean per packing."""
+    from .configuration import packings_per_point
+
+    counts = packings_per_point(config["studies"], config["packings_per_seed"])
+    packings = {point: count * config["seeds"] for point, count in counts.items()}
+    seconds = sum(count * packing_seconds(model, n, na)
+                  for (model, n, na, _), count in packings.items())
+    return {"points": len(packings), "packings": sum(packings.values()),
+            "cpu_hours": seconds / 3600}
+
+
+def cost_text(config_path) -> str:
+    """One sentence on the size of the study ``config_path`` (``study_cost``), for the
+    ``cluster-cost`` block of docs/cluster.md; paths from the repository's root."""
+    from pathlib import Path
+
+    import yaml
+
+    from .configuration import validate_config
+
+    config = validate_config(yaml.safe_load(Path(config_path).read_text()),
+                             Path("workflow") / "schemas" / "config.schema.yaml",
+                             str(config_path))
+    cost = study_cost(config)
+    return (f"`{Path(config_path).as_posix()}`: {cost['points']} points, "
+            f"{config['seeds']} seeds of {config['packings_per_seed']} packings each "
+            f"({cost['packings']:,} packings), at most about {cost['cpu_hours']:,.0f} "
+            "CPU-hours of quenches by `fricjam.cluster.PACKING_COST` (written by `python -m "
+            "fricjam.cluster`).")
+
+
+def main(argv=None) -> int:
+    """``python -m fricjam.cluster [CONFIG] [DOCUMENT]``: print the size of CONFIG
+    (default ``config/paper.yaml``) and write it into DOCUMENT's ``cluster-cost`` block
+    (default docs/cluster.md)."""
+    import sys
+
+    from .io import replace_block
+
+    args = sys.argv[1:] if argv is None else argv
+    config, document = (args + ["config/paper.yaml", "docs/cluster.md"][len(args):])[:2]
+    text = cost_text(config)
+    replace_block(document, "cluster-cost", text)
+    print(text)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -12,6 +12,9 @@ the schema's defaults the same way) and two things more:
   of jsonschema's report, which prints the whole failing subschema.
 
 The schema stays the only source of the rules; this module only words its errors.
+
+``expand_studies`` and ``packings_per_point`` read a validated config's ``studies`` as the
+workflow does: its points ``(model, N, Na, mu)`` and the packings of each pack job.
 """
 
 from __future__ import annotations
@@ -46,6 +49,61 @@ _RULE_LINES = 4  # lines for what the rule allows: the message has at most 1 + 4
 
 class ConfigError(ValueError):
     """A config its schema refuses; the message names the place, the value and the rule."""
+
+
+def point_key(model, N, Na, mu) -> str:
+    """A point's folder in the workflow's paths: ``model/N{N}_Na{Na}_mu{mu}``."""
+    return f"{model}/N{N}_Na{Na}_mu{mu}"
+
+
+def format_mu(value) -> str:
+    """``mu`` as written in paths (``%g`` style); ``ConfigError`` for a value ``%g`` would
+    round."""
+    text = "%g" % value
+    if float(text) != float(value):
+        raise ConfigError(f"config: studies: mu = {value!r} has more than 6 significant "
+                          f"digits; paths write mu in %g style ({text}), which would merge "
+                          "distinct values")
+    return text
+
+
+def expand_studies(studies) -> list[tuple[str, int, int, str]]:
+    """Cross product of every study entry: sorted unique ``(model, N, Na, mu)`` tuples,
+    ``mu`` as ``format_mu`` writes it.
+
+    ``Na`` is 0 for cs and frictionless, ``mu`` is "0" for frictionless
+    (workflow/INTERFACES.md): the schema forbids those keys there, so the zeros are the
+    path convention, not defaults.
+    """
+    import itertools
+
+    from .models import MODELS, get_model
+
+    points = set()
+    for entry in studies:
+        model = entry["model"]
+        descriptor = get_model(model)
+        na_values = entry["Na"] if descriptor.asperities else [0]
+        mu_values = [format_mu(m) for m in entry["mu"]] if descriptor.friction else ["0"]
+        for n, na, mu in itertools.product(entry["N"], na_values, mu_values):
+            points.add((model, int(n), int(na), mu))
+    return sorted(points, key=lambda p: (MODELS.index(p[0]), p[1], p[2], float(p[3])))
+
+
+def packings_per_point(studies, default: int) -> dict[tuple[str, int, int, str], int]:
+    """Packings per pack job of every point: its entry's ``packings_per_seed``, else
+    ``default`` (the config's top-level ``packings_per_seed``: a fallback to another key's
+    value, which a schema ``default`` cannot state). ``ConfigError`` when two entries give
+    one point two counts."""
+    counts = {}
+    for entry in studies:
+        count = entry.get("packings_per_seed", default)
+        for point in expand_studies([entry]):
+            if counts.setdefault(point, count) != count:
+                raise ConfigError(f"config: studies: point {point_key(*point)} gets "
+                                  f"packings_per_seed {counts[point]} and {count} from two "
+                                  "entries; give it one value")
+    return counts
 
 
 def validate_config(config: dict, schema_path: str | Path, source: str = "config") -> dict:

@@ -4,7 +4,6 @@
 # (snakemake --lint asks for rules and functions in separate files), grouped by the rule
 # file that uses them. A stage's or study's own values live in its rule file.
 import dataclasses
-import itertools
 import os
 import shlex
 import shutil
@@ -12,6 +11,13 @@ import sys
 
 from snakemake.exceptions import WorkflowError
 
+from fricjam.configuration import (
+    ConfigError,
+    expand_studies,
+    format_mu,
+    packings_per_point,
+    point_key,
+)
 from fricjam.models import MODELS, GAGeometry, get_model
 from fricjam.plots import REQUIRED_MODELS
 from fricjam.protocol import QuenchParameters
@@ -51,62 +57,16 @@ CONDA_ENV = (
 # ------------------------------------------------------------------ studies and paths
 
 
-def format_mu(value):
-    """mu as written in paths (%g style); refuse values %g would round."""
-    text = "%g" % value
-    if float(text) != float(value):
-        raise WorkflowError(
-            f"config: studies: mu = {value!r} has more than 6 significant digits; "
-            f"paths write mu in %g style ({text}), which would merge distinct values"
-        )
-    return text
-
-
-def expand_studies(studies):
-    """Cross product of every study entry: sorted unique (model, N, Na, mu) tuples.
-
-    Na is 0 for cs and frictionless, mu is "0" for frictionless (INTERFACES.md): the
-    schema forbids those keys there, so the zeros are the path convention, not defaults.
-    """
-    points = set()
-    for entry in studies:
-        model = entry["model"]
-        descriptor = get_model(model)
-        Na = entry["Na"] if descriptor.asperities else [0]
-        mu = [format_mu(m) for m in entry["mu"]] if descriptor.friction else ["0"]
-        for N, na, m in itertools.product(entry["N"], Na, mu):
-            points.add((model, int(N), int(na), m))
-    return sorted(points, key=lambda p: (MODELS.index(p[0]), p[1], p[2], float(p[3])))
-
-
-def point_key(model, N, Na, mu):
-    return f"{model}/N{N}_Na{Na}_mu{mu}"
-
-
-def packings_per_point(studies, default):
-    """Packings per pack job of every point: the entry's packings_per_seed, else default.
-
-    (The fallback is another key's value, which a schema `default` cannot state.)
-    """
-    counts = {}
-    for entry in studies:
-        count = entry.get("packings_per_seed", default)
-        for point in expand_studies([entry]):
-            if counts.setdefault(point, count) != count:
-                raise WorkflowError(
-                    f"config: studies: point {point_key(*point)} gets packings_per_seed "
-                    f"{counts[point]} and {count} from two entries; give it one value"
-                )
-    return counts
-
-
-POINTS = expand_studies(config["studies"])
+try:  # a point the paths cannot name ends the run with the message alone
+    POINTS = expand_studies(config["studies"])
+    PACKINGS = packings_per_point(config["studies"], config["packings_per_seed"])
+except ConfigError as error:
+    sys.exit(str(error))
 SEEDS = list(range(config["seeds"]))
 # (model, N, Na) groups, one aggregate file each, with their mu values
 GROUPS = {}
 for _model, _N, _Na, _mu in POINTS:
     GROUPS.setdefault((_model, _N, _Na), []).append(_mu)
-PACKINGS = packings_per_point(config["studies"], config["packings_per_seed"])
 
 
 def stage_file(stage, model, N, Na, mu, seed):
