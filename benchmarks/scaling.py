@@ -10,6 +10,11 @@ benchmarks/results/scaling.md:
   model the bound ``a N^p`` on the CPU seconds per packing that sets the cluster's time
   limits (``fricjam.cluster.PACKING_COST``, ``packing_cost_bound``). ``--points`` may also
   name a recorded ``scaling.md``, whose latest study table is read back;
+- ``--remeasure MODEL``: the table read from ``--points`` with the rows of ``MODEL``'s
+  curves measured again under today's defaults (``--packings`` each, means over packings
+  ``0..P-1`` of seed 0, one thread each, ``--workers`` processes), for a model whose
+  engine changed since the study ran; the bound is then fitted to the mixed table, which
+  says which rows are new;
 - ``--measure``: the engine's targets measured directly (one thread, ``--packings`` each,
   means): GA ``Na = 16`` at ``N = 384``, ``mu_eff = 0.1`` (target 10 s), frictionless
   ``N = 384`` (4 s), CS ``N = 192``, ``mu = 1`` (20 s), and the cost of one force
@@ -22,6 +27,8 @@ benchmarks/results/scaling.md:
     python benchmarks/scaling.py --measure --packings 2 # also the targets
     python benchmarks/scaling.py --points '' --measure --candidate approach=10
     python benchmarks/scaling.py --points benchmarks/results/scaling.md --no-record
+    python benchmarks/scaling.py --points benchmarks/results/scaling.md --remeasure cs \
+        --packings 16
 """
 
 import argparse
@@ -145,6 +152,44 @@ def study_table(points, low, high):
     return "\n".join(lines) + "\n"
 
 
+def _packing_cost(job):
+    """CPU seconds and force evaluations of packing ``k`` of seed 0 at one point (one
+    thread), and its status."""
+    from fricjam._numeric import set_threads
+    from fricjam.protocol import QuenchParameters, quench
+
+    model, n, na, mu, k = job
+    set_threads(1)
+    stream = np.random.SeedSequence(0).spawn(k + 1)[k]
+    packing = quench(model, n, mu if mu else 1.0, na, np.random.default_rng(stream),
+                     QuenchParameters())
+    return packing.extra["cpu_time_s"], packing.n_force_evaluations, packing.status
+
+
+def remeasured(points, model, packings, workers):
+    """``points`` with every row of ``model`` replaced by its mean CPU seconds and force
+    evaluations per packing measured now (``_packing_cost``); prints each point."""
+    from concurrent.futures import ProcessPoolExecutor
+
+    rows = [r for r in points if r["model"] == model]
+    jobs = [(model, int(r["N"]), int(r["Na"]), float(r["mu"]), k)
+            for r in rows for k in range(packings)]
+    if workers == 1:
+        costs = [_packing_cost(job) for job in jobs]
+    else:
+        with ProcessPoolExecutor(workers) as pool:
+            costs = list(pool.map(_packing_cost, jobs, chunksize=1))
+    fresh = []
+    for index, row in enumerate(rows):
+        cpu, evals, statuses = zip(*costs[index * packings:(index + 1) * packings])
+        fresh.append({**row, "cpu_s_mean": float(np.mean(cpu)),
+                      "force_evaluations_mean": float(np.mean(evals))})
+        print(f"{model} N={int(row['N'])} mu={row['mu']:g}: {np.mean(cpu):.3g} s, "
+              f"{np.mean(evals):.3g} evaluations, "
+              f"{ {s: statuses.count(s) for s in sorted(set(statuses))} }", flush=True)
+    return [r for r in points if r["model"] != model] + fresh
+
+
 def measured_targets(packings, candidates=()):
     """The targets, measured under the default protocol and each candidate (a list of
     ``KEY=VALUE`` words) on the same seeds: mean CPU s, evaluations, statuses, and each
@@ -200,7 +245,11 @@ def main():
     parser.add_argument("--fit-range", type=int, nargs=2, default=[96, 768],
                         metavar=("LOW", "HIGH"), help="sizes of the exponent fits")
     parser.add_argument("--measure", action="store_true", help="also measure the targets")
-    parser.add_argument("--packings", type=int, default=2, help="packings per target")
+    parser.add_argument("--packings", type=int, default=2,
+                        help="packings per target, or per point with --remeasure")
+    parser.add_argument("--remeasure", choices=MODELS, default=None,
+                        help="measure this model's rows of the table again")
+    parser.add_argument("--workers", type=int, default=2, help="processes of --remeasure")
     parser.add_argument("--candidate", nargs="+", action="append", default=[],
                         metavar="KEY=VALUE", help="a setting to time beside the default "
                         "(QuenchParameters fields; repeat for several settings)")
@@ -208,8 +257,12 @@ def main():
     args = parser.parse_args()
     parts = []
     if args.points:
-        parts.append(f"From `{args.points}`. " + study_table(read_points(args.points),
-                                                             *args.fit_range))
+        points, source = read_points(args.points), f"From `{args.points}`"
+        if args.remeasure:
+            points = remeasured(points, args.remeasure, args.packings, args.workers)
+            source += (f", its {args.remeasure} rows measured again under today's defaults "
+                       f"({args.packings} packings a point, one thread each)")
+        parts.append(f"{source}. " + study_table(points, *args.fit_range))
     if args.measure:
         parts.append(measured_targets(args.packings, args.candidate))
     if not parts:

@@ -87,3 +87,17 @@ def test_the_cluster_document_states_the_paper_grid_s_cost(tmp_path, monkeypatch
     cluster.main(["config/paper.yaml", str(copy)])
     assert copy.read_text() == (ROOT / "docs" / "cluster.md").read_text(), (
         "docs/cluster.md is stale: run python -m fricjam.cluster")
+
+
+def test_remeasured_replaces_only_the_model_s_rows(monkeypatch):
+    """scaling.py --remeasure: the model's rows take the means of fresh packings (here a
+    stand-in cost), the other models' rows stay as recorded."""
+    points = recorded_points()
+    monkeypatch.setattr(scaling, "_packing_cost",
+                        lambda job: (job[1] * (job[4] + 1), 10 * job[1], "ok"))
+    fresh = scaling.remeasured(points, "cs", 2, workers=1)
+    assert [r for r in fresh if r["model"] != "cs"] == [r for r in points if r["model"] != "cs"]
+    cs = [r for r in fresh if r["model"] == "cs"]
+    assert len(cs) == sum(r["model"] == "cs" for r in points)
+    for row in cs:
+        assert row["cpu_s_mean"] == 1.5 * row["N"] and row["force_evaluations_mean"] == 10 * row["N"]
