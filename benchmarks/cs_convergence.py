@@ -7,7 +7,8 @@ For each ``(N, mu)`` the script makes packings ``0..P-1`` of seed 0 (the streams
 stability stage's force and torque balance check (residuals below 1e-3 of the mean normal
 force); the largest ``xi = |f_t| / (mu f_n)`` over non-rattler contacts of ``ok`` packings
 (the Coulomb bound: at most 1); the ``phi`` at which ``not_converged`` packings stopped;
-median CPU seconds and force evaluations per packing. Appends the table (machine, date,
+median and mean CPU seconds and force evaluations per packing (costs have heavy tails:
+the mean over the median says how heavy). Appends the table (machine, date,
 commit) to benchmarks/results/cs_convergence.md.
 
     python benchmarks/cs_convergence.py --sizes 48 --packings 64 --workers 2
@@ -39,7 +40,9 @@ def table_row(n, mu, rows):
     return (f"| {n} | {mu:g} | {len(rows)} | {len(ok)} | {statuses.count('not_converged')} | "
             f"{others or '-'} | {sum(not r['stable'] for r in ok)} | {largest:.9f} | "
             f"{phi_lost} | {np.median([r['cpu'] for r in rows]):.2f} | "
-            f"{np.median([r['evaluations'] for r in rows]):.0f} |")
+            f"{np.median([r['evaluations'] for r in rows]):.0f} | "
+            f"{np.mean([r['cpu'] for r in rows]):.2f} | "
+            f"{np.mean([r['evaluations'] for r in rows]):.3g} |")
 
 
 def main():
@@ -68,8 +71,9 @@ def main():
     lines = [f"CS engine {label}: packings 0..{args.packings - 1} of seed 0 per point, "
              f"{wall:.0f} s wall on {args.workers} workers", "",
              "| N | mu | packings | ok | not_converged | other | ok failing balance | "
-             "largest xi | phi of not_converged | median CPU s | median evaluations |",
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
+             "largest xi | phi of not_converged | median CPU s | median evaluations | "
+             "mean CPU s | mean evaluations |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for n in args.sizes:
         for mu in args.mus:
             lines.append(table_row(n, mu, [r for job, r in zip(jobs, results)

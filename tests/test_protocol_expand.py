@@ -11,11 +11,12 @@ from fricjam.protocol import QuenchParameters, quench
 def replay(trace, params):
     """The densities the bisection (module docstring of ``fricjam.protocol``) visits, given
     the relaxed energies ``trace[:, 1]`` (``V/N``) of a default-start quench, written out
-    step by step; and the indices of the relaxations after which it expanded ``dphi``."""
+    step by step; the indices of the relaxations after which it expanded ``dphi``; and the
+    ``dphi`` of each step."""
     dphi0, vtol = params.dphi, params.vtol
     k = round(trace[0, 0] / dphi0)
     phi, dphi, direction, halved, top = k * dphi0, dphi0, 1, False, math.inf
-    visited, expanded = [phi], []
+    visited, expanded, steps = [phi], [], []
     for m, per_particle in enumerate(trace[:-1, 1]):
         if per_particle < vtol:  # empty: compress
             if params.expand > 1 and halved and phi >= top - 0.25 * dphi:
@@ -34,7 +35,8 @@ def replay(trace, params):
                 dphi, direction = 0.5 * dphi, -1
             phi = phi - dphi
         visited.append(phi)
-    return np.array(visited), expanded
+        steps.append(dphi)
+    return np.array(visited), expanded, steps
 
 
 def traced(seed, **changes):
@@ -51,19 +53,18 @@ def test_expansion_re_brackets_an_onset_that_creep_moved():
     dphi, and the search ends in fewer relaxations. Both quenches visit exactly the
     densities of the reference replay."""
     for seed in range(16):
-        crawl, crawl_trace, off = traced(seed)
-        visited, expanded = replay(crawl_trace, QuenchParameters(expand=2.0))
+        crawl, crawl_trace, off = traced(seed, expand=1.0)
+        _, expanded, _ = replay(crawl_trace, QuenchParameters(expand=2.0))
         np.testing.assert_array_equal(replay(crawl_trace, off)[0], crawl_trace[:, 0])
         if expanded:
             break
     else:
         raise AssertionError("no CS quench of seeds 0-15 broke its bracket: choose others")
     packing, trace, on = traced(seed, expand=2.0)
-    visited, steps = replay(trace, on)
+    visited, expanded, steps = replay(trace, on)
     np.testing.assert_array_equal(visited, trace[:, 0])
-    first = steps[0]
+    first = expanded[0]
     np.testing.assert_array_equal(trace[:first + 1], crawl_trace[:first + 1])  # same path
-    step = trace[first, 0] - trace[first - 1, 0]
-    assert trace[first + 1, 0] - trace[first, 0] == min(2 * step, on.dphi)
-    assert crawl_trace[first + 1, 0] - crawl_trace[first, 0] == step
+    assert steps[first] == min(2 * steps[first - 1], on.dphi)
+    assert replay(crawl_trace, off)[2][first] == steps[first - 1]  # the crawl keeps its step
     assert packing.n_minimizations < crawl.n_minimizations
