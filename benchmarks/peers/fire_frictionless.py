@@ -90,8 +90,7 @@ class Fricjam:
         self.s, self.ftol, self.n = s, ftol, s.shape[0]
         # vtol 1e-300: stop on V = 0 only, an unjammed state
         self.settings = relaxation_settings(
-            QuenchParameters(max_steps=max_steps, vtol=1e-300, minimizer="fire"),
-            "frictionless")
+            QuenchParameters(max_steps=max_steps, vtol=1e-300, minimizer="fire"))
 
     def _relax(self, x, y, ftol_rel):
         n = self.n
