@@ -262,7 +262,8 @@ def main():
         rows = {arm: [r for r in results if r["arm"] == arm] for arm in names}
         family = compare(rows[names[0]], rows[names[1]], args.subset, resolution)
         same = sum(1 for a, b in zip(rows[names[0]], rows[names[1]]) if a["phi"] == b["phi"])
-        label = f"{model} N = {args.N}" + (f", Na = {na}, mu_eff = {mu:g}" if na else "")
+        label = f"{model} N = {args.N}" + (f", Na = {na}, mu_eff = {mu:g}" if na else
+                                           f", mu = {mu:g}" if model == "cs" else "")
         if not args.no_record and computed:
             _append_rows(computed)
         how = (f"{wall:.0f} s wall on {args.workers} workers" if computed else
@@ -281,9 +282,18 @@ def main():
         lines.append("| largest xi | " + " | ".join(
             f"{max((r['max_xi'] for r in rows[arm] if r['status'] == 'ok'), default=math.nan):.9f}"
             for arm in names) + " | |||||")
+        mean_cpu = {arm: np.mean([r["cpu"] for r in rows[arm]]) for arm in names}
+        evals = {arm: np.mean([r["evaluations"] for r in rows[arm]]) for arm in names}
         lines += [f"| statuses | {statuses[names[0]]} | {statuses[names[1]]} | |||||",
                   f"| median CPU s / packing | {cpu[names[0]]:.3f} | {cpu[names[1]]:.3f} | "
-                  f"ratio {cpu[names[0]] / cpu[names[1]]:.2f} |||||", "",
+                  f"ratio {cpu[names[0]] / cpu[names[1]]:.2f} |||||",
+                  f"| mean CPU s / packing (/ median) | "
+                  + " | ".join(f"{mean_cpu[arm]:.3f} ({mean_cpu[arm] / cpu[arm]:.2f})"
+                               for arm in names)
+                  + f" | ratio {mean_cpu[names[0]] / mean_cpu[names[1]]:.2f} |||||",
+                  f"| mean force evaluations / packing | {evals[names[0]]:.3g} | "
+                  f"{evals[names[1]]:.3g} | ratio {evals[names[0]] / evals[names[1]]:.2f} "
+                  "|||||", "",
                   f"identical phi_J seed by seed: {same} of {args.packings}; verdict: "
                   f"{statistics.overall(family)}; gate: "
                   f"{'PASS' if passes(family) else 'FAIL'}", ""]
