@@ -31,9 +31,23 @@ def jobs_done(directory: Path) -> int | None:
     return int(steps[-1][0]) if steps else None
 
 
+#: How many of the dearest points (quench CPU) the record names.
+DEAREST = 4
+
+
+def point_name(ds) -> str:
+    """A packing file's point, as the record names it: ``ga N48 Na32 mu0.0001``."""
+    from fricjam.io import point_of
+
+    point = point_of(ds)
+    return f"{point.model} N{point.N} Na{point.Na} mu{point.mu:g}"
+
+
 def summary(commit: str, cores: int, wall: float, cpu: float, jobs: int | None,
-            quench: dict[str, tuple[int, float]], note: str = "") -> str:
-    """The record's text: what ran, the times, the jobs and the quench CPU per model."""
+            quench: dict[str, tuple[int, float]], note: str = "",
+            points: dict[str, tuple[int, float]] | None = None) -> str:
+    """The record's text: what ran, the times, the jobs, the quench CPU per model and the
+    ``DEAREST`` points of ``points`` (point -> packings, quench CPU seconds)."""
     total = sum(t for _, t in quench.values())
     minutes, seconds = divmod(round(wall), 60)
     per_model = ", ".join(f"{model} {t:.0f} s for {count}"
@@ -43,7 +57,19 @@ def summary(commit: str, cores: int, wall: float, cpu: float, jobs: int | None,
             f"workflow/profiles/default` from a fresh clone. {note}".strip() + "\n\n"
             + f"{minutes} min {seconds} s wall, {cpu / 60:.1f} CPU-minutes (user + sys of "
             f"Snakemake and its jobs), {jobs if jobs is not None else 'unknown'} jobs. The "
-            f"quenches' own CPU time is {total:.0f} s{share}: {per_model}.\n")
+            f"quenches' own CPU time is {total:.0f} s{share}: {per_model}.\n"
+            + dearest_text(points or {}, total))
+
+
+def dearest_text(points: dict[str, tuple[int, float]], total: float) -> str:
+    """The ``DEAREST`` points by quench CPU: seconds, packings and seconds a packing."""
+    ranked = sorted(points.items(), key=lambda item: -item[1][1])[:DEAREST]
+    if not ranked:
+        return ""
+    share = sum(t for _, (_, t) in ranked) / total if total > 0 else float("nan")
+    return ("\nDearest points (quench CPU): " + "; ".join(
+        f"{name} {t:.0f} s for {count} ({t / count:.1f} s a packing)"
+        for name, (count, t) in ranked) + f"; together {share:.0%} of the quench CPU.\n")
 
 
 def main():
@@ -53,9 +79,10 @@ def main():
     directory = args.directory.resolve()
     wall, cpu = times(parser, args, [], ())
     jobs = args.jobs if args.no_run else jobs_done(directory)
-    quench = quench_cpu(str(directory / "results" / "packings" / "*" / "*" / "*.nc"))
-    publish(RESULTS, summary(commit_of(directory), args.cores, wall, cpu, jobs, quench,
-                             args.note), keep=not args.no_record)
+    pattern = str(directory / "results" / "packings" / "*" / "*" / "*.nc")
+    publish(RESULTS, summary(commit_of(directory), args.cores, wall, cpu, jobs,
+                             quench_cpu(pattern), args.note, quench_cpu(pattern, point_name)),
+            keep=not args.no_record)
 
 
 if __name__ == "__main__":

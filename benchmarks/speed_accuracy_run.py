@@ -44,17 +44,17 @@ def run(directory: Path, cores: int, config: list[str],
     return wall, cpu
 
 
-def quench_cpu(pattern: str) -> dict[str, tuple[int, float]]:
-    """Model -> (packings, sum of their quench CPU seconds) over the packing files that
-    match the glob ``pattern``."""
+def quench_cpu(pattern: str, key=lambda ds: str(ds.attrs["model"])) -> dict:
+    """``key(ds)`` (by default the model) -> (packings, sum of their quench CPU seconds)
+    over the packing files that match the glob ``pattern``."""
     import xarray as xr
 
-    out: dict[str, tuple[int, float]] = {}
+    out: dict = {}
     for path in glob.glob(pattern):
         with xr.open_dataset(path) as ds:
-            model = str(ds.attrs["model"])
-            count, total = out.get(model, (0, 0.0))
-            out[model] = (count + ds.sizes["packing"], total + float(ds["cpu_time_s"].sum()))
+            name = key(ds)
+            count, total = out.get(name, (0, 0.0))
+            out[name] = (count + ds.sizes["packing"], total + float(ds["cpu_time_s"].sum()))
     return out
 
 

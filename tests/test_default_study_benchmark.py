@@ -41,3 +41,20 @@ def test_the_summary_says_the_times_jobs_and_quench_share():
     assert "35 min 32 s wall, 66.8 CPU-minutes" in text
     assert "239 jobs" in text
     assert "3246 s, 81% of the CPU time: cs 974 s for 228, ga 2272 s for 680." in text
+
+
+def test_the_summary_names_the_dearest_points_and_their_share():
+    points = {f"ga N48 Na32 mu{m:g}": (n, t) for m, n, t in
+              ((1e-4, 8, 268.0), (1e-3, 32, 192.0), (0.1, 32, 30.0))}
+    points.update({"cs N48 Na0 mu10": (36, 162.0), "frictionless N48 Na0 mu0": (56, 10.0)})
+    models = {"ga": (72, 490.0), "cs": (36, 162.0), "frictionless": (56, 10.0)}
+    text = default_study.summary("abc", 2, 60.0, 720.0, 10, models, "", points)
+    assert ("Dearest points (quench CPU): ga N48 Na32 mu0.0001 268 s for 8 (33.5 s a packing); "
+            "ga N48 Na32 mu0.001 192 s for 32 (6.0 s a packing); cs N48 Na0 mu10 162 s for 36 "
+            "(4.5 s a packing); ga N48 Na32 mu0.1 30 s for 32 (0.9 s a packing); together "
+            "98% of the quench CPU.") in text
+
+
+def test_point_name_reads_the_file_s_point():
+    ds = xr.Dataset(attrs={"model": "ga", "N": 48, "Na": 32, "mu": 1e-4})
+    assert default_study.point_name(ds) == "ga N48 Na32 mu0.0001"
