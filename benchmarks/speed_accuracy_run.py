@@ -17,6 +17,7 @@ With ``--no-run`` it records the study already in DIRECTORY, with the times give
 
 import argparse
 import glob
+import os
 import resource
 import subprocess
 import time
@@ -35,9 +36,11 @@ def run(directory: Path, cores: int, config: list[str],
                "--workflow-profile", "workflow/profiles/default", *targets]
     if config:
         command += ["--config", *config]
+    # the clone's own package, not one a PYTHONPATH of this process names
+    env = {key: value for key, value in os.environ.items() if key != "PYTHONPATH"}
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.perf_counter()
-    subprocess.run(command, cwd=directory, check=True)
+    subprocess.run(command, cwd=directory, check=True, env=env)
     wall = time.perf_counter() - start
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
