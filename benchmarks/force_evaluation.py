@@ -21,9 +21,9 @@ above its onset. Three times per case, each the least of ``--repeats``:
   orientation. The table's ``evaluation / floor`` says how far a kernel is
   from what its arithmetic needs;
 - ``relaxation step``: microseconds per force evaluation of ``minimize.relax_state`` from
-  the state, ``--steps`` evaluations with no stopping rule met (FIRE, every model's
-  default; before it CS relaxed by damped dynamics, so older records time that step): the
-  kernel plus the step, the stopping rule and the list refreshes;
+  the state, ``--steps`` evaluations with no stopping rule met (FIRE for GA and
+  frictionless disks, damped dynamics for CS): the kernel plus the step, the stopping rule
+  and the list refreshes;
 - ``quench``: CPU microseconds per force evaluation of whole quenches at ``N = 48`` (seeds
   ``0..QUENCH_SEEDS-1``; the first three cases, ``QUENCHED``), what a packing pays, with
   its short relaxations far below onset.
@@ -196,7 +196,7 @@ def make_states(path, sizes):
     and orientations ``x, y, theta`` of the smooth disks and of the GA disks, and the
     small disks' outer radius."""
     from fricjam import minimize
-    from fricjam.protocol import quench
+    from fricjam.protocol import QuenchParameters, quench, relaxation_settings
 
     arrays = {}
     for n in sizes:
@@ -223,7 +223,7 @@ def make_states(path, sizes):
                 x, y, th = empty[1].copy()
                 energy = minimize.relax_state(
                     model, p, x, y, th,
-                    _fire_settings(model, max_steps=STATE_STEPS),
+                    relaxation_settings(QuenchParameters(max_steps=STATE_STEPS), model),
                     minimize.rotational_masses(p, model, mu)).energy
                 if energy / n <= GA_JAMMED:
                     empty = (growth, np.stack([x, y, th]))
@@ -330,26 +330,16 @@ def kernel_and_floor(model, mu, na, n, states, repeats):
     return evaluation, floor, len(kind), int(np.sum(overlapping))
 
 
-def _fire_settings(model, **changes):
-    """FIRE's ``RelaxSettings`` with ``QuenchParameters`` ``changes``, in this tree or an
-    older one, whose ``relaxation_settings`` also took the model (before FIRE became every
-    model's default)."""
-    from fricjam.protocol import QuenchParameters, relaxation_settings
-
-    params = QuenchParameters(minimizer="fire", **changes)
-    try:
-        return relaxation_settings(params)
-    except TypeError:
-        return relaxation_settings(params, model)
-
-
 def step_cost(model, mu, na, n, states, steps, repeats):
     """Least microseconds per force evaluation of ``relax_state`` from the state, the
     stable entry point of every tree compared."""
     from fricjam import minimize
+    from fricjam.protocol import QuenchParameters, relaxation_settings
+
     p = _particles(model, mu, na, n, states)
     shapes = minimize.kernel_shapes_of(p)
-    settings = _fire_settings(model, max_steps=steps, ftol=1e-30, vtol=1e-300)
+    settings = relaxation_settings(QuenchParameters(max_steps=steps, ftol=1e-30, vtol=1e-300),
+                                   model)
     masses = minimize.rotational_masses(p, model, mu)
     best = math.inf
     for _ in range(repeats + 1):  # the first compiles or loads the cache

@@ -11,10 +11,9 @@ commit, to benchmarks/results/pack_speed.md.
 
 GA runs once per engine (``--asperity-skins``): the asperity-level neighbour list and the
 window search it replaced, in the same run, so that their ratio is measured. CS runs once
-per engine (``--cs-engines``, ``CS_ENGINES``): today's defaults (FIRE, the search's
-expansion), and the damped-dynamics engines before them: with projective steps, with
-explicit steps only, and the original engine (time step ``0.2 sigma_min``, relaxations
-capped at 1e6 steps).
+per damped-dynamics engine (``--cs-engines``, ``CS_ENGINES``): today's defaults, the
+explicit steps without projective steps, and the original engine (time step
+``0.2 sigma_min``, relaxations capped at 1e6 steps).
 """
 
 import argparse
@@ -36,11 +35,9 @@ from fricjam.models import MODEL_ID, ga
 from fricjam.protocol import QuenchParameters, initial_state, make_particles, quench
 
 RESULTS = Path(__file__).parent / "results" / "pack_speed.md"
-# CS engines (QuenchParameters overrides): today's and the damped-dynamics ones before it
-DAMPED = {"minimizer": "damped", "expand": 1.0}
-CS_ENGINES = {"default": {}, "damped": DAMPED, "explicit": {**DAMPED, "projective": 0.0},
-              "original": {**DAMPED, "dt_damped": 0.2, "max_steps": 1_000_000,
-                           "projective": 0.0}}
+# CS damped-dynamics engines (QuenchParameters overrides)
+CS_ENGINES = {"default": {}, "explicit": {"projective": 0.0},
+              "original": {"dt_damped": 0.2, "max_steps": 1_000_000, "projective": 0.0}}
 
 
 def time_packings(model, n, mu, count, params):

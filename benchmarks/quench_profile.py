@@ -72,7 +72,7 @@ def main():
             point = (f", Na = {args.Na}, mu = {mu:g}" if args.model == "ga" else
                      f", mu = {mu:g}" if args.model == "cs" else "")
             head = (f"{args.model} N = {args.N}{point}, seed {seed}, "
-                    f"minimizer {params.resolved_minimizer()}: status "
+                    f"minimizer {params.resolved_minimizer(args.model)}: status "
                     f"{packing.status}, phi_J = {packing.phi:.5f}, "
                     f"{packing.n_minimizations} relaxations, "
                     f"{packing.n_force_evaluations} evaluations, {packing.wall_time_s:.2f} s")

@@ -46,7 +46,7 @@ def step_cost(model: str, n: int, method: str, steps: int, repeats: int) -> floa
     start = g.uniform(0, 1, n), g.uniform(0, 1, n), np.zeros(n)
     # ftol and vtol out of reach: every relaxation runs its --steps evaluations
     settings = relaxation_settings(QuenchParameters(max_steps=steps, ftol=1e-30, vtol=1e-300,
-                                                    minimizer=method))
+                                                    minimizer=method), model)
     masses = minimize.rotational_masses(p, model, MU)
     best = float("inf")
     for _ in range(repeats + 1):  # the first compiles or loads the cache

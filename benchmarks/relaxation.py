@@ -1,12 +1,11 @@
 """The paper's relaxation against fricjam's: damped dynamics against FIRE on ensembles.
 
 The paper relaxes "using dissipative forces proportional to the disks' translational and
-angular velocities with large damping coefficients". Every model relaxes with FIRE by
-default; CS relaxed with damped dynamics at ``damping = 0.3`` (and without the search's
-expansion) until the gate of docs/performance.md#cs-relaxation, and its arms here keep that
-engine: the question for CS is the damping. For every point this script makes the same
-packings ``0..P-1`` of seed 0 under a reference arm (FIRE for GA and frictionless disks,
-damping 0.3 for CS) and under damped dynamics at each ``--damping`` value, and compares every damped arm with the reference exactly as
+angular velocities with large damping coefficients". GA and frictionless packings relax
+with FIRE by default, CS packings with damped dynamics at ``damping = 0.3``. For every
+point this script makes the same packings ``0..P-1`` of seed 0 under a reference arm
+(FIRE for GA and frictionless disks, the default damping for CS) and under damped dynamics
+at each ``--damping`` value, and compares every damped arm with the reference exactly as
 ``benchmarks/equivalence.py`` does (one family of ``fricjam.statistics.judge``: the means
 of ``phi_J``, ``z_pp``, ``nu``, ``Nr/N`` and the ``xi >= 0.98`` share, the ``phi_J``
 distribution and the lost share, at the speed-accuracy study's resolutions): the arm's
@@ -51,8 +50,8 @@ CRITICAL = 2.0 * math.sqrt(2.0)
 def arms_of(model, dampings):
     """``{arm name: QuenchParameters overrides}``, the reference first."""
     if model == "cs":
-        arms = {f"cs damping={d:g}": {"minimizer": "damped", "expand": 1.0, "damping": d}
-                for d in [CS_DAMPING] + [d for d in dampings if d != CS_DAMPING]}
+        arms = {f"cs damping={CS_DAMPING:g}": {"damping": CS_DAMPING}}
+        arms.update({f"cs damping={d:g}": {"damping": d} for d in dampings if d != CS_DAMPING})
         return arms
     arms = {"fire": {"minimizer": "fire"}}
     arms.update({f"damped damping={d:g}": {"minimizer": "damped", "damping": d}

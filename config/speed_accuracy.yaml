@@ -11,9 +11,7 @@
 # mu_eff = 1e-3, which put the study at about 16,000 CPU s. To fit about 2 hours the dear
 # arms were capped (CS strict 16, explicit CS steps 24, damped GA 16) and two arms left
 # out (start: zero, the same packings as the default; Na 8 and 32 at mu_eff = 1e-3):
-# about 12,500 CPU s. The recorded run: benchmarks/results/speed_accuracy.md (made while
-# CS relaxed by damped dynamics; CS has relaxed by FIRE with the search's expansion since,
-# so its default arms are cheaper and damped CS is the dear arm).
+# about 12,500 CPU s. The recorded run: benchmarks/results/speed_accuracy.md.
 # A quarter of every count, for a quick look:
 #   snakemake --cores 2 figs/speed_accuracy.pdf --config 'speed_accuracy={scale: 0.25}'
 seed: 0
@@ -71,25 +69,26 @@ settings:
     protocol: {vtol: 1.0e-10, max_overlap: 1.0e-5}
   vtol_1e-12:
     protocol: {vtol: 1.0e-12, max_overlap: 1.0e-6}
-  # the paper's damped dynamics (FIRE is every model's default); damped GA is dear
-  # (5-9 s); for CS the engine before FIRE became its default, the search without
-  # expansion (docs/performance.md#cs-relaxation)
+  # the other minimizer of each model (FIRE is GA's and frictionless disks' default,
+  # damped dynamics CS's); damped GA is dear (5-9 s)
   damped:
     models: [ga, frictionless]
     protocol: {minimizer: damped}
     max_packings: {ga: 16, frictionless: 32}
-  damped_cs:
+  fire:
     models: [cs]
-    protocol: {minimizer: damped, expand: 1}
-  # the search without its expansion (docs/model.md#expansion): CS's long crawls
-  expand_1:
-    models: [cs]
-    protocol: {expand: 1}
+    protocol: {minimizer: fire}
   # null controls: the same physics by another route, whose ensembles must be the same
   asperity_skin_0:
     kind: control
     models: [ga]
     protocol: {asperity_skin: 0}
+  # explicit damped steps creep: about 16 s per packing at mu = 1 (heavy tail), so fewer
+  projective_0:
+    kind: control
+    models: [cs]
+    protocol: {projective: 0}
+    max_packings: {cs: 24}
 # simpler models: the default arm of `model` against the default arm of `against` at the
 # same mu (mu_eff for GA)
 fidelity:

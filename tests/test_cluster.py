@@ -19,10 +19,14 @@ PROFILE = ROOT / "workflow" / "profiles" / "slurm" / "config.yaml"
 
 
 def recorded_points():
-    return scaling.read_points(RECORD)
+    """The points of the scaling record's section that ``PACKING_COST`` is fitted to."""
+    from fricjam.records import section
+
+    _, body = section(RECORD.read_text(), cluster.PACKING_COST_RECORD)
+    return scaling.recorded_points(body)
 
 
-def test_packing_cost_is_the_bound_fitted_to_the_latest_record():
+def test_packing_cost_is_the_bound_fitted_to_its_record():
     assert cluster.PACKING_COST == scaling.packing_cost_bound(recorded_points(), 96, 768)
 
 

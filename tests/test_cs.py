@@ -272,7 +272,7 @@ def _cs_params(max_steps):
     """Every slot of the relaxation's settings (short FIRE start, strong damping)."""
     params = QuenchParameters(max_steps=max_steps, dt_max=0.7, dt_start=0.1, damping=1.0,
                               dt_damped=0.05)
-    return relaxation_settings(params)
+    return relaxation_settings(params, "cs")
 
 
 @pytest.mark.parametrize("method", ["fire", "damped"])

@@ -18,7 +18,7 @@ def relax_params(max_steps=200_000):
     steps and stronger damping than the defaults, for small test systems)."""
     params = QuenchParameters(max_steps=max_steps, dt_max=0.7, dt_start=0.7, damping=1.0,
                               dt_damped=0.05)
-    return relaxation_settings(params)
+    return relaxation_settings(params, "frictionless")
 
 
 def smooth(s):
@@ -132,7 +132,7 @@ def _dense_cs(seed, n=16, phi=0.9):
 def _relax_cs(x, y, th, s, mu, projective):
     n = x.size
     ut = np.zeros((n, n))
-    settings = relaxation_settings(QuenchParameters(minimizer="damped", projective=projective))
+    settings = relaxation_settings(QuenchParameters(projective=projective), "cs")
     e, outcome, evals, _ = minimize.relax_state("cs", smooth(s), x, y, th, settings,
                                                 np.full(n, 0.5),
                                                 history=minimize.History(ut, KT_RATIO, mu))
@@ -174,8 +174,7 @@ def test_projective_relaxation_reaches_the_same_minimum_without_friction_history
 def test_projective_off_is_the_explicit_engine():
     """``projective = 0`` is the explicit engine bit for bit: the packing below as made by
     fricjam 2951660, the commit before projective steps (phi_J, force evaluations)."""
-    off = quench("cs", 12, 0.5, 0, np.random.default_rng(3),
-                 QuenchParameters(minimizer="damped", expand=1.0, projective=0))
+    off = quench("cs", 12, 0.5, 0, np.random.default_rng(3), QuenchParameters(projective=0))
     assert (off.status, off.phi, off.n_force_evaluations) == ("ok", 0.728974237060547, 120591)
 
 
@@ -185,7 +184,7 @@ def test_projective_packing_is_balanced(mu):
     balance check of the stability stage."""
     from fricjam import io
 
-    params = QuenchParameters(minimizer="damped", projective=1e5)
+    params = QuenchParameters(projective=1e5)
     packing = quench("cs", 16, mu, 0, np.random.default_rng(7), params)
     assert packing.status == "ok"
     dataset = io.build_dataset([packing], {"model": "cs", "Na": 0, "mu": mu, "seed": 0},
@@ -230,22 +229,21 @@ def test_rotational_masses_follow_their_formula():
     np.testing.assert_array_equal(minimize.rotational_masses(p, "cs", 1.0), np.full(8, 0.5))
 
 
-@pytest.mark.parametrize("model,mu,minimizer", [("ga", 0.1, ""), ("cs", 0.5, ""),
-                                               ("cs", 0.5, "damped")])
-def test_relax_state_is_the_kernel_with_the_models_defaults(model, mu, minimizer):
-    """``relaxation_settings`` takes FIRE by default, another method when named, and
-    ``relax_state`` runs it on the kernels' records: the same state bit for bit as
-    ``relax_with_pairs`` called by hand."""
+@pytest.mark.parametrize("model,mu", [("ga", 0.1), ("cs", 0.5)])
+def test_relax_state_is_the_kernel_with_the_models_defaults(model, mu):
+    """``relaxation_settings`` takes the model's default method (FIRE for GA, damped
+    dynamics for CS), and ``relax_state`` runs it on the kernels' records: the same state
+    bit for bit as ``relax_with_pairs`` called by hand."""
     n = 10
     g = np.random.default_rng(4)
     p = particles.ga_disks(n, mu, 16) if model == "ga" else particles.smooth_disks(n)
     scale = np.sqrt(0.9 / np.sum(p.area))
     shapes = minimize.kernel_shapes_of(p.scaled(scale))
     start = g.uniform(0, 1, n), g.uniform(0, 1, n), g.uniform(0, 6, n)
-    settings = relaxation_settings(QuenchParameters(minimizer=minimizer))
+    settings = relaxation_settings(QuenchParameters(), model)
     masses = minimize.rotational_masses(p, model, mu)
     history = model == "cs"
-    assert settings.method == (minimize.DAMPED if minimizer == "damped" else minimize.FIRE)
+    assert settings.method == (minimize.DAMPED if history else minimize.FIRE)
     a = [v.copy() for v in start]
     ut_a = np.zeros((n, n))
     got = minimize.relax_state(model, shapes, *a, settings, masses,
@@ -331,7 +329,7 @@ def _relaxed_ga(rule, seed=4, n=12, mu_eff=1e-3):
         np.asarray(p.n_asperities, np.int64), np.asarray(p.core_radius, float) * scale)
     x, y, th = g.uniform(0, BOX, n), g.uniform(0, BOX, n), g.uniform(0, 2 * np.pi, n)
     params = QuenchParameters(rotation_residual=rule)
-    settings = relaxation_settings(params)
+    settings = relaxation_settings(params, "ga")
     masses = minimize.rotational_masses(p, "ga", mu_eff)
     energy, outcome, *_ = minimize.relax_state("ga", shapes, x, y, th, settings, masses)
     assert outcome == minimize.CONVERGED, outcome

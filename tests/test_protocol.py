@@ -116,7 +116,7 @@ def test_capped_packing_reports_the_fraction_it_was_relaxed_at():
     s = p.particles
     x, y = p.x.copy(), p.y.copy()
     result = relax_state("frictionless", s, x, y, p.theta.copy(),
-                         relaxation_settings(QuenchParameters()), np.ones(12))
+                         relaxation_settings(QuenchParameters(), "frictionless"), np.ones(12))
     assert result.outcome == ZERO_ENERGY and result.evaluations == 1
 
 

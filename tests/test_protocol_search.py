@@ -26,7 +26,8 @@ def onset_slope(packing, model, mu, delta=1e-9):
     grown = Shapes(s.outer_radius * grow, s.rim_radius * grow, s.asperity_radius * grow,
                    s.n_asperities, s.core_radius * grow)
     energy, outcome, *_ = relax_state(model, grown, x, y, th,
-                                      relaxation_settings(QuenchParameters(minimizer="fire")),
+                                      relaxation_settings(QuenchParameters(minimizer="fire"),
+                                                          model),
                                       rotational_masses(s, model, mu))
     assert outcome == CONVERGED
     return (math.sqrt(energy / n) - math.sqrt(packing.energy / n)) / delta

@@ -32,7 +32,7 @@ def relax(model, mu, particles, x, y, theta, ut=None, **params):
     returns its ``RelaxResult``."""
     history = None if ut is None else minimize.History(ut, P(**params).kt_ratio, mu)
     return minimize.relax_state(model, particles, x, y, theta,
-                                protocol.relaxation_settings(P(**params)),
+                                protocol.relaxation_settings(P(**params), model),
                                 minimize.rotational_masses(particles, model, mu),
                                 history=history)
 

@@ -365,7 +365,7 @@ def build_dataset(packings: Sequence["Packing"], attrs: Mapping[str, Any], *,
         out["mu_eff"] = mu
     if params is not None:
         out.update(_protocol_attrs(params))
-        out["protocol_minimizer_resolved"] = params.resolved_minimizer()
+        out["protocol_minimizer_resolved"] = params.resolved_minimizer(model.name)
     elif not any(key.startswith("protocol_") for key in attrs):
         raise ValueError("write_packings needs params (QuenchParameters) or protocol_* attrs")
     if model.history:

@@ -644,6 +644,12 @@ def relax_with_pairs(model, positions, system, history, mass_r, settings, neighb
             growth = 0.0
 
 
+def default_method(model) -> int:
+    """``DAMPED`` for a model with history, whose path matters (CS), else ``FIRE``.
+    ``model``: a name or a ``models.Model``."""
+    return DAMPED if get_model(model).history else FIRE
+
+
 def kernel_shapes_of(shapes) -> Shapes:
     """The ``Shapes`` of anything with its fields (a ``particles.Particles``, an
     ``io.PackingState``) as float64 and int64 arrays."""

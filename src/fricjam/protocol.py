@@ -34,7 +34,7 @@ A compression from an empty state is always the bisection's, so a state whose hi
 moved its onset (CS creep, rearrangements) is searched as robustly as by bisection. Both
 searches stop on the same criterion and end with the same statuses.
 
-Expansion (``expand = f > 1``; 2 by default, 1 is off): the bisection's bracket assumes the onset
+Expansion (``expand = f > 1``; off by default): the bisection's bracket assumes the onset
 stays where it was found. Under CS history it can move on: a jammed state, decompressed and
 compressed back, can come back empty at the density it was jammed at (its contacts slid), and
 the search then crawls upward by its last, halved ``dphi``, tens of thousands of relaxations
@@ -58,7 +58,7 @@ from ._numeric import jit
 from .geometry import candidate_pairs, minimum_image, minimum_image_array, wrap_positions
 from .minimize import (
     FRICTIONLESS_ID, GA_ID, MAX_STEPS, METHODS, NON_FINITE, History, Positions, RelaxSettings,
-    Shapes, System, empty_neighbours, no_history, relax_with_pairs,
+    Shapes, System, default_method, empty_neighbours, no_history, relax_with_pairs,
     rotational_masses,
 )
 from .models import KT_RATIO, cs, disks, ga, get_model
@@ -85,7 +85,7 @@ class QuenchParameters:
     max_overlap: float = 1e-7
     start: str = "contact"
     search: str = "bisection"
-    minimizer: str = ""  # "" = the default, FIRE (damped: the paper's dynamics)
+    minimizer: str = ""  # "" = model default: FIRE for GA/frictionless, damped for CS
     ftol: float = 1e-6
     max_steps: int = 3_000_000
     max_minimizations: int = 100_000
@@ -102,15 +102,17 @@ class QuenchParameters:
     asperity_skin: float = 0.05  # GA asperity-level neighbour list; 0: windows (previous)
     projective: float = 1e5  # damped dynamics: longest projective step, in steps; 0: off
     approach: int = 1  # steps of dphi per compression before the first overshoot; 1: off
-    expand: float = 2.0  # dphi factor per compression above a broken bracket's top; 1: off
+    expand: float = 1.0  # dphi factor per compression above a broken bracket's top; 1: off
     fire_max_resets: int = 0  # FIRE resets at the largest step before it shrinks; 0: never
     rotation_residual: str = "coordinate"  # GA rotations judged as tau / s; "asperity": tau / R
     saddle_escapes: int = 4  # kicks along a soft mode of an unstable onset state; 0: off
 
-    def resolved_minimizer(self) -> str:
-        """The minimizer name: FIRE by default, for every model (CS too since the ensemble
-        gate of docs/performance.md#cs-relaxation; damped dynamics before it)."""
-        return self.minimizer or "fire"
+    def resolved_minimizer(self, model) -> str:
+        """The minimizer name; by default damped dynamics for a model with history, whose
+        path matters, else FIRE."""
+        if self.minimizer:
+            return self.minimizer
+        return {code: name for name, code in METHODS.items()}[default_method(model)]
 
     def validate(self) -> None:
         """One-line errors naming the bad parameter."""
@@ -503,11 +505,11 @@ def trapped(particles: Particles, x, y, theta, box: float) -> bool:
     return False
 
 
-def relaxation_settings(params: QuenchParameters) -> RelaxSettings:
-    """The ``minimize.RelaxSettings`` of ``params`` (its minimizer: FIRE unless
-    ``params.minimizer`` names another)."""
+def relaxation_settings(params: QuenchParameters, model) -> RelaxSettings:
+    """The ``minimize.RelaxSettings`` of ``params`` for ``model`` (a name or a
+    ``models.Model``: its default minimizer unless ``params.minimizer`` names one)."""
     return RelaxSettings(
-        method=METHODS[params.resolved_minimizer()],
+        method=METHODS[params.resolved_minimizer(get_model(model))],
         vtol=float(params.vtol), ftol=float(params.ftol), max_steps=int(params.max_steps),
         dt_max=float(params.dt_max), dt_start=float(params.dt_start),
         damping=float(params.damping), dt_damped=float(params.dt_damped),
@@ -553,7 +555,7 @@ def quench(model, n_particles: int, mu: float, n_asperities: int,
     start = time.perf_counter()
     cpu_start = time.process_time()
     result = _quench(m.id, Positions(x, y, theta), history, shapes, box, mass_r,
-                     relaxation_settings(params), search,
+                     relaxation_settings(params, m), search,
                      np.zeros((0, 3)) if trace is None else trace)
     packing.wall_time_s = time.perf_counter() - start
     # unlike wall time, CPU time is not stretched by other load

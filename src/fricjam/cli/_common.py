@@ -220,9 +220,8 @@ PROTOCOL_HELP = {
              "phi = dphi (identical packings)",
     "search": "after the first overshoot: 'bisection' (halve dphi at each change of "
               "direction) or 'secant' (root of sqrt(V/N) linear in phi, bisection safeguard)",
-    "minimizer": "relaxation method; '' = the default, 'fire', for every model; 'damped' = "
-                 "the paper's damped dynamics (CS's default before the gate of "
-                 "docs/performance.md#cs-relaxation, with expand 1)",
+    "minimizer": "relaxation method; '' = model default (FIRE for ga/frictionless, damped "
+                 "dynamics for cs)",
     "ftol": "relaxation converges when max |F| < ftol times the mean-energy force scale",
     "max_steps": "cap on the steps of one relaxation",
     "max_minimizations": "cap on the relaxations of one packing",

@@ -147,7 +147,7 @@ def make_packing(model, n_particles: int, mu: float, na: int, rng, params):
     if not (packing.status == "ok" and m.hessian and params.saddle_escapes):
         return packing
     p, box, mu = packing.particles, packing.box_length, float(packing.mu)
-    settings = relaxation_settings(params)
+    settings = relaxation_settings(params, m)
     masses = rotational_masses(p, m, mu)
     state = PackingState.of_packing(packing)
 

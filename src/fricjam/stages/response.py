@@ -19,7 +19,8 @@ The box is fixed and the disks grow, so the compression ``dD`` is the non-affine
 alone, while the shear ``dD`` holds the affine field ``d_gamma * y`` too
 (docs/model.md#response-to-compression-and-shear: ``D - D0`` of the positions).
 
-Relaxations use the quench's default minimizer (FIRE) with ``ftol`` (default 1e-8: the largest generalized force below ``ftol``
+Relaxations use the model's default minimizer of the quench (FIRE for GA and
+frictionless) with ``ftol`` (default 1e-8: the largest generalized force below ``ftol``
 times ``sqrt(2V/N)/sigma_mean``), 100 times tighter than the quench, because the
 perturbation forces are themselves tiny (the test against linear response: ``dD`` within
 1e-4 of ``H^+ dF`` at this tolerance). A relaxation that hits ``max_steps`` marks the packing
@@ -83,7 +84,7 @@ class _Relaxer:
         mu = float(state.mu) if get_model(model).asperities else 0.0
         # vtol far below any state: only the force criterion stops a relaxation
         self.settings = relaxation_settings(QuenchParameters(
-            ftol=params.ftol, vtol=1e-300, max_steps=params.max_steps))
+            ftol=params.ftol, vtol=1e-300, max_steps=params.max_steps), model)
         self.mass_r = rotational_masses(state_particles(state), model, mu)
         n = self.x.size
         self.disp = np.zeros((3, n))  # unwrapped dx, dy, s dtheta since the start
