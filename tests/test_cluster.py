@@ -81,18 +81,6 @@ def test_study_cost_sums_every_seed_of_every_point_at_its_bound():
                     "cpu_hours": pytest.approx(seconds / 3600)}
 
 
-def test_the_cluster_document_states_the_paper_grid_s_cost(tmp_path, monkeypatch):
-    """docs/cluster.md's cluster-cost block is what python -m fricjam.cluster writes."""
-    import shutil
-
-    monkeypatch.chdir(ROOT)
-    copy = tmp_path / "cluster.md"
-    shutil.copy(ROOT / "docs" / "cluster.md", copy)
-    cluster.main(["config/paper.yaml", str(copy)])
-    assert copy.read_text() == (ROOT / "docs" / "cluster.md").read_text(), (
-        "docs/cluster.md is stale: run python -m fricjam.cluster")
-
-
 def test_remeasured_replaces_only_the_model_s_rows(monkeypatch):
     """scaling.py --remeasure: the model's rows take the means of fresh packings (here a
     stand-in cost), the other models' rows stay as recorded."""

@@ -9,7 +9,7 @@ import pytest
 from fricjam import records
 from helpers import ROOT
 
-DOCUMENTS = ["README.md", "config/README.md", "docs/performance.md"]
+DOCUMENTS = ["README.md", "config/README.md", "docs/performance.md", "docs/cluster.md"]
 
 
 @pytest.mark.parametrize("document", DOCUMENTS)
@@ -23,7 +23,8 @@ def test_the_document_holds_its_records(tmp_path, document):
 
 def test_every_document_has_record_blocks():
     for document in DOCUMENTS:
-        assert records.MARKER.search((ROOT / document).read_text()), document
+        text = (ROOT / document).read_text()
+        assert records.MARKER.search(text) or records.COST_MARKER.search(text), document
 
 
 RECORD = """# A benchmark

@@ -52,41 +52,21 @@ def study_cost(config) -> dict:
             "cpu_hours": seconds / 3600}
 
 
-def cost_text(config_path) -> str:
-    """One sentence on the size of the study ``config_path`` (``study_cost``), for the
-    ``cluster-cost`` block of docs/cluster.md; paths from the repository's root."""
+def cost_text(config_path, root=".") -> str:
+    """One sentence on the size of the study ``config_path`` (``study_cost``; paths from
+    the repository's ``root``), for docs/cluster.md (its ``cluster-cost`` block, filled by
+    ``python -m fricjam.records``)."""
     from pathlib import Path
 
     import yaml
 
     from .configuration import validate_config
 
-    config = validate_config(yaml.safe_load(Path(config_path).read_text()),
-                             Path("workflow") / "schemas" / "config.schema.yaml",
+    config = validate_config(yaml.safe_load((Path(root) / config_path).read_text()),
+                             Path(root) / "workflow" / "schemas" / "config.schema.yaml",
                              str(config_path))
     cost = study_cost(config)
     return (f"`{Path(config_path).as_posix()}`: {cost['points']} points, "
             f"{config['seeds']} seeds of {config['packings_per_seed']} packings each "
             f"({cost['packings']:,} packings), at most about {cost['cpu_hours']:,.0f} "
-            "CPU-hours of quenches by `fricjam.cluster.PACKING_COST` (written by `python -m "
-            "fricjam.cluster`).")
-
-
-def main(argv=None) -> int:
-    """``python -m fricjam.cluster [CONFIG] [DOCUMENT]``: print the size of CONFIG
-    (default ``config/paper.yaml``) and write it into DOCUMENT's ``cluster-cost`` block
-    (default docs/cluster.md)."""
-    import sys
-
-    from .io import replace_block
-
-    args = sys.argv[1:] if argv is None else argv
-    config, document = (args + ["config/paper.yaml", "docs/cluster.md"][len(args):])[:2]
-    text = cost_text(config)
-    replace_block(document, "cluster-cost", text)
-    print(text)
-    return 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())
+            "CPU-hours of quenches by `fricjam.cluster.PACKING_COST`.")

@@ -9,7 +9,10 @@ heading. ``fill`` writes every such block of a document from the records;
 ``tests/test_records.py`` checks that the documents hold what it writes, so a number in
 a block is the record's. After recording a run, or to add a block:
 
-    python -m fricjam.records README.md config/README.md docs/performance.md
+    python -m fricjam.records README.md config/README.md docs/performance.md docs/cluster.md
+
+A ``<!-- cluster-cost CONFIG:begin -->`` block holds the size of the study CONFIG and the
+CPU-hours its packings cost by the cluster's bound (``fricjam.cluster.cost_text``).
 """
 
 import re
@@ -20,6 +23,8 @@ from pathlib import Path
 RECORDS = Path("benchmarks") / "results"
 #: A block's begin marker: the record's file name and the key of its section.
 MARKER = re.compile(r"<!-- record (\S+) (.+?):begin -->")
+#: A study-cost block's begin marker: the config file, from the repository's root.
+COST_MARKER = re.compile(r"<!-- cluster-cost (\S+):begin -->")
 
 
 def sections(text: str) -> list[tuple[str, str]]:
@@ -48,12 +53,17 @@ def block_text(root, record: str, key: str) -> str:
 
 
 def fill(path, root=".") -> None:
-    """Write every record block of the Markdown file ``path`` (``io.replace_block``)."""
+    """Write every record block of the Markdown file ``path`` (``io.replace_block``), and
+    every ``cluster-cost CONFIG`` block with the size and cost of that study
+    (``cluster.cost_text``)."""
+    from .cluster import cost_text
     from .io import replace_block
 
     text = Path(path).read_text()
     for record, key in MARKER.findall(text):
         replace_block(path, f"record {record} {key}", block_text(root, record, key))
+    for config in COST_MARKER.findall(text):
+        replace_block(path, f"cluster-cost {config}", cost_text(config, root))
 
 
 def main(argv=None) -> int:
