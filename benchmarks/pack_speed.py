@@ -13,7 +13,7 @@ GA runs once per engine (``--asperity-skins``): the asperity-level neighbour lis
 window search it replaced, in the same run, so that their ratio is measured. CS runs once
 per damped-dynamics engine (``--cs-engines``, ``CS_ENGINES``): today's defaults, the
 explicit steps without projective steps, and the original engine (time step
-``0.2 sigma_min``, relaxations capped at 1e6 steps).
+``0.2 sigma_min``, relaxations capped at 1e6 steps, no expansion of the search).
 """
 
 import argparse
@@ -37,7 +37,8 @@ from fricjam.protocol import QuenchParameters, initial_state, make_particles, qu
 RESULTS = Path(__file__).parent / "results" / "pack_speed.md"
 # CS damped-dynamics engines (QuenchParameters overrides)
 CS_ENGINES = {"default": {}, "explicit": {"projective": 0.0},
-              "original": {"dt_damped": 0.2, "max_steps": 1_000_000, "projective": 0.0}}
+              "original": {"dt_damped": 0.2, "max_steps": 1_000_000, "projective": 0.0,
+                           "expand": 1.0}}
 
 
 def time_packings(model, n, mu, count, params):

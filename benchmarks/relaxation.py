@@ -50,8 +50,9 @@ CRITICAL = 2.0 * math.sqrt(2.0)
 def arms_of(model, dampings):
     """``{arm name: QuenchParameters overrides}``, the reference first."""
     if model == "cs":
-        arms = {f"cs damping={CS_DAMPING:g}": {"damping": CS_DAMPING}}
-        arms.update({f"cs damping={d:g}": {"damping": d} for d in dampings if d != CS_DAMPING})
+        # without the search's expansion, the engine of the recorded rows
+        arms = {f"cs damping={d:g}": {"expand": 1.0, "damping": d}
+                for d in [CS_DAMPING] + [d for d in dampings if d != CS_DAMPING]}
         return arms
     arms = {"fire": {"minimizer": "fire"}}
     arms.update({f"damped damping={d:g}": {"minimizer": "damped", "damping": d}

@@ -78,6 +78,10 @@ settings:
   fire:
     models: [cs]
     protocol: {minimizer: fire}
+  # the search without its expansion (docs/model.md#expansion): CS's long crawls
+  expand_1:
+    models: [cs]
+    protocol: {expand: 1}
   # null controls: the same physics by another route, whose ensembles must be the same
   asperity_skin_0:
     kind: control

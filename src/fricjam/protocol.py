@@ -34,7 +34,7 @@ A compression from an empty state is always the bisection's, so a state whose hi
 moved its onset (CS creep, rearrangements) is searched as robustly as by bisection. Both
 searches stop on the same criterion and end with the same statuses.
 
-Expansion (``expand = f > 1``; off by default): the bisection's bracket assumes the onset
+Expansion (``expand = f > 1``; 2 by default, 1 is off): the bisection's bracket assumes the onset
 stays where it was found. Under CS history it can move on: a jammed state, decompressed and
 compressed back, can come back empty at the density it was jammed at (its contacts slid), and
 the search then crawls upward by its last, halved ``dphi``, tens of thousands of relaxations
@@ -102,7 +102,7 @@ class QuenchParameters:
     asperity_skin: float = 0.05  # GA asperity-level neighbour list; 0: windows (previous)
     projective: float = 1e5  # damped dynamics: longest projective step, in steps; 0: off
     approach: int = 1  # steps of dphi per compression before the first overshoot; 1: off
-    expand: float = 1.0  # dphi factor per compression above a broken bracket's top; 1: off
+    expand: float = 2.0  # dphi factor per compression above a broken bracket's top; 1: off
     fire_max_resets: int = 0  # FIRE resets at the largest step before it shrinks; 0: never
     rotation_residual: str = "coordinate"  # GA rotations judged as tau / s; "asperity": tau / R
     saddle_escapes: int = 4  # kicks along a soft mode of an unstable onset state; 0: off
