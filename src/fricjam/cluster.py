@@ -4,12 +4,14 @@ of a packing bounded from above per model, and the minutes of a job of ``packing
 #: Model -> ``(a, p)`` of the bound ``a N^p`` on the mean CPU seconds per packing (one
 #: thread; GA at ``Na = 16``) that ``benchmarks/scaling.py`` fits to the finite-size
 #: study's per-point table (``packing_cost_bound``), as recorded in the section of
-#: ``benchmarks/results/scaling.md`` that ``PACKING_COST_RECORD`` names (the run of
-#: 2026-12-22); ``tests/test_cluster.py`` refits it from that record.
+#: ``benchmarks/results/scaling.md`` that ``PACKING_COST_RECORD`` names: the run of
+#: 2026-12-22 (commit 8c9166c), its CS rows measured again with the search's expansion
+#: (``scaling.py --remeasure cs``, 8 packings a point); ``tests/test_cluster.py`` refits it
+#: from that record.
 PACKING_COST = {"frictionless": (0.00259, 1.42), "ga": (0.00932, 1.51),
-                "cs": (0.00221, 2.22)}
+                "cs": (0.00468, 1.85)}
 #: The key (``fricjam.records.section``) of the scaling record ``PACKING_COST`` is fitted to.
-PACKING_COST_RECORD = "commit 8c9166c"
+PACKING_COST_RECORD = "2026-12-24T11:56:00"
 #: Minutes of every job beside its packings: start-up (Python, numba's cached kernels,
 #: the scheduler's job step) and margin.
 START_MINUTES = 5
