@@ -54,6 +54,14 @@ def resolutions() -> dict:
             for name, spec in schema["properties"]["resolution"]["properties"].items()}
 
 
+def packing_rng(k: int):
+    """The generator of packing ``k`` of seed 0, whatever the packings' count (the stream
+    ``SeedSequence(0).spawn(k + 1)[k]`` of ``fricjam pack``)."""
+    import numpy as np
+
+    return np.random.default_rng(np.random.SeedSequence(0).spawn(k + 1)[k])
+
+
 def overrides(items):
     """``QuenchParameters`` overrides from ``KEY=VALUE`` words, typed like the fields."""
     import dataclasses

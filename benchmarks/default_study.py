@@ -79,10 +79,14 @@ def main():
     directory = args.directory.resolve()
     wall, cpu = times(parser, args, [], ())
     jobs = args.jobs if args.no_run else jobs_done(directory)
-    pattern = str(directory / "results" / "packings" / "*" / "*" / "*.nc")
-    publish(RESULTS, summary(commit_of(directory), args.cores, wall, cpu, jobs,
-                             quench_cpu(pattern), args.note, quench_cpu(pattern, point_name)),
-            keep=not args.no_record)
+    points = quench_cpu(str(directory / "results" / "packings" / "*" / "*" / "*.nc"),
+                        point_name)
+    models: dict[str, tuple[int, float]] = {}
+    for name, (count, seconds) in points.items():  # a point's name starts with its model
+        so_far = models.get(name.split()[0], (0, 0))
+        models[name.split()[0]] = (so_far[0] + count, so_far[1] + seconds)
+    publish(RESULTS, summary(commit_of(directory), args.cores, wall, cpu, jobs, models,
+                             args.note, points), keep=not args.no_record)
 
 
 if __name__ == "__main__":

@@ -42,7 +42,7 @@ import numpy as np
 from fricjam import statistics
 from fricjam.models import MAIN_NA
 from fricjam.statistics import mean_sem
-from _common import overrides, record, resolutions  # noqa: E402  (same folder)
+from _common import overrides, packing_rng, record, resolutions  # noqa: E402
 
 RESULTS = Path(__file__).parent / "results" / "equivalence.md"
 ROWS = Path(__file__).parent / "results" / "equivalence_rows.csv"
@@ -70,10 +70,9 @@ def one(job):
 
     arm, changes, model, n, mu, na, k = job
     set_threads(1)
-    stream = np.random.SeedSequence(0).spawn(k + 1)[k]  # packing k of seed 0, any count
     params = QuenchParameters(**changes)
     start = time.process_time()
-    packing = make_packing(model, n, mu, na, np.random.default_rng(stream), params)
+    packing = make_packing(model, n, mu, na, packing_rng(k), params)
     cpu = time.process_time() - start
     dataset = io.build_dataset([packing], {"model": model, "Na": na, "mu": mu, "seed": 0},
                                params=params)

@@ -20,7 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
-from _common import publish  # noqa: E402  (same folder)
+from _common import packing_rng, publish  # noqa: E402  (same folder)
 
 RESULTS = Path(__file__).parent / "results" / "fire_max_resets.md"
 POINTS = ("inner:10", "none:10", "rim:10", "rim:1", "inner:1")
@@ -38,9 +38,8 @@ def one(job):
     core, mu, resets, k = job
     set_threads(1)
     trace = np.zeros((TRACE_ROWS, 3))
-    stream = np.random.SeedSequence(0).spawn(k + 1)[k]
     start = time.process_time()
-    packing = quench("ga", N, mu, NA, np.random.default_rng(stream),
+    packing = quench("ga", N, mu, NA, packing_rng(k),
                      QuenchParameters(ga_core=core, fire_max_resets=resets), trace=trace)
     cpu = time.process_time() - start
     largest = int(trace[:min(packing.n_minimizations, TRACE_ROWS), 2].max())

@@ -39,7 +39,7 @@ from pathlib import Path
 import numpy as np
 
 from fricjam.models import MODELS
-from _common import overrides, publish  # noqa: E402  (same folder)
+from _common import overrides, packing_rng, publish  # noqa: E402  (same folder)
 from pack_speed import time_evaluation  # noqa: E402
 
 RESULTS = Path(__file__).parent / "results" / "scaling.md"
@@ -160,9 +160,7 @@ def _packing_cost(job):
 
     model, n, na, mu, k = job
     set_threads(1)
-    stream = np.random.SeedSequence(0).spawn(k + 1)[k]
-    packing = quench(model, n, mu if mu else 1.0, na, np.random.default_rng(stream),
-                     QuenchParameters())
+    packing = quench(model, n, mu if mu else 1.0, na, packing_rng(k), QuenchParameters())
     return packing.extra["cpu_time_s"], packing.n_force_evaluations, packing.status
 
 

@@ -44,20 +44,12 @@ def packing_table(packing_datasets: Sequence, stability_datasets: Sequence) -> l
     Raises ``ValueError`` when the lists differ in length or a stability dataset does not
     belong to its packing dataset (key attributes or statuses differ).
     """
-    from ..io import mismatch, point_of, status_names
+    from ..io import point_of, status_names
 
-    if len(packing_datasets) != len(stability_datasets):
-        raise ValueError(f"{len(packing_datasets)} packing files but "
-                         f"{len(stability_datasets)} stability files")
     rows = []
-    for pk, st in zip(packing_datasets, stability_datasets):
+    for pk, st in _pairs(packing_datasets, stability_datasets):
         key = {**point_of(pk)._asdict(), "seed": int(pk.attrs["seed"])}
-        why = mismatch(pk, st)
-        if why is not None:
-            raise ValueError(f"stability file of {key}: {why}")
         status = status_names(pk)
-        if list(status) != list(status_names(st)):
-            raise ValueError(f"stability file of {key} has other statuses than its packings")
         stable = np.asarray(st["mechanically_stable"].values)
         cond = (np.asarray(st["condition_number"].values, dtype=float)
                 if "condition_number" in st else np.full(len(status), math.nan))
@@ -73,6 +65,24 @@ def packing_table(packing_datasets: Sequence, stability_datasets: Sequence) -> l
                 "condition_number": float(cond[k]),
             })
     return rows
+
+
+def _pairs(packing_datasets: Sequence, stability_datasets: Sequence) -> list[tuple]:
+    """The ``(packing, stability)`` pairs, each checked to belong together (key attributes
+    and statuses); ``ValueError`` otherwise, or when the lists differ in length."""
+    from ..io import mismatch, point_of, status_names
+
+    if len(packing_datasets) != len(stability_datasets):
+        raise ValueError(f"{len(packing_datasets)} packing files but "
+                         f"{len(stability_datasets)} stability files")
+    for pk, st in zip(packing_datasets, stability_datasets):
+        key = {**point_of(pk)._asdict(), "seed": int(pk.attrs["seed"])}
+        why = mismatch(pk, st)
+        if why is not None:
+            raise ValueError(f"stability file of {key}: {why}")
+        if list(status_names(pk)) != list(status_names(st)):
+            raise ValueError(f"stability file of {key} has other statuses than its packings")
+    return list(zip(packing_datasets, stability_datasets))
 
 
 def friction_rows(n_asperities: int, mu_values: Sequence[float], overlap: float = 1e-6,
@@ -198,8 +208,7 @@ def soft_modes(packing_datasets: Sequence, stability_datasets: Sequence,
     """``soft_mode_rows`` of every pair of packing and stability datasets, the pairs checked
     as ``packing_table`` checks them (``ValueError`` when they do not belong together)."""
     check_share(share)
-    packing_table(packing_datasets, stability_datasets)
-    return [row for packings, stability in zip(packing_datasets, stability_datasets)
+    return [row for packings, stability in _pairs(packing_datasets, stability_datasets)
             for row in soft_mode_rows(packings, stability, share)]
 
 
