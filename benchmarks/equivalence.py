@@ -157,9 +157,17 @@ def passes(family) -> bool:
     return statistics.overall(family) != "differs"
 
 
+def _settings(arm):
+    """An arm's name without its side (``previous``, ``candidate``): its overrides."""
+    side, _, settings = arm.partition(" ")
+    return settings if side in ("previous", "candidate") else arm
+
+
 def stored_rows(arm, model, n, mu, na, commits=()):
     """Rows of earlier runs of ``arm`` at this point, by packing index: made at any commit,
-    or only at those whose hash starts with one of ``commits``."""
+    or only at those whose hash starts with one of ``commits``. Rows of the same overrides
+    made on the other side count (an earlier candidate is a later previous engine), named
+    ``arm``."""
     import csv
 
     if not ROWS.exists():
@@ -168,14 +176,14 @@ def stored_rows(arm, model, n, mu, na, commits=()):
     out = {}
     with ROWS.open(newline="") as stored:
         for row in csv.DictReader(stored):
-            if (row["arm"], row["model"], row.get("N"), row.get("Na")) != (
-                    arm, model, str(n), str(na)) or float(row["mu"]) != mu:
+            if (_settings(row["arm"]), row["model"], row.get("N"), row.get("Na")) != (
+                    _settings(arm), model, str(n), str(na)) or float(row["mu"]) != mu:
                 continue
             if commits and not any(row["commit"].startswith(c) for c in commits):
                 continue
             typed = {key: (float(value) if value != "" else math.nan) if key in floats
                      else value for key, value in row.items() if key != "commit"}
-            typed.update(N=n, Na=na, k=int(row["k"]), stable=row["stable"] == "True",
+            typed.update(arm=arm, N=n, Na=na, k=int(row["k"]), stable=row["stable"] == "True",
                          evaluations=int(row["evaluations"] or 0))
             out[typed["k"]] = typed
     return out

@@ -159,6 +159,9 @@ def test_rows_are_stored_and_reused_typed(tmp_path, monkeypatch):
     assert got == row
     assert equivalence.stored_rows("previous x=1", "cs", 96, 1.0, 0) == {}
     assert equivalence.stored_rows("candidate", "cs", 48, 1.0, 0) == {}
+    # the same overrides on the other side: an earlier candidate as a later previous engine
+    assert equivalence.stored_rows("candidate x=1", "cs", 48, 1.0, 0)[3]["arm"] == "candidate x=1"
+    assert equivalence.stored_rows("candidate x=2", "cs", 48, 1.0, 0) == {}
 
 
 def _append_one(args):

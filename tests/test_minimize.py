@@ -90,13 +90,13 @@ def test_relax_max_steps_is_reported():
     assert outcome == minimize.MAX_STEPS
 
 
-def naive_drift_steps(d1, d2, sigma_min, most):
+def naive_drift_steps(d1, d2, sigma_min, most, budget):
     """``minimize._drift_steps`` written out on stacked ``(3, N)`` half-window sums."""
     if not np.sum(d2**2) > 0:
         return 0.0
     half = minimize.SETTLE // 2
     rate = np.linalg.norm(d2 - d1) / np.linalg.norm(d2) / half
-    steps = most if rate == 0 else min(most, minimize.DRIFT_BUDGET / rate)
+    steps = most if rate == 0 else min(most, budget / rate)
     return min(steps, minimize.JUMP_LENGTH * sigma_min * half / np.max(np.abs(d2)))
 
 
@@ -106,9 +106,9 @@ def test_drift_steps_against_naive(seed):
     n = 10
     d2 = g.standard_normal((3, n)) * 10.0 ** g.uniform(-12, -6)
     d1 = d2 * (1 + 10.0 ** g.uniform(-6, 0) * g.standard_normal((3, n)))
-    sigma_min, most = 0.05, 10.0 ** g.uniform(1, 6)
-    got = minimize._drift_steps((*d1, *d2), sigma_min, most)
-    assert got == pytest.approx(naive_drift_steps(d1, d2, sigma_min, most), rel=1e-12)
+    sigma_min, most, budget = 0.05, 10.0 ** g.uniform(1, 6), 10.0 ** g.uniform(-1, 0.5)
+    got = minimize._drift_steps((*d1, *d2), sigma_min, most, budget)
+    assert got == pytest.approx(naive_drift_steps(d1, d2, sigma_min, most, budget), rel=1e-12)
     # the jump never moves a particle further than JUMP_LENGTH sigma_min
     assert got * np.max(np.abs(d2)) / (minimize.SETTLE // 2) <= (
         minimize.JUMP_LENGTH * sigma_min * (1 + 1e-12))
@@ -116,10 +116,10 @@ def test_drift_steps_against_naive(seed):
 
 def test_drift_steps_without_drift_or_change():
     zero = np.zeros(4)
-    assert minimize._drift_steps((zero,) * 6, 0.1, 1e5) == 0.0
+    assert minimize._drift_steps((zero,) * 6, 0.1, 1e5, 0.2) == 0.0
     d = np.full(4, 1e-12)
     # a drift that does not change is limited only by `most` and the jump length
-    assert minimize._drift_steps((d,) * 6, 0.1, 50.0) == 50.0
+    assert minimize._drift_steps((d,) * 6, 0.1, 50.0, 0.2) == 50.0
 
 
 def _dense_cs(seed, n=16, phi=0.9):

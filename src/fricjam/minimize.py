@@ -94,7 +94,8 @@ class RelaxSettings(NamedTuple):
     ``asperity_skin`` > 0 makes GA use the asperity-level neighbour list with that skin (in
     units of ``_asperity_skin_unit``, capped at the pair skin), 0 searches asperity windows
     at every evaluation; ``projective`` > 0, the longest projective step of the damped
-    dynamics, in steps; ``fire_max_resets`` > 0, the FIRE velocity resets at the largest
+    dynamics, in steps, and ``drift_budget``, the largest relative change of the drift
+    over one (``_drift_steps``); ``fire_max_resets`` > 0, the FIRE velocity resets at the largest
     time step after which that step shrinks by ``FIRE_F_MAX`` (0: never);
     ``asperity_residual``: the stopping rule judges GA rotations by ``|tau| / R`` (module
     docstring), else by ``|F_u| = |tau| / s``."""
@@ -110,6 +111,7 @@ class RelaxSettings(NamedTuple):
     skin: float
     asperity_skin: float
     projective: float
+    drift_budget: float
     fire_max_resets: int
     asperity_residual: bool
 
@@ -187,10 +189,9 @@ class RelaxResult(NamedTuple):
 
 
 # Projective steps of the damped dynamics (``projective`` > 0): the window of ordinary
-# steps between jumps, the largest relative change of the drift over one jump, and the
-# longest jump of one particle in units of sigma_min (``_drift_steps``).
+# steps between jumps and the longest jump of one particle in units of sigma_min
+# (``_drift_steps``).
 SETTLE = 128
-DRIFT_BUDGET = 0.2
 JUMP_LENGTH = 1e-3
 
 
@@ -369,11 +370,11 @@ def _drift_jump(i, steps, window, work, x, y, th, s, xref, yref):
 
 
 @jit
-def _drift_steps(window, sigma_min, most):
+def _drift_steps(window, sigma_min, most, budget):
     """Steps to extrapolate along the mean drift of the second half window ``d2*`` (the
     displacements summed over ``SETTLE / 2`` steps; ``d1*`` the first half; ``window =
     (d1x, d1y, d1u, d2x, d2y, d2u)``): at most ``most``, few enough that the drift changes
-    by ``DRIFT_BUDGET`` of itself at its rate between the halves, and no particle moves
+    by at most ``budget`` of itself at its rate between the halves, and no particle moves
     more than ``JUMP_LENGTH * sigma_min``."""
     d1x, d1y, d1u, d2x, d2y, d2u = window
     w2 = 0.0
@@ -389,7 +390,7 @@ def _drift_steps(window, sigma_min, most):
     rate = math.sqrt(change2 / w2) / half  # relative change of the drift per step
     steps = most
     if rate > 0.0:
-        steps = min(steps, DRIFT_BUDGET / rate)
+        steps = min(steps, budget / rate)
     return min(steps, JUMP_LENGTH * sigma_min * half / wmax)
 
 
@@ -476,12 +477,12 @@ def _fire_step(work, x, y, th, s, mass_r, rotates, dt, dt_max, alpha, n_positive
 
 
 @jit
-def _projective_jump(window, work, x, y, th, s, sigma_min, most, xref, yref):
-    """The jump that ends a projective window: ``_drift_steps`` steps (at most ``most``;
-    none when fewer than one) along the mean drift, ``_drift_jump``, which clears the
-    window. Returns ``(steps, moved2)``, the largest squared displacement since the pair
-    list was built."""
-    steps = _drift_steps(window, sigma_min, most)
+def _projective_jump(window, work, x, y, th, s, sigma_min, most, budget, xref, yref):
+    """The jump that ends a projective window: ``_drift_steps`` steps (at most ``most``,
+    within the drift ``budget``; none when fewer than one) along the mean drift,
+    ``_drift_jump``, which clears the window. Returns ``(steps, moved2)``, the largest
+    squared displacement since the pair list was built."""
+    steps = _drift_steps(window, sigma_min, most, budget)
     if steps < 1.0:
         steps = 0.0
     moved2 = 0.0
@@ -631,7 +632,8 @@ def relax_with_pairs(model, positions, system, history, mass_r, settings, neighb
                 if since_jump == SETTLE:
                     since_jump = 0
                     steps, jumped2 = _projective_jump(window, work, x, y, th, s, sigma_min,
-                                                      projective * jump_scale, xref, yref)
+                                                      projective * jump_scale,
+                                                      settings.drift_budget, xref, yref)
                     moved2 = max(moved2, jumped2)
                     if steps >= 1.0:
                         energy_before_jump = energy

@@ -101,6 +101,7 @@ class QuenchParameters:
     large_asperity_size: str = GAGeometry.large_asperity_size
     asperity_skin: float = 0.05  # GA asperity-level neighbour list; 0: windows (previous)
     projective: float = 1e5  # damped dynamics: longest projective step, in steps; 0: off
+    drift_budget: float = 0.2  # largest relative change of the drift over a projective step
     approach: int = 1  # steps of dphi per compression before the first overshoot; 1: off
     expand: float = 2.0  # dphi factor per compression above a broken bracket's top; 1: off
     fire_max_resets: int = 0  # FIRE resets at the largest step before it shrinks; 0: never
@@ -117,7 +118,7 @@ class QuenchParameters:
     def validate(self) -> None:
         """One-line errors naming the bad parameter."""
         positive = ("dphi", "vtol", "max_overlap", "ftol", "dt_max", "dt_start", "dt_damped",
-                    "skin", "kt_ratio", "damping")
+                    "skin", "kt_ratio", "damping", "drift_budget")
         for name in positive:
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
@@ -514,7 +515,8 @@ def relaxation_settings(params: QuenchParameters, model) -> RelaxSettings:
         dt_max=float(params.dt_max), dt_start=float(params.dt_start),
         damping=float(params.damping), dt_damped=float(params.dt_damped),
         skin=float(params.skin), asperity_skin=float(params.asperity_skin),
-        projective=float(params.projective), fire_max_resets=int(params.fire_max_resets),
+        projective=float(params.projective), drift_budget=float(params.drift_budget),
+        fire_max_resets=int(params.fire_max_resets),
         asperity_residual=params.rotation_residual == "asperity")
 
 

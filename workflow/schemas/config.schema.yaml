@@ -48,6 +48,7 @@ properties:
       large_asperity_size: {type: string, enum: [common_rho, own_rho, common_radius]}
       asperity_skin: {type: number, minimum: 0}
       projective: {type: number, minimum: 0}
+      drift_budget: {type: number, exclusiveMinimum: 0}
       approach: {type: integer, minimum: 1}
       expand: {type: number, minimum: 1}
       fire_max_resets: {type: integer, minimum: 0}

@@ -251,6 +251,9 @@ PROTOCOL_HELP = {
               "to the first dphi; 1 = off",
     "projective": "damped dynamics: longest projective step along a steady drift, in time "
                   "steps; 0 integrates every step explicitly",
+    "drift_budget": "damped dynamics: largest relative change of the drift over one "
+                    "projective step, at its rate between the two halves of the window "
+                    "before it",
     "fire_max_resets": "FIRE: velocity resets at the largest time step after which that "
                        "step shrinks by 0.8 for the rest of the relaxation (deep GA "
                        "grooves make it unstable); 0 = never, the engine before it",
