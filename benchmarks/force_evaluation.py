@@ -15,11 +15,14 @@ above its onset. Three times per case, each the least of ``--repeats``:
   skin in their periodic images; ``ga.energy_forces_listed`` over its interaction list);
 - ``floor``: the same interaction arithmetic over the same pairs (GA: listed asperity
   pairs) with every input a pair needs gathered beforehand into contiguous arrays in
-  visiting order (separations in their images, contact distances, history; GA: the lever
-  directions of both points, with the rim radii and orientations), so that no index is
-  followed and no image is taken; GA's floor includes the ``cos, sin`` of every
-  orientation. The table's ``evaluation / floor`` says how far a kernel is
-  from what its arithmetic needs;
+  visiting order (separations in their images, contact distances, history), so that no
+  index is followed and no image is taken. GA's floor is the kernel's two passes over the
+  same list: the lever arm and radius of every point of its point table (with the ``cos,
+  sin`` of the orientation of every disk with a listed point; each point's rim radius,
+  orientation and radius gathered per point), then the listed interactions, which read
+  their two points through the list's ``ends`` as the kernel does: that index is the
+  arithmetic's own (a point serves many interactions), not a gathering left undone. The
+  table's ``evaluation / floor`` says how far a kernel is from what its arithmetic needs;
 - ``relaxation step``: microseconds per force evaluation of ``minimize.relax_state`` from
   the state, ``--steps`` evaluations with no stopping rule met (FIRE for GA and
   frictionless disks, damped dynamics for CS): the kernel plus the step, the stopping rule
@@ -98,12 +101,13 @@ def _kernels():
         return energy
 
     @numba.njit
-    def listed(reps, x, y, th, s, rim, asp, core, pi, pj, images, first, kind, lever, fx, fy,
-               fu, cth, sth):
+    def listed(reps, x, y, th, s, rim, asp, core, pi, pj, images, first, ends, point_first,
+               asperity, direction, fx, fy, fu, points):
         energy = 0.0
         for _ in range(reps):
             energy = ga.energy_forces_listed(x, y, th, s, rim, asp, core, 1.0, 0.0, pi, pj,
-                                             images, first, kind, lever, fx, fy, fu, cth, sth)
+                                             images, first, ends, point_first, asperity,
+                                             direction, fx, fy, fu, points)
         return energy
 
     @numba.njit
@@ -147,11 +151,13 @@ def _kernels():
         return energy
 
     @numba.njit
-    def ga_floor(reps, th, cdx, cdy, rot, lever, d0, k_of, s_of, i_of, j_of, fx, fy, fu, cth,
-                 sth):
-        """GA's interaction arithmetic on gathered inputs (``rot``: per interaction the rim
-        radii and the orientations' cos, sin of both disks), with the cos, sin of every
-        orientation."""
+    def ga_floor(reps, th, rot, direction, points, cdx, cdy, ends, k_of, s_of, i_of, j_of,
+                 fx, fy, fu, cth, sth):
+        """GA's arithmetic on gathered inputs: the cos, sin of the orientations ``th`` of the
+        disks with listed points; the lever arm and radius ``points`` of every listed point
+        from its ``direction`` (``rot``: per point its disk's rim radius and cos, sin and
+        its radius); the listed interactions, their points read through ``ends``. Flat
+        arrays, as in the kernel."""
         energy = 0.0
         for _ in range(reps):
             fx[:] = 0.0
@@ -160,21 +166,27 @@ def _kernels():
             for i in range(th.shape[0]):
                 cth[i] = math.cos(th[i])
                 sth[i] = math.sin(th[i])
+            for q in range(rot.shape[0] // 4):
+                rq, cq, sq = rot[4 * q], rot[4 * q + 1], rot[4 * q + 2]
+                dc, ds = direction[2 * q], direction[2 * q + 1]
+                points[3 * q] = rq * (cq * dc - sq * ds)
+                points[3 * q + 1] = rq * (sq * dc + cq * ds)
+                points[3 * q + 2] = rot[4 * q + 3]
             energy = 0.0
             for c in range(cdx.shape[0]):
-                ri, ci, si, rj, cj, sj = rot[c, 0], rot[c, 1], rot[c, 2], rot[c, 3], \
-                    rot[c, 4], rot[c, 5]
-                lix = ri * (ci * lever[c, 0] - si * lever[c, 1])
-                liy = ri * (si * lever[c, 0] + ci * lever[c, 1])
-                ljx = rj * (cj * lever[c, 2] - sj * lever[c, 3])
-                ljy = rj * (sj * lever[c, 2] + cj * lever[c, 3])
+                a, b = 3 * ends[2 * c], 3 * ends[2 * c + 1]
+                lix = points[a]
+                liy = points[a + 1]
+                ljx = points[b]
+                ljy = points[b + 1]
+                d0 = points[a + 2] + points[b + 2]
                 dx = lix - cdx[c] - ljx
                 dy = liy - cdy[c] - ljy
                 r2 = dx * dx + dy * dy
-                if r2 >= d0[c] * d0[c]:
+                if r2 >= d0 * d0:
                     continue
                 r = math.sqrt(r2)
-                gap = d0[c] - r
+                gap = d0 - r
                 energy += 0.5 * k_of[c] * gap * gap
                 mag = k_of[c] * gap / r
                 ffx = mag * dx
@@ -307,27 +319,31 @@ def kernel_and_floor(model, mu, na, n, states, repeats):
         _same_energy(model, n, energy, energy_floor)
         return evaluation, floor, len(pi), int(np.sum(dx**2 + dy**2 < sig**2))
     askin = min(0.05 * minimize._asperity_skin_unit(rim, asp), skin)
-    first, kind, lever = ga.interaction_list(x, y, th, s, rim, asp, core, nasp, 1.0, 0.0, pi,
-                                             pj, askin, ga.scratch_buffer(nasp))
-    evaluation, energy = _least(listed, (x, y, th, s, rim, asp, core, pi, pj, images, first,
-                                         kind, lever, *f), reps, repeats)
+    lists = ga.interaction_list(x, y, th, s, rim, asp, core, nasp, 1.0, 0.0, pi, pj, askin,
+                                ga.scratch_buffer(nasp))
+    first, ends, point_first, asperity, direction = lists
+    points = np.empty((len(asperity), 3))
+    evaluation, energy = _least(listed, (x, y, th, s, rim, asp, core, pi, pj, images, *lists,
+                                         *f[:3], points), reps, repeats)
     pair_of = np.repeat(np.arange(len(pi)), np.diff(first))
     i_of, j_of = pi[pair_of], pj[pair_of]
-    d0 = (np.where(kind == ga.KIND_CORE_ASPERITY, core[i_of], asp[i_of])
-          + np.where(kind == ga.KIND_ASPERITY_CORE, core[j_of], asp[j_of]))
-    rot = np.column_stack([rim[i_of], np.cos(th[i_of]), np.sin(th[i_of]),
-                           rim[j_of], np.cos(th[j_of]), np.sin(th[j_of])])
+    disk = np.repeat(np.arange(n), np.diff(point_first))
+    radius = np.where(asperity < 0, core[disk], asp[disk])
+    rot = np.column_stack([rim[disk], np.cos(th[disk]), np.sin(th[disk]), radius])
     k_of = 1.0 / sig[pair_of] ** 2
-    floor, energy_floor = _least(ga_floor, (th, dx[pair_of], dy[pair_of], rot, lever, d0, k_of,
+    th_listed = th[np.diff(point_first) > 0]
+    floor, energy_floor = _least(ga_floor, (th_listed, rot.ravel(), direction.ravel(),
+                                            points.ravel(), dx[pair_of], dy[pair_of],
+                                            ends.ravel(), k_of,
                                             np.column_stack([s[i_of], s[j_of]]), i_of, j_of,
                                             *f), reps, repeats)
     _same_energy(model, n, energy, energy_floor)
-    lix = rot[:, 0] * (rot[:, 1] * lever[:, 0] - rot[:, 2] * lever[:, 1])
-    liy = rot[:, 0] * (rot[:, 2] * lever[:, 0] + rot[:, 1] * lever[:, 1])
-    ljx = rot[:, 3] * (rot[:, 4] * lever[:, 2] - rot[:, 5] * lever[:, 3])
-    ljy = rot[:, 3] * (rot[:, 5] * lever[:, 2] + rot[:, 4] * lever[:, 3])
-    overlapping = (lix - dx[pair_of] - ljx) ** 2 + (liy - dy[pair_of] - ljy) ** 2 < d0**2
-    return evaluation, floor, len(kind), int(np.sum(overlapping))
+    arm_x = rot[:, 0] * (rot[:, 1] * direction[:, 0] - rot[:, 2] * direction[:, 1])
+    arm_y = rot[:, 0] * (rot[:, 2] * direction[:, 0] + rot[:, 1] * direction[:, 1])
+    gap_x = arm_x[ends[:, 0]] - dx[pair_of] - arm_x[ends[:, 1]]
+    gap_y = arm_y[ends[:, 0]] - dy[pair_of] - arm_y[ends[:, 1]]
+    d0 = radius[ends[:, 0]] + radius[ends[:, 1]]
+    return evaluation, floor, len(ends), int(np.sum(gap_x**2 + gap_y**2 < d0**2))
 
 
 def step_cost(model, mu, na, n, states, steps, repeats):

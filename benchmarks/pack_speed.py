@@ -66,7 +66,7 @@ def time_evaluation(model, n, mu, asperity_skin, repeats=200):
     skin = 0.1 * p.outer_radius.min()
     pi, pj = candidate_pairs(x, y, p.outer_radius, 1.0, 0.0, skin)
     buf = ga.scratch_buffer(p.n_asperities)
-    arrays = [np.zeros(n) for _ in range(6)]
+    arrays = [np.zeros(n) for _ in range(3)]
     if model == "ga" and asperity_skin > 0:
         lists = ga.interaction_list(x, y, theta, p.outer_radius, p.rim_radius,
                                     p.asperity_radius, p.core_radius, p.n_asperities, 1.0,
@@ -74,7 +74,8 @@ def time_evaluation(model, n, mu, asperity_skin, repeats=200):
                                     min(asperity_skin * p.rim_radius.min(), skin), buf)
         kernel = ga.energy_forces_listed
         args = (x, y, theta, p.outer_radius, p.rim_radius, p.asperity_radius, p.core_radius,
-                1.0, 0.0, pi, pj, pair_images(x, y, 1.0, 0.0, pi, pj), *lists, *arrays[:5])
+                1.0, 0.0, pi, pj, pair_images(x, y, 1.0, 0.0, pi, pj), *lists, *arrays,
+                np.empty((len(lists[3]), 3)))
     else:
         ut = np.zeros((n, n)) if model == "cs" else np.zeros((1, 1))
         kernel = evaluate

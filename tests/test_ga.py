@@ -6,6 +6,7 @@ fraction of 1.1 (many deep overlaps, every interaction kind present), random ori
 """
 
 import functools
+import math
 
 import numpy as np
 import pytest
@@ -293,8 +294,54 @@ def _listed(c, skin, x=None, y=None, th=None, sizes=None, lists=None):
     fx, fy, fu = np.zeros(c.n), np.zeros(c.n), np.zeros(c.n)
     images = geometry.pair_images(x, y, BOX, c.offset, c.pi, c.pj)
     e = ga.energy_forces_listed(x, y, th, s, rim, asp, core, BOX, c.offset, c.pi, c.pj, images,
-                                *lists, fx, fy, fu, np.empty(c.n), np.empty(c.n))
+                                *lists, fx, fy, fu, np.empty((lists[3].shape[0], 3)))
     return e, fx, fy, fu
+
+
+def _listed_naive(c, lists, x, y, th):
+    """The listed energy and forces computed plainly: every interaction computes both lever
+    arms ``R (cos(theta) c - sin(theta) s, sin(theta) c + cos(theta) s)`` from its points'
+    directions ``(c, s)`` and its ``d0`` from their kinds, summed in the kernel's order (pair
+    by pair, interaction by interaction), in Python floats."""
+    first, ends, point_first, asperity, direction = lists
+    disk = np.repeat(np.arange(c.n), np.diff(point_first))
+    images = geometry.pair_images(x, y, BOX, c.offset, c.pi, c.pj)
+    fx, fy, fu = np.zeros(c.n), np.zeros(c.n), np.zeros(c.n)
+    energy = 0.0
+    for p, (i, j) in enumerate(zip(c.pi, c.pj)):
+        row, column = images[p]
+        cdy = y[j] - y[i] - row * BOX  # geometry.pair_separation
+        cdx = x[j] - x[i] - row * c.offset - column * BOX
+        sig = c.s[i] + c.s[j]
+        k = 1.0 / (sig * sig)
+        for a, b in ends[first[p]:first[p + 1]]:
+            assert disk[a] == i and disk[b] == j
+            levers = []
+            for q, d in ((a, i), (b, j)):
+                cd, sd = math.cos(th[d]), math.sin(th[d])
+                levers += [c.rim[d] * (cd * direction[q, 0] - sd * direction[q, 1]),
+                           c.rim[d] * (sd * direction[q, 0] + cd * direction[q, 1])]
+            lix, liy, ljx, ljy = levers
+            d0 = ((c.core[i] if asperity[a] < 0 else c.asp[i])
+                  + (c.core[j] if asperity[b] < 0 else c.asp[j]))
+            dx = lix - cdx - ljx
+            dy = liy - cdy - ljy
+            r2 = dx * dx + dy * dy
+            if r2 >= d0 * d0:
+                continue
+            r = math.sqrt(r2)
+            gap = d0 - r
+            energy += 0.5 * k * gap * gap
+            mag = k * gap / r
+            ffx = mag * dx
+            ffy = mag * dy
+            fx[i] += ffx
+            fy[i] += ffy
+            fx[j] -= ffx
+            fy[j] -= ffy
+            fu[i] += (lix * ffy - liy * ffx) / c.s[i]
+            fu[j] -= (ljx * ffy - ljy * ffx) / c.s[j]
+    return energy, fx, fy, fu
 
 
 def _pair_force_scale(c, x, y, th, sizes):
@@ -320,13 +367,57 @@ def test_listed_kernel_equals_window_kernel(mu_eff, na, core):
 
 
 def test_listed_kernel_skin_zero_lists_only_overlaps():
-    """With no skin the list holds exactly the overlapping interactions."""
+    """With no skin the list holds exactly the overlapping interactions, of each kind; its
+    point table holds each point the interactions use once, by disk, core first, with the
+    body-frame direction of its asperity."""
     c = dense_config(0.1, 16, 0.0, 1)
-    first, kind, lever = ga.interaction_list(c.x, c.y, c.th, c.s, c.rim, c.asp, c.core,
-                                             c.nasp, BOX, c.offset, c.pi, c.pj, 0.0, c.buf)
+    first, ends, point_first, asperity, direction = ga.interaction_list(
+        c.x, c.y, c.th, c.s, c.rim, c.asp, c.core, c.nasp, BOX, c.offset, c.pi, c.pj, 0.0,
+        c.buf)
     n_aa, n_ac, n_ca = c.table()[2:5]
-    assert kind.shape[0] == first[-1] == int(n_aa.sum() + n_ac.sum() + n_ca.sum())
-    assert np.all(np.diff(first) >= 0) and lever.shape == (kind.shape[0], 4)
+    core_i, core_j = asperity[ends[:, 0]] < 0, asperity[ends[:, 1]] < 0
+    assert ends.shape == (first[-1], 2) and np.all(np.diff(first) >= 0)
+    assert not np.any(core_i & core_j)
+    assert np.sum(~core_i & ~core_j) == n_aa.sum() and np.sum(core_j) == n_ac.sum()
+    assert np.sum(core_i) == n_ca.sum()
+    assert np.array_equal(np.unique(ends), np.arange(asperity.shape[0]))  # each point used
+    disk = np.repeat(np.arange(c.n), np.diff(point_first))
+    for d in range(c.n):
+        k = asperity[point_first[d]:point_first[d + 1]]
+        assert np.all(np.diff(k) > 0) and np.all((k >= -1) & (k < c.nasp[d]))
+    angle = 2 * np.pi * asperity / c.nasp[disk]
+    expected = np.where((asperity < 0)[:, None], 0.0, np.column_stack([np.cos(angle),
+                                                                      np.sin(angle)]))
+    assert np.allclose(direction, expected, rtol=0, atol=1e-15)
+
+
+@pytest.mark.parametrize("mu_eff,na,core", [(1e-3, 32, "rim"), (0.1, 8, "rim"),
+                                             (1.0, 16, "rim"), (10.0, 16, "inner"),
+                                             (1.0, 16, "none")])
+def test_listed_kernel_equals_naive_levers_bit_for_bit(mu_eff, na, core):
+    """Computing each listed point's lever arm once and gathering it changes no bit against
+    computing both lever arms in every interaction, at the build state and after moves
+    within the skin, on dense and grazing configurations; both equal the window kernel to
+    rounding."""
+    g = np.random.default_rng(5)
+    for c in (dense_config(mu_eff, na, LE_OFFSET, 3, core=core),
+              grazing_config(mu_eff, na, 4, core=core)):
+        skin = 0.1 * c.rim.min()
+        lists = ga.interaction_list(c.x, c.y, c.th, c.s, c.rim, c.asp, c.core, c.nasp, BOX,
+                                    c.offset, c.pi, c.pj, skin, c.buf)
+        step = 0.1 * skin
+        for x, y, th in ((c.x, c.y, c.th),
+                         (c.x + g.uniform(-step, step, c.n), c.y + g.uniform(-step, step, c.n),
+                          c.th + g.uniform(-step, step, c.n) / c.rim)):
+            listed = _listed(c, skin, x, y, th, lists=lists)
+            naive = _listed_naive(c, lists, x, y, th)
+            assert listed[0] == naive[0]
+            for got, want in zip(listed[1:], naive[1:]):
+                assert np.array_equal(got, want)
+            e, fx, fy, fu = c.forces(x, y, th)
+            scale = _pair_force_scale(c, x, y, th, (c.s, c.rim, c.asp, c.core))
+            assert listed[0] == pytest.approx(e, rel=1e-12, abs=1e-300)
+            assert _max_abs(listed[1] - fx, listed[2] - fy, listed[3] - fu) <= 1e-12 * scale
 
 
 @pytest.mark.parametrize("mu_eff,na,core", [(1e-3, 16, "rim"), (0.1, 8, "rim"),

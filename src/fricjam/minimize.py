@@ -120,17 +120,23 @@ class Neighbours(NamedTuple):
     """Neighbour lists a relaxation reuses (``empty_neighbours``): candidate pairs ``pi <
     pj`` (``geometry.candidate_pairs``), their periodic ``images`` at the present positions
     (``geometry.pair_images``, shape ``(P, 2)``) and, for GA with ``asperity_skin`` > 0,
-    their asperity-level list ``first``, ``kind``, ``lever``
-    (``models.ga.interaction_list``), and the ``reference`` they were built at: positions
-    ``(x, y, theta)`` and outer radii ``s`` (``empty_reference``), which a rebuild
-    overwrites."""
+    their asperity-level list ``first``, ``ends``, ``point_first``, ``asperity``,
+    ``direction`` (``models.ga.interaction_list``: each pair's interactions by their two
+    points, rows of a table of the listed points) with ``points`` (shape ``(Q, 3)``), which
+    every listed evaluation overwrites with the points' lever arms and radii
+    (``models.ga.energy_forces_listed``), and the ``reference`` they were built at:
+    positions ``(x, y, theta)`` and outer radii ``s`` (``empty_reference``), which a
+    rebuild overwrites."""
 
     pi: np.ndarray
     pj: np.ndarray
     images: np.ndarray
     first: np.ndarray
-    kind: np.ndarray
-    lever: np.ndarray
+    ends: np.ndarray
+    point_first: np.ndarray
+    asperity: np.ndarray
+    direction: np.ndarray
+    points: np.ndarray
     reference: tuple
 
 
@@ -254,8 +260,9 @@ def empty_reference(n):
 def empty_neighbours(n):
     """Empty ``Neighbours`` of ``n`` particles, which the first relaxation rebuilds."""
     return Neighbours(np.empty(0, np.int64), np.empty(0, np.int64), np.empty((0, 2)),
-                      np.zeros(1, np.int64), np.empty(0, np.int64), np.empty((0, 4)),
-                      empty_reference(n))
+                      np.zeros(1, np.int64), np.empty((0, 2), np.int64),
+                      np.zeros(n + 1, np.int64), np.empty(0, np.int64), np.empty((0, 2)),
+                      np.empty((0, 3)), empty_reference(n))
 
 
 @jit
@@ -264,7 +271,8 @@ def _pairs_at(x, y, s, box, offset, skin, reference):
     images at these positions, without an asperity-level list, built at ``reference``."""
     pi, pj = candidate_pairs(x, y, s, box, offset, skin)
     return Neighbours(pi, pj, pair_images(x, y, box, offset, pi, pj), np.zeros(1, np.int64),
-                      np.empty(0, np.int64), np.empty((0, 4)), reference)
+                      np.empty((0, 2), np.int64), np.zeros(x.shape[0] + 1, np.int64),
+                      np.empty(0, np.int64), np.empty((0, 2)), np.empty((0, 3)), reference)
 
 
 @jit
@@ -286,9 +294,10 @@ def _rebuild(positions, system, skin, asperity_skin, buf, reference):
     thref[:] = th
     sref[:] = s
     pi, pj = candidate_pairs(x, y, s, box, offset, skin)
-    first, kind, lever = ga.interaction_list(x, y, th, s, rim, asp, core, nasp, box, offset,
-                                             pi, pj, asperity_skin, buf)
-    return Neighbours(pi, pj, pair_images(x, y, box, offset, pi, pj), first, kind, lever,
+    first, ends, point_first, asperity, direction = ga.interaction_list(
+        x, y, th, s, rim, asp, core, nasp, box, offset, pi, pj, asperity_skin, buf)
+    return Neighbours(pi, pj, pair_images(x, y, box, offset, pi, pj), first, ends,
+                      point_first, asperity, direction, np.empty((asperity.shape[0], 3)),
                       reference)
 
 
@@ -519,8 +528,9 @@ def _lists_at_start(model, listed, positions, system, ut, skin, asperity_skin, n
         return _rebuild_pairs(model, positions, system, skin, ut, reference), 0.0
     pi, pj = neighbours.pi, neighbours.pj
     images = pair_images(x, y, system.box, system.offset, pi, pj)
-    return Neighbours(pi, pj, images, neighbours.first, neighbours.kind, neighbours.lever,
-                      reference), growth
+    return Neighbours(pi, pj, images, neighbours.first, neighbours.ends,
+                      neighbours.point_first, neighbours.asperity, neighbours.direction,
+                      neighbours.points, reference), growth
 
 
 @jit
@@ -577,16 +587,14 @@ def relax_with_pairs(model, positions, system, history, mass_r, settings, neighb
     # displacements summed over the two halves of a projective window
     window = (np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n))
     d1x, d1y, d1u, d2x, d2y, d2u = window
-    cth = np.empty(n)
-    sth = np.empty(n)
     evaluations = 0
     while True:  # evaluate (the first evaluation reads the CS history, every later one
         # advances it), stop, step, refresh the lists
         if listed:
             energy = ga.energy_forces_listed(
                 x, y, th, s, rim, asp, core, box, offset, neighbours.pi, neighbours.pj,
-                neighbours.images, neighbours.first, neighbours.kind, neighbours.lever, fx, fy,
-                fu, cth, sth)
+                neighbours.images, neighbours.first, neighbours.ends, neighbours.point_first,
+                neighbours.asperity, neighbours.direction, fx, fy, fu, neighbours.points)
         else:
             energy = evaluate(model, positions, system, neighbours, history, work,
                               evaluations > 0, buf)

@@ -18,9 +18,13 @@ line of centres. Only those are visited: the window is scanned outwards from the
 nearest to ``alpha``, with asperity positions from a cos/sin table and the disks'
 orientations computed once per evaluation (no trigonometry per asperity).
 
-Relaxations use an asperity-level neighbour list instead (``interaction_list``: the same
-windows widened by a skin, searched once per rebuild; ``energy_forces_listed``: only the
-listed points at each evaluation), with the same energy and forces to rounding.
+Relaxations use an asperity-level neighbour list instead, with the same energy and forces
+to rounding. ``interaction_list`` searches the same windows widened by a skin once per
+rebuild and lists each interaction by its two points, rows of a table of the distinct
+points (an asperity or the core of a disk) the list uses: a point serves every interaction
+it is in (at ``mu_eff = 1e-4``, ``Na = 32`` a contact lists about 100 interactions between
+about 10 asperities of each disk). ``energy_forces_listed`` computes each point's lever arm
+once per evaluation, then visits only the listed interactions.
 """
 
 import math
@@ -276,20 +280,32 @@ def energy_forces(x, y, th, s, rim, asp, core, nasp, box, offset, pi, pj, fx, fy
 @jit
 def interaction_list(x, y, th, s, rim, asp, core, nasp, box, offset, pi, pj, skin, buf):
     """Asperity-level neighbour list: the interactions of the candidate pairs ``pi, pj``
-    whose points are closer than ``d0 + skin``.
+    whose points are closer than ``d0 + skin``, each given by its two points, rows of a
+    table of the points the list uses.
 
-    Returns ``(first, kind, lever)``: the interactions of pair ``p`` are rows
-    ``first[p]:first[p + 1]`` (``first`` has shape ``(P + 1,)``); ``kind`` (shape ``(M,)``)
-    is the interaction kind and ``lever[:, 0:2]``, ``lever[:, 2:4]`` (shape ``(M, 4)``) the
-    body-frame directions ``(cos, sin)(2 pi k / n)`` of the asperities of ``i`` and ``j``
-    (zero for a core). The list stays complete while no point has moved by more than
-    ``skin / 2`` relative to another, counting the growth of ``d0`` (``minimize``).
+    Returns ``(first, ends, point_first, asperity, direction)``. The interactions of pair
+    ``p`` are rows ``first[p]:first[p + 1]`` (``first`` has shape ``(P + 1,)``) of ``ends``
+    (shape ``(M, 2)``, int64): the table rows of the point on ``i`` and of the point on
+    ``j``. The points of disk ``d`` are the table rows ``point_first[d]:point_first[d + 1]``
+    (``point_first`` has shape ``(N + 1,)``), its core first, then its asperities in
+    increasing order: ``asperity`` (shape ``(Q,)``, int64) is the asperity index ``k``, -1
+    for the core (an interaction's kind is that of its points), and ``direction`` (shape
+    ``(Q, 2)``) the body-frame direction ``(cos, sin)(2 pi k / n)`` (zero for the core). The
+    list stays complete while no point has moved by more than ``skin / 2`` relative to
+    another, counting the growth of ``d0`` (``minimize``).
     """
     npairs = pi.shape[0]
+    n = x.shape[0]
     first = np.zeros(npairs + 1, np.int64)
     capacity = 4 * npairs + 16
-    kind = np.empty(capacity, np.int64)
-    lever = np.zeros((capacity, 4))
+    ends = np.empty((capacity, 2), np.int64)
+    # every possible point has a slot: start[d] for the core of disk d, start[d] + 1 + k
+    # for its asperity k; the interactions hold slots until the used ones are numbered
+    start = np.zeros(n + 1, np.int64)
+    for d in range(n):
+        start[d + 1] = start[d] + nasp[d] + 1
+    row_of = np.full(start[n], -1, np.int64)  # 0 once used, then the table row
+    npoints = 0
     cth, sth = orientations(th)
     c = 0
     for p in range(npairs):
@@ -298,38 +314,78 @@ def interaction_list(x, y, th, s, rim, asp, core, nasp, box, offset, pi, pj, ski
                                buf, skin)
         if c + m > capacity:
             capacity = 2 * (c + m)
-            kind2 = np.empty(capacity, np.int64)
-            lever2 = np.zeros((capacity, 4))
-            kind2[:c] = kind[:c]
-            lever2[:c] = lever[:c]
-            kind, lever = kind2, lever2
+            ends2 = np.empty((capacity, 2), np.int64)
+            ends2[:c] = ends[:c]
+            ends = ends2
         for row in range(m):
-            kind[c] = int(buf[row, KIND])
-            for side, column, count in ((0, KI, nasp[i]), (2, KJ, nasp[j])):
-                k = int(buf[row, column])
-                if k >= 0:  # a core keeps its zero direction
-                    table_row = count * (count - 1) // 2 + k
-                    lever[c, side] = buf[table_row, TAB_COS]
-                    lever[c, side + 1] = buf[table_row, TAB_SIN]
+            for side, d, column in ((0, i, KI), (1, j, KJ)):
+                slot = start[d] + 1 + int(buf[row, column])
+                ends[c, side] = slot
+                if row_of[slot] < 0:
+                    row_of[slot] = 0
+                    npoints += 1
             c += 1
         first[p + 1] = c
-    return first, kind[:c].copy(), lever[:c].copy()
+    point_first = np.zeros(n + 1, np.int64)
+    asperity = np.empty(npoints, np.int64)
+    direction = np.zeros((npoints, 2))
+    q = 0
+    for d in range(n):
+        for k in range(-1, nasp[d]):
+            slot = start[d] + 1 + k
+            if row_of[slot] == 0:
+                row_of[slot] = q
+                asperity[q] = k
+                if k >= 0:  # the core keeps its zero direction
+                    table_row = nasp[d] * (nasp[d] - 1) // 2 + k
+                    direction[q, 0] = buf[table_row, TAB_COS]
+                    direction[q, 1] = buf[table_row, TAB_SIN]
+                q += 1
+        point_first[d + 1] = q
+    ends = ends[:c].copy()
+    for e in range(c):
+        ends[e, 0] = row_of[ends[e, 0]]
+        ends[e, 1] = row_of[ends[e, 1]]
+    return first, ends, point_first, asperity, direction
 
 
 @jit
 def energy_forces_listed(x, y, th, s, rim, asp, core, box, offset, pi, pj, images, first,
-                         kind, lever, fx, fy, fu, cth, sth):
-    """``energy_forces`` over an ``interaction_list``: the same energy and forces (to
-    rounding) while the list is complete, without searching asperity windows; the pairs
-    in their periodic images ``images`` (``geometry.pair_images``). ``cth, sth`` (shape
-    ``(N,)``) receive ``cos, sin(theta)``."""
+                         ends, point_first, asperity, direction, fx, fy, fu, points):
+    """``energy_forces`` over an ``interaction_list`` ``(first, ends, point_first,
+    asperity, direction)``: the same energy and forces (to rounding) while the list is
+    complete, without searching asperity windows; the pairs in their periodic images
+    ``images`` (``geometry.pair_images``).
+
+    ``points`` (shape ``(Q, 3)``) receives, for each listed point of disk ``d`` with
+    direction ``(c, s)``, its lever arm ``R_d (cos(theta_d) c - sin(theta_d) s,
+    sin(theta_d) c + cos(theta_d) s)`` and its radius (``a_d``; the core radius for the
+    core), so that an interaction's ``d0`` is the sum of its points' radii.
+    """
+    # flat views: numba indexes a 2-D array through its run-time strides, which made this
+    # kernel 10 to 15% slower at mu_eff = 1e-4, Na = 32
+    ends_flat = ends.reshape(-1)
+    direction_flat = direction.reshape(-1)
+    pts = points.reshape(-1)
     fx[:] = 0.0
     fy[:] = 0.0
     fu[:] = 0.0
     energy = 0.0
-    for i in range(th.shape[0]):
-        cth[i] = math.cos(th[i])
-        sth[i] = math.sin(th[i])
+    # once per point, not once per interaction: a point serves many interactions
+    for d in range(th.shape[0]):
+        if point_first[d] == point_first[d + 1]:  # no trigonometry for a disk not listed
+            continue
+        cd = math.cos(th[d])
+        sd = math.sin(th[d])
+        rd = rim[d]
+        ad = asp[d]
+        core_d = core[d]
+        for q in range(point_first[d], point_first[d + 1]):
+            dc = direction_flat[2 * q]
+            ds = direction_flat[2 * q + 1]
+            pts[3 * q] = rd * (cd * dc - sd * ds)
+            pts[3 * q + 1] = rd * (sd * dc + cd * ds)
+            pts[3 * q + 2] = core_d if asperity[q] < 0 else ad
     for p in range(pi.shape[0]):
         if first[p] == first[p + 1]:
             continue
@@ -337,16 +393,14 @@ def energy_forces_listed(x, y, th, s, rim, asp, core, box, offset, pi, pj, image
         cdx, cdy = pair_separation(x, y, i, j, images, p, box, offset)
         sig = s[i] + s[j]
         k = 1.0 / (sig * sig)
-        ri, ci, si = rim[i], cth[i], sth[i]
-        rj, cj, sj = rim[j], cth[j], sth[j]
         for c in range(first[p], first[p + 1]):
-            lix = ri * (ci * lever[c, 0] - si * lever[c, 1])
-            liy = ri * (si * lever[c, 0] + ci * lever[c, 1])
-            ljx = rj * (cj * lever[c, 2] - sj * lever[c, 3])
-            ljy = rj * (sj * lever[c, 2] + cj * lever[c, 3])
-            kd = kind[c]
-            d0 = (core[i] if kd == KIND_CORE_ASPERITY else asp[i]) + (
-                core[j] if kd == KIND_ASPERITY_CORE else asp[j])
+            a = 3 * ends_flat[2 * c]
+            b = 3 * ends_flat[2 * c + 1]
+            lix = pts[a]
+            liy = pts[a + 1]
+            ljx = pts[b]
+            ljy = pts[b + 1]
+            d0 = pts[a + 2] + pts[b + 2]
             dx = lix - cdx - ljx
             dy = liy - cdy - ljy
             r2 = dx * dx + dy * dy
