@@ -53,13 +53,15 @@ default-resources:
 # The time limits of pack and response are fricjam.cluster.job_minutes: 5 minutes of
 # start-up and margin plus twice an upper estimate of the batch's CPU seconds, from the
 # cost per packing that benchmarks/scaling.py fits to the finite-size study
-# (fricjam.cluster.PACKING_COST), doubled by `attempt` on the retry.
+# (fricjam.cluster.PACKING_COST; GA at other asperity counts scaled by the factors of
+# benchmarks/asperity_cost.py, fricjam.cluster.ASPERITY_FACTOR), doubled by `attempt` on
+# the retry.
 # packings=100 is the batch, packings_per_seed of config/paper.yaml: set it to the batch
 # of another study in a copy of this profile (docs/cluster.md).
 set-resources:
   pack:
     # minutes (above)
-    runtime: &batch_minutes "__import__('fricjam.cluster').cluster.job_minutes(wildcards.model, int(wildcards.N), int(wildcards.Na), packings=100, attempt=attempt)"
+    runtime: &batch_minutes "__import__('fricjam.cluster').cluster.job_minutes(wildcards.model, int(wildcards.N), int(wildcards.Na), float(wildcards.mu), packings=100, attempt=attempt)"
     # MB; a batch keeps only its finished packings (a few kB each) in memory
     mem_mb: 1000
     # the rule runs `fricjam pack --threads 1`
