@@ -53,12 +53,12 @@ def asperity_factor(model: str, Na: int, mu: float) -> float:
 
 
 def _at_mu(table, mu: float) -> float:
-    """A factor of ``ASPERITY_FACTOR`` at ``mu``: linear in ``log mu`` between its rows."""
-    logs = [math.log(m) for m, _ in table]
-    x = min(max(math.log(mu), logs[0]), logs[-1])
-    k = next(k for k in range(1, len(logs)) if x <= logs[k])
-    w = (x - logs[k - 1]) / (logs[k] - logs[k - 1])
-    return table[k - 1][1] + w * (table[k][1] - table[k - 1][1])
+    """A factor of ``ASPERITY_FACTOR`` at ``mu``: linear in ``log mu`` between its rows,
+    the nearest row's outside them."""
+    import numpy as np
+
+    mus, factors = zip(*table)
+    return float(np.interp(math.log(mu), np.log(mus), factors))
 
 
 def packing_seconds(model: str, N: int, Na: int, mu: float) -> float:

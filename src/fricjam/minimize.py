@@ -259,10 +259,17 @@ def empty_reference(n):
 @jit
 def empty_neighbours(n):
     """Empty ``Neighbours`` of ``n`` particles, which the first relaxation rebuilds."""
-    return Neighbours(np.empty(0, np.int64), np.empty(0, np.int64), np.empty((0, 2)),
-                      np.zeros(1, np.int64), np.empty((0, 2), np.int64),
+    return _unlisted(np.empty(0, np.int64), np.empty(0, np.int64), np.empty((0, 2)), n,
+                     empty_reference(n))
+
+
+@jit
+def _unlisted(pi, pj, images, n, reference):
+    """``Neighbours`` of the pairs ``pi, pj`` in their ``images`` with an empty
+    asperity-level list for ``n`` particles, built at ``reference``."""
+    return Neighbours(pi, pj, images, np.zeros(1, np.int64), np.empty((0, 2), np.int64),
                       np.zeros(n + 1, np.int64), np.empty(0, np.int64), np.empty((0, 2)),
-                      np.empty((0, 3)), empty_reference(n))
+                      np.empty((0, 3)), reference)
 
 
 @jit
@@ -270,9 +277,7 @@ def _pairs_at(x, y, s, box, offset, skin, reference):
     """``Neighbours`` with the candidate pairs (``geometry.candidate_pairs``) and their
     images at these positions, without an asperity-level list, built at ``reference``."""
     pi, pj = candidate_pairs(x, y, s, box, offset, skin)
-    return Neighbours(pi, pj, pair_images(x, y, box, offset, pi, pj), np.zeros(1, np.int64),
-                      np.empty((0, 2), np.int64), np.zeros(x.shape[0] + 1, np.int64),
-                      np.empty(0, np.int64), np.empty((0, 2)), np.empty((0, 3)), reference)
+    return _unlisted(pi, pj, pair_images(x, y, box, offset, pi, pj), x.shape[0], reference)
 
 
 @jit
