@@ -152,15 +152,17 @@ def study_table(points, low, high):
     return "\n".join(lines) + "\n"
 
 
-def _packing_cost(job):
+def _packing_cost(job, protocol=None):
     """CPU seconds and force evaluations of packing ``k`` of seed 0 at one point (one
-    thread), and its status."""
+    thread), and its status; ``protocol``: ``QuenchParameters`` overrides (none: the
+    defaults)."""
     from fricjam._numeric import set_threads
     from fricjam.protocol import QuenchParameters, quench
 
     model, n, na, mu, k = job
     set_threads(1)
-    packing = quench(model, n, mu if mu else 1.0, na, packing_rng(k), QuenchParameters())
+    packing = quench(model, n, mu if mu else 1.0, na, packing_rng(k),
+                     QuenchParameters(**(protocol or {})))
     return packing.extra["cpu_time_s"], packing.n_force_evaluations, packing.status
 
 
