@@ -26,12 +26,12 @@ from pathlib import Path
 
 import numpy as np
 
+from fricjam.records import GRID_COST, GRID_COST_LINE
+
 from _common import REPO, publish  # noqa: E402  (same folder)
 from scaling import _packing_cost  # noqa: E402
 
-RESULTS = Path(__file__).parent / "results" / "grid_cost.md"
-#: The line of the record that ``grid_hours`` reads back.
-SUMMARY = "CPU-hours of the grid's quenches"
+RESULTS = Path(__file__).parent / "results" / GRID_COST
 
 
 def _load_kernels():
@@ -134,7 +134,7 @@ def table_text(config_path, points, costs, packings, sizes=None):
                      f"{bound / mean:.2f} |")
     shares = ", ".join(f"{model} {hours:,.0f}" for model, hours in sorted(by_model.items()))
     bound_hours = sum(count * packing_seconds(*point) for point, count in points.items()) / 3600
-    lines += ["", f"{SUMMARY}: {total:,.0f} +- {error:,.0f} measured ({shares}), "
+    lines += ["", f"{GRID_COST_LINE}{total:,.0f} +- {error:,.0f} measured ({shares}), "
               f"{sum(points.values()):,} packings; by the cluster's bound "
               f"{bound_hours:,.0f}."]
     return "\n".join(lines) + "\n"

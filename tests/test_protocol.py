@@ -24,11 +24,12 @@ def test_ok_packings_meet_the_stopping_criterion(model):
 @pytest.mark.parametrize("model,mu", [("frictionless", 1.0), ("ga", 0.1), ("cs", 0.5)])
 def test_contact_start_matches_zero_density_start(model, mu):
     """Jumping to the first touching density skips only empty steps: the same packings up to
-    rounding (chaotic relaxation may rarely amplify rounding into a neighbouring minimum)."""
+    rounding (chaotic relaxation may rarely amplify rounding into a neighbouring minimum).
+    With single steps: an approach's coarse grid starts where the quench does."""
     same = 0
     for seed in range(3):
-        zero = make(model, mu=mu, seed=seed, start="zero")
-        jump = make(model, mu=mu, seed=seed, start="contact")
+        zero = make(model, mu=mu, seed=seed, start="zero", approach=1)
+        jump = make(model, mu=mu, seed=seed, start="contact", approach=1)
         assert jump.status == zero.status
         assert jump.n_minimizations < zero.n_minimizations
         assert abs(jump.phi - zero.phi) < 1e-4

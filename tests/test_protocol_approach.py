@@ -1,10 +1,10 @@
 """The coarse approach (``QuenchParameters.approach``): its grid, the return to the latest
-empty state at its first overshoot, the stopping criterion and the default left alone."""
+empty state at its first overshoot, the stopping criterion and the model defaults."""
 
 import numpy as np
 import pytest
 
-from fricjam.protocol import QuenchParameters, quench
+from fricjam.protocol import HISTORY_APPROACH, QuenchParameters, default_approach, quench
 
 VTOL = 1e-14
 DPHI = 1e-4
@@ -38,12 +38,13 @@ def test_the_approach_steps_coarsely_then_goes_back_to_single_steps(model, mu):
 
 @pytest.mark.parametrize("model,mu", [("frictionless", 0.0), ("ga", 0.1), ("cs", 0.5)])
 def test_approach_packings_meet_the_stopping_criterion(model, mu):
-    """A packing of the approach stops where the default's do: Vtol < V/N < window Vtol and
+    """A packing of the approach stops where single steps' do: Vtol < V/N < window Vtol and
     mean overlap below the cap, in fewer relaxations."""
     for seed in range(2):
         fast = quench(model, 12, mu, 16, np.random.default_rng(seed),
                       QuenchParameters(approach=10))
-        default = quench(model, 12, mu, 16, np.random.default_rng(seed), QuenchParameters())
+        default = quench(model, 12, mu, 16, np.random.default_rng(seed),
+                         QuenchParameters(approach=1))
         assert fast.status == "ok"
         assert VTOL < fast.energy / 12 < 1.01 * VTOL
         assert 0 < fast.mean_overlap < 1e-7
@@ -72,18 +73,38 @@ def test_the_approach_goes_back_to_its_latest_empty_state(model, mu):
         assert np.any(before.ut != 0.0)
 
 
-def test_approach_one_is_the_default_protocol():
-    """``approach = 1`` (the default) is the single-step protocol: same packing bit for bit
-    as an explicit ``approach=1``, and the grid steps are single from the start."""
-    packing, rows = traced("frictionless", 0.0, approach=1)
+@pytest.mark.parametrize("model,mu,approach", [("frictionless", 0.0, 1), ("ga", 0.1, 1),
+                                               ("cs", 0.5, 10)])
+def test_the_default_approach_is_the_models(model, mu, approach):
+    """``approach = 0`` (the default) is the model's (``default_approach``): single steps
+    for GA and frictionless disks, ``HISTORY_APPROACH`` grid steps for CS, the same packing
+    bit for bit as that ``approach`` given explicitly."""
+    assert QuenchParameters().approach == 0
+    assert QuenchParameters().resolved_approach(model) == default_approach(model) == approach
+    packing, rows = traced(model, mu, approach=approach)
     first = int(np.argmax(rows[:, 1] >= VTOL))
-    assert np.all(np.round(np.diff(rows[:first + 1, 0]) / DPHI) == 1)
-    default = quench("frictionless", 12, 0.0, 16, np.random.default_rng(0))
+    steps = np.round(np.diff(rows[:first + 1, 0]) / DPHI)
+    assert np.all(steps == approach)
+    default = quench(model, 12, mu, 16, np.random.default_rng(0))
     assert default.phi == packing.phi
     np.testing.assert_array_equal(default.x, packing.x)
+    assert HISTORY_APPROACH == 10
 
 
-@pytest.mark.parametrize("value", [0, -3])
+def test_the_resolved_approach_leaves_the_packing_identity_of_other_models():
+    """A new model default for the approach reruns only the packings it changes: the
+    identity of GA and frictionless packings is that of an explicit ``approach: 1``, CS's
+    that of ``approach: 10``."""
+    from fricjam.stages.pack import quench_identity
+
+    for model, approach in (("ga", 1), ("frictionless", 1), ("cs", 10)):
+        assert quench_identity(QuenchParameters(), model) == quench_identity(
+            QuenchParameters(approach=approach), model)
+    assert quench_identity(QuenchParameters(), "cs") != quench_identity(
+        QuenchParameters(approach=1), "cs")
+
+
+@pytest.mark.parametrize("value", [-3, 1.5])
 def test_a_bad_approach_is_refused_by_name(value):
     with pytest.raises(ValueError, match="approach"):
         QuenchParameters(approach=value).validate()

@@ -40,7 +40,9 @@ def replay(trace, params):
 
 
 def traced(seed, **changes):
-    params = QuenchParameters(**changes)
+    """A CS quench at mu = 10 with single steps (``replay`` has no approach) and ``changes``,
+    its trace and parameters."""
+    params = QuenchParameters(**{"approach": 1, **changes})
     trace = np.zeros((params.max_minimizations, 3))
     packing = quench("cs", 16, 10.0, 0, np.random.default_rng(seed), params, trace=trace)
     return packing, trace[:packing.n_minimizations], params
@@ -54,7 +56,7 @@ def test_expansion_re_brackets_an_onset_that_creep_moved():
     densities of the reference replay."""
     for seed in range(16):
         crawl, crawl_trace, off = traced(seed, expand=1.0)
-        _, expanded, _ = replay(crawl_trace, QuenchParameters(expand=2.0))
+        _, expanded, _ = replay(crawl_trace, QuenchParameters(approach=1, expand=2.0))
         np.testing.assert_array_equal(replay(crawl_trace, off)[0], crawl_trace[:, 0])
         if expanded:
             break

@@ -140,6 +140,11 @@ def history_line(command: str | None) -> str:
     return f"{stamp}: {command}"
 
 
+#: Attributes of the settings a model's defaults resolve (``QuenchParameters.resolved_*``):
+#: provenance, not part of the protocol the config hash is taken of.
+RESOLVED_ATTRS = ("protocol_minimizer_resolved", "protocol_approach_resolved")
+
+
 def _protocol_attrs(params) -> dict:
     return {f"protocol_{f.name}": _attr_value(getattr(params, f.name))
             for f in dataclasses.fields(params)}
@@ -366,6 +371,7 @@ def build_dataset(packings: Sequence["Packing"], attrs: Mapping[str, Any], *,
     if params is not None:
         out.update(_protocol_attrs(params))
         out["protocol_minimizer_resolved"] = params.resolved_minimizer(model.name)
+        out["protocol_approach_resolved"] = params.resolved_approach(model.name)
     elif not any(key.startswith("protocol_") for key in attrs):
         raise ValueError("write_packings needs params (QuenchParameters) or protocol_* attrs")
     if model.history:
@@ -388,7 +394,7 @@ def build_dataset(packings: Sequence["Packing"], attrs: Mapping[str, Any], *,
         config = {"model": model.name, "N": n, "Na": out["Na"], "mu": mu, "seed": out["seed"],
                   "count": count,
                   "protocol": {k[len("protocol_"):]: v for k, v in sorted(out.items())
-                               if k.startswith("protocol_") and k != "protocol_minimizer_resolved"}}
+                               if k.startswith("protocol_") and k not in RESOLVED_ATTRS}}
         out["config_hash"] = config_hash(config)
     ds.attrs.update(out)
     return ds

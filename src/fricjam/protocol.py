@@ -10,11 +10,13 @@ coincide: ``V/N = 1e-14`` already means relative overlaps near ``1e-7``.)
 
 Start: ``"zero"`` steps from ``phi = dphi``; ``"contact"`` jumps to the last grid point
 ``k * dphi`` below the density where the first pair touches. Below it every step has
-``V = 0`` and changes nothing, and the phi grid is kept, so both starts follow the same
-sequence of relaxations; they agree to rounding (most seeds give the same ``phi_J`` to the
+``V = 0`` and changes nothing, and the phi grid is kept, so with single steps both starts
+follow the same sequence of relaxations (an approach's coarse grid starts where the quench
+does); they agree to rounding (most seeds give the same ``phi_J`` to the
 last digit; rarely, rounding-level differences tip a packing into a neighbouring minimum).
 
-Approach (``approach = m > 1``; off by default): before the first overshoot the quench
+Approach (``approach = m > 1``; by default 10 for CS, off for the other models,
+``default_approach``): before the first overshoot the quench
 steps by ``m`` grid points, ``m dphi``, and keeps a copy of the latest empty state (CS
 history included). Its first overshoot is not searched: the quench goes back to that copy
 and walks on from the next grid point by single steps, as the default protocol does, so
@@ -72,6 +74,18 @@ STARTS = ("contact", "zero")
 SEARCHES = ("bisection", "secant")
 #: How the stopping rule measures a rotational residual (docs/model.md#relaxation).
 ROTATION_RESIDUALS = ("coordinate", "asperity")
+#: The approach's grid steps per compression for a model with history (CS).
+HISTORY_APPROACH = 10
+
+
+def default_approach(model) -> int:
+    """The approach of ``QuenchParameters.approach = 0``: ``HISTORY_APPROACH`` for a
+    model with history (CS), 1 (off) for the others. CS packings passed the ensemble gate
+    against single steps at ``mu`` 1e-3, 0.1, 1 and 10 (``N = 48``, 256 packings an arm,
+    docs/performance.md#cs-relaxation), with 2 to 3 times fewer force evaluations; GA
+    and frictionless packings did not (denser packings). ``model``: a name or a
+    ``models.Model``."""
+    return HISTORY_APPROACH if get_model(model).history else 1
 
 
 @dataclass(frozen=True)
@@ -102,11 +116,17 @@ class QuenchParameters:
     asperity_skin: float = 0.05  # GA asperity-level neighbour list; 0: windows (previous)
     projective: float = 1e5  # damped dynamics: longest projective step, in steps; 0: off
     drift_budget: float = 0.2  # largest relative change of the drift over a projective step
-    approach: int = 1  # steps of dphi per compression before the first overshoot; 1: off
+    approach: int = 0  # steps of dphi per compression before the first overshoot; 1: off,
+    # 0: the model's default (default_approach)
     expand: float = 2.0  # dphi factor per compression above a broken bracket's top; 1: off
     fire_max_resets: int = 0  # FIRE resets at the largest step before it shrinks; 0: never
     rotation_residual: str = "coordinate"  # GA rotations judged as tau / s; "asperity": tau / R
     saddle_escapes: int = 4  # kicks along a soft mode of an unstable onset state; 0: off
+
+    def resolved_approach(self, model) -> int:
+        """The grid steps per compression of the approach; ``approach`` 0 is the model's
+        default (``default_approach``)."""
+        return int(self.approach) or default_approach(model)
 
     def resolved_minimizer(self, model) -> str:
         """The minimizer name; by default damped dynamics for a model with history, whose
@@ -131,9 +151,12 @@ class QuenchParameters:
             raise ValueError(f"expand must be a number >= 1, got {self.expand!r}")
         if not self.window > 1:
             raise ValueError(f"window must be > 1, got {self.window!r}")
-        for name in ("max_steps", "max_minimizations", "max_force_evaluations", "approach"):
+        for name in ("max_steps", "max_minimizations", "max_force_evaluations"):
             if int(getattr(self, name)) < 1:
                 raise ValueError(f"{name} must be >= 1, got {getattr(self, name)!r}")
+        if not (isinstance(self.approach, int) and self.approach >= 0):
+            raise ValueError(f"approach must be an integer >= 0 (0: the model's default), "
+                             f"got {self.approach!r}")
         if self.start not in STARTS:
             raise ValueError(f"start must be one of {STARTS}, got {self.start!r}")
         if self.search not in SEARCHES:
@@ -552,7 +575,7 @@ def quench(model, n_particles: int, mu: float, n_asperities: int,
     search = SearchSettings(float(params.dphi), float(params.window),
                             float(params.max_overlap), params.start == "zero",
                             int(params.max_minimizations), int(params.max_force_evaluations),
-                            params.search == "secant", int(params.approach),
+                            params.search == "secant", params.resolved_approach(m),
                             float(params.expand))
     start = time.perf_counter()
     cpu_start = time.process_time()

@@ -12,7 +12,9 @@ a block is the record's. After recording a run, or to add a block:
     python -m fricjam.records README.md config/README.md docs/performance.md docs/cluster.md
 
 A ``<!-- cluster-cost CONFIG:begin -->`` block holds the size of the study CONFIG and the
-CPU-hours its packings cost by the cluster's bound (``fricjam.cluster.cost_text``).
+CPU-hours its packings cost by the cluster's bound (``fricjam.cluster.cost_text``), then,
+where ``benchmarks/grid_cost.py`` has measured every point of CONFIG, the CPU-hours of
+its latest such run (``measured_cost``).
 """
 
 import re
@@ -52,10 +54,32 @@ def block_text(root, record: str, key: str) -> str:
     return f"From `{path.as_posix()}`, {heading}:\n\n{body}"
 
 
+#: The record of ``benchmarks/grid_cost.py``, and its line of a grid's CPU-hours.
+GRID_COST = "grid_cost.md"
+GRID_COST_LINE = "CPU-hours of the grid's quenches: "
+
+
+def measured_cost(config: str, root=".") -> str:
+    """A sentence on the CPU-hours of the study ``config`` as ``benchmarks/grid_cost.py``
+    measured them at every point of it in its latest such run (a section whose first line
+    names ``config`` alone, not some of its sizes), or "" when no run did."""
+    path = Path(root) / RECORDS / GRID_COST
+    if not path.is_file():
+        return ""
+    whole = [(heading, body) for heading, body in sections(path.read_text())
+             if body.startswith(f"`{config}`:")]
+    if not whole:
+        return ""
+    heading, body = whole[-1]
+    line = next(line for line in body.splitlines() if line.startswith(GRID_COST_LINE))
+    return (f" Measured at every point ({(RECORDS / GRID_COST).as_posix()}, {heading}): "
+            + line[len(GRID_COST_LINE):])
+
+
 def fill(path, root=".") -> None:
     """Write every record block of the Markdown file ``path`` (``io.replace_block``), and
     every ``cluster-cost CONFIG`` block with the size and cost of that study
-    (``cluster.cost_text``)."""
+    (``cluster.cost_text``, ``measured_cost``)."""
     from .cluster import cost_text
     from .io import replace_block
 
@@ -63,7 +87,8 @@ def fill(path, root=".") -> None:
     for record, key in MARKER.findall(text):
         replace_block(path, f"record {record} {key}", block_text(root, record, key))
     for config in COST_MARKER.findall(text):
-        replace_block(path, f"cluster-cost {config}", cost_text(config, root))
+        replace_block(path, f"cluster-cost {config}",
+                      cost_text(config, root) + measured_cost(config, root))
 
 
 def main(argv=None) -> int:

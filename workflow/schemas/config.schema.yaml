@@ -49,7 +49,7 @@ properties:
       asperity_skin: {type: number, minimum: 0}
       projective: {type: number, minimum: 0}
       drift_budget: {type: number, exclusiveMinimum: 0}
-      approach: {type: integer, minimum: 1}
+      approach: {type: integer, minimum: 0}
       expand: {type: number, minimum: 1}
       fire_max_resets: {type: integer, minimum: 0}
       rotation_residual: {type: string, enum: [coordinate, asperity]}

@@ -245,7 +245,8 @@ PROTOCOL_HELP = {
                      "windows at every force evaluation (the engine before the list; the "
                      "same forces to rounding)",
     "approach": "grid steps of dphi per compression before the first overshoot, which "
-                "returns to the latest empty state and steps on by dphi; 1 = off",
+                "returns to the latest empty state and steps on by dphi; 1 = off; 0 = the "
+                "model's default (10 for CS, 1 for GA and frictionless disks)",
     "expand": "dphi factor per compression from an empty state at or above the latest "
               "jammed density (the search's bracket broke: CS creep moved the onset), up "
               "to the first dphi; 1 = off",

@@ -109,7 +109,8 @@ def batch_attributes(model: str, n_particles: int, mu: float, na: int, seed: int
 
 def quench_identity(params, model) -> str:
     """``io.config_hash`` of the ``QuenchParameters`` ``params`` as they bear on the packings
-    of ``model`` (a name or a ``models.Model``): every field, the GA geometry readings and
+    of ``model`` (a name or a ``models.Model``): every field (the approach resolved,
+    ``QuenchParameters.resolved_approach``), the GA geometry readings and
     ``rotation_residual`` only for a model with asperities, ``saddle_escapes`` only for
     one with a dynamical matrix. The workflow's pack rules carry it as a param, so that a
     changed default of fricjam reruns the packings it changes, and only those."""
@@ -117,6 +118,9 @@ def quench_identity(params, model) -> str:
     from ..models import GAGeometry, get_model
 
     resolved = dataclasses.asdict(params)
+    # the approach as it bears on this model, so that a model whose approach a new default
+    # leaves as it was keeps its packings
+    resolved["approach"] = params.resolved_approach(model)
     if not get_model(model).asperities:
         for reading in dataclasses.fields(GAGeometry):
             del resolved[reading.name]
