@@ -82,6 +82,11 @@ settings:
   expand_1:
     models: [cs]
     protocol: {expand: 1}
+  # single dphi steps all the way to onset (CS takes 10 up to its first overshoot by
+  # default, docs/model.md#approach)
+  approach_1:
+    models: [cs]
+    protocol: {approach: 1}
   # null controls: the same physics by another route, whose ensembles must be the same
   asperity_skin_0:
     kind: control
