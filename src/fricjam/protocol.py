@@ -154,7 +154,7 @@ class QuenchParameters:
         for name in ("max_steps", "max_minimizations", "max_force_evaluations"):
             if int(getattr(self, name)) < 1:
                 raise ValueError(f"{name} must be >= 1, got {getattr(self, name)!r}")
-        if not (isinstance(self.approach, int) and self.approach >= 0):
+        if not (isinstance(self.approach, (int, np.integer)) and self.approach >= 0):
             raise ValueError(f"approach must be an integer >= 0 (0: the model's default), "
                              f"got {self.approach!r}")
         if self.start not in STARTS:
