@@ -79,8 +79,8 @@ def test_the_documents_take_the_latest_run_of_the_whole_grid(tmp_path):
     (tmp_path / records.RECORDS / records.GRID_COST).write_text(
         "# Grid cost\n" + "".join(f"\n## {h}\n\n{body}" for h, body in sections))
     text = records.measured_cost("study.yaml", tmp_path)
-    assert text.startswith(" Measured at every point (benchmarks/results/grid_cost.md, "
-                           "2026-12-02T10:00:00, commit bbbbbbb): 1 +- 0 measured (ga 1)")
+    assert text == (" Measured at every point: 1 +- 0 CPU-hours (ga 1; "
+                    "`benchmarks/results/grid_cost.md`, 2026-12-02T10:00:00, commit bbbbbbb).")
     assert records.measured_cost("other.yaml", tmp_path) == ""
 
 

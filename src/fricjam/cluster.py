@@ -109,4 +109,5 @@ def cost_text(config_path, root=".") -> str:
     return (f"`{Path(config_path).as_posix()}`: {cost['points']} points, "
             f"{config['seeds']} seeds of {config['packings_per_seed']} packings each "
             f"({cost['packings']:,} packings), about {cost['cpu_hours']:,.0f} CPU-hours of "
-            "quenches by `fricjam.cluster.packing_seconds`.")
+            "quenches by `fricjam.cluster.packing_seconds`, the estimate from above that the "
+            "time limits rest on.")

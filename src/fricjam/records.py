@@ -72,8 +72,11 @@ def measured_cost(config: str, root=".") -> str:
         return ""
     heading, body = whole[-1]
     line = next(line for line in body.splitlines() if line.startswith(GRID_COST_LINE))
-    return (f" Measured at every point ({(RECORDS / GRID_COST).as_posix()}, {heading}): "
-            + line[len(GRID_COST_LINE):])
+    # "H +- E measured (MODEL H, ...), P packings; by the cluster's bound B."
+    hours, shares = line[len(GRID_COST_LINE):].split(" measured (", 1)
+    date, commit = heading.split(",", 1)[0], re.search(r"commit (\w+)", heading).group(1)
+    return (f" Measured at every point: {hours} CPU-hours ({shares.split(')', 1)[0]}; "
+            f"`{(RECORDS / GRID_COST).as_posix()}`, {date}, commit {commit}).")
 
 
 def fill(path, root=".") -> None:
