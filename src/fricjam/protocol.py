@@ -81,9 +81,10 @@ HISTORY_APPROACH = 10
 def default_approach(model) -> int:
     """The approach of ``QuenchParameters.approach = 0``: ``HISTORY_APPROACH`` for a
     model with history (CS), 1 (off) for the others. CS packings passed the ensemble gate
-    against single steps at ``mu`` 1e-3, 0.1, 1 and 10 (``N = 48``, 256 packings an arm,
-    docs/performance.md#cs-relaxation), with 2 to 3 times fewer force evaluations; GA
-    and frictionless packings did not (denser packings). ``model``: a name or a
+    against single steps at ``mu`` 1e-3, 0.1, 1 and 10 (``N = 48``, 256 packings an arm;
+    ``N = 96`` at 1e-3 and 10), with 1.5 to 3 times fewer force evaluations, and ``phi_J``
+    higher by about 0.001 across the points (docs/performance.md#cs-relaxation); GA and
+    frictionless packings did not (denser by more). ``model``: a name or a
     ``models.Model``."""
     return HISTORY_APPROACH if get_model(model).history else 1
 
