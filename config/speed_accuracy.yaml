@@ -11,7 +11,9 @@
 # mu_eff = 1e-3, which put the study at about 16,000 CPU s. To fit about 2 hours the dear
 # arms were capped (CS strict 16, explicit CS steps 24, damped GA 16) and two arms left
 # out (start: zero, the same packings as the default; Na 8 and 32 at mu_eff = 1e-3):
-# about 12,500 CPU s. The recorded run: benchmarks/results/speed_accuracy.md.
+# about 12,500 CPU s. The recorded run: benchmarks/results/speed_accuracy.md. Since then
+# CS takes the coarse approach by default (about 1.3 s a packing at mu = 1) and the
+# approach_1 arm (CS single steps, about 2.2 s, 256 packings) adds about 560 CPU s.
 # A quarter of every count, for a quick look:
 #   snakemake --cores 2 figs/speed_accuracy.pdf --config 'speed_accuracy={scale: 0.25}'
 seed: 0

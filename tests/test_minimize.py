@@ -173,9 +173,10 @@ def test_projective_relaxation_reaches_the_same_minimum_without_friction_history
 
 def test_projective_off_is_the_explicit_engine():
     """``projective = 0`` is the explicit engine bit for bit: the packing below as made by
-    fricjam 2951660, the commit before projective steps (phi_J, force evaluations)."""
+    fricjam 2951660, the commit before projective steps (phi_J, force evaluations), whose
+    quench had neither the expansion nor the approach."""
     off = quench("cs", 12, 0.5, 0, np.random.default_rng(3),
-                 QuenchParameters(projective=0, expand=1.0))
+                 QuenchParameters(projective=0, expand=1.0, approach=1))
     assert (off.status, off.phi, off.n_force_evaluations) == ("ok", 0.728974237060547, 120591)
 
 

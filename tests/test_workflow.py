@@ -322,7 +322,7 @@ def test_side_studies_read_the_working_directory_copy_first(tmp_path):
     """config/<study>.yaml of the working directory, else the workflow's (config/README.md)."""
     targets = ("figs/stability.pdf", "figs/speed_accuracy.pdf")
     shipped = dry_run(tmp_path, SMOKE, *targets)
-    assert shipped["speed_accuracy_pack"] == 73 and shipped["stability_friction"] == 3
+    assert shipped["speed_accuracy_pack"] == 76 and shipped["stability_friction"] == 3
     (tmp_path / "config").mkdir()
     write_config(tmp_path / "config" / "stability.yaml",
                  {"points": [{"model": "cs", "N": [6], "mu": [0.1]}],
