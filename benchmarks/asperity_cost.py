@@ -21,19 +21,12 @@ from pathlib import Path
 import numpy as np
 
 from _common import publish  # noqa: E402  (same folder)
-from scaling import _packing_cost  # noqa: E402
+from scaling import _load_kernels, _packing_cost  # noqa: E402
 
 RESULTS = Path(__file__).parent / "results" / "asperity_cost.md"
 #: the count of the cost bound's table, which every factor is relative to
 REFERENCE_NA = 16
 MUS = (1e-4, 3.16228e-4, 1e-3, 3e-3, 1e-2, 3e-2, 0.1, 0.3, 1.0, 3.0, 10.0)
-
-
-def _load_kernels():
-    """Worker start: load the compiled GA kernels, so that no packing pays for it."""
-    from fricjam.protocol import quench
-
-    quench("ga", 6, 0.1, REFERENCE_NA, np.random.default_rng(0))
 
 
 def cost_table(n, counts, mus, packings, workers):

@@ -29,17 +29,9 @@ import numpy as np
 from fricjam.records import GRID_COST, GRID_COST_LINE
 
 from _common import REPO, publish  # noqa: E402  (same folder)
-from scaling import _packing_cost  # noqa: E402
+from scaling import _load_kernels, _packing_cost  # noqa: E402
 
 RESULTS = Path(__file__).parent / "results" / GRID_COST
-
-
-def _load_kernels():
-    """Worker start: load every model's compiled kernels, so that no packing pays for it."""
-    from fricjam.protocol import quench
-
-    for model, na in (("ga", 16), ("cs", 0), ("frictionless", 0)):
-        quench(model, 6, 0.1, na, np.random.default_rng(0))
 
 
 def grid(config_path, sizes=None):
@@ -68,7 +60,7 @@ def measure(points, protocol, packings, workers):
     first; prints a line as each point finishes."""
     from fricjam.cluster import packing_seconds
 
-    order = sorted(points, key=lambda p: -packing_seconds(p[0], p[1], p[2], p[3]))
+    order = sorted(points, key=lambda point: -packing_seconds(*point))
     done = {point: [] for point in order}
     begin = time.monotonic()
     with ProcessPoolExecutor(workers, initializer=_load_kernels) as pool:
@@ -129,7 +121,7 @@ def table_text(config_path, points, costs, packings, sizes=None):
              "| point | CPU s | evaluations | lost | bound / mean |", "|---|---|---|---|---|"]
     for point in sorted(points, key=lambda p: (p[0], p[1], p[2], p[3])):
         mean, err, evals, lost = costs[point]
-        bound = packing_seconds(point[0], point[1], point[2], point[3])
+        bound = packing_seconds(*point)
         lines.append(f"| {_name(point)} | {mean:.3g} +- {err:.2g} | {evals:.3g} | {lost} | "
                      f"{bound / mean:.2f} |")
     shares = ", ".join(f"{model} {hours:,.0f}" for model, hours in sorted(by_model.items()))

@@ -152,6 +152,15 @@ def study_table(points, low, high):
     return "\n".join(lines) + "\n"
 
 
+def _load_kernels():
+    """Pool worker start: load every model's compiled kernels, so that no timed packing
+    pays for it."""
+    from fricjam.protocol import quench
+
+    for model, na in (("ga", 16), ("cs", 0), ("frictionless", 0)):
+        quench(model, 6, 0.1, na, np.random.default_rng(0))
+
+
 def _packing_cost(job, protocol=None):
     """CPU seconds and force evaluations of packing ``k`` of seed 0 at one point (one
     thread), and its status; ``protocol``: ``QuenchParameters`` overrides (none: the
