@@ -93,7 +93,9 @@ class RelaxSettings(NamedTuple):
     list ``skin`` (units of the smallest outer radius);
     ``asperity_skin`` > 0 makes GA use the asperity-level neighbour list with that skin (in
     units of ``_asperity_skin_unit``, capped at the pair skin), 0 searches asperity windows
-    at every evaluation; ``projective`` > 0, the longest projective step of the damped
+    at every evaluation; ``near_skin`` > 0 (same units, at most ``asperity_skin``) makes GA
+    evaluate only the listed interactions within that skin, refiltered from the list as
+    often as that skin requires, 0 evaluates the whole list; ``projective`` > 0, the longest projective step of the damped
     dynamics, in steps, and ``drift_budget``, the largest relative change of the drift
     over one (``_drift_steps``); ``fire_max_resets`` > 0, the FIRE velocity resets at the largest
     time step after which that step shrinks by ``FIRE_F_MAX`` (0: never);
@@ -110,6 +112,7 @@ class RelaxSettings(NamedTuple):
     dt_damped: float
     skin: float
     asperity_skin: float
+    near_skin: float
     projective: float
     drift_budget: float
     fire_max_resets: int
@@ -120,13 +123,15 @@ class Neighbours(NamedTuple):
     """Neighbour lists a relaxation reuses (``empty_neighbours``): candidate pairs ``pi <
     pj`` (``geometry.candidate_pairs``), their periodic ``images`` at the present positions
     (``geometry.pair_images``, shape ``(P, 2)``) and, for GA with ``asperity_skin`` > 0,
-    their asperity-level list ``first``, ``ends``, ``point_first``, ``asperity``,
-    ``direction`` (``models.ga.interaction_list``: each pair's interactions by their two
-    points, rows of a table of the listed points) with ``points`` (shape ``(Q, 3)``), which
-    every listed evaluation overwrites with the points' lever arms and radii
-    (``models.ga.energy_forces_listed``), and the ``reference`` they were built at:
-    positions ``(x, y, theta)`` and outer radii ``s`` (``empty_reference``), which a
-    rebuild overwrites."""
+    the asperity-level list it evaluates, ``first``, ``ends``, ``point_first``,
+    ``asperity``, ``direction`` (``models.ga.interaction_list``: each pair's interactions
+    by their two points, rows of a table of the listed points) with ``points`` (shape
+    ``(Q, 3)``), which every listed evaluation overwrites with the points' lever arms and
+    radii (``models.ga.energy_forces_listed``); the ``reference`` the pairs and the
+    ``wide`` list (the same six arrays, skin ``asperity_skin``) were built at: positions
+    ``(x, y, theta)`` and outer radii ``s`` (``empty_reference``), which a rebuild
+    overwrites; and the ``near_reference`` the evaluated list was filtered from the wide
+    one at (``near_skin``; with ``near_skin`` 0 it is the wide list)."""
 
     pi: np.ndarray
     pj: np.ndarray
@@ -138,6 +143,8 @@ class Neighbours(NamedTuple):
     direction: np.ndarray
     points: np.ndarray
     reference: tuple
+    wide: tuple
+    near_reference: tuple
 
 
 class Work(NamedTuple):
@@ -260,54 +267,86 @@ def empty_reference(n):
 def empty_neighbours(n):
     """Empty ``Neighbours`` of ``n`` particles, which the first relaxation rebuilds."""
     return _unlisted(np.empty(0, np.int64), np.empty(0, np.int64), np.empty((0, 2)), n,
-                     empty_reference(n))
+                     empty_reference(n), empty_reference(n))
 
 
 @jit
-def _unlisted(pi, pj, images, n, reference):
-    """``Neighbours`` of the pairs ``pi, pj`` in their ``images`` with an empty
-    asperity-level list for ``n`` particles, built at ``reference``."""
-    return Neighbours(pi, pj, images, np.zeros(1, np.int64), np.empty((0, 2), np.int64),
-                      np.zeros(n + 1, np.int64), np.empty(0, np.int64), np.empty((0, 2)),
-                      np.empty((0, 3)), reference)
+def _unlisted(pi, pj, images, n, reference, near_reference):
+    """``Neighbours`` of the pairs ``pi, pj`` in their ``images`` with empty
+    asperity-level lists for ``n`` particles, built at ``reference``."""
+    listed = (np.zeros(1, np.int64), np.empty((0, 2), np.int64), np.zeros(n + 1, np.int64),
+              np.empty(0, np.int64), np.empty((0, 2)), np.empty((0, 3)))
+    return Neighbours(pi, pj, images, listed[0], listed[1], listed[2], listed[3], listed[4],
+                      listed[5], reference, listed, near_reference)
 
 
 @jit
-def _pairs_at(x, y, s, box, offset, skin, reference):
+def _pairs_at(x, y, s, box, offset, skin, reference, near_reference):
     """``Neighbours`` with the candidate pairs (``geometry.candidate_pairs``) and their
     images at these positions, without an asperity-level list, built at ``reference``."""
     pi, pj = candidate_pairs(x, y, s, box, offset, skin)
-    return _unlisted(pi, pj, pair_images(x, y, box, offset, pi, pj), x.shape[0], reference)
+    return _unlisted(pi, pj, pair_images(x, y, box, offset, pi, pj), x.shape[0], reference,
+                     near_reference)
 
 
 @jit
 def pair_neighbours(x, y, s, box, offset, skin):
-    """``_pairs_at`` these positions, with a reference that makes a relaxation rebuild
+    """``_pairs_at`` these positions, with references that make a relaxation rebuild
     them."""
-    return _pairs_at(x, y, s, box, offset, skin, empty_reference(x.shape[0]))
+    return _pairs_at(x, y, s, box, offset, skin, empty_reference(x.shape[0]),
+                     empty_reference(x.shape[0]))
 
 
-@jit
-def _rebuild(positions, system, skin, asperity_skin, buf, reference):
-    """``Neighbours`` with the asperity-level list at the current state, which becomes
-    their ``reference`` (the arrays ``reference``, overwritten)."""
-    x, y, th = positions
-    (s, rim, asp, nasp, core), box, offset = system
+@jit_inline
+def _take_reference(x, y, th, s, reference):
+    """Overwrite the arrays ``reference`` with the present state."""
     xref, yref, thref, sref = reference
     xref[:] = x
     yref[:] = y
     thref[:] = th
     sref[:] = s
-    pi, pj = candidate_pairs(x, y, s, box, offset, skin)
-    first, ends, point_first, asperity, direction = ga.interaction_list(
-        x, y, th, s, rim, asp, core, nasp, box, offset, pi, pj, asperity_skin, buf)
-    return Neighbours(pi, pj, pair_images(x, y, box, offset, pi, pj), first, ends,
-                      point_first, asperity, direction, np.empty((asperity.shape[0], 3)),
-                      reference)
 
 
 @jit
-def _rebuild_pairs(model, positions, system, skin, ut, reference):
+def _rebuild(positions, system, skin, asperity_skin, near_skin, buf, reference,
+             near_reference):
+    """``Neighbours`` with the pairs and the wide asperity-level list (``asperity_skin``)
+    at the current state, which becomes their ``reference`` (the arrays ``reference``,
+    overwritten), and the list to evaluate filtered from it (``_refine``)."""
+    x, y, th = positions
+    (s, rim, asp, nasp, core), box, offset = system
+    _take_reference(x, y, th, s, reference)
+    pi, pj = candidate_pairs(x, y, s, box, offset, skin)
+    first, ends, point_first, asperity, direction = ga.interaction_list(
+        x, y, th, s, rim, asp, core, nasp, box, offset, pi, pj, asperity_skin, buf,
+        near_skin > 0.0)
+    wide = (first, ends, point_first, asperity, direction,
+            np.empty((asperity.shape[0], 3)))
+    return _refine(positions, system, pi, pj, pair_images(x, y, box, offset, pi, pj), wide,
+                   near_skin, reference, near_reference)
+
+
+@jit
+def _refine(positions, system, pi, pj, images, wide, near_skin, reference, near_reference):
+    """``Neighbours`` of the pairs ``pi, pj`` in their ``images`` that evaluate the
+    interactions of the ``wide`` list closer than ``d0 + near_skin`` at the current state
+    (``models.ga.near_interactions``), which becomes their ``near_reference`` (overwritten);
+    with ``near_skin`` 0, the wide list itself."""
+    x, y, th = positions
+    (s, rim, asp, _, core), box, offset = system
+    _take_reference(x, y, th, s, near_reference)
+    first, ends, point_first, asperity, direction, points = wide
+    if near_skin > 0.0:
+        first, ends, point_first, asperity, direction = ga.near_interactions(
+            x, y, th, rim, asp, core, box, offset, pi, pj, images, wide[0], wide[1],
+            wide[2], wide[3], wide[4], wide[5], near_skin)
+        points = np.empty((asperity.shape[0], 3))
+    return Neighbours(pi, pj, images, first, ends, point_first, asperity, direction, points,
+                      reference, wide, near_reference)
+
+
+@jit
+def _rebuild_pairs(model, positions, system, skin, ut, reference, near_reference):
     """``pair_neighbours`` of the present state, which becomes their ``reference`` (the
     arrays ``reference``, overwritten); CS history of pairs that left the list is cleared
     (``cs.forget_unlisted``)."""
@@ -317,21 +356,16 @@ def _rebuild_pairs(model, positions, system, skin, ut, reference):
     xref[:] = x
     yref[:] = y
     sref[:] = s
-    neighbours = _pairs_at(x, y, s, box, offset, skin, reference)
+    neighbours = _pairs_at(x, y, s, box, offset, skin, reference, near_reference)
     if model == CS_ID:
         cs.forget_unlisted(ut, neighbours.pi, neighbours.pj)
     return neighbours
 
 
-@jit
-def _stale(x, y, th, rim, growth, skin, asperity_skin, ref):
-    """Whether lists built at ``ref`` may miss an interaction, given the largest growth
-    of an outer radius since then: the pair list once twice the largest displacement plus
-    twice the growth exceeds ``skin``; the asperity list once twice the largest point
-    displacement (bounded by ``|dr| + R |dtheta|``) plus twice the growth exceeds
-    ``asperity_skin`` (growth moves a point by ``dR`` and widens ``d0`` by ``da`` on each
-    side, and ``dR + da = ds``). Displacements are raw differences: a particle wrapped
-    across the box since the build counts as moved by about ``L`` and forces a rebuild."""
+@jit_inline
+def _displacement(x, y, th, rim, ref):
+    """The largest displacement of a centre and the largest arc ``R |dtheta|`` of a rim
+    since the state ``ref``."""
     xref, yref, thref, _ = ref
     moved2 = 0.0
     arc = 0.0
@@ -340,10 +374,47 @@ def _stale(x, y, th, rim, growth, skin, asperity_skin, ref):
         dy = y[i] - yref[i]
         moved2 = max(moved2, dx * dx + dy * dy)
         arc = max(arc, rim[i] * abs(th[i] - thref[i]))
-    moved = math.sqrt(moved2)
+    return math.sqrt(moved2), arc
+
+
+@jit
+def _stale(x, y, th, rim, growth, skin, asperity_skin, ref):
+    """Whether lists built at ``ref`` may miss an interaction, given the largest growth
+    of an outer radius since then: the pair list once twice the largest displacement plus
+    twice the growth exceeds ``skin``; an asperity list once twice the largest point
+    displacement (bounded by ``|dr| + R |dtheta|``) plus twice the growth exceeds
+    ``asperity_skin`` (growth moves a point by ``dR`` and widens ``d0`` by ``da`` on each
+    side, and ``dR + da = ds``). Displacements are raw differences: a particle wrapped
+    across the box since the build counts as moved by about ``L`` and forces a rebuild."""
+    moved, arc = _displacement(x, y, th, rim, ref)
     if 2.0 * (moved + growth) > skin:
         return True
     return 2.0 * (moved + arc + growth) > asperity_skin
+
+
+@jit
+def _points_stale(x, y, th, rim, growth, near_skin, ref):
+    """Whether an asperity-level list filtered at ``ref`` with ``near_skin`` may miss an
+    interaction (the asperity part of ``_stale``)."""
+    moved, arc = _displacement(x, y, th, rim, ref)
+    return 2.0 * (moved + arc + growth) > near_skin
+
+
+@jit
+def _refresh(positions, system, skin, asperity_skin, near_skin, growth, buf, neighbours):
+    """The lists once the evaluated one may miss an interaction (``_points_stale``): filtered
+    again from the wide list while that still holds every interaction within the near skin
+    (``_stale`` with the difference of the skins), else rebuilt; ``near_skin`` 0 evaluates
+    the wide list (rebuilt each time). Returns ``(neighbours, rebuilt)``."""
+    x, y, th = positions
+    rim = system.shapes.rim_radius
+    near = near_skin if near_skin > 0.0 else asperity_skin
+    if _stale(x, y, th, rim, growth, skin, asperity_skin - near, neighbours.reference):
+        return _rebuild(positions, system, skin, asperity_skin, near_skin, buf,
+                        neighbours.reference, neighbours.near_reference), True
+    return _refine(positions, system, neighbours.pi, neighbours.pj, neighbours.images,
+                   neighbours.wide, near_skin, neighbours.reference,
+                   neighbours.near_reference), False
 
 
 @jit_inline
@@ -514,28 +585,44 @@ def _finite(x, y, th):
     return True
 
 
+@jit_inline
+def _growth(s, reference):
+    """The largest growth of an outer radius since the state ``reference``."""
+    growth = 0.0
+    for i in range(s.shape[0]):
+        growth = max(growth, s[i] - reference[3][i])
+    return growth
+
+
 @jit
-def _lists_at_start(model, listed, positions, system, ut, skin, asperity_skin, neighbours,
-                    buf):
+def _lists_at_start(model, listed, positions, system, ut, skin, asperity_skin, near_skin,
+                    neighbours, buf):
     """The lists a relaxation starts from, with the largest growth of an outer radius since
-    they were built: rebuilt when they may miss an interaction (``_stale`` for the
-    asperity-level list; the pair list once twice the growth exceeds the skin), else the
-    same pairs in their images at the present (wrapped) positions."""
+    the pairs and since the evaluated asperity-level list were built: the same pairs in
+    their images at the present (wrapped) positions, the asperity-level lists refreshed
+    when the evaluated one may miss an interaction (``_refresh``); the pair list of the
+    other models rebuilt once twice the growth exceeds the skin."""
     x, y, th = positions
     s, rim = system.shapes.outer_radius, system.shapes.rim_radius
     reference = neighbours.reference
-    growth = 0.0
-    for i in range(x.shape[0]):
-        growth = max(growth, s[i] - reference[3][i])
-    if listed and _stale(x, y, th, rim, growth, skin, asperity_skin, reference):
-        return _rebuild(positions, system, skin, asperity_skin, buf, reference), 0.0
+    near_reference = neighbours.near_reference
+    growth = _growth(s, reference)
     if not listed and 2.0 * growth > skin:
-        return _rebuild_pairs(model, positions, system, skin, ut, reference), 0.0
+        return _rebuild_pairs(model, positions, system, skin, ut, reference,
+                              near_reference), 0.0, 0.0
     pi, pj = neighbours.pi, neighbours.pj
     images = pair_images(x, y, system.box, system.offset, pi, pj)
-    return Neighbours(pi, pj, images, neighbours.first, neighbours.ends,
-                      neighbours.point_first, neighbours.asperity, neighbours.direction,
-                      neighbours.points, reference), growth
+    neighbours = Neighbours(pi, pj, images, neighbours.first, neighbours.ends,
+                            neighbours.point_first, neighbours.asperity,
+                            neighbours.direction, neighbours.points, reference,
+                            neighbours.wide, near_reference)
+    near_growth = _growth(s, near_reference)
+    near = near_skin if near_skin > 0.0 else asperity_skin
+    if listed and _points_stale(x, y, th, rim, near_growth, near, near_reference):
+        neighbours, rebuilt = _refresh(positions, system, skin, asperity_skin, near_skin,
+                                       growth, buf, neighbours)
+        return neighbours, 0.0 if rebuilt else growth, 0.0
+    return neighbours, growth, near_growth
 
 
 @jit
@@ -570,14 +657,17 @@ def relax_with_pairs(model, positions, system, history, mass_r, settings, neighb
     ut = history.ut
     listed = model == GA_ID and settings.asperity_skin > 0.0
     asperity_skin = min(settings.asperity_skin * _asperity_skin_unit(rim, asp), skin)
+    near_skin = min(settings.near_skin * _asperity_skin_unit(rim, asp), asperity_skin)
+    near = near_skin if near_skin > 0.0 else asperity_skin  # the evaluated list's skin
     # a non-finite coordinate would never enter a pair and pass for an empty state
     if not _finite(x, y, th):
         return RelaxResult(math.nan, NON_FINITE, 0, neighbours)
     # Wrapping only here, at a fixed point of the protocol, keeps rounding independent of
     # when the pair list happens to be rebuilt.
     wrap_positions(x, y, box, offset)
-    neighbours, growth = _lists_at_start(model, listed, positions, system, ut, skin,
-                                         asperity_skin, neighbours, buf)
+    neighbours, growth, near_growth = _lists_at_start(model, listed, positions, system, ut,
+                                                      skin, asperity_skin, near_skin,
+                                                      neighbours, buf)
     reference = neighbours.reference
     xref, yref = reference[0], reference[1]
     fire = settings.method == FIRE
@@ -651,11 +741,15 @@ def relax_with_pairs(model, positions, system, history, mass_r, settings, neighb
                     if steps >= 1.0:
                         energy_before_jump = energy
         if listed:  # refresh the lists
-            if _stale(x, y, th, rim, growth, skin, asperity_skin, reference):
-                neighbours = _rebuild(positions, system, skin, asperity_skin, buf, reference)
-                growth = 0.0
+            if _points_stale(x, y, th, rim, near_growth, near, neighbours.near_reference):
+                neighbours, rebuilt = _refresh(positions, system, skin, asperity_skin,
+                                               near_skin, growth, buf, neighbours)
+                near_growth = 0.0
+                if rebuilt:
+                    growth = 0.0
         elif 2.0 * (math.sqrt(moved2) + growth) > skin:
-            neighbours = _rebuild_pairs(model, positions, system, skin, ut, reference)
+            neighbours = _rebuild_pairs(model, positions, system, skin, ut, reference,
+                                        neighbours.near_reference)
             growth = 0.0
 
 

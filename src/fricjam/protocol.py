@@ -115,6 +115,7 @@ class QuenchParameters:
     ga_core: str = GAGeometry.ga_core
     large_asperity_size: str = GAGeometry.large_asperity_size
     asperity_skin: float = 0.05  # GA asperity-level neighbour list; 0: windows (previous)
+    near_skin: float = 0.01  # GA: skin of the evaluated part of that list; 0: all of it
     projective: float = 1e5  # damped dynamics: longest projective step, in steps; 0: off
     drift_budget: float = 0.2  # largest relative change of the drift over a projective step
     approach: int = 0  # steps of dphi per compression before the first overshoot; 1: off,
@@ -144,7 +145,7 @@ class QuenchParameters:
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
                 raise ValueError(f"{name} must be a positive number, got {value!r}")
-        for name in ("asperity_skin", "projective", "fire_max_resets"):
+        for name in ("asperity_skin", "near_skin", "projective", "fire_max_resets"):
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
                 raise ValueError(f"{name} must be a number >= 0, got {value!r}")
@@ -539,6 +540,7 @@ def relaxation_settings(params: QuenchParameters, model) -> RelaxSettings:
         dt_max=float(params.dt_max), dt_start=float(params.dt_start),
         damping=float(params.damping), dt_damped=float(params.dt_damped),
         skin=float(params.skin), asperity_skin=float(params.asperity_skin),
+        near_skin=float(params.near_skin),
         projective=float(params.projective), drift_budget=float(params.drift_budget),
         fire_max_resets=int(params.fire_max_resets),
         asperity_residual=params.rotation_residual == "asperity")

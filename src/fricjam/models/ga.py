@@ -278,10 +278,19 @@ def energy_forces(x, y, th, s, rim, asp, core, nasp, box, offset, pi, pj, fx, fy
 
 
 @jit
-def interaction_list(x, y, th, s, rim, asp, core, nasp, box, offset, pi, pj, skin, buf):
+def interaction_list(x, y, th, s, rim, asp, core, nasp, box, offset, pi, pj, skin, buf,
+                     canonical=False):
     """Asperity-level neighbour list: the interactions of the candidate pairs ``pi, pj``
     whose points are closer than ``d0 + skin``, each given by its two points, rows of a
     table of the points the list uses.
+
+    A pair's interactions come in the order its asperity windows are scanned, from the
+    lowest asperity of each window, which depends on the window's width and, for a window
+    around the whole rim (``a >> R``), on where the line of centres points when the list is
+    built; ``canonical`` orders them by their points instead (the core, then asperity 0 to
+    ``n - 1`` of ``i``, the same on ``j`` within): then the sums of
+    ``energy_forces_listed``, and so the relaxation's every bit, do not depend on the skin
+    or on when the list was built.
 
     Returns ``(first, ends, point_first, asperity, direction)``. The interactions of pair
     ``p`` are rows ``first[p]:first[p + 1]`` (``first`` has shape ``(P + 1,)``) of ``ends``
@@ -325,6 +334,9 @@ def interaction_list(x, y, th, s, rim, asp, core, nasp, box, offset, pi, pj, ski
                     row_of[slot] = 0
                     npoints += 1
             c += 1
+        if canonical and c - first[p] > 1:
+            keys = ends[first[p]:c, 0] * start[n] + ends[first[p]:c, 1]
+            ends[first[p]:c] = ends[first[p]:c][np.argsort(keys)]
         first[p + 1] = c
     point_first = np.zeros(n + 1, np.int64)
     asperity = np.empty(npoints, np.int64)
@@ -349,6 +361,91 @@ def interaction_list(x, y, th, s, rim, asp, core, nasp, box, offset, pi, pj, ski
     return first, ends, point_first, asperity, direction
 
 
+@jit_inline
+def _point_table(th, rim, asp, core, point_first, asperity, direction, pts):
+    """Fill the flat view ``pts`` of a ``(Q, 3)`` table with each listed point's lever arm
+    and radius (``energy_forces_listed``): once per point, not once per interaction, for a
+    point serves many interactions; no trigonometry for a disk without listed points."""
+    direction_flat = direction.reshape(-1)
+    for d in range(th.shape[0]):
+        if point_first[d] == point_first[d + 1]:
+            continue
+        cd = math.cos(th[d])
+        sd = math.sin(th[d])
+        rd = rim[d]
+        ad = asp[d]
+        core_d = core[d]
+        for q in range(point_first[d], point_first[d + 1]):
+            dc = direction_flat[2 * q]
+            ds = direction_flat[2 * q + 1]
+            pts[3 * q] = rd * (cd * dc - sd * ds)
+            pts[3 * q + 1] = rd * (sd * dc + cd * ds)
+            pts[3 * q + 2] = core_d if asperity[q] < 0 else ad
+
+
+@jit
+def near_interactions(x, y, th, rim, asp, core, box, offset, pi, pj, images, first, ends,
+                      point_first, asperity, direction, points, skin):
+    """The interactions of an ``interaction_list`` ``(first, ends, point_first, asperity,
+    direction)`` whose points are now closer than ``d0 + skin``, as an interaction list of
+    their own: the same pairs, the kept interactions in their order, the points they use
+    renumbered in theirs. ``points`` (shape ``(Q, 3)``) receives the lever arms of the
+    given list's points (``energy_forces_listed``); the pairs are in their periodic
+    ``images``.
+
+    A subset in the same order: over it ``energy_forces_listed`` adds the same overlapping
+    interactions in the same order, so the same energy and forces bit for bit, while it is
+    complete (no point has moved by more than ``skin / 2`` relative to another since).
+    Filtering a list costs about one evaluation over it, against a window search per pair
+    for ``interaction_list``: a relaxation can keep a wide list and evaluate a narrow one.
+    """
+    n = th.shape[0]
+    npairs = pi.shape[0]
+    pts = points.reshape(-1)
+    _point_table(th, rim, asp, core, point_first, asperity, direction, pts)
+    near_first = np.zeros(npairs + 1, np.int64)
+    kept = np.empty(ends.shape[0], np.int64)
+    used = np.zeros(asperity.shape[0], np.bool_)
+    c_near = 0
+    for p in range(npairs):
+        if first[p] != first[p + 1]:
+            i, j = pi[p], pj[p]
+            cdx, cdy = pair_separation(x, y, i, j, images, p, box, offset)
+            for c in range(first[p], first[p + 1]):
+                a = ends[c, 0]
+                b = ends[c, 1]
+                dx = pts[3 * a] - cdx - pts[3 * b]
+                dy = pts[3 * a + 1] - cdy - pts[3 * b + 1]
+                reach = pts[3 * a + 2] + pts[3 * b + 2] + skin
+                if dx * dx + dy * dy < reach * reach:
+                    kept[c_near] = c
+                    used[a] = True
+                    used[b] = True
+                    c_near += 1
+        near_first[p + 1] = c_near
+    row_of = np.full(asperity.shape[0], -1, np.int64)
+    near_point_first = np.zeros(n + 1, np.int64)
+    q_near = 0
+    for d in range(n):
+        for q in range(point_first[d], point_first[d + 1]):
+            if used[q]:
+                row_of[q] = q_near
+                q_near += 1
+        near_point_first[d + 1] = q_near
+    near_asperity = np.empty(q_near, np.int64)
+    near_direction = np.empty((q_near, 2))
+    for q in range(asperity.shape[0]):
+        if used[q]:
+            near_asperity[row_of[q]] = asperity[q]
+            near_direction[row_of[q], 0] = direction[q, 0]
+            near_direction[row_of[q], 1] = direction[q, 1]
+    near_ends = np.empty((c_near, 2), np.int64)
+    for e in range(c_near):
+        near_ends[e, 0] = row_of[ends[kept[e], 0]]
+        near_ends[e, 1] = row_of[ends[kept[e], 1]]
+    return near_first, near_ends, near_point_first, near_asperity, near_direction
+
+
 @jit
 def energy_forces_listed(x, y, th, s, rim, asp, core, box, offset, pi, pj, images, first,
                          ends, point_first, asperity, direction, fx, fy, fu, points):
@@ -365,27 +462,12 @@ def energy_forces_listed(x, y, th, s, rim, asp, core, box, offset, pi, pj, image
     # flat views: numba indexes a 2-D array through its run-time strides, which made this
     # kernel 10 to 15% slower at mu_eff = 1e-4, Na = 32
     ends_flat = ends.reshape(-1)
-    direction_flat = direction.reshape(-1)
     pts = points.reshape(-1)
     fx[:] = 0.0
     fy[:] = 0.0
     fu[:] = 0.0
     energy = 0.0
-    # once per point, not once per interaction: a point serves many interactions
-    for d in range(th.shape[0]):
-        if point_first[d] == point_first[d + 1]:  # no trigonometry for a disk not listed
-            continue
-        cd = math.cos(th[d])
-        sd = math.sin(th[d])
-        rd = rim[d]
-        ad = asp[d]
-        core_d = core[d]
-        for q in range(point_first[d], point_first[d + 1]):
-            dc = direction_flat[2 * q]
-            ds = direction_flat[2 * q + 1]
-            pts[3 * q] = rd * (cd * dc - sd * ds)
-            pts[3 * q + 1] = rd * (sd * dc + cd * ds)
-            pts[3 * q + 2] = core_d if asperity[q] < 0 else ad
+    _point_table(th, rim, asp, core, point_first, asperity, direction, pts)
     for p in range(pi.shape[0]):
         if first[p] == first[p + 1]:
             continue

@@ -112,7 +112,9 @@ def quench_identity(params, model) -> str:
     of ``model`` (a name or a ``models.Model``): every field (the approach resolved,
     ``QuenchParameters.resolved_approach``), the GA geometry readings and
     ``rotation_residual`` only for a model with asperities, ``saddle_escapes`` only for
-    one with a dynamical matrix. The workflow's pack rules carry it as a param, so that a
+    one with a dynamical matrix, and of ``near_skin`` only whether GA evaluates a near list
+    (any value > 0 gives the same packings bit for bit, tests/test_near_list.py). The
+    workflow's pack rules carry it as a param, so that a
     changed default of fricjam reruns the packings it changes, and only those."""
     from .. import io
     from ..models import GAGeometry, get_model
@@ -121,6 +123,9 @@ def quench_identity(params, model) -> str:
     # the approach as it bears on this model, so that a model whose approach a new default
     # leaves as it was keeps its packings
     resolved["approach"] = params.resolved_approach(model)
+    near_skin = resolved.pop("near_skin")
+    if get_model(model).asperities:
+        resolved["near_list"] = near_skin > 0
     if not get_model(model).asperities:
         for reading in dataclasses.fields(GAGeometry):
             del resolved[reading.name]
