@@ -12,7 +12,8 @@ above its onset. Three times per case, each the least of ``--repeats``:
 
 - ``evaluation``: the relaxation's force kernel alone, called in a compiled loop
   (``disks.energy_forces``, ``cs.energy_forces`` over the candidate pairs of the relaxation's
-  skin in their periodic images; ``ga.energy_forces_listed`` over its interaction list);
+  skin in their periodic images; ``ga.energy_forces_listed`` over the part of its
+  interaction list a relaxation evaluates, the interactions within ``near_skin``);
 - ``floor``: the same interaction arithmetic over the same pairs (GA: listed asperity
   pairs) with every input a pair needs gathered beforehand into contiguous arrays in
   visiting order (separations in their images, contact distances, history), so that no
@@ -294,6 +295,7 @@ def kernel_and_floor(model, mu, na, n, states, repeats):
     from fricjam import minimize
     from fricjam.geometry import candidate_pairs, minimum_image_array, pair_images
     from fricjam.models import MODEL_ID, ga
+    from fricjam.protocol import QuenchParameters
 
     smooth, listed, smooth_floor, ga_floor = _kernels()
     p = _particles(model, mu, na, n, states)
@@ -318,9 +320,16 @@ def kernel_and_floor(model, mu, na, n, states, repeats):
                                                     *f[:3]), reps, repeats)
         _same_energy(model, n, energy, energy_floor)
         return evaluation, floor, len(pi), int(np.sum(dx**2 + dy**2 < sig**2))
-    askin = min(0.05 * minimize._asperity_skin_unit(rim, asp), skin)
+    params = QuenchParameters()
+    unit = minimize._asperity_skin_unit(rim, asp)
+    askin = min(params.asperity_skin * unit, skin)
+    near = params.near_skin
     lists = ga.interaction_list(x, y, th, s, rim, asp, core, nasp, 1.0, 0.0, pi, pj, askin,
-                                ga.scratch_buffer(nasp))
+                                ga.scratch_buffer(nasp), near > 0)
+    if near > 0:
+        lists = ga.near_interactions(x, y, th, rim, asp, core, 1.0, 0.0, pi, pj, images,
+                                     *lists, np.empty((len(lists[3]), 3)),
+                                     min(near * unit, askin))
     first, ends, point_first, asperity, direction = lists
     points = np.empty((len(asperity), 3))
     evaluation, energy = _least(listed, (x, y, th, s, rim, asp, core, pi, pj, images, *lists,

@@ -94,11 +94,12 @@ class RelaxSettings(NamedTuple):
     ``asperity_skin`` > 0 makes GA use the asperity-level neighbour list with that skin (in
     units of ``_asperity_skin_unit``, capped at the pair skin), 0 searches asperity windows
     at every evaluation; ``near_skin`` > 0 (same units, at most ``asperity_skin``) makes GA
-    evaluate only the listed interactions within that skin, refiltered from the list as
-    often as that skin requires, 0 evaluates the whole list; ``projective`` > 0, the longest projective step of the damped
-    dynamics, in steps, and ``drift_budget``, the largest relative change of the drift
-    over one (``_drift_steps``); ``fire_max_resets`` > 0, the FIRE velocity resets at the largest
-    time step after which that step shrinks by ``FIRE_F_MAX`` (0: never);
+    evaluate only the listed interactions within that skin, filtered again from the list
+    as often as that skin requires, 0 evaluates the whole list; ``projective`` > 0, the
+    longest projective step of the damped dynamics, in steps, and ``drift_budget``, the
+    largest relative change of the drift over one (``_drift_steps``); ``fire_max_resets``
+    > 0, the FIRE velocity resets at the largest time step after which that step shrinks
+    by ``FIRE_F_MAX`` (0: never);
     ``asperity_residual``: the stopping rule judges GA rotations by ``|tau| / R`` (module
     docstring), else by ``|F_u| = |tau| / s``."""
 
@@ -635,9 +636,9 @@ def relax_with_pairs(model, positions, system, history, mass_r, settings, neighb
 
     Each step: the stopping rules (``_stop``); a FIRE step (``_fire_step``) or a damped one,
     with the projective steps (the window's sums, a jump every ``SETTLE`` steps:
-    ``_projective_jump``); the lists refreshed when they may miss an interaction (the
-    asperity-level list, GA with ``asperity_skin`` > 0, when ``_stale`` says so; else the
-    pair list once twice the largest displacement plus twice the largest radius growth
+    ``_projective_jump``); the lists refreshed when they may miss an interaction (GA with
+    ``asperity_skin`` > 0: ``_refresh`` once ``_points_stale`` says so of the evaluated
+    asperity-level list; else the pair list once twice the largest displacement plus twice the largest radius growth
     exceeds the skin); the forces evaluated. The damped step, the window's sums, the
     refresh and the evaluation stay written out in this loop, over 80 lines: as inlined
     helpers their records' arrays cost reference counting at every step, 1.1 to 1.3 times

@@ -47,6 +47,7 @@ properties:
       ga_core: {type: string, enum: [rim, inner, none]}
       large_asperity_size: {type: string, enum: [common_rho, own_rho, common_radius]}
       asperity_skin: {type: number, minimum: 0}
+      near_skin: {type: number, minimum: 0}
       projective: {type: number, minimum: 0}
       drift_budget: {type: number, exclusiveMinimum: 0}
       approach: {type: integer, minimum: 0}

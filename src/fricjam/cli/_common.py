@@ -244,6 +244,10 @@ PROTOCOL_HELP = {
                      "of the smallest disk (capped at the pair skin); 0 searches asperity "
                      "windows at every force evaluation (the engine before the list; the "
                      "same forces to rounding)",
+    "near_skin": "GA: relaxations evaluate the listed interactions within this skin (same "
+                 "units; at most asperity_skin), filtered again from the list as it "
+                 "requires; any value > 0 gives the same packings bit for bit; 0 evaluates "
+                 "the whole list (the engine before it)",
     "approach": "grid steps of dphi per compression before the first overshoot, which "
                 "returns to the latest empty state and steps on by dphi; 1 = off; 0 = the "
                 "model's default (10 for CS, 1 for GA and frictionless disks)",

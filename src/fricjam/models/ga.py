@@ -24,7 +24,12 @@ rebuild and lists each interaction by its two points, rows of a table of the dis
 points (an asperity or the core of a disk) the list uses: a point serves every interaction
 it is in (at ``mu_eff = 1e-4``, ``Na = 32`` a contact lists about 100 interactions between
 about 10 asperities of each disk). ``energy_forces_listed`` computes each point's lever arm
-once per evaluation, then visits only the listed interactions.
+once per evaluation, then visits only the listed interactions. ``near_interactions``
+filters a list down to the interactions within a narrower skin, a list of its own that a
+relaxation evaluates instead and filters again, at about the cost of one evaluation, when
+it could have missed one (``minimize``): few of a wide list's interactions overlap (one in
+twelve at ``mu_eff = 1e-4``, ``Na = 32``, where all of a disk's asperities lie within ``R``
+of its centre and ``d0 = 2a >> R``).
 """
 
 import math
