@@ -222,16 +222,16 @@ def no_history() -> History:
 
 
 @jit_inline
-def evaluate(model, positions, system, neighbours, history, work, update, buf):
+def evaluate(model, positions, system, pairs, history, work, update, buf):
     """Energy of the model ``Model.id`` ``model`` (``GA_ID``, ``FRICTIONLESS_ID`` or
     ``CS_ID``) at ``positions`` (``Positions``) in ``system`` (``System``) over the
-    candidate pairs of ``neighbours`` (a ``Neighbours``; GA searches the asperity windows of
-    each pair), its generalized forces written to ``work.f*``; CS reads ``history`` and,
-    when ``update``, advances it by the step ``work.dd*``; ``buf``:
+    candidate pairs ``pairs = (pi, pj, images)`` of a ``Neighbours`` (GA searches the
+    asperity windows of each pair), its generalized forces written to ``work.f*``; CS reads
+    ``history`` and, when ``update``, advances it by the step ``work.dd*``; ``buf``:
     ``models.ga.scratch_buffer``."""
     x, y, th = positions
     (s, rim, asp, nasp, core), box, offset = system
-    pi, pj, images = neighbours.pi, neighbours.pj, neighbours.images
+    pi, pj, images = pairs
     if model == GA_ID:
         return ga.energy_forces(x, y, th, s, rim, asp, core, nasp, box, offset, pi, pj,
                                 work.fx, work.fy, work.fu, buf)
@@ -325,6 +325,15 @@ def _rebuild(positions, system, skin, asperity_skin, near_skin, buf, reference,
             np.empty((asperity.shape[0], 3)))
     return _refine(positions, system, pi, pj, pair_images(x, y, box, offset, pi, pj), wide,
                    near_skin, reference, near_reference)
+
+
+@jit
+def _with_pairs(neighbours, pairs):
+    """``neighbours`` with the candidate pairs ``pairs = (pi, pj, images)``."""
+    return Neighbours(pairs[0], pairs[1], pairs[2], neighbours.first, neighbours.ends,
+                      neighbours.point_first, neighbours.asperity, neighbours.direction,
+                      neighbours.points, neighbours.reference, neighbours.wide,
+                      neighbours.near_reference)
 
 
 @jit
@@ -638,11 +647,11 @@ def relax_with_pairs(model, positions, system, history, mass_r, settings, neighb
     with the projective steps (the window's sums, a jump every ``SETTLE`` steps:
     ``_projective_jump``); the lists refreshed when they may miss an interaction (GA with
     ``asperity_skin`` > 0: ``_refresh`` once ``_points_stale`` says so of the evaluated
-    asperity-level list; else the pair list once twice the largest displacement plus twice the largest radius growth
-    exceeds the skin); the forces evaluated. The damped step, the window's sums, the
-    refresh and the evaluation stay written out in this loop, over 80 lines: as inlined
-    helpers their records' arrays cost reference counting at every step, 1.1 to 1.3 times
-    the step at N 24 to 48 (``benchmarks/relax_step.py``).
+    asperity-level list; else the pair list once twice the largest displacement plus twice
+    the largest radius growth exceeds the skin); the forces evaluated. The damped step, the
+    window's sums, the refresh and the evaluation stay written out in this loop, over 80
+    lines: as inlined helpers their records' arrays cost reference counting at every step,
+    1.1 to 1.3 times the step at N 24 to 48 (``benchmarks/relax_step.py``).
     """
     x, y, th = positions
     s, rim, asp, _, core = system.shapes
@@ -684,73 +693,85 @@ def relax_with_pairs(model, positions, system, history, mass_r, settings, neighb
     window = (np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n))
     d1x, d1y, d1u, d2x, d2y, d2u = window
     evaluations = 0
-    while True:  # evaluate (the first evaluation reads the CS history, every later one
-        # advances it), stop, step, refresh the lists
-        if listed:
-            energy = ga.energy_forces_listed(
-                x, y, th, s, rim, asp, core, box, offset, neighbours.pi, neighbours.pj,
-                neighbours.images, neighbours.first, neighbours.ends, neighbours.point_first,
-                neighbours.asperity, neighbours.direction, fx, fy, fu, neighbours.points)
-        else:
-            energy = evaluate(model, positions, system, neighbours, history, work,
-                              evaluations > 0, buf)
-        evaluations += 1
-        outcome = _stop(energy, work, rotation_scale, settings.vtol, settings.ftol,
-                        sigma_mean, evaluations, settings.max_steps)
-        if outcome != RUNNING:
-            return RelaxResult(energy, outcome, evaluations, neighbours)
-        if fire:
-            at_max = dt >= dt_max
-            dt, alpha, n_positive, moved2, reset = _fire_step(work, x, y, th, s, mass_r,
-                                                              rotates, dt, dt_max, alpha,
-                                                              n_positive, xref, yref)
-            if reset and at_max and settings.fire_max_resets > 0:
-                resets_at_max += 1
-                if resets_at_max == settings.fire_max_resets:
-                    resets_at_max = 0
-                    dt_max *= FIRE_F_MAX
-        else:  # damped: one pass, a particle's velocities and position depend on it alone
-            moved2 = 0.0
-            for i in range(n):
-                vx[i] = decay * vx[i] + dt * fx[i]
-                vy[i] = decay * vy[i] + dt * fy[i]
-                if rotates:
-                    vu[i] = decay * vu[i] + dt * fu[i] / mass_r[i]
-                moved2 = max(moved2, _advance(i, dt, work, x, y, th, s, xref, yref))
-            if projective > 0.0:
-                if energy_before_jump < math.inf:  # judge the previous jump: halve the next
-                    if energy > energy_before_jump:  # one when it raised the energy
-                        jump_scale *= 0.5
+    # Steps run in an inner loop that never reassigns a whole record (the other models' pair
+    # rebuilds reassign the pairs alone); the outer loop refreshes GA's asperity-level lists.
+    # A record reassigned in the loop of steps costs reference counting of all its arrays
+    # at every step, about 0.1 us at N 48, a tenth of a frictionless step.
+    pairs = (neighbours.pi, neighbours.pj, neighbours.images)
+    while True:
+        while True:  # evaluate (the first evaluation reads the CS history, every later one
+            # advances it), stop, step, refresh the lists
+            if listed:
+                energy = ga.energy_forces_listed(
+                    x, y, th, s, rim, asp, core, box, offset, neighbours.pi, neighbours.pj,
+                    neighbours.images, neighbours.first, neighbours.ends,
+                    neighbours.point_first, neighbours.asperity, neighbours.direction, fx, fy,
+                    fu, neighbours.points)
+            else:
+                energy = evaluate(model, positions, system, pairs, history, work,
+                                  evaluations > 0, buf)
+            evaluations += 1
+            outcome = _stop(energy, work, rotation_scale, settings.vtol, settings.ftol,
+                            sigma_mean, evaluations, settings.max_steps)
+            if outcome != RUNNING:
+                return RelaxResult(energy, outcome, evaluations,
+                                   _with_pairs(neighbours, pairs))
+            if fire:
+                at_max = dt >= dt_max
+                dt, alpha, n_positive, moved2, reset = _fire_step(work, x, y, th, s, mass_r,
+                                                                  rotates, dt, dt_max, alpha,
+                                                                  n_positive, xref, yref)
+                if reset and at_max and settings.fire_max_resets > 0:
+                    resets_at_max += 1
+                    if resets_at_max == settings.fire_max_resets:
+                        resets_at_max = 0
+                        dt_max *= FIRE_F_MAX
+            else:  # damped: one pass, a particle's velocities and position depend on it
+                # alone
+                moved2 = 0.0
+                for i in range(n):
+                    vx[i] = decay * vx[i] + dt * fx[i]
+                    vy[i] = decay * vy[i] + dt * fy[i]
+                    if rotates:
+                        vu[i] = decay * vu[i] + dt * fu[i] / mass_r[i]
+                    moved2 = max(moved2, _advance(i, dt, work, x, y, th, s, xref, yref))
+                if projective > 0.0:
+                    if energy_before_jump < math.inf:  # judge the previous jump: halve
+                        if energy > energy_before_jump:  # the next one when it raised the energy
+                            jump_scale *= 0.5
+                        else:
+                            jump_scale = min(1.0, 2.0 * jump_scale)
+                        energy_before_jump = math.inf
+                    since_jump += 1
+                    if since_jump <= SETTLE // 2:
+                        d1x += ddx
+                        d1y += ddy
+                        d1u += ddu
                     else:
-                        jump_scale = min(1.0, 2.0 * jump_scale)
-                    energy_before_jump = math.inf
-                since_jump += 1
-                if since_jump <= SETTLE // 2:
-                    d1x += ddx
-                    d1y += ddy
-                    d1u += ddu
-                else:
-                    d2x += ddx
-                    d2y += ddy
-                    d2u += ddu
-                if since_jump == SETTLE:
-                    since_jump = 0
-                    steps, jumped2 = _projective_jump(window, work, x, y, th, s, sigma_min,
-                                                      projective * jump_scale,
-                                                      settings.drift_budget, xref, yref)
-                    moved2 = max(moved2, jumped2)
-                    if steps >= 1.0:
-                        energy_before_jump = energy
-        if listed:  # refresh the lists
-            if _points_stale(x, y, th, rim, near_growth, near, neighbours.near_reference):
-                neighbours, rebuilt = _refresh(positions, system, skin, asperity_skin,
-                                               near_skin, growth, buf, neighbours)
-                near_growth = 0.0
-                if rebuilt:
-                    growth = 0.0
-        elif 2.0 * (math.sqrt(moved2) + growth) > skin:
-            neighbours = _rebuild_pairs(model, positions, system, skin, ut, reference,
-                                        neighbours.near_reference)
+                        d2x += ddx
+                        d2y += ddy
+                        d2u += ddu
+                    if since_jump == SETTLE:
+                        since_jump = 0
+                        steps, jumped2 = _projective_jump(window, work, x, y, th, s, sigma_min,
+                                                          projective * jump_scale,
+                                                          settings.drift_budget, xref, yref)
+                        moved2 = max(moved2, jumped2)
+                        if steps >= 1.0:
+                            energy_before_jump = energy
+            if listed:  # refresh the lists
+                if _points_stale(x, y, th, rim, near_growth, near, neighbours.near_reference):
+                    break
+            elif 2.0 * (math.sqrt(moved2) + growth) > skin:
+                fresh = _rebuild_pairs(model, positions, system, skin, ut, reference,
+                                       neighbours.near_reference)
+                pairs = (fresh.pi, fresh.pj, fresh.images)
+                growth = 0.0
+        neighbours, rebuilt = _refresh(positions, system, skin, asperity_skin, near_skin,
+                                       growth, buf, neighbours)
+        pairs = (neighbours.pi, neighbours.pj, neighbours.images)
+        near_growth = 0.0
+        if rebuilt:
             growth = 0.0
 
 

@@ -41,10 +41,10 @@ def forces(model, state, offset: float = 0.0) -> Forces:
         history = History(np.array(state.ut, dtype=np.float64), float(state.kt_ratio),
                           float(state.mu))
     work = work_arrays(len(x))
+    pairs = pair_neighbours(x, y, shapes.outer_radius, box, offset, 0.0)
     energy = evaluate(m.id, Positions(x, y, np.array(state.theta, dtype=np.float64)),
-                      System(shapes, box, float(offset)),
-                      pair_neighbours(x, y, shapes.outer_radius, box, offset, 0.0), history,
-                      work, False, ga.scratch_buffer(shapes.n_asperities))
+                      System(shapes, box, float(offset)), (pairs.pi, pairs.pj, pairs.images),
+                      history, work, False, ga.scratch_buffer(shapes.n_asperities))
     return Forces(float(energy), work.fx, work.fy, work.fu)
 
 
