@@ -33,7 +33,8 @@ def _energy(model, p, x, y, th, ut, offset):
     neighbours = pair_neighbours(x, y, p.outer_radius, BOX, offset, 0.0)
     shapes = kernel_shapes_of(p)
     return evaluate(MODEL_ID[model], Positions(x, y, th.copy()), System(shapes, BOX, offset),
-                    neighbours, History(ut.copy(), 1.0 / 3.0, 10.0),
+                    (neighbours.pi, neighbours.pj, neighbours.images),
+                    History(ut.copy(), 1.0 / 3.0, 10.0),
                     work_arrays(N), False, ga.scratch_buffer(shapes.n_asperities))
 
 
@@ -86,5 +87,6 @@ def _pair_energy(model, p, i, j, xs, ys, th, ut):
     xs, ys = xs + big / 2, ys + big / 2
     neighbours = pair_neighbours(xs, ys, shapes.outer_radius, big, 0.0, 0.0)
     return evaluate(MODEL_ID[model], Positions(xs, ys, th[idx].copy()),
-                    System(shapes, big, 0.0), neighbours, History(sub_ut, 1.0 / 3.0, 10.0),
+                    System(shapes, big, 0.0), (neighbours.pi, neighbours.pj, neighbours.images),
+                    History(sub_ut, 1.0 / 3.0, 10.0),
                     work_arrays(2), False, ga.scratch_buffer(shapes.n_asperities))
