@@ -360,12 +360,9 @@ def _rebuild_pairs(model, positions, system, skin, ut, reference, near_reference
     """``pair_neighbours`` of the present state, which becomes their ``reference`` (the
     arrays ``reference``, overwritten); CS history of pairs that left the list is cleared
     (``cs.forget_unlisted``)."""
-    x, y, _ = positions
+    x, y, th = positions
     s, box, offset = system.shapes.outer_radius, system.box, system.offset
-    xref, yref, _, sref = reference
-    xref[:] = x
-    yref[:] = y
-    sref[:] = s
+    _take_reference(x, y, th, s, reference)
     neighbours = _pairs_at(x, y, s, box, offset, skin, reference, near_reference)
     if model == CS_ID:
         cs.forget_unlisted(ut, neighbours.pi, neighbours.pj)
@@ -402,6 +399,13 @@ def _stale(x, y, th, rim, growth, skin, asperity_skin, ref):
     return 2.0 * (moved + arc + growth) > asperity_skin
 
 
+@jit_inline
+def _evaluated_skin(near_skin, asperity_skin):
+    """The skin of the asperity-level list a relaxation evaluates: ``near_skin``, or the
+    whole list's ``asperity_skin`` when ``near_skin`` is 0."""
+    return near_skin if near_skin > 0.0 else asperity_skin
+
+
 @jit
 def _points_stale(x, y, th, rim, growth, near_skin, ref):
     """Whether an asperity-level list filtered at ``ref`` with ``near_skin`` may miss an
@@ -418,7 +422,7 @@ def _refresh(positions, system, skin, asperity_skin, near_skin, growth, buf, nei
     the wide list (rebuilt each time). Returns ``(neighbours, rebuilt)``."""
     x, y, th = positions
     rim = system.shapes.rim_radius
-    near = near_skin if near_skin > 0.0 else asperity_skin
+    near = _evaluated_skin(near_skin, asperity_skin)
     if _stale(x, y, th, rim, growth, skin, asperity_skin - near, neighbours.reference):
         return _rebuild(positions, system, skin, asperity_skin, near_skin, buf,
                         neighbours.reference, neighbours.near_reference), True
@@ -622,12 +626,9 @@ def _lists_at_start(model, listed, positions, system, ut, skin, asperity_skin, n
                               near_reference), 0.0, 0.0
     pi, pj = neighbours.pi, neighbours.pj
     images = pair_images(x, y, system.box, system.offset, pi, pj)
-    neighbours = Neighbours(pi, pj, images, neighbours.first, neighbours.ends,
-                            neighbours.point_first, neighbours.asperity,
-                            neighbours.direction, neighbours.points, reference,
-                            neighbours.wide, near_reference)
+    neighbours = _with_pairs(neighbours, (pi, pj, images))
     near_growth = _growth(s, near_reference)
-    near = near_skin if near_skin > 0.0 else asperity_skin
+    near = _evaluated_skin(near_skin, asperity_skin)
     if listed and _points_stale(x, y, th, rim, near_growth, near, near_reference):
         neighbours, rebuilt = _refresh(positions, system, skin, asperity_skin, near_skin,
                                        growth, buf, neighbours)
@@ -668,7 +669,7 @@ def relax_with_pairs(model, positions, system, history, mass_r, settings, neighb
     listed = model == GA_ID and settings.asperity_skin > 0.0
     asperity_skin = min(settings.asperity_skin * _asperity_skin_unit(rim, asp), skin)
     near_skin = min(settings.near_skin * _asperity_skin_unit(rim, asp), asperity_skin)
-    near = near_skin if near_skin > 0.0 else asperity_skin  # the evaluated list's skin
+    near = _evaluated_skin(near_skin, asperity_skin)
     # a non-finite coordinate would never enter a pair and pass for an empty state
     if not _finite(x, y, th):
         return RelaxResult(math.nan, NON_FINITE, 0, neighbours)
