@@ -54,23 +54,31 @@ from pathlib import Path
 
 import numpy as np
 
-from fricjam.models import KT_RATIO, MAIN_NA
+from fricjam.models import KT_RATIO
 
 from _common import publish  # noqa: E402  (same folder)
 
 RESULTS = Path(__file__).parent / "results" / "force_evaluation.md"
-#: (model, mu, Na): the main point of each model, and GA's dearest point of the default
-#: study (asperities 490 times the rim radius: each pair lists about a hundred)
-MODELS = (("frictionless", 0.0, 0), ("cs", 1.0, 0), ("ga", 1.0, MAIN_NA), ("ga", 1e-4, 32))
-#: the cases also timed as whole quenches (the last one costs about a minute a packing)
-QUENCHED = MODELS[:3]
 #: the largest N of a case whose states are dear to make (a millisecond an evaluation at 768)
 LARGEST_N = {("ga", 1e-4, 32): 192}
+#: how many of ``models()`` are also timed as whole quenches (the last one costs about a
+#: minute a packing)
+QUENCHED = 3
+
+
+def models():
+    """``(model, mu, Na)``: the main point of each model, and GA's dearest point of the
+    default study (asperities 490 times the rim radius: each pair lists about a hundred).
+    Read by this tree only: a worker under another tree is handed its cases, so that it
+    needs no name an older tree lacks."""
+    from fricjam.models import MAIN_NA
+
+    return (("frictionless", 0.0, 0), ("cs", 1.0, 0), ("ga", 1.0, MAIN_NA), ("ga", 1e-4, 32))
 
 
 def cases(sizes):
     """``(model, mu, Na, N)`` of every case timed at these sizes, in table order."""
-    return [(m, mu, na, n) for m, mu, na in MODELS for n in sizes
+    return [(m, mu, na, n) for m, mu, na in models() for n in sizes
             if n <= LARGEST_N.get((m, mu, na), n)]
 SIZES = (48, 192, 384, 768)
 #: GA disks grown from the frictionless packing by relative steps from GA_GROWTH up, each
@@ -219,7 +227,7 @@ def make_states(path, sizes):
         arrays[f"smooth{n}"] = np.stack([packing.x, packing.y, theta])
         print(f"state N = {n}: frictionless phi = {packing.phi:.4f} ({packing.status})",
               flush=True)
-        for model, mu, na in MODELS:
+        for model, mu, na in models():
             if model != "ga" or n > LARGEST_N.get((model, mu, na), n):
                 continue
             key = _key(model, mu, na, n)
@@ -357,23 +365,34 @@ def kernel_and_floor(model, mu, na, n, states, repeats):
 
 def step_cost(model, mu, na, n, states, steps, repeats):
     """Least microseconds per force evaluation of ``relax_state`` from the state, the
-    stable entry point of every tree compared."""
+    entry point of every tree compared. Trees before commit 447d287 (865dcd7, the
+    engine before the force-evaluation work, among them) take the CS coefficient, not the
+    model, in ``relaxation_settings`` and the history as an array ``ut``, and return a
+    tuple whose last item is the evaluation count."""
+    import inspect
+
     from fricjam import minimize
     from fricjam.protocol import QuenchParameters, relaxation_settings
 
     p = _particles(model, mu, na, n, states)
     shapes = minimize.kernel_shapes_of(p)
-    settings = relaxation_settings(QuenchParameters(max_steps=steps, ftol=1e-30, vtol=1e-300),
-                                   model)
+    params = QuenchParameters(max_steps=steps, ftol=1e-30, vtol=1e-300)
+    older = "mu" in inspect.signature(relaxation_settings).parameters
+    settings = relaxation_settings(params, mu if model == "cs" else 0.0) if older else \
+        relaxation_settings(params, model)
     masses = minimize.rotational_masses(p, model, mu)
     best = math.inf
     for _ in range(repeats + 1):  # the first compiles or loads the cache
         x, y, th = _state(model, mu, na, n, states)
-        history = (minimize.History(np.zeros((n, n)), KT_RATIO, mu) if model == "cs"
-                   else None)
+        ut = np.zeros((n, n)) if model == "cs" else None
         start = time.perf_counter()
-        evaluations = minimize.relax_state(model, shapes, x, y, th, settings, masses,
-                                           history=history).evaluations
+        if older:
+            evaluations = minimize.relax_state(model, shapes, x, y, th, settings, masses,
+                                               ut=ut)[-1]
+        else:
+            history = minimize.History(ut, KT_RATIO, mu) if model == "cs" else None
+            evaluations = minimize.relax_state(model, shapes, x, y, th, settings, masses,
+                                               history=history).evaluations
         best = min(best, (time.perf_counter() - start) / evaluations)
     return 1e6 * best
 
@@ -399,16 +418,18 @@ def _worker(args):
 
     set_threads(1)
     states = np.load(args.states)
+    timed, quenched = json.loads(args.cases)
     print(json.dumps([step_cost(m, mu, na, n, states, _steps_of(n, args.steps), args.repeats)
-                      for m, mu, na, n in cases(args.sizes)]
-                     + [quench_cost(m, mu, na) for m, mu, na in QUENCHED]))
+                      for m, mu, na, n in timed]
+                     + [quench_cost(m, mu, na) for m, mu, na in quenched]))
 
 
 def _round(source, args):
     env = dict(os.environ, PYTHONPATH=source)
+    handed = json.dumps([cases(args.sizes), models()[:QUENCHED]])
     command = [sys.executable, __file__, "--worker", "--states", args.states, "--steps",
                str(args.steps), "--repeats", str(args.repeats), "--sizes",
-               *map(str, args.sizes)]
+               *map(str, args.sizes), "--cases", handed]
     out = subprocess.run(command, env=env, capture_output=True, text=True)
     if out.returncode:
         raise SystemExit(f"force_evaluation.py: the worker under {source} failed:\n"
@@ -431,6 +452,7 @@ def main():
     parser.add_argument("--no-record", action="store_true", help="do not append results")
     parser.add_argument("--worker", action="store_true", help=argparse.SUPPRESS)
     parser.add_argument("--states", help=argparse.SUPPRESS)
+    parser.add_argument("--cases", help=argparse.SUPPRESS)
     args = parser.parse_args()
     if any(n not in SIZES for n in args.sizes):
         parser.error(f"argument --sizes: each one of {SIZES}")
@@ -468,7 +490,7 @@ def main():
                     "| model | this tree us/eval |" + (" other tree us/eval | this / other |"
                                                        if args.against else ""),
                     "|---|---|" + ("---|---|" if args.against else "")]
-    for m, (model, _, _) in enumerate(QUENCHED):
+    for m, (model, _, _) in enumerate(models()[:QUENCHED]):
         k = len(cases(args.sizes)) + m
         row = f"| {model} | {least['this'][k]:.3f} |"
         if args.against:
