@@ -23,7 +23,7 @@ def test_the_ga_state_is_jammed_just_above_onset(states):
     from fricjam.io import PackingState
     from fricjam.observables import forces
 
-    for model, mu, na in force_evaluation.MODELS:
+    for model, mu, na in force_evaluation.models():
         if model == "ga":
             p = force_evaluation._particles(model, mu, na, 48, states)
             x, y, th = force_evaluation._state(model, mu, na, 48, states)
@@ -38,7 +38,7 @@ def test_the_ga_state_is_jammed_just_above_onset(states):
             assert p.outer_radius[0] > float(states["scale48"])
 
 
-@pytest.mark.parametrize("model, mu, na", force_evaluation.MODELS)
+@pytest.mark.parametrize("model, mu, na", force_evaluation.models())
 def test_floor_has_the_kernels_energy_and_counts_make_sense(states, model, mu, na):
     """``kernel_and_floor`` stops when the energies differ; the counts are those of a
     packing: every disk has a neighbour, some pairs overlap and some do not."""

@@ -80,6 +80,9 @@ COUNT = {"units": "1"}
 EXTRA_VARIABLES: dict[str, dict[str, str]] = {
     "n_force_evaluations_search": {
         "long_name": "force evaluations after the first decompression (bisection)", **COUNT},
+    "n_capped_relaxations": {
+        "long_name": "relaxations that reached max_steps, counted as jammed "
+                     "(protocol capped_relaxations)", **COUNT},
     "cpu_time_s": {"long_name": "CPU time of the quench (process time, one thread)",
                    "units": "s"},
     "n_saddle_escapes": {"long_name": "kicks along a soft mode after onset "

@@ -45,6 +45,11 @@ jammed density (within a quarter step) multiplies ``dphi`` by ``f`` before the n
 compression, up to the first ``dphi``; the next overshoot halves it again as before. A
 bracket that holds never meets the condition, so only searches whose onset moved change.
 
+Capped relaxations (``capped_relaxations = c``; 2 by default, 0 is the engine before it): the
+first ``c`` relaxations of a packing that reach ``max_steps`` count as jammed, never
+accepted (their forces never balanced), and the search goes on; the next ends the packing
+``not_converged``. A packing none of whose relaxations reaches the cap is unchanged.
+
 ``saddle_escapes`` is read by the pack stage, not here: ``stages.pack.make_packing`` follows
 the quench with the saddle escape (``fricjam.saddle``), which needs the stability analysis.
 """
@@ -103,6 +108,7 @@ class QuenchParameters:
     minimizer: str = ""  # "" = model default: FIRE for GA/frictionless, damped for CS
     ftol: float = 1e-6
     max_steps: int = 3_000_000
+    capped_relaxations: int = 2  # relaxations at max_steps counted as jammed; the next ends it
     max_minimizations: int = 100_000
     max_force_evaluations: int = 50_000_000
     dt_max: float = 0.5
@@ -153,6 +159,10 @@ class QuenchParameters:
             raise ValueError(f"expand must be a number >= 1, got {self.expand!r}")
         if not self.window > 1:
             raise ValueError(f"window must be > 1, got {self.window!r}")
+        if not (isinstance(self.capped_relaxations, (int, np.integer))
+                and self.capped_relaxations >= 0):
+            raise ValueError(f"capped_relaxations must be an integer >= 0, got "
+                             f"{self.capped_relaxations!r}")
         for name in ("max_steps", "max_minimizations", "max_force_evaluations"):
             if int(getattr(self, name)) < 1:
                 raise ValueError(f"{name} must be >= 1, got {getattr(self, name)!r}")
@@ -195,7 +205,8 @@ class SearchSettings(NamedTuple):
     """The ``QuenchParameters`` that steer the quench loop (``_quench``), as numba reads
     them: the first ``dphi``, the energy window, the overlap bound, a start from
     ``phi = dphi`` (else at first contact), the two budgets, the secant search, the
-    approach's stride and the expansion factor."""
+    approach's stride, the expansion factor and how many relaxations that reach their
+    step cap count as jammed before the next one ends the quench."""
 
     dphi: float
     window: float
@@ -206,6 +217,7 @@ class SearchSettings(NamedTuple):
     secant: bool
     approach: int
     expand: float
+    capped_relaxations: int
 
 
 @dataclass
@@ -316,8 +328,9 @@ def _secant_guess(p1, g1, p2, g2, n_jammed, target):
 class QuenchResult(NamedTuple):
     """What ``_quench`` ends with: ``phi`` of the last relaxed state (whatever the status),
     its energy, the status (``status.STATUSES`` index), the relaxations and force
-    evaluations, the mean overlap of the last state it was measured at, and the force
-    evaluations spent after the first overshoot (the search)."""
+    evaluations, the mean overlap of the last state it was measured at, the force
+    evaluations spent after the first overshoot (the search) and the relaxations that
+    reached their step cap."""
 
     phi: float
     energy: float
@@ -326,6 +339,7 @@ class QuenchResult(NamedTuple):
     n_force_evaluations: int
     mean_overlap: float
     n_force_evaluations_search: int
+    n_capped_relaxations: int
 
 
 @jit
@@ -348,11 +362,13 @@ def _sized(shapes, scale, box):
 
 
 @jit
-def _outcome_status(outcome):
-    """The quench status that a relaxation's outcome ends the quench with, or ``-1``."""
+def _outcome_status(outcome, capped, capped_relaxations):
+    """The quench status that a relaxation's outcome ends the quench with, or ``-1``; a
+    relaxation that reached its step cap, the quench's ``capped``-th, ends it only beyond
+    ``capped_relaxations``."""
     if outcome == NON_FINITE:
         return NON_FINITE_STATE
-    if outcome == MAX_STEPS:
+    if outcome == MAX_STEPS and capped > capped_relaxations:
         return NOT_CONVERGED
     return -1
 
@@ -428,7 +444,7 @@ def _quench(model, positions, history, shapes, box, mass_r, settings, search, tr
     k = _first_grid_point(x, y, shapes, box, search)
     phi = phi_relaxed = k * search.dphi  # phi_relaxed: where the state was last relaxed
     dphi, halved, direction = search.dphi, False, 1
-    n_min = n_eval = 0
+    n_min = n_eval = n_capped = 0
     energy = overlap = 0.0
     eval_at_overshoot = -1
     neighbours = empty_neighbours(n)
@@ -458,16 +474,18 @@ def _quench(model, positions, history, shapes, box, mass_r, settings, search, tr
         n_min += 1
         n_eval += evals
         phi_relaxed = phi
-        status = _outcome_status(outcome)
+        capped = outcome == MAX_STEPS  # jammed, never accepted: its forces never balanced
+        n_capped += capped
+        status = _outcome_status(outcome, n_capped, search.capped_relaxations)
         per_particle = energy / n
         if status >= 0:
             break
-        if vtol < per_particle < search.window * vtol:
+        if vtol < per_particle < search.window * vtol and not capped:
             overlap = mean_overlap(model, positions, system, neighbours, history, buf)
             if overlap < search.max_overlap:
                 status = OK
                 break
-        if per_particle < vtol:
+        if per_particle < vtol and not capped:
             lo = phi
             if search.expand > 1.0 and halved and phi >= hi - 0.25 * dphi:  # the bracket
                 # broke: the onset moved
@@ -496,7 +514,7 @@ def _quench(model, positions, history, shapes, box, mass_r, settings, search, tr
                 break
         status = _budget_status(n_min, n_eval, dphi, phi, search)
     return QuenchResult(phi_relaxed, energy, status, n_min, n_eval, overlap,
-                        _search(n_eval, eval_at_overshoot))
+                        _search(n_eval, eval_at_overshoot), n_capped)
 
 
 def trapped(particles: Particles, x, y, theta, box: float) -> bool:
@@ -569,7 +587,8 @@ def quench(model, n_particles: int, mu: float, n_asperities: int,
                       n_force_evaluations=0, wall_time_s=0.0, mean_overlap=math.nan,
                       box_length=box, model=m.name, mu=mu, kt_ratio=params.kt_ratio,
                       ut=history.ut if m.history else None,
-                      extra={"n_force_evaluations_search": 0, "pressure": math.nan,
+                      extra={"n_force_evaluations_search": 0, "n_capped_relaxations": 0,
+                             "pressure": math.nan,
                              "cpu_time_s": 0.0})
     if not all(np.all(np.isfinite(a)) for a in (x, y, theta)):
         return packing
@@ -579,7 +598,7 @@ def quench(model, n_particles: int, mu: float, n_asperities: int,
                             float(params.max_overlap), params.start == "zero",
                             int(params.max_minimizations), int(params.max_force_evaluations),
                             params.search == "secant", params.resolved_approach(m),
-                            float(params.expand))
+                            float(params.expand), int(params.capped_relaxations))
     start = time.perf_counter()
     cpu_start = time.process_time()
     result = _quench(m.id, Positions(x, y, theta), history, shapes, box, mass_r,
@@ -598,6 +617,7 @@ def quench(model, n_particles: int, mu: float, n_asperities: int,
     packing.n_force_evaluations = result.n_force_evaluations
     packing.mean_overlap = result.mean_overlap
     packing.extra["n_force_evaluations_search"] = result.n_force_evaluations_search
+    packing.extra["n_capped_relaxations"] = result.n_capped_relaxations
     packing.extra["pressure"] = virial_pressure(m, packing.particles, x, y, theta, box,
                                                 history.ut, mu, params.kt_ratio)
     return packing

@@ -35,6 +35,7 @@ properties:
       minimizer: {type: string, enum: ["", fire, damped]}
       ftol: {type: number, exclusiveMinimum: 0}
       max_steps: {type: integer, minimum: 1}
+      capped_relaxations: {type: integer, minimum: 0}
       max_minimizations: {type: integer, minimum: 1}
       max_force_evaluations: {type: integer, minimum: 1}
       dt_max: {type: number, exclusiveMinimum: 0}

@@ -224,6 +224,10 @@ PROTOCOL_HELP = {
                  "dynamics for cs)",
     "ftol": "relaxation converges when max |F| < ftol times the mean-energy force scale",
     "max_steps": "cap on the steps of one relaxation",
+    "capped_relaxations": "relaxations of one packing that may reach max_steps: each counts "
+                          "as jammed (decompressed, never accepted, its forces unbalanced); "
+                          "the next one ends the packing not_converged; 0 = the first one "
+                          "does, the engine before it",
     "max_minimizations": "cap on the relaxations of one packing",
     "max_force_evaluations": "cap on the force evaluations of one packing",
     "dt_max": "FIRE largest time step (in units of the smallest contact distance)",
