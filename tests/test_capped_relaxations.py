@@ -10,7 +10,7 @@ from fricjam.protocol import QuenchParameters, quench
 
 def make(model, mu, seed, n=12, **kwargs):
     params = QuenchParameters(**kwargs)
-    trace = np.zeros((params.max_minimizations, 3))
+    trace = np.zeros((params.max_minimizations, 4))
     packing = quench(model, n, mu, 16, np.random.default_rng(seed), params, trace=trace)
     return packing, trace[:packing.n_minimizations]
 
@@ -36,13 +36,14 @@ def test_a_capped_relaxation_counts_as_jammed():
         stopped, trace = make("cs", 0.5, seed, max_steps=3000, capped_relaxations=0)
         assert stopped.status == "not_converged"
         assert stopped.extra["n_capped_relaxations"] == 1
-        assert trace[-1, 2] >= 3000  # the last relaxation was the capped one
+        assert np.flatnonzero(trace[:, 3]).tolist() == [len(trace) - 1]
+        assert trace[-1, 2] >= 3000
         packing, trace = make("cs", 0.5, seed, max_steps=3000, capped_relaxations=100)
         assert packing.status == "ok"
         count = packing.extra["n_capped_relaxations"]
         assert 1 <= count <= 100
-        capped = np.flatnonzero(trace[:, 2] >= 3000)
-        assert len(capped) >= count  # a converged relaxation may also take every step
+        capped = np.flatnonzero(trace[:, 3])
+        assert len(capped) == count and np.all(trace[capped, 2] >= 3000)
         assert 1e-14 < packing.energy / 12 < 1.01e-14 and packing.mean_overlap < 1e-7
         later = capped[capped + 1 < len(trace)]
         assert np.all(trace[later + 1, 0] < trace[later, 0])

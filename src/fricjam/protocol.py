@@ -431,8 +431,9 @@ def _quench(model, positions, history, shapes, box, mass_r, settings, search, tr
     """The quench loop of the particles ``shapes`` (``UnitShapes``) from ``positions``
     (``minimize.Positions``, moved in place; the CS ``history`` advanced in place) under the
     ``SearchSettings`` ``search`` (``secant``: the secant search after the first overshoot,
-    else bisection; module docstring). Row ``m`` of ``trace`` (shape ``(rows, 3)``, may have
-    no rows) receives ``phi``, ``V/N`` and the force evaluations of relaxation ``m``.
+    else bisection; module docstring). Row ``m`` of ``trace`` (shape ``(rows, 3)`` or
+    ``(rows, 4)``, may have no rows) receives ``phi``, ``V/N`` and the force evaluations of
+    relaxation ``m``, and in a fourth column 1 if it reached its step cap, else 0.
     Returns a ``QuenchResult``.
     """
     x, y, th = positions
@@ -467,14 +468,16 @@ def _quench(model, positions, history, shapes, box, mass_r, settings, search, tr
         system = _sized(shapes, scale, box)
         energy, outcome, evals, neighbours = relax_with_pairs(
             model, positions, system, history, mass_r, settings, neighbours, buf)
+        capped = outcome == MAX_STEPS  # jammed, never accepted: its forces never balanced
         if n_min < trace.shape[0]:
             trace[n_min, 0] = phi
             trace[n_min, 1] = energy / n
             trace[n_min, 2] = evals
+            if trace.shape[1] > 3:
+                trace[n_min, 3] = capped
         n_min += 1
         n_eval += evals
         phi_relaxed = phi
-        capped = outcome == MAX_STEPS  # jammed, never accepted: its forces never balanced
         n_capped += capped
         status = _outcome_status(outcome, n_capped, search.capped_relaxations)
         per_particle = energy / n
@@ -572,7 +575,8 @@ def quench(model, n_particles: int, mu: float, n_asperities: int,
     ``model``: a name or a ``models.Model``. ``mu`` is ``mu_eff`` for GA, the Coulomb
     coefficient for CS, ignored for frictionless.
     ``trace``: optional array of shape ``(rows, 3)`` that receives, per relaxation,
-    ``phi``, ``V/N`` and its force evaluations (profiling; see ``benchmarks/``).
+    ``phi``, ``V/N`` and its force evaluations (profiling; see ``benchmarks/``); with a
+    fourth column, also 1 where the relaxation reached ``max_steps``, else 0.
     """
     params.validate()
     m = get_model(model)
