@@ -81,11 +81,13 @@ def overrides(items):
 
 
 def record(path, text: str) -> None:
-    """Append ``text`` to ``path`` under a heading naming the machine, date and commit."""
+    """Append ``text`` to ``path`` under a heading naming the machine, date and commit,
+    a blank line before the heading and a newline after the text whatever ``text`` ends
+    with."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     with path.open("a") as out:
-        out.write(f"\n## {machine()}\n\n{text}")
+        out.write(f"\n## {machine()}\n\n{text.rstrip()}\n")
     print(f"recorded in {path}")
 
 
