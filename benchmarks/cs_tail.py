@@ -3,8 +3,8 @@ relaxation.
 
 For each ``mu`` the script replays packings ``0..P-1`` of seed 0 (the streams of
 ``equivalence.py``) at ``N`` with a per-relaxation trace (``quench(..., trace=...)``) and
-splits each packing's force evaluations three ways: the approach (relaxations before the
-first overshoot), long relaxations (at least ``LONG`` evaluations each, the slow creeps of
+splits each packing's force evaluations three ways: the approach (short relaxations before
+the first overshoot), long relaxations (at least ``LONG`` evaluations each, the slow creeps of
 docs/performance.md#cs-relaxation) and the search's short relaxations. In the search it
 also counts the ratchet: empty relaxations at the latest jammed density or above it
 (within a quarter of the last step, the condition of the protocol's expansion), where a
@@ -124,8 +124,9 @@ def main():
         f"CS N = {args.N} ({label}): packings 0..{args.packings - 1} of seed 0 per point, "
         f"{time.time() - start:.0f} s wall on {args.workers} workers. Evaluations per "
         f"packing; the dearest: the {DEAREST:.0%} of packings with the most, their "
-        f"evaluations split into approach (before the first overshoot), long relaxations "
-        f"(at least {LONG} evaluations each) and the search's short relaxations; led by: "
+        f"evaluations split into approach (short relaxations before the first overshoot), "
+        f"long relaxations (at least {LONG} evaluations each) and the search's short "
+        f"relaxations; led by: "
         f"which of long relaxations and search spent more; medians of the dearest (of all "
         f"packings in brackets).", "",
         "| mu | packings | mean | median | mean / median | dearest | their share | "
