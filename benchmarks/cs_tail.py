@@ -126,9 +126,8 @@ def main():
         f"packing; the dearest: the {DEAREST:.0%} of packings with the most, their "
         f"evaluations split into approach (short relaxations before the first overshoot), "
         f"long relaxations (at least {LONG} evaluations each) and the search's short "
-        f"relaxations; led by: "
-        f"which of long relaxations and search spent more; medians of the dearest (of all "
-        f"packings in brackets).", "",
+        f"relaxations; led by: which of long relaxations and search spent more; medians of "
+        f"the dearest (of all packings in brackets).", "",
         "| mu | packings | mean | median | mean / median | dearest | their share | "
         "approach | long | search | led by long | led by search | search relaxations | "
         "ratchet steps |",

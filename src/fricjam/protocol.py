@@ -468,7 +468,9 @@ def _quench(model, positions, history, shapes, box, mass_r, settings, search, tr
         system = _sized(shapes, scale, box)
         energy, outcome, evals, neighbours = relax_with_pairs(
             model, positions, system, history, mass_r, settings, neighbours, buf)
-        capped = outcome == MAX_STEPS  # jammed, never accepted: its forces never balanced
+        # a capped relaxation counts as jammed, never accepted (its forces never balanced);
+        # its V/N is at least vtol, or it would have stopped ZERO_ENERGY
+        capped = outcome == MAX_STEPS
         if n_min < trace.shape[0]:
             trace[n_min, 0] = phi
             trace[n_min, 1] = energy / n
@@ -488,7 +490,7 @@ def _quench(model, positions, history, shapes, box, mass_r, settings, search, tr
             if overlap < search.max_overlap:
                 status = OK
                 break
-        if per_particle < vtol and not capped:
+        if per_particle < vtol:
             lo = phi
             if search.expand > 1.0 and halved and phi >= hi - 0.25 * dphi:  # the bracket
                 # broke: the onset moved
