@@ -61,8 +61,8 @@ def dissect(task):
     params = QuenchParameters(**settings)
     trace = np.zeros((params.max_minimizations, 4))
     packing = quench("cs", n, mu, 0, packing_rng(k), params, trace=trace)
-    phi, energy, evals, _ = trace[:packing.n_minimizations].T
-    jammed = energy >= params.vtol
+    phi, energy_per_particle, evals, _ = trace[:packing.n_minimizations].T
+    jammed = energy_per_particle >= params.vtol
     first = int(np.argmax(jammed)) if jammed.any() else phi.size
     long = evals >= LONG
     search = np.arange(phi.size) >= first
